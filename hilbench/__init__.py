@@ -1,0 +1,3 @@
+"""hilbench: a hardware/software-in-the-loop test bench for ROV DP control systems."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,1 @@
+"""Bytes on the wire: NMEA, Navipac and ROV strings, the thruster telegram, transports."""

@@ -1,0 +1,1 @@
+"""FAT-style HTML reports, plots and run comparison, made from run records and logs only."""

@@ -1,0 +1,1 @@
+"""The pytest plugin that collects and runs YAML test cases, and the run record."""

@@ -1,0 +1,1 @@
+"""YAML test cases: schema, line-numbered loading, events, the acceptance-criteria language."""
