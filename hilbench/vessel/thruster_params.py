@@ -52,3 +52,15 @@ class PowerParams(_Strict):
     limit: PositiveFloat = Field(description="W, supply limit (the surface fuse)")
     trip_after: PositiveFloat = Field(2.0, description="s above the limit before the supply trips")
     notes: str = ""
+
+
+class PropulsionParams(_Strict):
+    """A vessel's thruster layout and supply: `fixtures/propulsion/<name>.yaml`.
+
+    A vessel fixture names its propulsion fixture (`propulsion: minerva`), so the several
+    Minerva parameter sets share one layout.
+    """
+
+    thrusters: list[ThrusterParams] = Field(min_length=1)
+    power: PowerParams
+    notes: str = ""
