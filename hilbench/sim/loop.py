@@ -1,0 +1,343 @@
+"""The closed loop: plant, environment, thrusters, sensors and the control system under test.
+
+Multi-rate: the plant, current, thrusters and sensors advance every step h; the control
+system is called every control period with the measurements that arrived since its last
+call (its commands are held in between); a row is logged every log period. Everything is
+simulated time: the same parts and seed give the same log, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlSystem,
+    OperatorCommand,
+)
+from hilbench.frames import Rzyx, wrap_2pi
+from hilbench.runner.record import AlarmRecord, EventRecord
+from hilbench.sensors.truth import VehicleTruth
+from hilbench.sim.events import ScheduledEvent
+from hilbench.sim.parts import (
+    CurrentPart,
+    PlantPart,
+    SeabedPart,
+    SensorsPart,
+    ShipPart,
+    SupplyPart,
+    ThrustersPart,
+)
+from hilbench.sim.recorder import Recorder
+
+ETA_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
+NU_NAMES = ("u", "v", "w", "p", "q", "r")
+DOF_NAMES = ("x", "y", "z", "k", "m", "n")
+SETPOINT_KEYS = ("north", "east", "depth", "heading")
+
+
+class SimulationError(Exception):
+    """The run could not go on: the test item is an ERROR (not a FAIL).
+
+    kind: "control" (the system under test crashed, hung or broke the contract),
+    "diverged" (the plant left physical bounds), "link" (the wire link failed).
+    """
+
+    def __init__(self, kind: str, message: str, t: float) -> None:
+        self.kind = kind
+        self.t = t
+        super().__init__(f"{kind} error at t={t:.3f} s: {message}")
+
+
+@dataclass
+class Parts:
+    plant: PlantPart
+    thrusters: ThrustersPart
+    supply: SupplyPart
+    current: CurrentPart
+    ship: ShipPart
+    seabed: SeabedPart
+    sensors: SensorsPart
+    control: ControlSystem
+    control_config: ControlConfig
+    waves: Any = None  # hilbench.environment.waves.WaveComponents or None
+    link: Any = None  # an object with log_row() -> dict, when the control system is remote
+
+
+@dataclass
+class Timing:
+    step: float  # s, plant step h
+    control_period: float  # s
+    log_period: float  # s
+    duration: float  # s
+
+    def __post_init__(self) -> None:
+        for name in ("control_period", "log_period"):
+            ratio = getattr(self, name) / self.step
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise ValueError(f"{name} must be a whole multiple of the step {self.step} s")
+
+
+@dataclass
+class SimResult:
+    log: pd.DataFrame
+    events: list[EventRecord]
+    alarms: list[AlarmRecord]
+    end_time: float
+    ended_by: str  # "duration" | "event:<name>"
+    wall_time: float
+    error: SimulationError | None = None
+
+
+@dataclass
+class _AlarmTrack:
+    raised: float | None = None
+    cleared: float | None = None
+    active: bool = False
+
+
+@dataclass
+class Simulation:
+    parts: Parts
+    timing: Timing
+    x0: np.ndarray
+    events: list[ScheduledEvent] = field(default_factory=list)
+    log_forces: bool = True
+
+    def __post_init__(self) -> None:
+        self.x = np.array(self.x0, dtype=float)
+        self.t = 0.0
+        self.commands = np.zeros(len(self.parts.thrusters.ids))
+        self.output: ControlOutput | None = None
+        self.pending_commands: list[OperatorCommand] = []
+        self.setpoint: dict[str, float] = dict.fromkeys(SETPOINT_KEYS, math.nan)
+        self.recorder = Recorder()
+        self.event_log: list[EventRecord] = []
+        self.alarm_tracks: dict[str, _AlarmTrack] = {}
+        self.end_requested: str | None = None
+        self._thruster_index = {tid: i for i, tid in enumerate(self.parts.thrusters.ids)}
+
+    # -- actions the events call ----------------------------------------------------------
+    def send_command(self, command: OperatorCommand) -> None:
+        if command.kind == "setpoint":
+            for key in SETPOINT_KEYS:
+                if key in command.payload:
+                    self.setpoint[key] = float(command.payload[key])
+        self.pending_commands.append(command)
+
+    def request_end(self, reason: str) -> None:
+        self.end_requested = reason
+
+    def note(self, name: str, kind: str, detail: str) -> None:
+        self.event_log.append(EventRecord(name=name, kind=kind, t=self.t, detail=detail))
+
+    # -- the loop -------------------------------------------------------------------------
+    def run(self) -> SimResult:
+        parts, timing = self.parts, self.timing
+        h = timing.step
+        steps_per_control = round(timing.control_period / h)
+        steps_per_log = round(timing.log_period / h)
+        n_steps = round(timing.duration / h)
+        eps = 1e-9 * max(1.0, timing.duration)
+        wall0 = time.perf_counter()
+        error: SimulationError | None = None
+        parts.control.reset(parts.control_config)
+        ended_by = "duration"
+        try:
+            for k in range(n_steps + 1):
+                self.t = k * h
+                self._fire_time_events(eps)
+                truth = self._truth()
+                parts.sensors.sample(truth)
+                if k % steps_per_control == 0:
+                    self._control_tick()
+                if k % steps_per_log == 0:
+                    self._log_row(truth)
+                    self._fire_condition_events(eps)
+                if self.end_requested is not None:
+                    ended_by = f"event:{self.end_requested}"
+                    break
+                if k == n_steps:
+                    break
+                self._plant_step(h)
+        except SimulationError as exc:
+            error = exc
+        log = self.recorder.frame()
+        return SimResult(
+            log=log,
+            events=self.event_log,
+            alarms=self._alarm_records(),
+            end_time=self.t,
+            ended_by=ended_by,
+            wall_time=time.perf_counter() - wall0,
+            error=error,
+        )
+
+    def _fire_time_events(self, eps: float) -> None:
+        for ev in self.events:
+            if ev.trigger.at is not None and ev.due({}, self.t, eps):
+                self._fire(ev)
+
+    def _fire_condition_events(self, eps: float) -> None:
+        values = self.recorder.last()
+        for ev in self.events:
+            if ev.trigger.when is not None and ev.due(values, self.t, eps):
+                self._fire(ev)
+
+    def _fire(self, ev: ScheduledEvent) -> None:
+        detail = ev.fire(self, self.t)
+        self.event_log.append(EventRecord(name=ev.name, kind=ev.kind, t=self.t, detail=detail))
+
+    def _truth(self) -> VehicleTruth:
+        eta, nu = self.x[:6], self.x[6:]
+        ship = self.parts.ship.state(self.t)
+        seabed = self.parts.seabed
+        return VehicleTruth(
+            t=self.t,
+            eta=eta.copy(),
+            nu=nu.copy(),
+            nu_dot=np.array(self.parts.plant.nu_dot, dtype=float),
+            current_ned=self.parts.current.velocity_ned(float(eta[2])),
+            ship=ship,
+            seabed_depth=seabed.depth_at(float(eta[0]), float(eta[1])),
+            seabed_slope=seabed.slope,
+        )
+
+    def _control_tick(self) -> None:
+        measurements = tuple(self.parts.sensors.deliver(self.t))
+        inp = ControlInput(
+            t=self.t, measurements=measurements, commands=tuple(self.pending_commands)
+        )
+        self.pending_commands = []
+        try:
+            out = self.parts.control.step(inp)
+        except SimulationError:
+            raise
+        except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
+            name = type(exc).__name__
+            raise SimulationError(
+                "control", f"control system raised {name}: {exc}", self.t
+            ) from exc
+        self.commands = self._thruster_commands(out)
+        self.output = out
+        self._track_alarms(out)
+
+    def _thruster_commands(self, out: Any) -> np.ndarray:
+        if not isinstance(out, ControlOutput):
+            got = type(out).__name__
+            raise SimulationError("control", f"step() returned {got}, not ControlOutput", self.t)
+        commands = np.zeros(len(self._thruster_index))
+        for tid, value in out.thruster_commands.items():
+            i = self._thruster_index.get(str(tid))
+            if i is None:
+                known = ", ".join(self._thruster_index)
+                raise SimulationError(
+                    "control", f"command for unknown thruster {tid!r} (known: {known})", self.t
+                )
+            v = float(value)
+            if not math.isfinite(v):
+                raise SimulationError("control", f"non-finite command {v} for {tid!r}", self.t)
+            commands[i] = min(1.0, max(-1.0, v))
+        return commands
+
+    def _track_alarms(self, out: ControlOutput) -> None:
+        for name, active in out.status.alarms.items():
+            track = self.alarm_tracks.setdefault(name, _AlarmTrack())
+            if active and not track.active and track.raised is None:
+                track.raised = self.t
+            if not active and track.active:
+                track.cleared = self.t
+            track.active = bool(active)
+
+    def _alarm_records(self) -> list[AlarmRecord]:
+        return [
+            AlarmRecord(name=name, raised=tr.raised, cleared=tr.cleared)
+            for name, tr in sorted(self.alarm_tracks.items())
+        ]
+
+    def _plant_step(self, h: float) -> None:
+        parts = self.parts
+        eta, nu = self.x[:6], self.x[6:]
+        current_ned = parts.current.velocity_ned(float(eta[2]))
+        R = Rzyx(float(eta[3]), float(eta[4]), float(eta[5]))
+        nu_r = nu.copy()
+        nu_r[:3] -= R.T @ current_ned
+        powered = not parts.supply.tripped
+        thrust = parts.thrusters.step(h, self.commands, nu_r, powered)
+        powered = parts.supply.step(h, float(np.sum(parts.thrusters.electrical_power)))
+        tau = parts.thrusters.T @ thrust
+        ship = parts.ship.state(self.t)
+        try:
+            self.x = parts.plant.step(
+                self.x, self.t, h, tau, current_ned, parts.waves, (ship.north, ship.east)
+            )
+        except Exception as exc:
+            if type(exc).__name__ == "PlantDiverged" or isinstance(exc, FloatingPointError):
+                raise SimulationError("diverged", str(exc), self.t) from exc
+            raise
+        parts.current.step(h)
+        del powered
+
+    def _log_row(self, truth: VehicleTruth) -> None:
+        parts = self.parts
+        row: dict[str, float] = {"t": self.t}
+        for i, name in enumerate(ETA_NAMES):
+            row[f"truth.{name}"] = float(truth.eta[i])
+        for i, name in enumerate(NU_NAMES):
+            row[f"truth.{name}"] = float(truth.nu[i])
+        row["truth.heading"] = wrap_2pi(float(truth.eta[5]))
+        c = truth.current_ned
+        row["env.current.north"], row["env.current.east"] = float(c[0]), float(c[1])
+        row["env.current.speed"] = math.hypot(float(c[0]), float(c[1]))
+        row["ship.north"], row["ship.east"] = truth.ship.north, truth.ship.east
+        row["ship.heading"] = truth.ship.heading
+        failures = parts.thrusters.active_failures()
+        for i, tid in enumerate(parts.thrusters.ids):
+            row[f"cmd.thruster.{tid}"] = float(self.commands[i])
+            row[f"thruster.{tid}.speed"] = float(parts.thrusters.speed[i])
+            row[f"thruster.{tid}.thrust"] = float(parts.thrusters.thrust[i])
+            row[f"thruster.{tid}.failed"] = 1.0 if tid in failures else 0.0
+        row["power.total"] = float(parts.supply.total_power)
+        row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
+        for key, value in self.setpoint.items():
+            row[f"cmd.setpoint.{key}"] = value
+        if self.log_forces:
+            self._log_forces(row)
+        row.update(parts.sensors.log_row())
+        text: dict[str, str] = {}
+        if self.output is not None:
+            self._log_status(self.output, row, text)
+        if parts.link is not None:
+            row.update(parts.link.log_row())
+        self.recorder.record(row, text)
+
+    def _log_forces(self, row: dict[str, float]) -> None:
+        breakdown = self.parts.plant.breakdown
+        for term, values in breakdown.items():
+            for j, dof in enumerate(DOF_NAMES):
+                row[f"force.{term}.{dof}"] = float(values[j])
+
+    @staticmethod
+    def _log_status(out: ControlOutput, row: dict[str, float], text: dict[str, str]) -> None:
+        status = out.status
+        text["cs.mode"] = str(status.mode)
+        eta_hat, nu_hat = np.asarray(status.eta_hat), np.asarray(status.nu_hat)
+        for i, name in enumerate(ETA_NAMES):
+            row[f"cs.estimate.{name}"] = float(eta_hat[i])
+        for i, name in enumerate(NU_NAMES):
+            row[f"cs.estimate.{name}"] = float(nu_hat[i])
+        for name, active in status.alarms.items():
+            row[f"cs.alarm.{name}"] = 1.0 if active else 0.0
+        for name, value in status.signals.items():
+            try:
+                row[f"cs.signal.{name}"] = float(value)
+            except (TypeError, ValueError):
+                text[f"cs.signal.{name}"] = str(value)[:200]

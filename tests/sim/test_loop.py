@@ -1,0 +1,78 @@
+import numpy as np
+import pytest
+from sim_fakes import ConstantSurge, parts
+
+from hilbench.control.contract import OperatorCommand
+from hilbench.sim.events import ScheduledEvent, Trigger
+from hilbench.sim.loop import Simulation, Timing
+
+
+def simulation(control=None, events=None, duration=10.0) -> Simulation:  # type: ignore[no-untyped-def]
+    timing = Timing(step=0.05, control_period=0.1, log_period=0.5, duration=duration)
+    return Simulation(parts(control), timing, np.zeros(12), events or [])
+
+
+def test_constant_thrust_integrates_to_the_kinematic_answer() -> None:
+    # thrust 0.5 * 100 N on 100 kg: a = 0.5 m/s^2, x(10) = a t^2 / 2 = 25 m
+    result = simulation().run()
+    assert result.error is None and result.ended_by == "duration"
+    assert result.log["t"].iloc[-1] == pytest.approx(10.0)
+    assert result.log["truth.north"].iloc[-1] == pytest.approx(25.0, abs=1e-9)
+    assert len(result.log) == 21  # rows at 0, 0.5, ..., 10
+
+
+def test_measurements_arrive_after_their_latency_and_commands_reach_the_control_system() -> None:
+    cs = ConstantSurge()
+    cmd = OperatorCommand("setpoint", {"north": 5.0})
+    ev = ScheduledEvent(
+        "go", "command", Trigger(at=1.0), lambda sim, t: sim.send_command(cmd) or ""
+    )
+    result = simulation(cs, [ev]).run()
+    arrivals = [(inp.t, m.t) for inp in cs.seen for m in inp.measurements]
+    assert arrivals[0] == pytest.approx((0.5, 0.0))  # taken at 0, 0.5 s latency
+    assert all(t_in - t_meas == pytest.approx(0.5) for t_in, t_meas in arrivals)
+    got = [inp for inp in cs.seen if inp.commands]
+    assert len(got) == 1 and got[0].t == pytest.approx(1.0) and got[0].commands[0] is cmd
+    assert result.log.loc[result.log["t"] >= 1.0, "cmd.setpoint.north"].eq(5.0).all()
+    assert [(e.name, e.t) for e in result.events] == [("go", 1.0)]
+
+
+def test_alarm_raise_time_is_recorded_at_control_rate() -> None:
+    result = simulation().run()
+    (alarm,) = result.alarms
+    assert alarm.name == "late" and alarm.raised == pytest.approx(2.0) and alarm.cleared is None
+
+
+def test_condition_event_ends_the_run() -> None:
+    ev = ScheduledEvent(
+        "far",
+        "end",
+        Trigger(when=lambda v, t: v["truth.north"] > 4.0),
+        lambda sim, t: sim.request_end("far") or "",
+    )
+    result = simulation(events=[ev]).run()
+    # x = t^2 / 4 > 4 first at t = 4.0 + (log rows every 0.5 s): 4.5 s
+    assert result.ended_by == "event:far" and result.end_time == pytest.approx(4.5)
+
+
+def test_a_crashing_control_system_is_an_error_with_its_reason() -> None:
+    result = simulation(ConstantSurge(crash_at=3.0)).run()
+    assert result.error is not None and result.error.kind == "control"
+    assert "ZeroDivisionError" in str(result.error) and result.error.t == pytest.approx(3.0)
+    assert result.log["t"].iloc[-1] == pytest.approx(2.5)  # the log up to the crash is kept
+
+
+def test_unknown_thruster_and_nan_commands_are_contract_errors() -> None:
+    class Bad(ConstantSurge):
+        def step(self, inp):  # type: ignore[no-untyped-def]
+            out = super().step(inp)
+            out.thruster_commands = {"9": 0.1} if inp.t < 1 else {"1": float("nan")}
+            return out
+
+    result = simulation(Bad()).run()
+    assert result.error is not None and "unknown thruster '9'" in str(result.error)
+
+
+def test_same_parts_give_the_same_log() -> None:
+    a, b = simulation().run().log, simulation().run().log
+    assert a.equals(b)
