@@ -1,27 +1,175 @@
-"""The `hilbench` command (thin: each subcommand calls into its room)."""
+"""The `hilbench` command. Each subcommand is thin and calls into its room.
+
+Exit codes: 0 all passed, 1 failures or errors, 2 usage or validation error.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
 from hilbench import __version__
 
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
+    import pytest
+
+    from hilbench.runner.results import default_run_dir
+
+    problems = _validation_problems(args.paths)
+    if problems:
+        for p in problems:
+            print(p, file=sys.stderr)
+        print(f"hilbench: {len(problems)} problem(s); nothing was run", file=sys.stderr)
+        return EXIT_USAGE
+    out = Path(args.out) if args.out else default_run_dir()
+    pytest_args = [*args.paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
+    pytest_args += ["-p", "hilbench.runner.plugin", "--rootdir", str(Path.cwd())]
+    pytest_args += ["-o", "addopts=", "-o", "testpaths=", "-q"]
+    for flag, value in (("-k", args.k), ("-m", args.m), ("--junitxml", args.junitxml)):
+        if value:
+            pytest_args += [flag, value]
+    if args.n:
+        pytest_args += ["-n", str(args.n)]
+    if args.seed is not None:
+        pytest_args += ["--hilbench-seed", str(args.seed)]
+    if args.timeout is not None:
+        pytest_args += ["--hilbench-timeout", str(args.timeout)]
+    if args.fmea:
+        pytest_args += ["--hilbench-report-fmea", args.fmea]
+    if args.x:
+        pytest_args.append("-x")
+    code = int(pytest.main(pytest_args + extra))
+    if code == 5:
+        print("hilbench: no test cases found in " + " ".join(args.paths), file=sys.stderr)
+        return EXIT_USAGE
+    if code in (0, 1):
+        print(f"hilbench: report in {out / 'index.html'}")
+        return code
+    return EXIT_USAGE
+
+
+def _validation_problems(paths: list[str]) -> list[str]:
+    from hilbench.scenario import validate_paths
+
+    missing = [p for p in paths if not Path(p).exists()]
+    if missing:
+        return [f"{p}: no such file or directory" for p in missing]
+    return [str(p) for p in validate_paths([Path(p) for p in paths])]
+
+
+def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
+    problems = _validation_problems(args.paths)
+    for p in problems:
+        print(p, file=sys.stderr)
+    if problems:
+        return EXIT_USAGE
+    print(f"hilbench: {' '.join(args.paths)}: valid")
+    return EXIT_OK
+
+
+def _cmd_list(args: argparse.Namespace, extra: list[str]) -> int:
+    from hilbench.scenario import load_testcases
+    from hilbench.yamlload import InputError
+
+    rows = [("id", "category", "tags", "fmea")]
+    try:
+        for path in args.paths:
+            for case in load_testcases(Path(path)):
+                rows.append((case.id, case.category, ",".join(case.tags), ",".join(case.fmea)))
+    except InputError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_USAGE
+    widths = [max(len(r[i]) for r in rows) for i in range(4)]
+    for r in rows:
+        print("  ".join(c.ljust(widths[i]) for i, c in enumerate(r)).rstrip())
+    return EXIT_OK
+
+
+def _cmd_schema(args: argparse.Namespace, extra: list[str]) -> int:
+    from hilbench.scenario import testcase_json_schema
+
+    text = json.dumps(testcase_json_schema(), indent=2)
+    if args.output:
+        Path(args.output).write_text(text + "\n", encoding="utf-8")
+    else:
+        print(text)
+    return EXIT_OK
+
+
+def _delegate(module: str, func: str) -> Callable[[argparse.Namespace, list[str]], int]:
+    def run(args: argparse.Namespace, extra: list[str]) -> int:
+        import importlib
+
+        try:
+            main: Callable[[list[str]], int] = getattr(importlib.import_module(module), func)
+        except (ImportError, AttributeError) as exc:
+            print(f"hilbench {args.command}: not available in this build: {exc}", file=sys.stderr)
+            return EXIT_USAGE
+        return int(main(list(args.rest) + extra))
+
+    return run
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="hilbench", description=__doc__)
+    parser = argparse.ArgumentParser(prog="hilbench", description="ROV control HIL/SIL test bench")
     parser.add_argument("--version", action="version", version=f"hilbench {__version__}")
-    parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    run = sub.add_parser("run", help="run YAML test cases and write a report")
+    run.add_argument("paths", nargs="+", metavar="PATH")
+    run.add_argument("-k", help="only items whose id matches this pytest -k expression")
+    run.add_argument("-m", help="only items with these tags/categories (pytest -m expression)")
+    run.add_argument("-n", help="parallel workers (pytest-xdist), e.g. 2 or auto")
+    run.add_argument("-x", action="store_true", help="stop at the first failure")
+    run.add_argument("--junitxml", help="write JUnit XML here")
+    run.add_argument("--seed", type=int, help="override every test case's seed")
+    run.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
+    run.add_argument("--timeout", type=float, help="wall-clock limit per item, s (default 600)")
+    run.add_argument("--fmea", help="FMEA worksheet for the report's traceability")
+    run.set_defaults(func=_cmd_run)
+
+    validate = sub.add_parser("validate", help="check test cases without running them")
+    validate.add_argument("paths", nargs="+", metavar="PATH")
+    validate.set_defaults(func=_cmd_validate)
+
+    lst = sub.add_parser("list", help="print ids, categories, tags and FMEA references")
+    lst.add_argument("paths", nargs="+", metavar="PATH")
+    lst.set_defaults(func=_cmd_list)
+
+    schema = sub.add_parser("schema", help="print the JSON Schema of the test-case language")
+    schema.add_argument("-o", "--output", help="write to this file")
+    schema.set_defaults(func=_cmd_schema)
+
+    for name, module, func, text in (
+        ("report", "hilbench.report", "report_main", "regenerate a run's HTML report"),
+        ("compare", "hilbench.report", "compare_main", "compare two runs"),
+        ("control", "hilbench.protocol", "control_main", "serve a control system over a link"),
+        ("qualify", "hilbench.qualify", "qualify_main", "score the test program on mutants"),
+    ):
+        p = sub.add_parser(name, help=text, add_help=False)
+        p.add_argument("rest", nargs=argparse.REMAINDER)
+        p.set_defaults(func=_delegate(module, func))
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
     if args.command is None:
         parser.print_help()
-        return 2
-    return 0
+        return EXIT_USAGE
+    if extra and args.command in ("validate", "list", "schema"):
+        parser.error(f"unrecognised arguments: {' '.join(extra)}")
+    try:
+        return int(args.func(args, extra))
+    except KeyboardInterrupt:
+        return EXIT_USAGE
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from hilbench.frames import Rzyx, wrap_2pi
 from hilbench.runner.record import AlarmRecord, EventRecord
 from hilbench.sensors.truth import VehicleTruth
 from hilbench.sim.events import ScheduledEvent
+from hilbench.sim.path import PathMonitor
 from hilbench.sim.parts import (
     CurrentPart,
     PlantPart,
@@ -111,6 +112,7 @@ class Simulation:
     x0: np.ndarray
     events: list[ScheduledEvent] = field(default_factory=list)
     log_forces: bool = True
+    path: PathMonitor = field(default_factory=PathMonitor)
 
     def __post_init__(self) -> None:
         self.x = np.array(self.x0, dtype=float)
@@ -149,9 +151,9 @@ class Simulation:
         eps = 1e-9 * max(1.0, timing.duration)
         wall0 = time.perf_counter()
         error: SimulationError | None = None
-        parts.control.reset(parts.control_config)
         ended_by = "duration"
         try:
+            self._reset_control()
             for k in range(n_steps + 1):
                 self.t = k * h
                 self._fire_time_events(eps)
@@ -180,6 +182,15 @@ class Simulation:
             wall_time=time.perf_counter() - wall0,
             error=error,
         )
+
+    def _reset_control(self) -> None:
+        try:
+            self.parts.control.reset(self.parts.control_config)
+        except SimulationError:
+            raise
+        except Exception as exc:
+            message = f"control system reset() raised {type(exc).__name__}: {exc}"
+            raise SimulationError("control", message, 0.0) from exc
 
     def _fire_time_events(self, eps: float) -> None:
         for ev in self.events:
@@ -309,6 +320,9 @@ class Simulation:
         row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
         for key, value in self.setpoint.items():
             row[f"cmd.setpoint.{key}"] = value
+        row["cmd.path.cross_track"], row["cmd.path.leg"] = self.path.cross_track(
+            float(truth.eta[0]), float(truth.eta[1])
+        )
         if self.log_forces:
             self._log_forces(row)
         row.update(parts.sensors.log_row())

@@ -1,0 +1,146 @@
+"""Running one test item: simulate (setup phase), then judge the log (call phase)."""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from hilbench.runner.record import CriterionResult, EventRecord, ItemRecord, Status
+from hilbench.runner.results import safe_name
+from hilbench.yamlload import InputError
+
+
+class TestCaseError(Exception):
+    """The item could not be judged: the system under test or the bench failed."""
+
+
+class WallClockTimeout(Exception):  # noqa: N818 (a timeout, named as users know it)
+    pass
+
+
+@dataclass
+class Outcome:
+    status: Status | None  # None: simulated, to be judged
+    reason: str = ""
+    log: pd.DataFrame | None = None
+    events: list[EventRecord] = field(default_factory=list)
+    alarms: list[Any] = field(default_factory=list)
+    setup: dict[str, Any] = field(default_factory=dict)
+    seed: int = 0
+    sim_time: float = 0.0
+    wall_time: float = 0.0
+    log_file: str | None = None
+
+
+@contextlib.contextmanager
+def wall_clock_limit(seconds: float) -> Iterator[None]:
+    """Interrupt a hung in-process control system (SIGALRM; main thread only)."""
+    usable = (
+        seconds > 0
+        and hasattr(signal, "setitimer")
+        and threading.current_thread() is threading.main_thread()
+    )
+    if not usable:
+        yield
+        return
+
+    def _raise(signum: int, frame: object) -> None:
+        raise WallClockTimeout(f"wall-clock limit of {seconds:g} s exceeded")
+
+    previous = signal.signal(signal.SIGALRM, _raise)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def simulate(case: Any, run_dir: Path, seed: int | None, timeout: float) -> Outcome:
+    from hilbench.sim.build import BuildSkipped, build_simulation
+
+    seed = case.seed if seed is None else seed
+    wall0 = time.perf_counter()
+    try:
+        with wall_clock_limit(timeout):
+            built = build_simulation(case, seed)
+            result = built.simulation.run()
+    except BuildSkipped as exc:
+        return Outcome("skipped", str(exc), seed=seed)
+    except InputError as exc:
+        return Outcome("error", f"invalid setup: {exc}", seed=seed)
+    except WallClockTimeout as exc:
+        return Outcome("error", f"timeout: {exc} (control system hung?)", seed=seed)
+    except Exception as exc:  # a setup the bench could not build: ERROR with the reason
+        return Outcome("error", f"setup failed: {type(exc).__name__}: {exc}", seed=seed)
+    outcome = Outcome(
+        None,
+        log=result.log,
+        events=result.events,
+        alarms=result.alarms,
+        setup=built.setup,
+        seed=seed,
+        sim_time=result.end_time,
+        wall_time=time.perf_counter() - wall0,
+    )
+    outcome.log_file = _save_log(run_dir, case.id, result.log)
+    if result.error is not None:
+        outcome.status = "error"
+        outcome.reason = str(result.error)
+    return outcome
+
+
+def _save_log(run_dir: Path, item_id: str, log: pd.DataFrame) -> str:
+    rel = f"logs/{safe_name(item_id)}.parquet"
+    path = run_dir / rel
+    path.parent.mkdir(parents=True, exist_ok=True)
+    log.to_parquet(path, index=False)
+    return rel
+
+
+def judge(case: Any, outcome: Outcome) -> ItemRecord:
+    from hilbench.scenario import evaluate_criteria
+
+    criteria: list[CriterionResult] = []
+    status: Status
+    reason = outcome.reason
+    if outcome.status is None and outcome.log is not None:
+        try:
+            criteria = evaluate_criteria(case, outcome.log, outcome.events)
+        except InputError as exc:
+            status, reason = "error", f"criteria could not be evaluated: {exc}"
+        else:
+            bad = [c for c in criteria if c.verdict in ("fail", "error")]
+            status = "failed" if bad else "passed"
+            reason = "; ".join(f"{c.name}: {c.verdict}" for c in bad)
+    else:
+        status = outcome.status or "error"
+    return ItemRecord(
+        id=case.id,
+        title=case.title,
+        category=case.category,
+        tags=list(case.tags),
+        fmea=list(case.fmea),
+        requirements=list(case.requirements),
+        purpose=case.purpose,
+        preconditions=list(case.preconditions),
+        source=str(getattr(case, "source", "")),
+        status=status,
+        reason=reason,
+        seed=outcome.seed,
+        setup=outcome.setup,
+        events=outcome.events,
+        criteria=criteria,
+        alarms=outcome.alarms,
+        sim_time=outcome.sim_time,
+        wall_time=outcome.wall_time,
+        log_file=outcome.log_file,
+    )

@@ -1,0 +1,356 @@
+"""From a validated test case to a ready-to-run Simulation.
+
+This is where the test-case language (hilbench.scenario) meets the models of the rooms:
+fixtures are resolved, seeds are split, the control system is instantiated behind its link,
+and every event becomes a ScheduledEvent. Problems a user can fix are InputErrors that name
+the test case's file, line and field.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hilbench.control.contract import ControlConfig, ControlSystem, OperatorCommand
+from hilbench.environment.current import CurrentConfig, CurrentModel, GaussMarkov
+from hilbench.environment.seabed import SeabedConfig
+from hilbench.environment.ship import ShipConfig, ShipModel, ShipPath
+from hilbench.environment.waves import WaveComponents, WaveConfig, wave_components
+from hilbench.scenario import TestCase, parse_expression
+from hilbench.scenario.environment import Environment
+from hilbench.sensors.config import load_sensor_suite
+from hilbench.sensors.faults import SensorFaultSpec
+from hilbench.sensors.suite import SensorSuite
+from hilbench.sim.events import ScheduledEvent, Trigger
+from hilbench.sim.inprocess import InProcessLink
+from hilbench.sim.loop import Parts, Simulation, Timing
+from hilbench.vessel.params import load_vessel
+from hilbench.vessel.plant import Plant, nominal_model
+from hilbench.vessel.power import PowerSupply
+from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
+from hilbench.vessel.uncertainty import UncertaintyFactors
+from hilbench.yamlload import InputError
+
+DEFAULT_CONTROL_PERIOD = 0.1  # s
+TRONDHEIMSFJORD = (63.44, 10.40)  # deg, default geodetic origin
+
+UNCERTAIN_TERMS = {
+    "added_mass": "M_A",
+    "damping_linear": "D_L",
+    "damping_nonlinear": "D_NL",
+    "mass": "mass",
+    "buoyancy": "buoyancy",
+}
+
+
+class BuildSkipped(Exception):  # noqa: N818 (a skip, not an error)
+    """The test case cannot run here (e.g. an external binary is not configured)."""
+
+
+@dataclass
+class Built:
+    simulation: Simulation
+    setup: dict[str, Any]
+
+
+def build_simulation(case: TestCase, seed: int) -> Built:
+    seeds = np.random.SeedSequence(seed).spawn(7)
+    rng = [np.random.default_rng(s) for s in seeds]
+    vessel = load_vessel(case.vessel.fixture, case.vessel.overrides or None)
+    factors = _uncertainty(case, seed)
+    plant = Plant(vessel, factors)
+    propulsion = load_propulsion(vessel.propulsion)
+    thrusters = ThrusterBank(propulsion.thrusters, rng[1])
+    supply = PowerSupply(propulsion.power)
+    env = case.environment
+    current = CurrentModel(current_config(env), rng[2])
+    waves = make_waves(env, rng[3])
+    sensor_fixture = case.sensors.fixture or vessel.sensors
+    suite = SensorSuite(load_sensor_suite(sensor_fixture, case.sensors.overrides or None), rng[4])
+    control, identity = make_control_system(case)
+    link = InProcessLink(control, rng[5]) if case.link.kind == "inprocess" else None
+    if link is None:
+        control, link = _wire_link(case, control)
+    else:
+        control = link
+    step = case.step or plant.default_step
+    control_period = case.control_period or DEFAULT_CONTROL_PERIOD
+    config = ControlConfig(
+        vessel=nominal_model(vessel),
+        thrusters=thrusters.info(),
+        sensors=suite.mountings(),
+        control_period=control_period,
+        origin_latitude=math.radians(suite.config.origin.latitude),
+        origin_longitude=math.radians(suite.config.origin.longitude),
+        parameters=dict(identity.get("parameters", {})),
+    )
+    parts = Parts(
+        plant=plant,
+        thrusters=thrusters,
+        supply=supply,
+        current=current,
+        ship=ShipModel(ship_config(env)),
+        seabed=seabed_config(env),
+        sensors=suite,
+        control=control,
+        control_config=config,
+        waves=waves,
+        link=link,
+    )
+    try:
+        timing = Timing(step, control_period, case.log_period or control_period, case.duration)
+    except ValueError as exc:
+        raise InputError([case.problem(("control_period",), str(exc))]) from None
+    x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
+    sim = Simulation(parts, timing, x0)
+    sim.events = [_scheduled(case, i, sim) for i in range(len(case.events))]
+    setup = {
+        "vessel": {"fixture": case.vessel.fixture, "name": vessel.name},
+        "uncertainty": factors.to_dict() if case.uncertainty.enabled else None,
+        "sensors": {"fixture": sensor_fixture, "names": list(suite.names)},
+        "environment": env.model_dump(mode="json"),
+        "link": case.link.model_dump(mode="json"),
+        "control_system": identity,
+        "timing": {"step": step, "control_period": control_period, "duration": case.duration},
+        "propulsion": vessel.propulsion,
+        "thrusters": list(thrusters.ids),
+    }
+    return Built(sim, setup)
+
+
+def _uncertainty(case: TestCase, seed: int) -> UncertaintyFactors:
+    u = case.uncertainty
+    if not u.enabled:
+        return UncertaintyFactors()
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 1 + u.seed_offset]))
+    return UncertaintyFactors.draw(rng, u.spread, [UNCERTAIN_TERMS[t] for t in u.terms])
+
+
+def current_config(env: Environment) -> CurrentConfig:
+    c = env.current
+    if c is None:
+        return CurrentConfig(speed=0.0, direction=0.0)
+    if c.model == "constant":
+        return CurrentConfig(speed=c.speed, direction=c.direction)
+    speed = GaussMarkov(
+        mean=c.speed, mu=c.mu, sigma=c.sigma, initial=c.speed, min=c.min_speed, max=c.max_speed
+    )
+    if c.direction_sigma > 0:
+        lo, hi = c.direction - 180.0, c.direction + 180.0
+        direction: float | GaussMarkov = GaussMarkov(
+            mean=c.direction, mu=0.0, sigma=c.direction_sigma, min=lo, max=hi
+        )
+    else:
+        direction = c.direction
+    return CurrentConfig(speed=speed, direction=direction)
+
+
+def make_waves(env: Environment, rng: np.random.Generator) -> WaveComponents | None:
+    w = env.waves
+    if w is None:
+        return None
+    if w.model == "regular":
+        if w.amplitude == 0:
+            return None
+        cfg = WaveConfig(
+            kind="regular", amplitude=w.amplitude, period=w.period, direction=w.direction
+        )
+    else:
+        cfg = WaveConfig(
+            kind="jonswap",
+            hs=w.hs,
+            tp=w.tp,
+            gamma=w.gamma,
+            direction=w.direction,
+            components=w.components,
+        )
+    return wave_components(cfg, rng)
+
+
+def ship_config(env: Environment) -> ShipConfig:
+    s = env.ship
+    path = ShipPath(waypoints=list(s.path), speed=s.speed) if s.path and s.speed > 0 else None
+    return ShipConfig(north=s.north, east=s.east, heading=s.heading, path=path)
+
+
+def seabed_config(env: Environment) -> SeabedConfig:
+    b = env.seabed
+    grade = math.tan(math.radians(b.slope))
+    direction = math.radians(b.slope_direction)
+    return SeabedConfig(
+        depth=b.depth, slope=(grade * math.cos(direction), grade * math.sin(direction))
+    )
+
+
+def make_control_system(case: TestCase) -> tuple[ControlSystem, dict[str, Any]]:
+    c = case.control
+    if c.reference is not None:
+        from hilbench.control.reference import ReferenceDP
+
+        return ReferenceDP(), {
+            "name": "hilbench reference DP",
+            "kind": "reference",
+            "parameters": dict(c.reference),
+        }
+    if c.module is not None:
+        module_name, _, class_name = c.module.partition(":")
+        try:
+            cls = getattr(importlib.import_module(module_name), class_name)
+        except (ImportError, AttributeError) as exc:
+            raise InputError(
+                [case.problem(("control", "module"), f"cannot import: {exc}")]
+            ) from None
+        try:
+            system = cls()
+        except Exception as exc:
+            message = f"{c.module}() raised {type(exc).__name__}: {exc}"
+            raise InputError([case.problem(("control", "module"), message)]) from None
+        if not isinstance(system, ControlSystem):
+            message = f"{c.module} has no reset(config) and step(input) methods"
+            raise InputError([case.problem(("control", "module"), message)])
+        version = getattr(importlib.import_module(module_name), "__version__", "")
+        return system, {
+            "name": c.module,
+            "kind": "module",
+            "version": str(version),
+            "parameters": dict(c.parameters),
+        }
+    raise BuildSkipped("external control-system commands need link: tcp or serial")
+
+
+def _wire_link(case: TestCase, control: ControlSystem) -> tuple[ControlSystem, Any]:
+    from hilbench.sim.wire import wire_link
+
+    return wire_link(case, control)
+
+
+# -- events -------------------------------------------------------------------------------
+def _scheduled(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:
+    ev = case.events[index]
+    if ev.when is not None:
+        expr = parse_expression(ev.when)
+        trigger = Trigger(
+            when=lambda values, t: bool(expr.evaluate_row(values, t)),
+            delay=ev.delay,
+            edge=ev.edge,
+            once=ev.once,
+        )
+    else:
+        trigger = Trigger(at=ev.at, delay=ev.delay)
+    name = ev.name or f"{ev.action}_{index}"
+    return ScheduledEvent(name, ev.action, trigger, _action(case, index))
+
+
+def _action(case: TestCase, index: int) -> Any:
+    ev = case.events[index]
+    loc = ("events", index)
+
+    def command(sim: Simulation, t: float) -> str:
+        assert ev.command is not None
+        sent = []
+        for kind, payload in ev.command.payloads():
+            if kind == "path":
+                assert ev.command.path is not None
+                n, e, d = (float(v) for v in sim.x[:3])
+                points = ev.command.path.lawnmower_points(n, e, d)
+                payload = {**payload, "points": points}
+                kind_out = "waypoints"
+                sim.send_command(
+                    OperatorCommand(
+                        kind_out,
+                        {
+                            "points": points,
+                            "speed": payload["speed"],
+                            "pattern": payload["pattern"],
+                        },
+                    )
+                )
+                sim.path.set(points)
+            else:
+                if kind == "waypoints":
+                    sim.path.set(payload["points"])
+                sim.send_command(OperatorCommand(kind, payload))
+            sent.append(kind)
+        return "sent " + ", ".join(sent)
+
+    def environment(sim: Simulation, t: float) -> str:
+        assert ev.environment is not None
+        change = ev.environment
+        parts = sim.parts
+        rng = np.random.default_rng(np.random.SeedSequence([case.seed, 100 + index]))
+        if "current" in change.model_fields_set:
+            env = Environment(current=change.current)
+            parts.current = CurrentModel(current_config(env), rng)
+        if "waves" in change.model_fields_set:
+            parts.waves = make_waves(Environment(waves=change.waves), rng)
+        return "environment changed"
+
+    def sensor_fault(sim: Simulation, t: float) -> str:
+        f = ev.sensor_fault
+        assert f is not None
+        spec = f.spec()
+        try:
+            handle = sim.parts.sensors.inject(f.sensor, SensorFaultSpec(**spec), t)
+        except (KeyError, ValueError) as exc:
+            raise InputError([case.problem((*loc, "sensor_fault"), str(exc))]) from None
+        return f"{f.kind} on {f.sensor} ({handle})"
+
+    def clear_sensor_fault(sim: Simulation, t: float) -> str:
+        f = ev.clear_sensor_fault
+        assert f is not None
+        sim.parts.sensors.clear(f.sensor, f.kind, t)
+        return f"cleared {f.kind or 'all faults'} on {f.sensor}"
+
+    def thruster_failure(sim: Simulation, t: float) -> str:
+        f = ev.thruster_failure
+        assert f is not None
+        sim.parts.thrusters.inject(f.thruster, f.mode, dict(f.params), t)
+        return f"thruster {f.thruster}: {f.mode}"
+
+    def restore_thruster(sim: Simulation, t: float) -> str:
+        f = ev.restore_thruster
+        assert f is not None
+        sim.parts.thrusters.clear(f.thruster, t)
+        return f"thruster {f.thruster} restored"
+
+    def link_fault(sim: Simulation, t: float) -> str:
+        f = ev.link_fault
+        assert f is not None
+        sim.parts.link.inject(f.kind, dict(f.params))
+        return f"link {f.kind}"
+
+    def clear_link_fault(sim: Simulation, t: float) -> str:
+        f = ev.clear_link_fault
+        assert f is not None
+        sim.parts.link.clear(f.kind)
+        return f"link {f.kind or 'all faults'} cleared"
+
+    def power(sim: Simulation, t: float) -> str:
+        if ev.power == "trip":
+            sim.parts.supply.trip(t)
+        else:
+            sim.parts.supply.restore(t)
+        return f"power {ev.power}"
+
+    def end(sim: Simulation, t: float) -> str:
+        reason = ev.end if isinstance(ev.end, str) else ev.name or "end"
+        sim.request_end(str(reason))
+        return f"end: {reason}"
+
+    actions = {
+        "command": command,
+        "environment": environment,
+        "sensor_fault": sensor_fault,
+        "clear_sensor_fault": clear_sensor_fault,
+        "thruster_failure": thruster_failure,
+        "restore_thruster": restore_thruster,
+        "link_fault": link_fault,
+        "clear_link_fault": clear_link_fault,
+        "power": power,
+        "end": end,
+    }
+    return actions[ev.action]
