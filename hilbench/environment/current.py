@@ -1,0 +1,203 @@
+"""Ocean current: constant or first-order Gauss-Markov speed and direction (thesis eq. 3.20).
+
+The thesis recommends U_dot + mu U = w (eq. 3.20; Fossen 2011 section 8.3) with a saturation
+element. We apply it to the deviation of speed (and of direction) from a mean, so a mean of
+zero gives eq. 3.20 verbatim and a non-zero mean gives a current that wanders around it:
+
+    U = U_mean + x,   x_dot + mu x = w,   E[w(t) w(s)] = sigma^2 delta(t - s)
+
+discretised exactly over a step h (not an Euler step, whose statistics change with h):
+
+    x_{k+1} = e^{-mu h} x_k + sigma sqrt((1 - e^{-2 mu h}) / (2 mu)) N(0, 1)
+
+which keeps the stationary variance sigma^2 / (2 mu) and the lag-1 autocorrelation
+e^{-mu h} for every h. With mu = 0 the process is a random walk (variance sigma^2 h per
+step) held inside its limits by the saturation. The direction is where the water flows
+toward, measured from north, clockwise; the current is horizontal (thesis 3.1.8).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, NonNegativeFloat, model_validator
+
+from hilbench.frames import Vec3, wrap_2pi
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class GaussMarkov(_Strict):
+    """A first-order Gauss-Markov process around a mean, with saturation (eq. 3.20).
+
+    Units are those of the quantity it describes (m/s for speed, degrees for direction).
+    """
+
+    mean: float = Field(description="long-run mean (m/s or deg)")
+    mu: NonNegativeFloat = Field(description="1/s, inverse correlation time; 0 = random walk")
+    sigma: NonNegativeFloat = Field(description="white-noise intensity (unit / sqrt(s))")
+    initial: float | None = Field(None, description="value at t = 0; default: the mean")
+    min: float | None = Field(None, description="saturation lower limit")
+    max: float | None = Field(None, description="saturation upper limit")
+
+    @model_validator(mode="after")
+    def _limits_contain_start(self) -> GaussMarkov:
+        lo = -math.inf if self.min is None else self.min
+        hi = math.inf if self.max is None else self.max
+        if lo > hi:
+            raise ValueError(f"min ({self.min}) is above max ({self.max})")
+        start = self.mean if self.initial is None else self.initial
+        if not lo <= start <= hi:
+            raise ValueError(f"initial value {start} lies outside [{self.min}, {self.max}]")
+        if self.mu == 0.0 and self.sigma > 0.0 and (self.min is None or self.max is None):
+            raise ValueError("a random walk (mu = 0) needs both min and max to stay bounded")
+        return self
+
+
+class DepthProfile(_Strict):
+    """Current over depth: pairs (depth m, value), linearly interpolated, constant beyond ends.
+
+    kind 'factor': the value multiplies the process speed U(t).
+    kind 'speed': the values are measured speeds in m/s; the model scales them by
+    U(t) / U_mean, so a constant current reproduces the measured profile exactly.
+    """
+
+    kind: Literal["factor", "speed"] = "factor"
+    points: list[tuple[float, NonNegativeFloat]] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _increasing_depth(self) -> DepthProfile:
+        depths = [d for d, _ in self.points]
+        if any(b <= a for a, b in itertools.pairwise(depths)):
+            raise ValueError("profile depths must be strictly increasing")
+        return self
+
+
+class CurrentConfig(_Strict):
+    """Current at the vehicle. YAML speaks m/s and degrees; the model works in radians.
+
+    speed: a number (constant, m/s) or a Gauss-Markov process in m/s.
+    direction: a number (constant, deg toward, from north clockwise) or a process in deg.
+    """
+
+    speed: float | GaussMarkov = Field(0.0, description="m/s, or a Gauss-Markov process")
+    direction: float | GaussMarkov = Field(
+        0.0, description="deg, where the current flows toward, from north clockwise"
+    )
+    profile: DepthProfile | None = Field(None, description="optional variation over depth")
+
+    @model_validator(mode="after")
+    def _physical(self) -> CurrentConfig:
+        speed = self.speed
+        lowest = speed if isinstance(speed, float | int) else speed.min
+        if isinstance(speed, float | int) and speed < 0:
+            raise ValueError("speed must be >= 0 (reverse the direction instead)")
+        if isinstance(speed, GaussMarkov) and (lowest is None or lowest < 0):
+            raise ValueError("a Gauss-Markov speed needs min >= 0 (a speed is not negative)")
+        if self.profile is not None and self.profile.kind == "speed" and _mean(speed) <= 0:
+            raise ValueError("a 'speed' profile needs a mean speed > 0 to scale by")
+        return self
+
+
+def _mean(p: float | GaussMarkov) -> float:
+    return float(p) if isinstance(p, float | int) else p.mean
+
+
+class _Process:
+    """One scalar channel: constant, or eq. 3.20 on the deviation from the mean."""
+
+    def __init__(self, spec: float | GaussMarkov, scale: float) -> None:
+        # scale converts the YAML unit to SI (1 for m/s, pi/180 for degrees)
+        if isinstance(spec, GaussMarkov):
+            self.mean = spec.mean * scale
+            self.value = (spec.mean if spec.initial is None else spec.initial) * scale
+            self.mu = spec.mu
+            self.sigma = spec.sigma * scale
+            self.lo = -math.inf if spec.min is None else spec.min * scale
+            self.hi = math.inf if spec.max is None else spec.max * scale
+        else:
+            self.mean = self.value = float(spec) * scale
+            self.mu, self.sigma = 0.0, 0.0
+            self.lo, self.hi = -math.inf, math.inf
+
+    def step(self, h: float, rng: np.random.Generator) -> None:
+        if self.sigma == 0.0 and self.mu == 0.0:
+            return
+        phi, q = exact_gauss_markov(self.mu, self.sigma, h)
+        x = self.value - self.mean
+        x = phi * x + q * rng.standard_normal()
+        self.value = min(max(self.mean + x, self.lo), self.hi)  # saturation element
+
+    def set(self, value: float, what: str) -> None:
+        if not self.lo <= value <= self.hi:
+            raise ValueError(f"{what} {value} lies outside the limits [{self.lo}, {self.hi}]")
+        self.mean = self.value = value
+
+
+def exact_gauss_markov(mu: float, sigma: float, h: float) -> tuple[float, float]:
+    """Transition e^{-mu h} and noise gain of eq. 3.20 integrated exactly over h."""
+    if mu == 0.0:
+        return 1.0, sigma * math.sqrt(h)  # random walk: the mu -> 0 limit
+    phi = math.exp(-mu * h)
+    return phi, sigma * math.sqrt(-math.expm1(-2.0 * mu * h) / (2.0 * mu))
+
+
+class CurrentModel:
+    """The current the plant and the umbilical see; advanced by the sim loop with step(h)."""
+
+    def __init__(self, config: CurrentConfig, rng: np.random.Generator) -> None:
+        self.config = config
+        self._rng = rng
+        self._speed = _Process(config.speed, 1.0)
+        self._direction = _Process(config.direction, math.pi / 180.0)
+        profile = config.profile
+        self._profile_depths = np.array([d for d, _ in profile.points]) if profile else None
+        self._profile_values = np.array([v for _, v in profile.points]) if profile else None
+        self._profile_reference = _mean(config.speed)  # U_mean of the config, fixed
+
+    @property
+    def speed(self) -> float:
+        """m/s, the process speed U(t) (at the profile's reference, before the depth factor)."""
+        return self._speed.value
+
+    @property
+    def direction(self) -> float:
+        """rad in [0, 2 pi), where the current flows toward, from north clockwise."""
+        return wrap_2pi(self._direction.value)
+
+    def step(self, h: float) -> None:
+        """Advance speed and direction over h seconds (eq. 3.20, exact discretisation)."""
+        if h <= 0.0:
+            raise ValueError(f"step h must be positive, got {h}")
+        self._speed.step(h, self._rng)
+        self._direction.step(h, self._rng)
+
+    def set(self, speed: float | None = None, direction: float | None = None) -> None:
+        """Scripted change (m/s, rad): the value and the mean it now wanders around."""
+        if speed is not None:
+            if speed < 0:
+                raise ValueError(f"current speed must be >= 0, got {speed}")
+            self._speed.set(float(speed), "current speed")
+        if direction is not None:
+            self._direction.set(float(direction), "current direction")
+
+    def depth_factor(self, depth: float) -> float:
+        """Multiplier of U(t) at a depth (1 without a profile)."""
+        if self._profile_depths is None or self._profile_values is None:
+            return 1.0
+        value = float(np.interp(depth, self._profile_depths, self._profile_values))
+        profile = self.config.profile
+        if profile is not None and profile.kind == "speed":
+            return value / self._profile_reference
+        return value
+
+    def velocity_ned(self, depth: float) -> Vec3:
+        """m/s, water velocity in NED at a depth (horizontal; thesis 3.1.8)."""
+        U = self.speed * self.depth_factor(depth)
+        beta = self._direction.value
+        return np.array([U * math.cos(beta), U * math.sin(beta), 0.0])

@@ -1,0 +1,56 @@
+import pytest
+
+from hilbench.vessel.power import PowerSupply
+from hilbench.vessel.thruster_params import PowerParams
+
+
+def supply(trip_after: float = 2.0) -> PowerSupply:
+    return PowerSupply(PowerParams(hotel_load=1000.0, limit=5000.0, trip_after=trip_after))
+
+
+def test_total_power_adds_the_hotel_load() -> None:
+    s = supply()
+    assert s.step(0.1, 3000.0)
+    assert s.total_power == 4000.0
+
+
+def test_sustained_overload_trips_after_the_set_time_and_not_before() -> None:
+    s = supply(trip_after=2.0)
+    h = 0.05
+    steps_to_trip = round(2.0 / h)  # 40 steps = 2.0 s above the limit
+    for k in range(1, steps_to_trip):
+        assert s.step(h, 4500.0), f"tripped early, after {k * h:.2f} s"
+    assert not s.step(h, 4500.0)
+    assert s.tripped
+    assert s.events[-1][0] == pytest.approx(2.0)
+    assert s.events[-1][1].startswith("trip: 5500 W above the 5000 W limit")
+    # stays tripped even when the load goes away, and draws nothing
+    assert not s.step(h, 0.0)
+    assert s.total_power == 0.0
+    s.restore(3.0)
+    assert s.step(h, 0.0)
+    assert s.events[-1] == (3.0, "restored")
+
+
+def test_short_peaks_do_not_accumulate() -> None:
+    s = supply(trip_after=1.0)
+    for _ in range(10):
+        for _ in range(9):  # 0.9 s over, then 0.1 s under: the timer restarts
+            assert s.step(0.1, 4500.0)
+        assert s.step(0.1, 1000.0)
+    assert not s.tripped
+
+
+def test_load_at_the_limit_does_not_trip() -> None:
+    s = supply(trip_after=0.5)
+    for _ in range(100):
+        assert s.step(0.1, 4000.0)  # exactly 5000 W
+
+
+def test_injected_trip_and_restore() -> None:
+    s = supply()
+    s.trip(1.5)
+    assert s.tripped and not s.step(0.1, 0.0)
+    assert s.events == [(1.5, "trip: injected")]
+    s.restore(4.0)
+    assert s.powered
