@@ -82,7 +82,7 @@ class ThrusterBank:
         if len(set(ids)) != len(ids):
             raise ValueError(f"thruster ids must be unique, got {ids}")
         self.params = list(thrusters)
-        self.ids: tuple[str, ...] = tuple(ids)
+        self.ids: list[str] = ids
         self._index = {tid: i for i, tid in enumerate(ids)}
         self._rng = rng
         self.rho = rho
@@ -107,7 +107,10 @@ class ThrusterBank:
         self._shaft = np.zeros(n)  # rev/s, the first-order shaft state
         self.speed = np.zeros(n)  # rev/s, actual shaft speed (with oscillation/noise)
         self.thrust = np.zeros(n)  # N
-        self.advance_ratio = np.zeros(n)  # J, as seen in the last step
+        self._V_a = np.zeros(n)  # m/s, axial inflow in the last step
+        self._rho_D3 = rho * self.D**3
+        self._time_constant = self.time_constant.copy()  # with any 'slow' factor applied
+        self._decay_h, self._decay = math.nan, np.ones(n)  # exp(-h / T), cached per h
         self.shaft_power = np.zeros(n)  # W
         self.electrical_power = np.zeros(n)  # W
         self._failures: dict[str, tuple[str, float]] = {}  # id -> (mode, t injected)
@@ -131,27 +134,29 @@ class ThrusterBank:
     # -- the model ------------------------------------------------------------------------
     def commanded_speed(self, commands: Array) -> Array:
         """Stages 1-2: normalised command -> commanded shaft speed n_c (rev/s)."""
-        c = np.clip(commands, -1.0, 1.0)
-        c = np.where(np.abs(c) < self.dead_band, 0.0, c)
+        c = np.minimum(np.maximum(commands, -1.0), 1.0)
+        c = c * (np.abs(c) >= self.dead_band)
         return np.sign(c) * np.sqrt(np.abs(c)) * self.n_max
 
     def axial_inflow(self, nu_r: Array) -> Array:
-        """m/s, V_a: velocity of each thruster through the water along its direction."""
-        v = nu_r[:3] + np.cross(nu_r[3:], self.positions)  # n x 3, v_r + omega x r
-        return np.einsum("ij,ij->i", v, self.directions)
+        """m/s, V_a = d . (v_r + omega x r) of each thruster through the water.
+
+        d . (v + omega x r) = d . v + omega . (r x d), which is column i of T(alpha) applied
+        to nu_r: V_a = T^T nu_r.
+        """
+        return self.T.T @ nu_r
 
     def thrust_from_speed(self, n: Array, V_a: Array) -> Array:
-        """Stage 5: T = rho D^4 K_T(J) |n| n with K_T(J) = K_T0 - a max(J, 0) >= 0."""
-        forward = n >= 0.0
-        K_T0 = np.where(forward, self.K_T_forward, self.K_T_reverse)
-        spinning = np.abs(n) > 1e-9
-        # inflow along the thrust (sign of n) unloads the propeller; J > 0 means less thrust
-        J = np.where(
-            spinning, np.sign(n) * V_a / (np.where(spinning, np.abs(n), 1.0) * self.D), 0.0
-        )
-        self.advance_ratio = J
-        K_T = np.maximum(K_T0 - self.inflow_slope * np.maximum(J, 0.0), 0.0)
-        return self.rho * self.D**4 * K_T * np.abs(n) * n
+        """Stage 5: T = rho D^4 K_T(J) |n| n with K_T(J) = max(K_T0 - a max(J, 0), 0).
+
+        J = sign(n) V_a / (|n| D): inflow along the thrust unloads the propeller. Multiplying
+        out, rho D^4 K_T(J) |n| n = rho D^3 n max(K_T0 D |n| - a max(sign(n) V_a, 0), 0),
+        the form used here because it stays finite as n -> 0.
+        """
+        K_T0 = np.where(n >= 0.0, self.K_T_forward, self.K_T_reverse)
+        unloading = np.maximum(np.sign(n) * V_a, 0.0)
+        K_T_D_n = np.maximum(K_T0 * self.D * np.abs(n) - self.inflow_slope * unloading, 0.0)
+        return self._rho_D3 * n * K_T_D_n
 
     def shaft_power_from_speed(self, n: Array) -> Array:
         """Stage 6: P = 2 pi n Q, Q = rho D^5 K_Q |n| n (bollard K_Q)."""
@@ -159,41 +164,76 @@ class ThrusterBank:
         Q = self.rho * self.D**5 * K_Q * np.abs(n) * n
         return 2.0 * math.pi * n * Q
 
+    @property
+    def advance_ratio(self) -> Array:
+        """J = sign(n) V_a / (|n| D) of the last step (0 where the shaft stands still)."""
+        absn = np.abs(self.speed)
+        spinning = absn > 1e-9
+        return np.where(
+            spinning,
+            np.sign(self.speed) * self._V_a / (np.where(spinning, absn, 1.0) * self.D),
+            0.0,
+        )
+
     def step(self, h: float, commands: Array, nu_r: Array, powered: bool) -> Array:
         """Advance every thruster over h; returns thrust [N] in `ids` order.
 
         commands: normalised [-1, 1] in id order; nu_r: BODY velocity relative to the water.
         """
         commands = np.asarray(commands, dtype=float)
-        if commands.shape != (len(self.ids),):
+        if commands.shape != self.n_max.shape:
             raise ValueError(f"expected {len(self.ids)} thruster commands, got {commands.shape}")
-        if not np.all(np.isfinite(commands)):
-            bad = [self.ids[i] for i in np.flatnonzero(~np.isfinite(commands))]
-            raise ValueError(f"non-finite command for thruster(s) {', '.join(bad)}")
+        if not math.isfinite(float(commands.sum())):
+            self._refuse_non_finite(commands)
         if h <= 0.0:
             raise ValueError(f"step h must be positive, got {h}")
-        fx = self._effects
         n_c = self.commanded_speed(commands)
-        for i, e in enumerate(fx):
-            if e is NOMINAL:
-                continue
+        if self._failures:
+            n_c = self._failed_commands(n_c)
+        if powered:
+            step_max = self.rate_limit * h  # stage 3
+            dn = np.minimum(np.maximum(n_c - self.reference, -step_max), step_max)
+            self.reference = self.reference + dn
+        else:
+            self.reference = np.zeros_like(self.reference)  # drive off: no reference
+        if h != self._decay_h:
+            self._decay_h, self._decay = h, np.exp(-h / self._time_constant)
+        self._shaft = self.reference + (self._shaft - self.reference) * self._decay  # stage 4
+        self.t += h
+        n: Array = self._shaft
+        thrust_factor: Array | float = 1.0
+        drive_off: Array | bool = not powered
+        if self._failures:
+            n, thrust_factor, drive_off = self._failed_shaft(h, powered)
+        self.speed = np.minimum(np.maximum(n, -self.n_max), self.n_max)
+        self._V_a = self.axial_inflow(np.asarray(nu_r, dtype=float))
+        self.thrust = self.thrust_from_speed(self.speed, self._V_a) * thrust_factor
+        self.shaft_power = np.where(drive_off, 0.0, self.shaft_power_from_speed(self.speed))
+        self.electrical_power = self.shaft_power / self.efficiency
+        return self.thrust.copy()
+
+    def _refuse_non_finite(self, commands: Array) -> None:
+        bad = [self.ids[i] for i in np.flatnonzero(~np.isfinite(commands))]
+        if bad:
+            raise ValueError(f"non-finite command for thruster(s) {', '.join(bad)}")
+
+    def _failed_commands(self, n_c: Array) -> Array:
+        """Failures acting before the rate limit: held reference, reversal, drive off."""
+        n_c = n_c.copy()
+        for i, e in enumerate(self._effects):
             if not math.isnan(e.hold_reference):
                 n_c[i] = e.hold_reference
             n_c[i] *= e.command_sign
             if e.drive_off:
                 n_c[i] = 0.0
-        if powered:
-            step_max = self.rate_limit * h
-            self.reference = self.reference + np.clip(n_c - self.reference, -step_max, step_max)
-        else:
-            self.reference = np.zeros_like(self.reference)  # drive off: no reference
-        tau = self.time_constant * np.array([e.time_constant_factor for e in fx])
-        decay = np.exp(-h / tau)
-        self._shaft = self.reference + (self._shaft - self.reference) * decay
+        return n_c
+
+    def _failed_shaft(self, h: float, powered: bool) -> tuple[Array, Array, Array]:
+        """Failures acting on the shaft and the thrust: stuck, disturbances, reduced, loss."""
         n = self._shaft.copy()
         thrust_factor = np.ones_like(n)
         drive_off = np.full(n.shape, not powered)
-        for i, e in enumerate(fx):
+        for i, e in enumerate(self._effects):
             if e is NOMINAL:
                 continue
             if not math.isnan(e.stuck_speed) and powered:
@@ -201,20 +241,14 @@ class ThrusterBank:
             n[i] += self._disturbance(i, e, h)
             thrust_factor[i] = e.thrust_factor
             drive_off[i] |= e.drive_off
-        self.t += h
-        self.speed = np.clip(n, -self.n_max, self.n_max)
-        V_a = self.axial_inflow(np.asarray(nu_r, dtype=float))
-        self.thrust = self.thrust_from_speed(self.speed, V_a) * thrust_factor
-        self.shaft_power = np.where(drive_off, 0.0, self.shaft_power_from_speed(self.speed))
-        self.electrical_power = self.shaft_power / self.efficiency
-        return self.thrust.copy()
+        return n, thrust_factor, drive_off
 
     def _disturbance(self, i: int, e: Effect, h: float) -> float:
         """rev/s added to the shaft speed by an oscillating or noisy failure."""
         if e.oscillation_amplitude > 0.0:
             t0 = self._failures[self.ids[i]][1]
             return e.oscillation_amplitude * math.sin(
-                2.0 * math.pi * e.oscillation_frequency * (self.t + h - t0)
+                2.0 * math.pi * e.oscillation_frequency * (self.t - t0)  # t: end of step
             )
         if e.noise_std > 0.0:
             # exact first-order Gauss-Markov with stationary std noise_std (as eq. 3.20)
@@ -242,6 +276,7 @@ class ThrusterBank:
         )
         self._noise[i] = 0.0
         self._failures[id] = (mode, t)
+        self._refresh_time_constants()
         self.failure_events.append((t, id, f"begin {mode}"))
 
     def clear(self, id: str, t: float) -> None:
@@ -252,7 +287,13 @@ class ThrusterBank:
         mode, _ = self._failures.pop(id)
         self._effects[i] = NOMINAL
         self._noise[i] = 0.0
+        self._refresh_time_constants()
         self.failure_events.append((t, id, f"end {mode}"))
+
+    def _refresh_time_constants(self) -> None:
+        factors = np.array([e.time_constant_factor for e in self._effects])
+        self._time_constant = self.time_constant * factors
+        self._decay_h = math.nan
 
     def active_failures(self) -> dict[str, str]:
         return {tid: mode for tid, (mode, _) in self._failures.items()}
