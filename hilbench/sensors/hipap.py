@@ -1,0 +1,162 @@
+"""Kongsberg HiPAP 500 SSBL: the transponder on the ROV seen from the ship (thesis 4.5.2).
+
+The transducer under the ship measures the slant range R (travel time) and two angles to
+the transponder. Range noise is along the line of sight; angle noise acts across it with an
+arm of R, so the position error grows with slant range:
+
+    e = sigma_R n_0 l + R sigma_theta (n_1 e_1 + n_2 e_2)     (l: line of sight; e_1, e_2 across)
+
+The fix arrives R / c (one-way acoustic travel of the reply) plus `latency` (APOS and
+Navipac processing) after the instant it describes. The position is given relative to the
+transducer in the ship frame (x forward, y starboard) and north-up via the ship's gyro, and
+in NED through the ship's position (GPS) and heading. Wild points, high-variance stretches
+and short freezes (figures 4.7-4.10) come from the sensor's `behaviour` list.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from pydantic import Field, NonNegativeFloat, PositiveFloat
+
+from hilbench.frames import Rzyx
+from hilbench.sensors.base import Degrees, FieldSpec, Reading, Sensor, SensorConfigBase
+from hilbench.sensors.messages import HipapFix
+from hilbench.sensors.truth import VehicleTruth
+
+
+class HipapConfig(SensorConfigBase):
+    """HiPAP SSBL; `position` is the transponder on the ROV (BODY)."""
+
+    kind: Literal["hipap"] = "hipap"
+    noise: NonNegativeFloat = Field(0.2, description="m, slant-range std sigma_R ([29]: < 20 cm)")
+    angle_noise: Degrees = Field(0.12, ge=0, description="deg, std of each of the two angles")
+    heading_noise: Degrees = Field(0.0, ge=0, description="deg, std of the ship gyro it uses")
+    transducer_position: tuple[float, float, float] = Field(
+        (0.0, 0.0, 4.0), description="m, [x fwd, y stbd, z down] of the transducer on the ship"
+    )
+    sound_speed: PositiveFloat = Field(1500.0, description="m/s, mean sound speed c")
+    max_range: PositiveFloat = Field(4000.0, description="m, no fix beyond this slant range")
+    transponder: str = Field("B01", max_length=8, description="transponder code in $PSIMSSB")
+
+
+@dataclass(frozen=True)
+class _Geometry:
+    transducer_north: float
+    transducer_east: float
+    heading: float  # rad, ship gyro as the HiPAP used it
+    sigma: float  # m, expected 1-sigma 3-D accuracy at this range
+
+
+class Hipap(Sensor[HipapConfig]):
+    kind = "hipap"
+    FIELDS = (FieldSpec("north", "m"), FieldSpec("east", "m"), FieldSpec("depth", "m"))
+    MAIN = ("north", "east")
+    LOG_VALUES = (
+        "north",
+        "east",
+        "depth",
+        "north_rel",
+        "east_rel",
+        "x_ship",
+        "y_ship",
+        "expected_accuracy",
+    )
+    LOG_TRUE = ("north", "east", "depth")
+
+    def __init__(self, config: HipapConfig, rng: np.random.Generator) -> None:
+        super().__init__(config, rng)
+        self._r = tuple(float(x) for x in config.position)
+
+    def measure(self, truth: VehicleTruth) -> Reading:
+        c = self.config
+        ship = truth.ship
+        eta = truth.eta
+        cs, ss = math.cos(ship.heading), math.sin(ship.heading)
+        tx, ty, tz = c.transducer_position
+        td_n = ship.north + cs * tx - ss * ty
+        td_e = ship.east + ss * tx + cs * ty
+        # transponder (lever arm at the rear): p = eta_1 + R(Theta) r  (thesis eq. 3.3)
+        R_nb = Rzyx(float(eta[3]), float(eta[4]), float(eta[5]))
+        r = self._r
+        tp_n = float(eta[0]) + R_nb[0, 0] * r[0] + R_nb[0, 1] * r[1] + R_nb[0, 2] * r[2]
+        tp_e = float(eta[1]) + R_nb[1, 0] * r[0] + R_nb[1, 1] * r[1] + R_nb[1, 2] * r[2]
+        tp_d = float(eta[2]) + R_nb[2, 0] * r[0] + R_nb[2, 1] * r[1] + R_nb[2, 2] * r[2]
+        dn, de, dd = tp_n - td_n, tp_e - td_e, tp_d - tz
+        # line of sight in the ship frame
+        lx, ly, lz = cs * dn + ss * de, -ss * dn + cs * de, dd
+        R = math.sqrt(lx * lx + ly * ly + lz * lz)
+        if c.max_range < R:
+            return Reading([], [], (tp_n, tp_e, tp_d), available=False)
+        n0, n1, n2 = (float(x) for x in self.rng.standard_normal(3))
+        psi = ship.heading + c.heading_noise * float(self.rng.standard_normal())
+        sigma_R, sigma_perp = c.noise, R * c.angle_noise
+        ex, ey, ez = _ssbl_error(lx, ly, lz, R, sigma_R * n0, sigma_perp * n1, sigma_perp * n2)
+        # measured = ideal + noise in the north-up frame of the ship's (gyro) heading
+        cp, sp = math.cos(psi), math.sin(psi)
+        ideal_n = td_n + cp * lx - sp * ly
+        ideal_e = td_e + sp * lx + cp * ly
+        noise = [cp * ex - sp * ey, sp * ex + cp * ey, ez]
+        sigma = math.sqrt(sigma_R**2 + 2.0 * sigma_perp**2)
+        return Reading(
+            ideal=[ideal_n, ideal_e, tz + lz],
+            noise=noise,
+            true=(tp_n, tp_e, tp_d),
+            context=_Geometry(td_n, td_e, psi, sigma),
+            travel_time=R / c.sound_speed,
+        )
+
+    def build(
+        self, t: float, t_arrival: float, valid: bool, values: list[float], reading: Reading
+    ) -> HipapFix:
+        g: _Geometry = reading.context
+        north, east, depth = values
+        n_rel, e_rel = north - g.transducer_north, east - g.transducer_east
+        cp, sp = math.cos(g.heading), math.sin(g.heading)
+        gain = max(self._noise_gain(), 1.0)
+        return HipapFix(
+            sensor=self.name,
+            t=t,
+            t_arrival=t_arrival,
+            valid=valid,
+            transponder=self.config.transponder,
+            x_ship=cp * n_rel + sp * e_rel,
+            y_ship=-sp * n_rel + cp * e_rel,
+            north_rel=n_rel,
+            east_rel=e_rel,
+            depth=depth,
+            north=north,
+            east=east,
+            expected_accuracy=g.sigma * gain,
+            utc_seconds=t,
+        )
+
+    def _noise_gain(self) -> float:
+        """Noise factor of the engaged faults: APOS reports its worse accuracy honestly."""
+        gain = 1.0
+        for f in self.faults:
+            if f.engaged and f.kind in ("noise_scale", "high_variance"):
+                gain *= f.spec.factor or 1.0
+        return gain
+
+
+def _ssbl_error(
+    lx: float, ly: float, lz: float, R: float, e_range: float, e_1: float, e_2: float
+) -> tuple[float, float, float]:
+    """Position error from a range error along l and two angle errors across it."""
+    ux, uy, uz = lx / R, ly / R, lz / R
+    h = math.hypot(ux, uy)
+    if h < 1e-9:  # straight below: any horizontal pair is across the line of sight
+        ax, ay, az = 1.0, 0.0, 0.0
+        bx, by, bz = 0.0, 1.0, 0.0
+    else:
+        ax, ay, az = -uy / h, ux / h, 0.0  # horizontal, across
+        bx, by, bz = uy * az - uz * ay, uz * ax - ux * az, ux * ay - uy * ax  # l x a
+    return (
+        e_range * ux + e_1 * ax + e_2 * bx,
+        e_range * uy + e_1 * ay + e_2 * by,
+        e_range * uz + e_1 * az + e_2 * bz,
+    )
