@@ -1,0 +1,58 @@
+"""Strict parsing of the ASCII number fields every text format here shares.
+
+Python's float() accepts '1_0', ' 1', 'nan' and 'inf'; a wire field must not. A field is an
+optional sign, digits, an optional fraction and nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from hilbench.protocol.errors import ProtocolError
+
+_DECIMAL = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)")
+_INTEGER = re.compile(r"[+-]?\d+")
+MAX_FIELD_CHARS = 32  # no honest number on these links is longer
+
+
+def parse_float(text: str, what: str) -> float:
+    """A decimal field as float; `what` names the field in the error ("$GPGGA hdop")."""
+    if len(text) > MAX_FIELD_CHARS or not _DECIMAL.fullmatch(text):
+        raise ProtocolError(f"{what}: expected a decimal number, got {text[:40]!r}")
+    return float(text)
+
+
+def parse_optional_float(text: str, what: str) -> float | None:
+    """An empty field is None ("not updated"), anything else must be a decimal number."""
+    return None if text == "" else parse_float(text, what)
+
+
+def parse_int(text: str, what: str) -> int:
+    if len(text) > MAX_FIELD_CHARS or not _INTEGER.fullmatch(text):
+        raise ProtocolError(f"{what}: expected an integer, got {text[:40]!r}")
+    return int(text)
+
+
+def format_float(value: float, decimals: int, what: str) -> str:
+    """Fixed-point text for an encoder; a NaN or infinity has no wire form."""
+    if not math.isfinite(value):
+        raise ProtocolError(f"{what}: cannot encode non-finite value {value!r}")
+    text = f"{value:.{decimals}f}"
+    return "0." + "0" * decimals if text.lstrip("-").strip("0.") == "" else text
+
+
+def format_optional(value: float | None, decimals: int, what: str) -> str:
+    return "" if value is None else format_float(value, decimals, what)
+
+
+def ascii_text(data: bytes, what: str) -> str:
+    """Decode wire bytes as printable ASCII (control characters other than CR LF rejected)."""
+    try:
+        text = data.decode("ascii")
+    except UnicodeDecodeError as exc:
+        raise ProtocolError(f"{what}: non-ASCII byte at offset {exc.start}") from None
+    for i, ch in enumerate(text):
+        if (ord(ch) < 0x20 and ch not in "\r\n") or ord(ch) == 0x7F:
+            raise ProtocolError(f"{what}: control character 0x{ord(ch):02x} at offset {i}")
+    return text
