@@ -1,0 +1,232 @@
+"""Extended Kalman filter on position, heading, velocities and biases (thesis 4.6, 5.2.1).
+
+State x = [N, E, D, psi, u, v, w, r, b_N, b_E, b_D, b_psi]: NED position and continuous
+heading, BODY velocities, and NED force biases, propagated with the 4-DOF control plant
+(`model.py`). Every sensor measures states directly (after signal processing), so H is a row
+selection and only the prediction is linearised.
+
+Each sensor is fused at its own measurement time t, not at its arrival: the filter predicts
+to t and updates. A message that arrives late (HiPAP's acoustic and processing delay, ~1 s)
+is fused at its t by rolling back to the posterior just before t and replaying every later
+observation (an exact out-of-sequence update within `history_window`). Without a position
+reference, the same filter dead-reckons on DVL and compass.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hilbench.control.reference.config import ObserverConfig
+from hilbench.control.reference.model import R4, ControlPlant4
+from hilbench.control.reference.signal_processing import mahalanobis_squared
+
+N, E, D, PSI, U, V, W, R, BN, BE, BD, BPSI = range(12)
+NX = 12
+POSITION = (N, E)
+HEADING_AND_RATE = (PSI, R)
+LINEAR_VELOCITY = (U, V, W)
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One processed measurement: z observes x[rows] with covariance R_z."""
+
+    kind: str  # "position" | "depth" | "heading" | "velocity"
+    t: float  # s, time of measurement
+    rows: tuple[int, ...]
+    z: np.ndarray
+    R_z: np.ndarray
+    gate: float | None = None  # squared-Mahalanobis limit; None accepts everything
+
+
+@dataclass
+class _Entry:
+    obs: Observation
+    accepted: bool
+    x: np.ndarray  # posterior after obs, at obs.t
+    P: np.ndarray
+
+
+@dataclass
+class Innovation:
+    value: np.ndarray
+    d2: float
+    accepted: bool
+
+
+@dataclass
+class KalmanObserver:
+    plant: ControlPlant4
+    cfg: ObserverConfig
+    x: np.ndarray = field(default_factory=lambda: np.zeros(NX))
+    P: np.ndarray = field(default_factory=lambda: np.eye(NX))
+    t: float = 0.0
+    _taus: list[tuple[float, np.ndarray]] = field(default_factory=list)
+    _entries: list[_Entry] = field(default_factory=list)
+    _base: tuple[float, np.ndarray, np.ndarray] | None = None
+    last_innovation: dict[str, Innovation] = field(default_factory=dict)
+
+    def start(self, t: float, x0: np.ndarray, P0_diag: np.ndarray) -> None:
+        self.t, self.x, self.P = t, x0.astype(float).copy(), np.diag(P0_diag.astype(float))
+        self._entries.clear()
+        self._base = (t, self.x.copy(), self.P.copy())
+        self._taus = [(t, np.zeros(4))]
+
+    # --- model -----------------------------------------------------------------------------
+
+    def f(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """x_dot of the control plant (model.py), biases constant."""
+        psi, nu, b = x[PSI], x[U : R + 1], x[BN:]
+        dx = np.zeros(NX)
+        dx[N : PSI + 1] = R4(psi) @ nu
+        b_body = R4(psi).T @ b
+        dx[U : R + 1] = (
+            tau - self.plant.damping(nu) + b_body + self.plant.restoring()
+        ) / self.plant.m
+        return dx
+
+    def F(self, x: np.ndarray) -> np.ndarray:
+        """Jacobian df/dx of `f`."""
+        c, s = math.cos(x[PSI]), math.sin(x[PSI])
+        u, v = x[U], x[V]
+        bn, be = x[BN], x[BE]
+        m, p = self.plant.m, self.plant
+        out = np.zeros((NX, NX))
+        out[N, PSI], out[N, U], out[N, V] = -u * s - v * c, c, -s
+        out[E, PSI], out[E, U], out[E, V] = u * c - v * s, s, c
+        out[D, W] = 1.0
+        out[PSI, R] = 1.0
+        nu = x[U : R + 1]
+        for j in range(4):
+            out[U + j, U + j] = -(p.d_l[j] + 2.0 * p.d_nl[j] * abs(nu[j])) / m[j]
+        out[U, PSI] = (-s * bn + c * be) / m[0]
+        out[U, BN], out[U, BE] = c / m[0], s / m[0]
+        out[V, PSI] = (-c * bn - s * be) / m[1]
+        out[V, BN], out[V, BE] = -s / m[1], c / m[1]
+        out[W, BD] = 1.0 / m[2]
+        out[R, BPSI] = 1.0 / m[3]
+        return out
+
+    def Q_rate(self) -> np.ndarray:
+        """Continuous process-noise intensity (per second)."""
+        q = np.zeros(NX)
+        q[N : PSI + 1] = 1e-6
+        q[U : R + 1] = (np.asarray(self.cfg.q_force) / self.plant.m) ** 2
+        if self.cfg.bias_estimation:
+            q[BN:] = np.asarray(self.cfg.q_bias) ** 2
+        return np.diag(q)
+
+    # --- time update -----------------------------------------------------------------------
+
+    def set_tau(self, t: float, tau: np.ndarray) -> None:
+        """The generalised force commanded from time t on (BODY, surge/sway/heave/yaw)."""
+        self._taus.append((t, np.asarray(tau, dtype=float).copy()))
+
+    def _tau_at(self, t: float) -> tuple[np.ndarray, float]:
+        """The force in effect at t and the time it is next changed (inf if never)."""
+        times = [ti for ti, _ in self._taus]
+        k = max(bisect.bisect_right(times, t) - 1, 0)
+        t_next = times[k + 1] if k + 1 < len(times) else math.inf
+        return self._taus[k][1], t_next
+
+    def predict_to(self, t_target: float) -> None:
+        """Propagate x and P to t_target (Euler sub-steps; Phi = I + F dt)."""
+        Qc = self.Q_rate()
+        while self.t < t_target - 1e-12:
+            tau, t_change = self._tau_at(self.t)
+            dt = min(self.cfg.max_prediction_step, t_target - self.t, t_change - self.t)
+            if dt <= 1e-12:  # exactly on a change: take the new force
+                dt = min(self.cfg.max_prediction_step, t_target - self.t)
+            Phi = np.eye(NX) + self.F(self.x) * dt
+            self.x = self.x + self.f(self.x, tau) * dt
+            self.P = Phi @ self.P @ Phi.T + Qc * dt
+            self.t += dt
+        if not self.cfg.bias_estimation:
+            self.x[BN:] = 0.0
+
+    # --- measurement update ----------------------------------------------------------------
+
+    def _update(self, obs: Observation) -> bool:
+        rows = list(obs.rows)
+        innov = obs.z - self.x[rows]
+        S = self.P[np.ix_(rows, rows)] + obs.R_z
+        d2 = mahalanobis_squared(innov, S)
+        accepted = obs.gate is None or d2 <= obs.gate
+        self.last_innovation[obs.kind] = Innovation(innov, d2, accepted)
+        if not accepted:
+            return False
+        K = np.linalg.solve(S, self.P[rows, :]).T
+        I_KH = np.eye(NX)
+        I_KH[:, rows] -= K
+        self.x = self.x + K @ innov
+        self.P = I_KH @ self.P @ I_KH.T + K @ obs.R_z @ K.T  # Joseph form
+        return True
+
+    def fuse(self, obs: Observation) -> bool:
+        """Fuse one observation at its time t; returns whether it passed its gate."""
+        if obs.t >= self.t:
+            self.predict_to(obs.t)
+            accepted = self._record(obs)
+        else:
+            accepted = self._fuse_late(obs)
+        self._prune()
+        return accepted
+
+    def _record(self, obs: Observation) -> bool:
+        accepted = self._update(obs)
+        self._entries.append(_Entry(obs, accepted, self.x.copy(), self.P.copy()))
+        return accepted
+
+    def _fuse_late(self, obs: Observation) -> bool:
+        """Roll back to the posterior just before obs.t and replay (out-of-sequence update)."""
+        assert self._base is not None
+        if obs.t < self._base[0]:
+            return False  # older than the history window: dropped
+        t_now = self.t
+        k = bisect.bisect_right([e.obs.t for e in self._entries], obs.t)
+        replay = [obs] + [e.obs for e in self._entries[k:]]
+        prev = (
+            (self._entries[k - 1].obs.t, self._entries[k - 1].x, self._entries[k - 1].P)
+            if k > 0
+            else self._base
+        )
+        self.t, self.x, self.P = prev[0], prev[1].copy(), prev[2].copy()
+        del self._entries[k:]
+        accepted = self._replay_one(replay[0])
+        for later in replay[1:]:
+            self._replay_one(later)
+        self.predict_to(t_now)
+        return accepted
+
+    def _replay_one(self, obs: Observation) -> bool:
+        self.predict_to(obs.t)
+        return self._record(obs)
+
+    def _prune(self) -> None:
+        horizon = self.t - self.cfg.history_window
+        while len(self._entries) > 1 and self._entries[0].obs.t < horizon:
+            e = self._entries.pop(0)
+            self._base = (e.obs.t, e.x, e.P)
+        while len(self._taus) > 1 and self._taus[1][0] <= (self._base[0] if self._base else 0):
+            self._taus.pop(0)
+
+    # --- read-out --------------------------------------------------------------------------
+
+    @property
+    def eta4(self) -> np.ndarray:
+        return self.x[N : PSI + 1].copy()
+
+    @property
+    def nu4(self) -> np.ndarray:
+        return self.x[U : R + 1].copy()
+
+    @property
+    def bias(self) -> np.ndarray:
+        return self.x[BN:].copy()
+
+    def position_std(self) -> float:
+        return float(math.sqrt(self.P[N, N] + self.P[E, E]))
