@@ -1,0 +1,50 @@
+"""Report generation time for a 50-item synthetic run: prints `report_seconds <value>`.
+
+The run mixes outcomes as a real FMEA program does (mostly passed, some failed, marginal,
+errored and skipped) with 10-minute logs at 10 Hz; the time covers reading the record and
+logs, drawing every figure and writing index.html. Target: below 15 s on the CI machine.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "report"))
+
+from report_synthetic import criterion, item, write_run
+
+from hilbench.report import write_report
+
+N_ITEMS = 50
+DURATION_S = 600.0
+
+
+def fifty_items() -> list:  # type: ignore[type-arg]
+    items = []
+    for k in range(N_ITEMS):
+        if k % 10 == 3:
+            items.append(item(f"fail-{k}", "failed", [criterion("pos", 2.5, 2.0, "fail")]))
+        elif k % 10 == 6:
+            items.append(
+                item(f"marg-{k}", "passed", [criterion("pos", 1.9, 2.0, "marginal", marginal=1.6)])
+            )
+        elif k == 49:
+            items.append(item(f"err-{k}", "error", [], reason="hung", log_file=None))
+        else:
+            items.append(item(f"pass-{k}", "passed", [criterion("pos", 0.8, 2.0, "pass")]))
+    return items
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = write_run(Path(tmp), fifty_items(), duration=DURATION_S)
+        start = time.perf_counter()
+        write_report(run_dir)
+        print(f"report_seconds {time.perf_counter() - start:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,140 @@
+"""The figures of one test item: which to draw, and the columns they need from its log.
+
+Every item gets the pose figure (north, east, depth, heading: thesis figures 5.14-5.18) and
+the north-east track (figure 5.16). A "full" set adds velocities, thrust per thruster, the
+force breakdown (figures 5.25-5.28) and, for each sensor fault event, the delivered values
+against the truth around the fault. Items that failed, errored or had a marginal or failed
+criterion always get the full set; big runs may limit the others to the two main figures.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from pandas.api.types import is_bool_dtype, is_numeric_dtype
+
+from hilbench.report import plots, signals
+from hilbench.report.plots import Figureish, FloatArray, Skipped
+from hilbench.report.rundir import ItemLog
+from hilbench.runner.record import EventRecord, ItemRecord
+
+FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
+FAULT_KINDS = ("fault",)
+CLEAR_KINDS = ("clear",)
+
+
+@dataclass(frozen=True)
+class FaultWindow:
+    sensor: str
+    start: float
+    end: float  # the clearing event's time, or inf when it never cleared
+
+
+def needs_full_set(item: ItemRecord) -> bool:
+    """Failed, errored and marginal items are never limited."""
+    bad = item.status in ("failed", "error")
+    return bad or any(c.verdict in ("fail", "marginal", "error") for c in item.criteria)
+
+
+def fault_windows(events: Sequence[EventRecord], sensors: Sequence[str]) -> list[FaultWindow]:
+    """Sensor fault events, each paired with the first later clear event naming its sensor.
+
+    An event names a sensor when the sensor's name appears as a word in its name or detail.
+    """
+    windows: list[FaultWindow] = []
+    for i, ev in enumerate(events):
+        if ev.kind not in FAULT_KINDS:
+            continue
+        for s in _named_sensors(ev, sensors):
+            end = next(
+                (
+                    e.t
+                    for e in events[i + 1 :]
+                    if e.kind in CLEAR_KINDS and s in _named_sensors(e, sensors) and e.t >= ev.t
+                ),
+                math.inf,
+            )
+            windows.append(FaultWindow(s, ev.t, end))
+    return windows
+
+
+def _named_sensors(ev: EventRecord, sensors: Sequence[str]) -> list[str]:
+    words = set(re.findall(r"[A-Za-z0-9_]+", f"{ev.name} {ev.detail}".lower()))
+    return [s for s in sensors if s.lower() in words]
+
+
+def item_figures(log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
+    """The item's figures in report order, read from its log in one pass."""
+    events = sorted(item.events, key=lambda e: e.t)
+    cols = log.columns
+    pose_cols = _role_columns(cols, signals.DOF_POSE)
+    wanted = list(pose_cols)
+    windows: list[FaultWindow] = []
+    if full:
+        wanted += _role_columns(cols, signals.DOF_VELOCITY)
+        wanted += [c for d in signals.thrusters(cols).values() for c in d.values()]
+        wanted += [c for d in signals.forces(cols).values() for c in d.values()]
+        windows = fault_windows(events, signals.sensor_names(cols))
+        for w in windows:
+            q = signals.sensor_quantities(cols, w.sensor)
+            wanted += [c for pair in q.items() for c in pair if c]
+            wanted.append(f"sensor.{w.sensor}.valid")
+    frame = _as_arrays(log, wanted)
+    out: list[Figureish] = [
+        plots.dof_figure(
+            frame,
+            signals.DOF_POSE,
+            plots.POSE_LABELS,
+            events,
+            "Position and heading: desired, measured, estimated, true",
+        ),
+        plots.track_figure(frame, "Track in the north-east plane"),
+    ]
+    if not full:
+        return out
+    out += [
+        plots.dof_figure(
+            frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
+        ),
+        plots.thrust_figure(frame, events, "Thrust per thruster: commanded and actual"),
+        plots.force_figure(frame, events, "Force breakdown"),
+    ]
+    for w in windows:
+        until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
+        title = f"Sensor {w.sensor} around its fault ({w.start:g} s to {until})"
+        quantities = signals.sensor_quantities(frame, w.sensor)
+        valid = f"sensor.{w.sensor}.valid"
+        window = _padded(w, frame["t"])
+        out.append(
+            plots.sensor_fault_figure(
+                frame, quantities, valid if valid in frame else None, window, events, title
+            )
+        )
+    if not windows and any(e.kind in FAULT_KINDS for e in events):
+        out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
+    return out
+
+
+def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:
+    return [c for q in dofs for c in signals.roles(cols, q).values()]
+
+
+def _as_arrays(log: ItemLog, wanted: list[str]) -> dict[str, FloatArray]:
+    """Numeric columns as float arrays (booleans become 0/1); other columns are left out."""
+    frame = log.read(wanted)
+    out: dict[str, FloatArray] = {}
+    for c in frame.columns:
+        if is_numeric_dtype(frame[c]) or is_bool_dtype(frame[c]):
+            out[c] = frame[c].to_numpy(dtype=np.float64, na_value=np.nan)
+    return out
+
+
+def _padded(w: FaultWindow, t: FloatArray) -> tuple[float, float]:
+    t_min, t_max = (float(t[0]), float(t[-1])) if len(t) else (w.start, w.start)
+    end = min(w.end, t_max)
+    pad = max(FAULT_PAD_S, 0.25 * (end - w.start))
+    return max(t_min, w.start - pad), min(t_max, end + pad)

@@ -1,0 +1,376 @@
+"""The report's figures, drawn with matplotlib's Agg canvas and embedded as base64 PNG.
+
+Figures are built on `matplotlib.figure.Figure` with an Agg canvas, not through pyplot, so
+the report leaves no global state behind and needs no display. Long logs are reduced to a
+min/max envelope per bucket (`decimate`) so that a wild point or a spike survives the
+reduction. Every time axis carries the item's events as numbered markers (E1, E2...), the
+numbers of the procedure timeline.
+
+Which columns each figure reads is documented in hilbench.report.signals.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from numpy.typing import NDArray
+
+from hilbench.report import signals
+from hilbench.runner.record import EventRecord
+
+FloatArray = NDArray[np.float64]
+
+MAX_POINTS = 1000  # per line, about two per pixel column; the envelope keeps min and max
+WIDTH_IN = 7.0
+ROW_IN = 1.45
+DPI = 72
+
+STYLE: dict[str, dict[str, object]] = {
+    "desired": {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "desired"},
+    "raw": {"color": "#9a9a9a", "linewidth": 0.6, "label": "measured (raw)"},
+    "filtered": {"color": "#2ca02c", "linewidth": 0.8, "label": "measured (processed)"},
+    "estimated": {"color": "#1f77b4", "linewidth": 1.0, "label": "estimated"},
+    "truth": {"color": "#d62728", "linewidth": 0.9, "label": "true"},
+}
+ROLE_ORDER = ("raw", "filtered", "truth", "estimated", "desired")
+
+POSE_LABELS = {
+    "north": "north [m]",
+    "east": "east [m]",
+    "down": "depth [m]",
+    "yaw": "heading [deg]",
+}
+VELOCITY_LABELS = {
+    "u": "surge u [m/s]",
+    "v": "sway v [m/s]",
+    "w": "heave w [m/s]",
+    "r": "yaw rate r [deg/s]",
+}
+FORCE_LABELS = {
+    "x": "X [N]",
+    "y": "Y [N]",
+    "z": "Z [N]",
+    "k": "K [N m]",
+    "m": "M [N m]",
+    "n": "N [N m]",
+}
+
+
+@dataclass(frozen=True)
+class Plot:
+    title: str
+    png_base64: str
+
+
+@dataclass(frozen=True)
+class Skipped:
+    title: str
+    note: str
+
+
+Figureish = Plot | Skipped
+
+
+def decimate(
+    t: FloatArray, y: FloatArray, max_points: int = MAX_POINTS
+) -> tuple[FloatArray, FloatArray]:
+    """At most max_points samples: the min and the max of each bucket, in time order."""
+    n = len(t)
+    if n <= max_points:
+        return t, y
+    buckets = max(1, max_points // 2)
+    b = math.ceil(n / buckets)
+    pad = buckets * b - n
+    yp = np.concatenate([y, np.full(pad, np.nan)]).reshape(buckets, b)
+    nan = np.isnan(yp)
+    lo = np.where(nan, np.inf, yp).argmin(axis=1)
+    hi = np.where(nan, -np.inf, yp).argmax(axis=1)
+    base = np.arange(buckets) * b
+    idx = np.sort(np.concatenate([base + np.minimum(lo, hi), base + np.maximum(lo, hi)]))
+    idx = np.unique(np.minimum(idx, n - 1))
+    return t[idx], y[idx]
+
+
+def wrap_degrees(y_rad: FloatArray, centre_deg: float) -> FloatArray:
+    """Angle in degrees within centre ± 180, with NaN breaks where it wraps.
+
+    Keeping the band centred on the typical heading avoids the 0/360 jumps of a heading
+    that hovers around north (the artefact the thesis notes under figure 5.32).
+    """
+    deg = np.degrees(y_rad)
+    w = (deg - centre_deg + 180.0) % 360.0 - 180.0 + centre_deg
+    jumps = np.abs(np.diff(w)) > 180.0
+    if not jumps.any():
+        return w
+    out = w.copy()
+    out[1:][jumps] = np.nan
+    return out
+
+
+def circular_mean_deg(y_rad: FloatArray) -> float:
+    finite = y_rad[np.isfinite(y_rad)]
+    if finite.size == 0:
+        return 0.0
+    return math.degrees(math.atan2(np.sin(finite).mean(), np.cos(finite).mean()))
+
+
+def to_png(fig: Figure) -> str:
+    FigureCanvasAgg(fig)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, pil_kwargs={"compress_level": 2})
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def new_figure(rows: int, height_in: float | None = None) -> tuple[Figure, list[Axes]]:
+    """Stacked axes sharing the time axis, with fixed margins.
+
+    Fixed margins rather than a layout engine: constrained layout costs a second full draw
+    per figure, half the report's time.
+    """
+    height = height_in or max(1.8, ROW_IN * rows + 0.6)
+    fig = Figure(figsize=(WIDTH_IN, height))
+    fig.subplots_adjust(
+        left=0.1, right=0.93, top=1 - 0.42 / height, bottom=0.42 / height, hspace=0.12
+    )
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    for ax in axes:
+        _style_axes(ax)
+    return fig, list(axes)
+
+
+def _style_axes(ax: Axes) -> None:
+    # Few ticks: every tick is several artists, and they dominate the drawing time.
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=7))
+    ax.yaxis.set_major_locator(MaxNLocator(nbins=4))
+    ax.tick_params(labelsize=7)
+    ax.grid(True, linewidth=0.3, alpha=0.6)
+
+
+def mark_events(
+    axes: Sequence[Axes],
+    events: Sequence[EventRecord],
+    window: tuple[float, float] = (-math.inf, math.inf),
+) -> None:
+    """A dotted vertical line per event on every axis, numbered on the top axis.
+
+    Numbers follow the item's whole timeline, also when a window shows only some events.
+    """
+    for i, ev in enumerate(events, start=1):
+        if not window[0] <= ev.t <= window[1]:
+            continue
+        for ax in axes:
+            ax.axvline(ev.t, color="#8c564b", linestyle=":", linewidth=0.8)
+        top = axes[0]
+        top.annotate(
+            f"E{i}",
+            (ev.t, 1.0),
+            xycoords=("data", "axes fraction"),
+            fontsize=6,
+            color="#8c564b",
+            ha="left",
+            va="bottom",
+        )
+
+
+def _line(ax: Axes, t: FloatArray, y: FloatArray, role: str) -> None:
+    td, yd = decimate(t, y)
+    ax.plot(td, yd, **STYLE[role])  # type: ignore[arg-type]
+
+
+def _column(frame: dict[str, FloatArray], name: str) -> FloatArray:
+    return frame[name]
+
+
+def dof_figure(
+    frame: dict[str, FloatArray],
+    dofs: Sequence[str],
+    labels: dict[str, str],
+    events: Sequence[EventRecord],
+    title: str,
+) -> Figureish:
+    """One row per degree of freedom: desired, raw, processed, estimated and true values."""
+    cols = list(frame)
+    rows = [(q, signals.roles(cols, q)) for q in dofs]
+    rows = [(q, r) for q, r in rows if r]
+    if not rows:
+        return Skipped(title, "no desired, measured, estimated or true signal in the log")
+    fig, axes = new_figure(len(rows))
+    t = frame["t"]
+    for ax, (q, found) in zip(axes, rows, strict=True):
+        angle = q in signals.ANGLES
+        centre = circular_mean_deg(_column(frame, next(iter(found.values())))) if angle else 0.0
+        for role in ROLE_ORDER:
+            if role not in found:
+                continue
+            y = _column(frame, found[role])
+            if angle:
+                y = wrap_degrees(y, centre)
+            elif q == "r":
+                y = np.degrees(y)
+            _line(ax, t, y, role)
+        ax.set_ylabel(labels[q], fontsize=7)
+        if q == "down":
+            ax.invert_yaxis()
+    axes[-1].set_xlabel("t [s]", fontsize=7)
+    mark_events(axes, events)
+    figure_legend(fig, ncol=5)
+    return Plot(title, to_png(fig))
+
+
+def figure_legend(fig: Figure, ncol: int) -> None:
+    """One legend above the axes, each label once (twin axes included)."""
+    seen: dict[str, Artist] = {}
+    for ax in fig.axes:
+        handles, names = ax.get_legend_handles_labels()
+        for h, n in zip(handles, names, strict=True):
+            seen.setdefault(n, h)
+    fig.legend(
+        list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=7, frameon=False
+    )
+
+
+def track_figure(frame: dict[str, FloatArray], title: str) -> Figureish:
+    """The track in the north-east plane (east right, north up) with the desired path."""
+    cols = list(frame)
+    north, east = signals.roles(cols, "north"), signals.roles(cols, "east")
+    common = [r for r in ROLE_ORDER if r in north and r in east]
+    if not common:
+        return Skipped(title, "no north/east pair of signals in the log")
+    fig = Figure(figsize=(4.2, 4.0))
+    fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
+    ax = fig.subplots()
+    _style_axes(ax)
+    t = frame["t"]
+    for role in common:
+        _, e = decimate(t, _column(frame, east[role]))
+        _, n = decimate(t, _column(frame, north[role]))
+        ax.plot(e, n, **STYLE[role])  # type: ignore[arg-type]
+    ax.set_xlabel("east [m]", fontsize=7)
+    ax.set_ylabel("north [m]", fontsize=7)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=6, frameon=False)
+    return Plot(title, to_png(fig))
+
+
+def thrust_figure(
+    frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
+) -> Figureish:
+    """Commanded and actual thrust, one row per thruster.
+
+    When the command is not in newtons (say a normalised -1..1), it goes on a right-hand
+    axis of its own, so both traces stay readable.
+    """
+    found = signals.thrusters(frame)
+    if not found:
+        return Skipped(title, "no cmd.thruster.<id> or thruster.<id>.thrust column in the log")
+    fig, axes = new_figure(len(found), height_in=max(1.8, 1.05 * len(found) + 0.5))
+    t = frame["t"]
+    for ax, (tid, cols) in zip(axes, found.items(), strict=True):
+        actual = cols.get("actual")
+        commanded = cols.get("commanded")
+        if actual:
+            ax.plot(*decimate(t, frame[actual]), color="#1f77b4", linewidth=0.9, label="actual")
+        if commanded:
+            y = frame[commanded]
+            target = ax
+            if actual and not _same_scale(y, frame[actual]):
+                target = ax.twinx()
+                target.tick_params(labelsize=6)
+                target.set_ylabel("command", fontsize=6)
+            target.plot(
+                *decimate(t, y), color="black", linestyle="--", linewidth=0.8, label="commanded"
+            )
+        ax.set_ylabel(f"thruster {tid}\n[N]" if actual else f"thruster {tid}", fontsize=7)
+    axes[-1].set_xlabel("t [s]", fontsize=7)
+    mark_events(axes, events)
+    figure_legend(fig, ncol=2)
+    return Plot(title, to_png(fig))
+
+
+def _same_scale(a: FloatArray, b: FloatArray) -> bool:
+    pa, pb = np.nanmax(np.abs(a), initial=0.0), np.nanmax(np.abs(b), initial=0.0)
+    if pa == 0.0 or pb == 0.0:
+        return True
+    return 0.2 <= pa / pb <= 5.0
+
+
+def force_figure(
+    frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
+) -> Figureish:
+    """The force breakdown (thesis figures 5.25-5.28): per axis, one line per term."""
+    by_axis = signals.forces(frame)
+    if not by_axis:
+        return Skipped(title, "no force.<term>.<axis> column in the log")
+    fig, axes = new_figure(len(by_axis), height_in=max(1.8, 1.2 * len(by_axis) + 0.5))
+    t = frame["t"]
+    for ax, (axis, terms) in zip(axes, by_axis.items(), strict=True):
+        for term, col in terms.items():
+            ax.plot(*decimate(t, frame[col]), linewidth=0.8, label=term)
+        ax.set_ylabel(FORCE_LABELS[axis], fontsize=7)
+    axes[-1].set_xlabel("t [s]", fontsize=7)
+    mark_events(axes, events)
+    figure_legend(fig, ncol=4)
+    return Plot(title, to_png(fig))
+
+
+def sensor_fault_figure(
+    frame: dict[str, FloatArray],
+    quantities: dict[str, str | None],
+    valid_column: str | None,
+    window: tuple[float, float],
+    events: Sequence[EventRecord],
+    title: str,
+) -> Figureish:
+    """A faulted sensor's delivered values against the truth, around the fault window.
+
+    Where the sensor's own validity flag is down, the background is shaded.
+    """
+    if not quantities:
+        return Skipped(title, "the sensor has no delivered-value column in the log")
+    t = frame["t"]
+    inside = (t >= window[0]) & (t <= window[1])
+    if not inside.any():
+        return Skipped(title, "the log holds no samples in the fault window")
+    tw = t[inside]
+    fig, axes = new_figure(len(quantities))
+    for ax, (col, true_col) in zip(axes, quantities.items(), strict=True):
+        angle = signals.is_angle(col)
+        y = frame[col][inside]
+        yt = frame[true_col][inside] if true_col else None
+        if angle:
+            centre = circular_mean_deg(yt if yt is not None else y)
+            y = wrap_degrees(y, centre)
+            yt = None if yt is None else wrap_degrees(yt, centre)
+        if yt is not None:
+            ax.plot(*decimate(tw, yt), **STYLE["truth"])  # type: ignore[arg-type]
+        ax.plot(*decimate(tw, y), color="#ff7f0e", linewidth=0.8, label="delivered")
+        invalid = frame[valid_column][inside] == 0 if valid_column else None
+        if invalid is not None and invalid.any():
+            ax.fill_between(
+                tw,
+                0,
+                1,
+                where=invalid,
+                transform=ax.get_xaxis_transform(),
+                color="#ffbb78",
+                alpha=0.35,
+                linewidth=0,
+                label="flagged invalid",
+            )
+        unit = " [deg]" if angle else ""
+        ax.set_ylabel(col.split(".", 1)[1] + unit, fontsize=7)
+    axes[-1].set_xlabel("t [s]", fontsize=7)
+    axes[-1].set_xlim(window)
+    mark_events(axes, events, window)
+    figure_legend(fig, ncol=2)
+    return Plot(title, to_png(fig))

@@ -1,0 +1,146 @@
+"""Which log columns a plot reads: documented name patterns, first match wins.
+
+The rooms that write the log (sim, sensors, control) name columns by what they are
+(`truth.north`, `sensor.hipap.north`, `cs.estimate.north`...). A few synonyms are in use
+while those rooms settle, so every role below lists its candidates in order of preference.
+A plot looks each role up with `find`; a role with no column is simply left out of the plot,
+and a plot with nothing to draw is skipped with a note in the report.
+
+Roles for a degree of freedom `q` in north, east, down, yaw, u, v, w, r:
+
+    truth      truth.<q>
+    desired    cs.setpoint.<q>, cs.desired.<q>, cs.reference.<q>, cs.eta_d.<q>, cs.nu_d.<q>
+    estimated  cs.estimate.<q>, cs.eta_hat.<q>, cs.nu_hat.<q>
+    filtered   cs.measured.<q>  (the control system's signal-processed measurement)
+    raw        the sensor's delivered value (table RAW_SENSOR below)
+
+Thrusters: `cmd.thruster.<id>` (commanded) and `thruster.<id>.thrust` (actual, N).
+Forces: `force.<term>.<axis>` with axis in x, y, z, k, m, n (N, N m).
+Alarms: `cs.alarm.<name>` (nonzero while active).
+A sensor's delivered value `sensor.<s>.<q>` may have `sensor.<s>.<q>_true` (the true value
+at the sensor) and `sensor.<s>.valid` beside it.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+
+DOF_POSE = ("north", "east", "down", "yaw")
+DOF_VELOCITY = ("u", "v", "w", "r")
+FORCE_AXES = ("x", "y", "z", "k", "m", "n")
+
+DESIRED_PREFIXES = ("cs.setpoint.", "cs.desired.", "cs.reference.", "cs.eta_d.", "cs.nu_d.")
+ESTIMATE_PREFIXES = ("cs.estimate.", "cs.eta_hat.", "cs.nu_hat.")
+FILTERED_PREFIXES = ("cs.measured.",)
+
+# The raw sensor reading of each degree of freedom, in order of preference.
+RAW_SENSOR: dict[str, tuple[str, ...]] = {
+    "north": ("sensor.hipap.north",),
+    "east": ("sensor.hipap.east",),
+    "down": ("sensor.pressure.depth", "sensor.pressure.down", "sensor.hipap.depth"),
+    "yaw": ("sensor.imu.heading", "sensor.imu.yaw", "sensor.compass.heading"),
+    "u": ("sensor.dvl.u", "sensor.dvl.u_b"),
+    "v": ("sensor.dvl.v", "sensor.dvl.v_b"),
+    "w": ("sensor.dvl.w", "sensor.dvl.w_b"),
+    "r": ("sensor.imu.r",),
+}
+
+ANGLES = frozenset({"yaw", "roll", "pitch", "heading", "phi", "theta", "psi"})
+
+_THRUSTER_CMD = re.compile(r"^cmd\.thruster\.([^.]+)$")
+_THRUSTER_ACTUAL = re.compile(r"^thruster\.([^.]+)\.thrust$")
+_FORCE = re.compile(r"^force\.([^.]+)\.([xyzkmn])$")
+_ALARM = re.compile(r"^cs\.alarm\.([^.]+)$")
+_SENSOR = re.compile(r"^sensor\.([^.]+)\.([^.]+)$")
+
+
+def find(columns: Iterable[str], candidates: Sequence[str]) -> str | None:
+    """The first candidate that is a column, or None."""
+    present = set(columns)
+    return next((c for c in candidates if c in present), None)
+
+
+def roles(columns: Iterable[str], q: str) -> dict[str, str]:
+    """Role name -> column for one degree of freedom; roles without a column are absent."""
+    cols = list(columns)
+    found = {
+        "desired": find(cols, [p + q for p in DESIRED_PREFIXES]),
+        "estimated": find(cols, [p + q for p in ESTIMATE_PREFIXES]),
+        "filtered": find(cols, [p + q for p in FILTERED_PREFIXES]),
+        "raw": find(cols, RAW_SENSOR.get(q, ())),
+        "truth": find(cols, ["truth." + q]),
+    }
+    return {role: col for role, col in found.items() if col is not None}
+
+
+def thrusters(columns: Iterable[str]) -> dict[str, dict[str, str]]:
+    """Thruster id -> {"commanded": column, "actual": column} (either may be missing)."""
+    out: dict[str, dict[str, str]] = {}
+    for c in columns:
+        if m := _THRUSTER_CMD.match(c):
+            out.setdefault(m.group(1), {})["commanded"] = c
+        elif m := _THRUSTER_ACTUAL.match(c):
+            out.setdefault(m.group(1), {})["actual"] = c
+    return dict(sorted(out.items(), key=lambda kv: _natural_key(kv[0])))
+
+
+def forces(columns: Iterable[str]) -> dict[str, dict[str, str]]:
+    """Axis -> {term: column}, axes in the order x, y, z, k, m, n."""
+    by_axis: dict[str, dict[str, str]] = {}
+    for c in columns:
+        if m := _FORCE.match(c):
+            by_axis.setdefault(m.group(2), {})[m.group(1)] = c
+    return {a: dict(sorted(by_axis[a].items())) for a in FORCE_AXES if a in by_axis}
+
+
+def alarms(columns: Iterable[str]) -> dict[str, str]:
+    """Alarm name -> column."""
+    return {m.group(1): c for c in columns if (m := _ALARM.match(c))}
+
+
+def sensor_quantities(columns: Iterable[str], sensor: str) -> dict[str, str | None]:
+    """Delivered quantity -> its true-value column (or None), for one sensor.
+
+    `sensor.<s>.valid` and the `_true` columns themselves are not quantities.
+    """
+    cols = set(columns)
+    out: dict[str, str | None] = {}
+    for c in sorted(cols, key=_quantity_order):
+        m = _SENSOR.match(c)
+        if not m or m.group(1) != sensor:
+            continue
+        q = m.group(2)
+        if q == "valid" or q.endswith("_true"):
+            continue
+        true_col = f"{c}_true"
+        out[c] = true_col if true_col in cols else _truth_for(cols, q)
+    return out
+
+
+def sensor_names(columns: Iterable[str]) -> list[str]:
+    """Names of the sensors that have columns in the log."""
+    return sorted({m.group(1) for c in columns if (m := _SENSOR.match(c))})
+
+
+def is_angle(column: str) -> bool:
+    """Whether a column holds an angle (rad in the log, degrees in plots)."""
+    return column.rsplit(".", 1)[-1].removesuffix("_true") in ANGLES
+
+
+def _truth_for(cols: set[str], q: str) -> str | None:
+    aliases = {"depth": "down", "heading": "yaw"}
+    name = "truth." + aliases.get(q, q)
+    return name if name in cols else None
+
+
+_QUANTITY_ORDER = ("north", "east", "down", "depth", "yaw", "heading", "u", "v", "w", "r")
+
+
+def _quantity_order(column: str) -> tuple[int, str]:
+    q = column.rsplit(".", 1)[-1]
+    return (_QUANTITY_ORDER.index(q) if q in _QUANTITY_ORDER else len(_QUANTITY_ORDER), q)
+
+
+def _natural_key(s: str) -> tuple[int, int | str]:
+    return (0, int(s)) if s.isdigit() else (1, s)
