@@ -114,3 +114,121 @@ class FakeJsonAutopilot:
 
     def close(self) -> None:
         self.sock.close()
+
+
+# --- MAVLink side -----------------------------------------------------------------------
+
+FS_GCS_TIMEOUT = 5.0  # s without a GCS heartbeat before ArduSub's GCS failsafe (FS_GCS_TIMEOUT)
+FS_PILOT_TIMEOUT = 3.0  # s without MANUAL_CONTROL before the pilot-input failsafe
+SURFACE = 9
+MANUAL = 19
+
+
+class FakeMavlinkAutopilot:
+    """ArduSub's MAVLink behaviour as documented, on two UDP ports (GCS and DVL).
+
+    Driven by `service(t)` with simulated time: reads everything pending, acts on it, and
+    sends HEARTBEAT (1 Hz) and ATTITUDE / EKF_STATUS_REPORT / SYS_STATUS (2 Hz). Honours
+    arm/disarm and mode commands, PARAM_SET (echoed as PARAM_VALUE), and runs the GCS and
+    pilot-input failsafes, announcing each with STATUSTEXT.
+    """
+
+    def __init__(self) -> None:
+        from hilbench.ardupilot.mavlink_link import load_mavutil
+
+        mavutil = load_mavutil()
+        self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
+        self.dvl = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
+        self.mode = MANUAL
+        self.armed = False
+        self.params: dict[str, float] = {"SIM_BARO_DISABLE": 0.0, "FS_GCS_ENABLE": 1.0}
+        self.intervals: dict[int, float] = {}  # message id -> us, from SET_MESSAGE_INTERVAL
+        self.manual: list[tuple[float, Any]] = []
+        self.deltas: list[Any] = []
+        self.targets: list[Any] = []
+        self.failsafes: list[str] = []
+        self._last_gcs_heartbeat: float | None = None
+        self._last_manual: float | None = None
+        self._next_heartbeat = 0.0
+        self._next_stream = 0.0
+        self._t = 0.0
+
+    def url(self, which: str) -> str:
+        conn = self.gcs if which == "gcs" else self.dvl
+        return f"udpout:127.0.0.1:{conn.port.getsockname()[1]}"
+
+    def service(self, t: float) -> None:
+        self._t = t
+        for conn in (self.gcs, self.dvl):
+            for _ in range(1000):
+                msg = conn.recv_match(blocking=False)
+                if msg is None:
+                    break
+                self._handle(msg)
+        self._failsafes(t)
+        if self._last_gcs_heartbeat is None:
+            return  # udpin knows where to answer only after the GCS spoke
+        if t >= self._next_heartbeat:
+            base = 1 | (128 if self.armed else 0)
+            self.gcs.mav.heartbeat_send(12, 3, base, self.mode, 4)
+            self._next_heartbeat = t + 1.0
+        if t >= self._next_stream:
+            self.gcs.mav.attitude_send(round(t * 1000), 0.01, -0.02, 1.5, 0.0, 0.0, 0.1)
+            ekf_flags = 0x0000 if self.params.get("SIM_BARO_DISABLE") else 0x01FF
+            self.gcs.mav.ekf_status_report_send(ekf_flags, 0.1, 0.2, 0.3, 0.05, 0.0)
+            self.gcs.mav.sys_status_send(0x20, 0x20, 0x20, 125, 16000, -1, -1, 0, 0, 0, 0, 0, 0)
+            self.gcs.mav.local_position_ned_send(round(t * 1000), 1.0, 2.0, 3.0, 0.1, 0.0, 0.0)
+            self._next_stream = t + 0.5
+
+    def _say(self, severity: int, text: str) -> None:
+        self.gcs.mav.statustext_send(severity, text.encode("ascii"))
+
+    def _set_mode(self, mode: int) -> None:
+        self.mode = mode
+        self._say(6, f"Mode {mode}")
+
+    def _failsafes(self, t: float) -> None:
+        gcs_seen = self._last_gcs_heartbeat
+        if gcs_seen is not None and t - gcs_seen > FS_GCS_TIMEOUT and "gcs" not in self.failsafes:
+            self.failsafes.append("gcs")
+            self._say(2, "GCS Failsafe")
+            self._set_mode(SURFACE)
+        pilot_seen = self._last_manual
+        pilot_lost = pilot_seen is not None and t - pilot_seen > FS_PILOT_TIMEOUT
+        if pilot_lost and "pilot" not in self.failsafes:
+            self.failsafes.append("pilot")
+            self._say(2, "Lost manual control")
+
+    def _handle(self, m: Any) -> None:
+        kind = m.get_type()
+        if kind == "HEARTBEAT" and m.type == 6:
+            self._last_gcs_heartbeat = self._t
+        elif kind == "MANUAL_CONTROL":
+            self._last_manual = self._t
+            self.manual.append((self._t, m))
+        elif kind == "COMMAND_LONG":
+            self._command(m)
+        elif kind == "PARAM_SET":
+            name = m.param_id if isinstance(m.param_id, str) else m.param_id.decode()
+            self.params[name] = m.param_value
+            self.gcs.mav.param_value_send(name.encode(), m.param_value, 9, len(self.params), 0)
+        elif kind == "VISION_POSITION_DELTA":
+            self.deltas.append(m)
+        elif kind in ("SET_POSITION_TARGET_GLOBAL_INT", "SET_POSITION_TARGET_LOCAL_NED"):
+            self.targets.append(m)
+
+    def _command(self, m: Any) -> None:
+        result = 0  # MAV_RESULT_ACCEPTED
+        if m.command == 400:
+            self.armed = m.param1 == 1.0
+        elif m.command == 176:
+            self._set_mode(int(m.param2))
+        elif m.command == 511:
+            self.intervals[int(m.param1)] = m.param2
+        else:
+            result = 3  # MAV_RESULT_UNSUPPORTED
+        self.gcs.mav.command_ack_send(m.command, result)
+
+    def close(self) -> None:
+        self.gcs.close()
+        self.dvl.close()

@@ -1,0 +1,111 @@
+"""hilbench's DVL as ArduSub's visual-odometry input: MAVLink VISION_POSITION_DELTA.
+
+This is how a Water Linked DVL feeds ArduSub on a real vehicle. ArduPilot's EKF3 turns
+each message into a body-frame velocity, position_delta / time_delta, and uses
+angle_delta / time_delta only to correct for the sensor's lever arm (VISO_POS_X/Y/Z);
+it drops messages whose confidence is below VISO_QUAL_MIN.
+
+The DVL reading is in the DVL's own mounted frame; it is rotated into BODY here, so
+ArduSub's VISO_ORIENT stays 0 (none). A reading without bottom lock, or flagged invalid,
+is not sent: ArduSub sees a DVL dropout as its EKF would on the vehicle. A frozen DVL
+keeps its flag valid, so its stale velocity is sent, as the fault intends.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hilbench.ardupilot.mavlink_link import load_mavutil
+from hilbench.frames import Rzyx
+from hilbench.sensors.messages import DvlReading
+
+MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY = 197
+
+
+@dataclass(frozen=True)
+class VisionPositionDelta:
+    """The fields of MAVLink VISION_POSITION_DELTA (id 11011)."""
+
+    time_usec: int  # us, time the velocity was measured (simulated time)
+    time_delta_usec: int  # us, the interval the deltas cover
+    angle_delta: tuple[float, float, float]  # rad, BODY roll/pitch/yaw change over the interval
+    position_delta: tuple[float, float, float]  # m, BODY forward/right/down over the interval
+    confidence: float  # per cent, 0..100
+
+
+class DvlDeltaEncoder:
+    """DvlReading -> VisionPositionDelta (no I/O; keeps the previous reading's time)."""
+
+    def __init__(self, mounting_rpy: Sequence[float] = (0.0, 0.0, 0.0), rate: float = 5.0):
+        if rate <= 0:
+            raise ValueError(f"DVL rate {rate} Hz must be positive")
+        self.R_b_dvl = Rzyx(*mounting_rpy)  # DVL frame -> BODY
+        self.nominal_period = 1.0 / rate  # s, the first message's interval
+        self.sent = 0
+        self.skipped = 0  # invalid, no bottom lock, or not later than the previous one
+        self._last_t: float | None = None
+
+    def encode(
+        self, reading: DvlReading, angular_rate: Sequence[float] = (0.0, 0.0, 0.0)
+    ) -> VisionPositionDelta | None:
+        """The message for one reading, or None when it must not be sent.
+
+        angular_rate: rad/s, BODY [p, q, r] over the interval (e.g. the IMU's), for the
+        lever-arm correction; the DVL itself does not measure it.
+        """
+        dt = self.nominal_period if self._last_t is None else reading.t - self._last_t
+        if not (reading.valid and reading.bottom_lock) or dt <= 0:
+            self.skipped += 1
+            return None
+        self._last_t = reading.t
+        v_body = self.R_b_dvl @ np.array([reading.u_b, reading.v_b, reading.w_b])
+        d_pos = v_body * dt
+        d_ang = np.asarray(angular_rate, dtype=float) * dt
+        self.sent += 1
+        return VisionPositionDelta(
+            time_usec=round(reading.t * 1e6),
+            time_delta_usec=round(dt * 1e6),
+            angle_delta=(float(d_ang[0]), float(d_ang[1]), float(d_ang[2])),
+            position_delta=(float(d_pos[0]), float(d_pos[1]), float(d_pos[2])),
+            confidence=100.0,
+        )
+
+
+class DvlMavlinkSender:
+    """Sends encoded DVL readings on their own MAVLink connection, as the DVL's driver on
+    the vehicle would (so cutting the ground-station link does not cut the DVL)."""
+
+    def __init__(
+        self,
+        url: str,
+        encoder: DvlDeltaEncoder,
+        *,
+        system_id: int = 1,
+        component_id: int = MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY,
+    ) -> None:
+        self.encoder = encoder
+        self.conn: Any = load_mavutil().mavlink_connection(
+            url, source_system=system_id, source_component=component_id
+        )
+        self.enabled = True  # False: the DVL's cable is cut (nothing is sent)
+
+    def send(
+        self, reading: DvlReading, angular_rate: Sequence[float] = (0.0, 0.0, 0.0)
+    ) -> VisionPositionDelta | None:
+        msg = self.encoder.encode(reading, angular_rate)
+        if msg is not None and self.enabled:
+            self.conn.mav.vision_position_delta_send(
+                msg.time_usec,
+                msg.time_delta_usec,
+                list(msg.angle_delta),
+                list(msg.position_delta),
+                msg.confidence,
+            )
+        return msg
+
+    def close(self) -> None:
+        self.conn.close()
