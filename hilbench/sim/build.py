@@ -162,8 +162,8 @@ def make_waves(env: Environment, rng: np.random.Generator) -> WaveComponents | N
     else:
         cfg = WaveConfig(
             kind="jonswap",
-            hs=w.hs,
-            tp=w.tp,
+            Hs=w.hs,
+            Tp=w.tp,
             gamma=w.gamma,
             direction=w.direction,
             components=w.components,

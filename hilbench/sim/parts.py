@@ -74,7 +74,8 @@ class ShipPart(Protocol):
 
 
 class SeabedPart(Protocol):
-    slope: tuple[float, float]
+    @property
+    def slope(self) -> tuple[float, float]: ...
 
     def depth_at(self, north: float, east: float) -> float: ...
 
