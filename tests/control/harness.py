@@ -260,6 +260,9 @@ class Run:
                 return float(t)
         return None
 
+    def cmd_of(self, thruster_id: str) -> np.ndarray:
+        return np.array([abs(c.get(thruster_id, 0.0)) for c in self.commands])
+
     def signal(self, name: str) -> np.ndarray:
         return np.array([s.get(name, math.nan) for s in self.signals])
 

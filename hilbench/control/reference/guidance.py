@@ -32,7 +32,7 @@ class ReferenceModel3:
         eta_d^(3) + (2 Zeta + I) Omega eta_d'' + (2 Zeta + I) Omega^2 eta_d' + Omega^3 eta_d
             = Omega^3 r
 
-    with the velocity (horizontal as a norm) and acceleration saturated (Fossen 12.1.2), and
+    with the velocity and acceleration saturated (horizontal ones as a norm) (Fossen 12.1.2), and
     the heading input taken the short way round.
     """
 
@@ -59,7 +59,10 @@ class ReferenceModel3:
         if speed_ne > self.max_speed[0]:
             self.v[:2] *= self.max_speed[0] / speed_ne
         self.v[2:] = np.clip(self.v[2:], -self.max_speed[2:], self.max_speed[2:])
-        self.a = np.clip(self.a, -self.max_acceleration, self.max_acceleration)
+        accel_ne = math.hypot(self.a[0], self.a[1])
+        if accel_ne > self.max_acceleration[0]:
+            self.a[:2] *= self.max_acceleration[0] / accel_ne
+        self.a[2:] = np.clip(self.a[2:], -self.max_acceleration[2:], self.max_acceleration[2:])
 
     def step(self, setpoint: np.ndarray, dt: float) -> Desired:
         r = np.asarray(setpoint, dtype=float).copy()
