@@ -1,0 +1,317 @@
+"""The plant the closed loop steps: a vessel parameter set, its uncertainty, RK4 on eq. 3.17-3.18.
+
+State x = [eta, nu] (12,), eta in NED, nu in BODY. `Plant.step` advances one fixed step h
+with thrust, current (NED, held over the step), waves and the ship's position for the
+umbilical held constant; after it, `breakdown` and `nu_dot` describe the forces and the
+acceleration at the state the step started from (time t).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from hilbench.control.contract import NominalModel
+from hilbench.environment.umbilical import CurrentProfile, umbilical_mooring, umbilical_morison
+from hilbench.frames import RHO_SEAWATER, G, Mat6, Vec3, Vec6
+from hilbench.vessel import kernel
+from hilbench.vessel.dynamics import PlantModel, UmbilicalForce, WaveComponents
+from hilbench.vessel.params import MooringUmbilical, MorisonUmbilical, VesselParams
+from hilbench.vessel.uncertainty import UncertaintyFactors
+
+Vec = npt.NDArray[np.float64]
+
+BREAKDOWN_TERMS: tuple[str, ...] = kernel.BREAKDOWN_TERMS
+"""Force terms on the vehicle, BODY, each 6 components [X, Y, Z, K, M, N] (N, N m), signed as
+forces acting on the vehicle (right-hand side of eq. 3.18):
+
+- thrust: tau from the thrusters
+- damping_linear: -D_L nu_r (or -A.5 in surge/sway when selected)
+- damping_nonlinear: -D_NL(nu_r) nu_r
+- coriolis_rigid_body: -C_RB(nu) nu
+- coriolis_added_mass: -C_A(nu_r) nu_r
+- restoring: -g(eta)
+- umbilical: tau_umbilical
+- waves: tau_wave, Froude-Krylov plus added-mass inertia of the wave particle acceleration
+- current_inertia: M_A nu_c_dot, from the current turning in BODY as the vehicle turns
+- environment_total: the sum of all terms but thrust (the thesis's figure 5.28, with signs)
+
+So (M_RB + M_A) nu_dot = thrust + environment_total.
+"""
+
+DEFAULT_STEP = 0.05  # s; chosen by the convergence test in tests/vessel (see docs/models.md)
+
+MAX_PITCH = math.radians(85.0)  # Tzyx is singular at 90 deg
+MAX_SPEED = 20.0  # m/s, no ROV moves at this speed
+MAX_RATE = 20.0  # rad/s
+STATE_NAMES = ("north", "east", "down", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r")
+
+
+class PlantDiverged(RuntimeError):  # noqa: N818 (the name the sim loop expects)
+    """The state left physical bounds or became non-finite."""
+
+    def __init__(self, state: str, value: float, t: float, reason: str) -> None:
+        self.state, self.value, self.t = state, value, t
+        super().__init__(f"plant diverged at t = {t:.3f} s: {state} = {value:.6g} ({reason})")
+
+
+class ForceBreakdown:
+    """Read-only, dict-like view of the force terms (rows of a preallocated array)."""
+
+    def __init__(self, array: Vec) -> None:
+        self._array = array
+
+    @property
+    def array(self) -> Vec:
+        """Shape (len(BREAKDOWN_TERMS), 6), row order BREAKDOWN_TERMS. Overwritten each step."""
+        return self._array
+
+    def __getitem__(self, term: str) -> Vec:
+        return self._array[BREAKDOWN_TERMS.index(term)]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(BREAKDOWN_TERMS)
+
+    def __len__(self) -> int:
+        return len(BREAKDOWN_TERMS)
+
+    def keys(self) -> tuple[str, ...]:
+        return BREAKDOWN_TERMS
+
+    def items(self) -> Iterator[tuple[str, Vec]]:
+        return zip(BREAKDOWN_TERMS, self._array, strict=True)
+
+    def as_dict(self) -> dict[str, list[float]]:
+        return {name: row.tolist() for name, row in self.items()}
+
+
+def apply_uncertainty(vessel: VesselParams, f: UncertaintyFactors) -> dict[str, Any]:
+    """The plant's parameters: the vessel's, each multiplied by its factor."""
+    return {
+        "M_RB": f.mass * vessel.M_RB_matrix(),
+        "M_A": f.M_A * vessel.M_A_matrix(),
+        "D_L": f.D_L * vessel.D_L_matrix(),
+        "D_NL": f.D_NL * vessel.D_NL_coefficients(),
+        "W": f.mass * vessel.W,
+        "B": f.buoyancy * vessel.B,
+    }
+
+
+def nominal_model(vessel: VesselParams) -> NominalModel:
+    """The vessel as a control system may know it (no uncertainty)."""
+    return NominalModel(
+        name=vessel.name,
+        M_RB=vessel.M_RB_matrix(),
+        M_A=vessel.M_A_matrix(),
+        D_L=vessel.D_L_matrix(),
+        D_NL=vessel.D_NL_coefficients(),
+        W=vessel.W,
+        B=vessel.B,
+        r_g=vessel.r_g,
+        r_b=vessel.r_b,
+    )
+
+
+class Plant:
+    """The simulated vehicle. Holds parameters only; the state is passed in and returned."""
+
+    def __init__(self, vessel: VesselParams, factors: UncertaintyFactors | None = None) -> None:
+        self.vessel = vessel
+        self.factors = factors if factors is not None else UncertaintyFactors()
+        p = apply_uncertainty(vessel, self.factors)
+        self.M_RB: Mat6 = p["M_RB"]
+        self.M_A: Mat6 = p["M_A"]
+        self.M: Mat6 = self.M_RB + self.M_A
+        self.D_L: Mat6 = p["D_L"]
+        self.D_NL: Vec6 = p["D_NL"]
+        self.W: float = p["W"]
+        self.B: float = p["B"]
+        self.r_g: Vec3 = vessel.r_g
+        self.r_b: Vec3 = vessel.r_b
+        self.default_step: float = DEFAULT_STEP
+        self.surface_margin: float = vessel.dimensions.height  # m above the surface allowed
+        self.model = self._oracle_model()
+        self._params = kernel.pack_params(
+            self.M_RB,
+            self.M_A,
+            self.D_L,
+            self.D_NL,
+            self.W,
+            self.B,
+            self.r_g,
+            self.r_b,
+            self.B / (RHO_SEAWATER * G),
+            vessel.damping,
+            vessel.umbilical,
+        )
+        self._Minv = np.linalg.inv(self.M)
+        self._breakdown = np.zeros((len(BREAKDOWN_TERMS), 6))
+        self._nu_dot = np.zeros(6)
+        self._out = np.zeros(12)
+        self._no_waves = np.zeros(0)
+        self._no_profile_z = np.zeros(0)
+        self._no_profile_v = np.zeros((0, 3))
+
+    @property
+    def breakdown(self) -> ForceBreakdown:
+        """Force terms at the start of the last step (zeros before the first step)."""
+        return ForceBreakdown(self._breakdown)
+
+    @property
+    def nu_dot(self) -> Vec6:
+        """BODY acceleration at the start of the last step (zeros before the first step)."""
+        return self._nu_dot
+
+    @staticmethod
+    def initial_state(eta0: Any, nu0: Any = None) -> Vec:
+        """x = [eta, nu], shape (12,)."""
+        eta = np.asarray(eta0, dtype=float).reshape(6)
+        nu = np.zeros(6) if nu0 is None else np.asarray(nu0, dtype=float).reshape(6)
+        return np.concatenate([eta, nu])
+
+    def step(
+        self,
+        x: Vec,
+        t: float,
+        h: float,
+        tau: Vec6,
+        current_ned: Vec3,
+        waves: WaveComponents | None = None,
+        ship_ne: tuple[float, float] = (0.0, 0.0),
+        current_profile: CurrentProfile | None = None,
+    ) -> Vec:
+        """Advance x from t to t + h by RK4 (compiled kernel); returns the new state.
+
+        current_profile (optional): depths (n,) and NED currents (n, 3) for the umbilical's
+        drag integral; without it the current at the vehicle is taken over the whole cable.
+        Raises PlantDiverged when the new state is non-finite or out of bounds.
+        """
+        self._check_inputs(x, t, tau, current_ned)
+        if waves is None:
+            amp = om = k = beta = phase = self._no_waves
+        else:
+            amp = np.ascontiguousarray(waves.amplitude, dtype=np.float64)
+            om = np.ascontiguousarray(waves.omega, dtype=np.float64)
+            k = np.ascontiguousarray(waves.k, dtype=np.float64)
+            beta = np.ascontiguousarray(waves.direction, dtype=np.float64)
+            phase = np.ascontiguousarray(waves.phase, dtype=np.float64)
+        if current_profile is None:
+            pz, pv = self._no_profile_z, self._no_profile_v
+        else:
+            pz = np.ascontiguousarray(current_profile[0], dtype=np.float64)
+            pv = np.ascontiguousarray(current_profile[1], dtype=np.float64)
+        out = np.empty(12)
+        kernel.rk4_step(
+            np.asarray(x, dtype=np.float64),
+            float(t),
+            float(h),
+            np.asarray(tau, dtype=np.float64),
+            np.asarray(current_ned, dtype=np.float64),
+            amp,
+            om,
+            k,
+            beta,
+            phase,
+            float(ship_ne[0]),
+            float(ship_ne[1]),
+            pz,
+            pv,
+            self._params,
+            self._Minv,
+            out,
+            self._breakdown,
+            self._nu_dot,
+        )
+        self._check(out, t + h)
+        return out
+
+    @staticmethod
+    def _check_inputs(x: Vec, t: float, tau: Vec6, current_ned: Vec3) -> None:
+        for label, values, names in (
+            ("state", x, STATE_NAMES),
+            ("tau", tau, ("X", "Y", "Z", "K", "M", "N")),
+            ("current_ned", current_ned, ("north", "east", "down")),
+        ):
+            finite = np.isfinite(values)
+            if not np.all(finite):
+                i = int(np.flatnonzero(~finite)[0])
+                name = names[i] if label == "state" else f"{label}.{names[i]}"
+                raise PlantDiverged(name, float(values[i]), t, "not finite at the step start")
+
+    def _check(self, x: Vec, t: float) -> None:
+        if not np.all(np.isfinite(x)):
+            i = int(np.flatnonzero(~np.isfinite(x))[0])
+            raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, "not finite")
+        if abs(x[4]) > MAX_PITCH:
+            raise PlantDiverged("pitch", float(x[4]), t, "|pitch| > 85 deg, J(eta) singular at 90")
+        if x[2] < -self.surface_margin:
+            raise PlantDiverged(
+                "down", float(x[2]), t, f"more than {self.surface_margin} m above the surface"
+            )
+        for i in (6, 7, 8):
+            if abs(x[i]) > MAX_SPEED:
+                raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, f"|speed| > {MAX_SPEED} m/s")
+        for i in (9, 10, 11):
+            if abs(x[i]) > MAX_RATE:
+                raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, f"|rate| > {MAX_RATE} rad/s")
+
+    def _oracle_model(self) -> PlantModel:
+        """The same plant for the readable oracle (dynamics.py), used by tests."""
+        u = self.vessel.umbilical
+        umbilical: UmbilicalForce | None = None
+        if isinstance(u, MorisonUmbilical):
+            mor = u
+
+            def umbilical(
+                eta: Vec6, nu: Vec6, c: Vec3, ship: tuple[float, float], prof: Any
+            ) -> Vec6:
+                return umbilical_morison(
+                    eta,
+                    nu,
+                    c,
+                    mor.diameter,
+                    mor.drag_coefficient,
+                    mor.share_to_vehicle,
+                    np.array(mor.attachment),
+                    mor.cable_weight_per_metre,
+                    mor.cable_weight_factor,
+                    prof,
+                )
+
+        elif isinstance(u, MooringUmbilical):
+            K = np.array(u.K_cd, dtype=float)
+
+            def umbilical(
+                eta: Vec6, nu: Vec6, c: Vec3, ship: tuple[float, float], prof: Any
+            ) -> Vec6:
+                return umbilical_mooring(eta, K, ship)
+
+        d = self.vessel.damping
+        kirk = d.kirkeby
+        return PlantModel(
+            M_RB=self.M_RB,
+            M_A=self.M_A,
+            D_L=self.D_L,
+            D_NL=self.D_NL,
+            W=self.W,
+            B=self.B,
+            r_g=self.r_g,
+            r_b=self.r_b,
+            displaced_volume=self.B / (RHO_SEAWATER * G),
+            kirkeby=(
+                (
+                    kirk.gain_surge,
+                    kirk.decay_surge_forward,
+                    kirk.decay_surge_reverse,
+                    kirk.gain_sway,
+                    kirk.decay_sway,
+                )
+                if d.linear_model == "kirkeby_exponential"
+                else None
+            ),
+            umbilical=umbilical,
+        )
