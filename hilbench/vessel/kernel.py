@@ -66,6 +66,10 @@ N_PARAMS = 171
 
 UMB_NONE, UMB_MORISON, UMB_MOORING = 0.0, 1.0, 2.0
 
+# status codes of rk4_step
+OK = -1
+BAD_STATE, BAD_TAU, BAD_CURRENT = 100, 200, 300
+
 
 def pack_params(
     M_RB: Mat6,
@@ -387,8 +391,27 @@ def rk4_step(
     out: Vec,
     breakdown: Vec,
     nu_dot: Vec,
-) -> None:
-    """One RK4 step of eq. 3.17-3.18 into out; forces and nu_dot at the step start."""
+    max_pitch: float,
+    min_down: float,
+    max_speed: float,
+    max_rate: float,
+) -> int:
+    """One RK4 step of eq. 3.17-3.18 into out; forces and nu_dot at the step start.
+
+    Returns OK, or where the step failed: BAD_STATE + i, BAD_TAU + i, BAD_CURRENT + i for a
+    non-finite input entry i; i (0-11) for the first entry of the new state that is not
+    finite or out of bounds (|pitch| <= max_pitch, down >= min_down, |u, v, w| <=
+    max_speed, |p, q, r| <= max_rate).
+    """
+    for i in range(12):
+        if not math.isfinite(x[i]):
+            return BAD_STATE + i
+    for i in range(6):
+        if not math.isfinite(tau[i]):
+            return BAD_TAU + i
+    for i in range(3):
+        if not math.isfinite(vc[i]):
+            return BAD_CURRENT + i
     k1 = np.empty(12)
     k2 = np.empty(12)
     k3 = np.empty(12)
@@ -449,3 +472,17 @@ def rk4_step(
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     for i in range(6):
         nu_dot[i] = k1[6 + i]
+    for i in range(12):
+        if not math.isfinite(out[i]):
+            return i
+    if abs(out[4]) > max_pitch:
+        return 4
+    if out[2] < min_down:
+        return 2
+    for i in range(6, 9):
+        if abs(out[i]) > max_speed:
+            return i
+    for i in range(9, 12):
+        if abs(out[i]) > max_rate:
+            return i
+    return OK

@@ -190,7 +190,6 @@ class Plant:
         drag integral; without it the current at the vehicle is taken over the whole cable.
         Raises PlantDiverged when the new state is non-finite or out of bounds.
         """
-        self._check_inputs(x, t, tau, current_ned)
         if waves is None:
             amp = om = k = beta = phase = self._no_waves
         else:
@@ -205,7 +204,7 @@ class Plant:
             pz = np.ascontiguousarray(current_profile[0], dtype=np.float64)
             pv = np.ascontiguousarray(current_profile[1], dtype=np.float64)
         out = np.empty(12)
-        kernel.rk4_step(
+        status = kernel.rk4_step(
             np.asarray(x, dtype=np.float64),
             float(t),
             float(h),
@@ -225,39 +224,42 @@ class Plant:
             out,
             self._breakdown,
             self._nu_dot,
+            MAX_PITCH,
+            -self.surface_margin,
+            MAX_SPEED,
+            MAX_RATE,
         )
-        self._check(out, t + h)
+        if status != kernel.OK:
+            raise self._diverged(status, x, tau, current_ned, out, t, h)
         return out
 
-    @staticmethod
-    def _check_inputs(x: Vec, t: float, tau: Vec6, current_ned: Vec3) -> None:
-        for label, values, names in (
-            ("state", x, STATE_NAMES),
-            ("tau", tau, ("X", "Y", "Z", "K", "M", "N")),
-            ("current_ned", current_ned, ("north", "east", "down")),
-        ):
-            finite = np.isfinite(values)
-            if not np.all(finite):
-                i = int(np.flatnonzero(~finite)[0])
-                name = names[i] if label == "state" else f"{label}.{names[i]}"
-                raise PlantDiverged(name, float(values[i]), t, "not finite at the step start")
-
-    def _check(self, x: Vec, t: float) -> None:
-        if not np.all(np.isfinite(x)):
-            i = int(np.flatnonzero(~np.isfinite(x))[0])
-            raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, "not finite")
-        if abs(x[4]) > MAX_PITCH:
-            raise PlantDiverged("pitch", float(x[4]), t, "|pitch| > 85 deg, J(eta) singular at 90")
-        if x[2] < -self.surface_margin:
-            raise PlantDiverged(
-                "down", float(x[2]), t, f"more than {self.surface_margin} m above the surface"
-            )
-        for i in (6, 7, 8):
-            if abs(x[i]) > MAX_SPEED:
-                raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, f"|speed| > {MAX_SPEED} m/s")
-        for i in (9, 10, 11):
-            if abs(x[i]) > MAX_RATE:
-                raise PlantDiverged(STATE_NAMES[i], float(x[i]), t, f"|rate| > {MAX_RATE} rad/s")
+    def _diverged(
+        self, status: int, x: Vec, tau: Vec6, current: Vec3, out: Vec, t: float, h: float
+    ) -> PlantDiverged:
+        """The exception for a kernel status: which state (or input), its value, why."""
+        if status >= kernel.BAD_CURRENT:
+            i = status - kernel.BAD_CURRENT
+            name = f"current_ned.{('north', 'east', 'down')[i]}"
+            return PlantDiverged(name, float(current[i]), t, "not finite at the step start")
+        if status >= kernel.BAD_TAU:
+            i = status - kernel.BAD_TAU
+            name = f"tau.{('X', 'Y', 'Z', 'K', 'M', 'N')[i]}"
+            return PlantDiverged(name, float(tau[i]), t, "not finite at the step start")
+        if status >= kernel.BAD_STATE:
+            i = status - kernel.BAD_STATE
+            return PlantDiverged(STATE_NAMES[i], float(x[i]), t, "not finite at the step start")
+        value, t_end = float(out[status]), t + h
+        if not math.isfinite(value):
+            reason = "not finite"
+        elif status == 4:
+            reason = "|pitch| > 85 deg, J(eta) singular at 90"
+        elif status == 2:
+            reason = f"more than {self.surface_margin} m above the surface"
+        elif status < 9:
+            reason = f"|speed| > {MAX_SPEED} m/s"
+        else:
+            reason = f"|rate| > {MAX_RATE} rad/s"
+        return PlantDiverged(STATE_NAMES[status], value, t_end, reason)
 
     def _oracle_model(self) -> PlantModel:
         """The same plant for the readable oracle (dynamics.py), used by tests."""
