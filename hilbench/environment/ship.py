@@ -7,10 +7,12 @@ the leg it is on. The umbilical's surface end and the HiPAP's reference are this
 
 from __future__ import annotations
 
+import bisect
+import itertools
 import math
+from dataclasses import dataclass
 from typing import Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
 
 from hilbench.sensors.truth import ShipState
@@ -43,38 +45,51 @@ class ShipConfig(_Strict):
         return self
 
 
+@dataclass(frozen=True)
+class _Leg:
+    s0: float  # m along the path where the leg starts
+    length: float  # m
+    course: float  # rad, from north, clockwise
+    north0: float  # m, start point
+    east0: float
+
+
 class ShipModel:
-    """Ship state as a function of simulated time (pure: no internal state to step)."""
+    """Ship state as a function of simulated time (pure: no internal state to step).
+
+    Called every plant step, so it works on plain floats (no small numpy arrays).
+    """
 
     def __init__(self, config: ShipConfig) -> None:
         self.config = config
         points = [(config.north, config.east)]
         if config.path is not None:
-            points += list(config.path.waypoints)
-        self._points = np.array(points, dtype=float)
-        legs = np.diff(self._points, axis=0)
-        self._leg_length = np.hypot(legs[:, 0], legs[:, 1])
-        self._leg_start = np.concatenate([[0.0], np.cumsum(self._leg_length)])  # m along path
+            points += [(float(n), float(e)) for n, e in config.path.waypoints]
+        self._legs: list[_Leg] = []
+        s = 0.0
+        for (n0, e0), (n1, e1) in itertools.pairwise(points):
+            length = math.hypot(n1 - n0, e1 - e0)
+            if length > 0.0:  # a repeated waypoint makes no leg
+                course = math.atan2(e1 - e0, n1 - n0) % (2.0 * math.pi)
+                self._legs.append(_Leg(s, length, course, n0, e0))
+                s += length
+        self._leg_starts = [leg.s0 for leg in self._legs]
+        self._length = s
         self._speed = config.path.speed if config.path is not None else 0.0
         self._heading = math.radians(config.heading) % (2.0 * math.pi)
+        final_course = self._legs[-1].course if self._legs else self._heading
+        self._at_end = self._state(points[-1][0], points[-1][1], final_course, 0.0)
 
     def state(self, t: float) -> ShipState:
         """Position, heading and NED velocity at time t (s, from the start of the run)."""
-        s = self._speed * max(t, 0.0)  # distance travelled if the path were endless
-        moving_legs = np.flatnonzero(self._leg_length > 0.0)
-        if moving_legs.size == 0 or s >= self._leg_start[-1]:
-            north, east = self._points[-1]
-            course = self._course(moving_legs[-1]) if moving_legs.size else self._heading
-            return self._state(north, east, course, 0.0)
-        # side="right" skips zero-length legs (repeated waypoints): they share the next start
-        leg = int(np.searchsorted(self._leg_start, s, side="right") - 1)
-        fraction = (s - self._leg_start[leg]) / self._leg_length[leg]
-        north, east = self._points[leg] + fraction * (self._points[leg + 1] - self._points[leg])
-        return self._state(north, east, self._course(leg), self._speed)
-
-    def _course(self, leg: int) -> float:
-        dn, de = self._points[leg + 1] - self._points[leg]
-        return math.atan2(de, dn) % (2.0 * math.pi)
+        s = self._speed * max(t, 0.0)  # distance along the path
+        if s >= self._length:
+            return self._at_end  # holding the last waypoint (ShipState is immutable)
+        leg = self._legs[bisect.bisect_right(self._leg_starts, s) - 1]
+        along = s - leg.s0
+        north = leg.north0 + along * math.cos(leg.course)
+        east = leg.east0 + along * math.sin(leg.course)
+        return self._state(north, east, leg.course, self._speed)
 
     def _state(self, north: float, east: float, course: float, speed: float) -> ShipState:
         heading = course if self.config.heading_mode == "along_path" else self._heading

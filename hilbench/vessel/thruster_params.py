@@ -64,3 +64,12 @@ class PropulsionParams(_Strict):
     thrusters: list[ThrusterParams] = Field(min_length=1)
     power: PowerParams
     notes: str = ""
+
+    @field_validator("thrusters")
+    @classmethod
+    def _unique_ids(cls, v: list[ThrusterParams]) -> list[ThrusterParams]:
+        ids = [t.id for t in v]
+        repeated = sorted({i for i in ids if ids.count(i) > 1})
+        if repeated:
+            raise ValueError(f"thruster ids must be unique; repeated: {', '.join(repeated)}")
+        return v

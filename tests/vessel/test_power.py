@@ -54,3 +54,30 @@ def test_injected_trip_and_restore() -> None:
     assert s.events == [(1.5, "trip: injected")]
     s.restore(4.0)
     assert s.powered
+
+
+def test_minerva_at_full_power_trips_its_supply_and_the_thrust_dies_away() -> None:
+    # 5 x 2 hp shaft / 0.7 + 1.5 kW hotel = 12.15 kW > the 11 kW limit, for 2 s
+    import numpy as np
+
+    from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
+
+    p = load_propulsion("minerva")
+    bank = ThrusterBank(p.thrusters, np.random.default_rng(0))
+    s = PowerSupply(p.power)
+    h, powered = 0.01, True
+    t_over: float | None = None
+    t_trip: float | None = None
+    for k in range(1, 1001):
+        bank.step(h, np.ones(5), np.zeros(6), powered)
+        total = float(bank.electrical_power.sum()) + p.power.hotel_load
+        if total > p.power.limit and t_over is None:
+            t_over = (k - 1) * h  # the step that ends at k h is the first one over
+        powered = s.step(h, float(bank.electrical_power.sum()))
+        if not powered and t_trip is None:
+            t_trip = k * h
+    assert t_over is not None and t_trip is not None
+    assert t_trip == pytest.approx(t_over + p.power.trip_after)
+    assert s.events[0][1].startswith("trip: 12")
+    assert np.all(np.abs(bank.thrust) < 1e-3 * bank.max_thrust_forward)  # 30 tau later
+    assert np.all(bank.electrical_power == 0.0)

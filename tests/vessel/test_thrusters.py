@@ -182,3 +182,12 @@ def test_unknown_fixture_and_bad_field_are_positioned(tmp_path: Path) -> None:
     line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if "-0.19" in s)
     with pytest.raises(InputError, match=rf"bad.yaml:{line}:\d+: thrusters\[0\]\.diameter"):
         load_propulsion(bad)
+
+
+def test_repeated_thruster_ids_are_refused_with_the_position(tmp_path: Path) -> None:
+    text = Path("fixtures/propulsion/minerva.yaml").read_text()
+    bad = tmp_path / "twice.yaml"
+    bad.write_text(text.replace('id: "2"', 'id: "1"', 1))
+    line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if s == "thrusters:")
+    with pytest.raises(InputError, match=rf"twice.yaml:{line + 1}:\d+: thrusters: .*repeated: 1"):
+        load_propulsion(bad)
