@@ -15,6 +15,11 @@ One step of the model, per thruster, in this order (docs/thrusters.md):
 
 Without supply power the drive is off: the reference drops to 0, the shaft coasts down with
 its time constant and draws nothing.
+
+`ThrusterBank.step` runs every plant step, so it calls one compiled kernel (`_step_kernel`,
+numba) that loops over the thrusters in scalars. The readable numpy form of each stage
+(`commanded_speed`, `axial_inflow`, `thrust_from_speed`, `shaft_power_from_speed`) stays
+beside it as the oracle; tests/vessel/test_thrusters.py checks the kernel against it.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numba
 import numpy as np
 import numpy.typing as npt
 
@@ -100,23 +106,51 @@ class ThrusterBank:
         self.inflow_slope, self.efficiency = col("inflow_slope"), col("efficiency")
         self.max_thrust_forward = rho * self.D**4 * self.K_T_forward * self.n_max**2
         self.max_thrust_reverse = rho * self.D**4 * self.K_T_reverse * self.n_max**2
+        self._rho_D3 = rho * self.D**3
 
         n = len(thrusters)
         self.t = 0.0  # s, the bank's own clock, advanced by step()
-        self.reference = np.zeros(n)  # rev/s, rate-limited speed reference n_ref
-        self._shaft = np.zeros(n)  # rev/s, the first-order shaft state
-        self.speed = np.zeros(n)  # rev/s, actual shaft speed (with oscillation/noise)
-        self.thrust = np.zeros(n)  # N
-        self._V_a = np.zeros(n)  # m/s, axial inflow in the last step
-        self._rho_D3 = rho * self.D**3
+        # kernel inputs: parameter rows (_P_* below), failure effects, state, cached decay
+        rows = [self.n_max, self.dead_band, self.rate_limit, self.K_T_forward, self.K_T_reverse]
+        rows += [self.K_Q_forward, self.K_Q_reverse, self.inflow_slope, self.D, self.efficiency]
+        self._P = np.array(rows)
+        self._E = np.zeros((_E_ROWS, n))  # failure effects, see _refresh_effects
+        self._S = np.zeros((2, n))  # state: rate-limited reference n_ref, shaft speed
         self._time_constant = self.time_constant.copy()  # with any 'slow' factor applied
         self._decay_h, self._decay = math.nan, np.ones(n)  # exp(-h / T), cached per h
-        self.shaft_power = np.zeros(n)  # W
-        self.electrical_power = np.zeros(n)  # W
+        self._out = np.zeros((5, n))  # speed, thrust, shaft power, electrical power, V_a
         self._failures: dict[str, tuple[str, float]] = {}  # id -> (mode, t injected)
         self._effects: list[Effect] = [NOMINAL] * n
+        self._disturbed = False  # an oscillating or noisy failure is active
         self._noise = np.zeros(n)  # rev/s, state of each noisy thruster's noise process
         self.failure_events: list[tuple[float, str, str]] = []  # (t, id, "begin <mode>"|...)
+        self._refresh_effects()
+
+    # -- the state after the last step (fresh arrays every step: safe to keep) ---------------
+    @property
+    def reference(self) -> Array:
+        """rev/s, the rate-limited speed reference n_ref."""
+        return self._S[0].copy()
+
+    @property
+    def speed(self) -> Array:
+        """rev/s, the shaft speed n (including an oscillating or noisy failure)."""
+        return self._out[0]
+
+    @property
+    def thrust(self) -> Array:
+        """N, along each thruster's direction."""
+        return self._out[1]
+
+    @property
+    def shaft_power(self) -> Array:
+        """W, P = 2 pi n Q."""
+        return self._out[2]
+
+    @property
+    def electrical_power(self) -> Array:
+        """W, drawn from the supply: P / eta, 0 with the drive off."""
+        return self._out[3]
 
     # -- what a control system may know -------------------------------------------------
     def info(self) -> tuple[ThrusterInfo, ...]:
@@ -167,13 +201,10 @@ class ThrusterBank:
     @property
     def advance_ratio(self) -> Array:
         """J = sign(n) V_a / (|n| D) of the last step (0 where the shaft stands still)."""
-        absn = np.abs(self.speed)
+        n, V_a = self._out[0], self._out[4]
+        absn = np.abs(n)
         spinning = absn > 1e-9
-        return np.where(
-            spinning,
-            np.sign(self.speed) * self._V_a / (np.where(spinning, absn, 1.0) * self.D),
-            0.0,
-        )
+        return np.where(spinning, np.sign(n) * V_a / (np.where(spinning, absn, 1.0) * self.D), 0.0)
 
     def step(self, h: float, commands: Array, nu_r: Array, powered: bool) -> Array:
         """Advance every thruster over h; returns thrust [N] in `ids` order.
@@ -183,79 +214,41 @@ class ThrusterBank:
         commands = np.asarray(commands, dtype=float)
         if commands.shape != self.n_max.shape:
             raise ValueError(f"expected {len(self.ids)} thruster commands, got {commands.shape}")
-        if not math.isfinite(float(commands.sum())):
-            self._refuse_non_finite(commands)
         if h <= 0.0:
             raise ValueError(f"step h must be positive, got {h}")
-        n_c = self.commanded_speed(commands)
-        if self._failures:
-            n_c = self._failed_commands(n_c)
-        if powered:
-            step_max = self.rate_limit * h  # stage 3
-            dn = np.minimum(np.maximum(n_c - self.reference, -step_max), step_max)
-            self.reference = self.reference + dn
-        else:
-            self.reference = np.zeros_like(self.reference)  # drive off: no reference
         if h != self._decay_h:
             self._decay_h, self._decay = h, np.exp(-h / self._time_constant)
-        self._shaft = self.reference + (self._shaft - self.reference) * self._decay  # stage 4
         self.t += h
-        n: Array = self._shaft
-        thrust_factor: Array | float = 1.0
-        drive_off: Array | bool = not powered
-        if self._failures:
-            n, thrust_factor, drive_off = self._failed_shaft(h, powered)
-        self.speed = np.minimum(np.maximum(n, -self.n_max), self.n_max)
-        self._V_a = self.axial_inflow(np.asarray(nu_r, dtype=float))
-        self.thrust = self.thrust_from_speed(self.speed, self._V_a) * thrust_factor
-        self.shaft_power = np.where(drive_off, 0.0, self.shaft_power_from_speed(self.speed))
-        self.electrical_power = self.shaft_power / self.efficiency
-        return self.thrust.copy()
+        if self._disturbed:
+            self._E[_E_DISTURBANCE] = [
+                self._disturbance(i, e, h) for i, e in enumerate(self._effects)
+            ]
+        self._out = np.empty((5, len(self.ids)))
+        non_finite = _step_kernel(
+            h, commands, np.asarray(nu_r, dtype=float), bool(powered), self._P, self._E,
+            self.T, self._decay, self._S, self._out, self.rho,
+        )  # fmt: skip
+        if non_finite:
+            self._refuse_non_finite(commands)
+        return self._out[1]
 
     def _refuse_non_finite(self, commands: Array) -> None:
         bad = [self.ids[i] for i in np.flatnonzero(~np.isfinite(commands))]
         if bad:
             raise ValueError(f"non-finite command for thruster(s) {', '.join(bad)}")
 
-    def _failed_commands(self, n_c: Array) -> Array:
-        """Failures acting before the rate limit: held reference, reversal, drive off."""
-        n_c = n_c.copy()
-        for i, e in enumerate(self._effects):
-            if not math.isnan(e.hold_reference):
-                n_c[i] = e.hold_reference
-            n_c[i] *= e.command_sign
-            if e.drive_off:
-                n_c[i] = 0.0
-        return n_c
-
-    def _failed_shaft(self, h: float, powered: bool) -> tuple[Array, Array, Array]:
-        """Failures acting on the shaft and the thrust: stuck, disturbances, reduced, loss."""
-        n = self._shaft.copy()
-        thrust_factor = np.ones_like(n)
-        drive_off = np.full(n.shape, not powered)
-        for i, e in enumerate(self._effects):
-            if e is NOMINAL:
-                continue
-            if not math.isnan(e.stuck_speed) and powered:
-                self._shaft[i] = n[i] = e.stuck_speed
-            n[i] += self._disturbance(i, e, h)
-            thrust_factor[i] = e.thrust_factor
-            drive_off[i] |= e.drive_off
-        return n, thrust_factor, drive_off
-
     def _disturbance(self, i: int, e: Effect, h: float) -> float:
-        """rev/s added to the shaft speed by an oscillating or noisy failure."""
+        """rev/s added to the shaft speed at the end of this step by an oscillating or noisy
+        failure (self.t is already the end of the step)."""
         if e.oscillation_amplitude > 0.0:
             t0 = self._failures[self.ids[i]][1]
-            return e.oscillation_amplitude * math.sin(
-                2.0 * math.pi * e.oscillation_frequency * (self.t - t0)  # t: end of step
-            )
+            phase = 2.0 * math.pi * e.oscillation_frequency * (self.t - t0)
+            return e.oscillation_amplitude * math.sin(phase)
         if e.noise_std > 0.0:
             # exact first-order Gauss-Markov with stationary std noise_std (as eq. 3.20)
             phi = math.exp(-e.noise_mu * h)
-            self._noise[i] = phi * self._noise[i] + e.noise_std * math.sqrt(
-                1.0 - phi * phi
-            ) * float(self._rng.standard_normal())
+            w = float(self._rng.standard_normal())
+            self._noise[i] = phi * self._noise[i] + e.noise_std * math.sqrt(1.0 - phi * phi) * w
             return float(self._noise[i])
         return 0.0
 
@@ -272,11 +265,11 @@ class ThrusterBank:
         if id in self._failures:
             self.failure_events.append((t, id, f"end {self._failures[id][0]}"))
         self._effects[i] = effect_of(
-            mode, parsed, float(self.n_max[i]), float(self._shaft[i]), float(self.reference[i])
+            mode, parsed, float(self.n_max[i]), float(self._S[1, i]), float(self._S[0, i])
         )
         self._noise[i] = 0.0
         self._failures[id] = (mode, t)
-        self._refresh_time_constants()
+        self._refresh_effects()
         self.failure_events.append((t, id, f"begin {mode}"))
 
     def clear(self, id: str, t: float) -> None:
@@ -287,12 +280,20 @@ class ThrusterBank:
         mode, _ = self._failures.pop(id)
         self._effects[i] = NOMINAL
         self._noise[i] = 0.0
-        self._refresh_time_constants()
+        self._refresh_effects()
         self.failure_events.append((t, id, f"end {mode}"))
 
-    def _refresh_time_constants(self) -> None:
-        factors = np.array([e.time_constant_factor for e in self._effects])
-        self._time_constant = self.time_constant * factors
+    def _refresh_effects(self) -> None:
+        """Pack the active failures' effects into the kernel's rows (see _E_* below)."""
+        fx = self._effects
+        self._E[_E_HOLD] = [e.hold_reference for e in fx]
+        self._E[_E_SIGN] = [e.command_sign for e in fx]
+        self._E[_E_DRIVE_OFF] = [1.0 if e.drive_off else 0.0 for e in fx]
+        self._E[_E_STUCK] = [e.stuck_speed for e in fx]
+        self._E[_E_THRUST_FACTOR] = [e.thrust_factor for e in fx]
+        self._E[_E_DISTURBANCE] = 0.0
+        self._disturbed = any(e.oscillation_amplitude > 0 or e.noise_std > 0 for e in fx)
+        self._time_constant = self.time_constant * np.array([e.time_constant_factor for e in fx])
         self._decay_h = math.nan
 
     def active_failures(self) -> dict[str, str]:
@@ -302,3 +303,74 @@ class ThrusterBank:
         if id not in self._index:
             raise ValueError(f"unknown thruster {id!r}; known thrusters are {', '.join(self.ids)}")
         return self._index[id]
+
+
+# rows of the kernel's parameter array P (in __init__) and failure-effect array E
+_P_N_MAX, _P_DEAD_BAND, _P_RATE, _P_KT_FWD, _P_KT_REV = 0, 1, 2, 3, 4
+_P_KQ_FWD, _P_KQ_REV, _P_INFLOW, _P_D, _P_EFF = 5, 6, 7, 8, 9
+_E_HOLD, _E_SIGN, _E_DRIVE_OFF, _E_STUCK, _E_THRUST_FACTOR, _E_DISTURBANCE = range(6)
+_E_ROWS = 6
+
+
+@numba.njit(cache=True)
+def _step_kernel(h, c, nu_r, powered, P, E, T, decay, S, out, rho):  # type: ignore[no-untyped-def]
+    """One step of every thruster, stages 1-6 of the module docstring, in scalars.
+
+    S (state: reference, shaft) is updated in place; out receives speed, thrust, shaft
+    power, electrical power and V_a. Returns True, touching nothing, if a command is not
+    finite.
+    """
+    for i in range(c.shape[0]):
+        if not math.isfinite(c[i]):
+            return True
+    for i in range(c.shape[0]):
+        # 1-2: clip, dead band, sign-sqrt map to a commanded speed
+        ci = min(max(c[i], -1.0), 1.0)
+        if abs(ci) < P[_P_DEAD_BAND, i]:
+            ci = 0.0
+        n_c = math.copysign(math.sqrt(abs(ci)), ci) * P[_P_N_MAX, i]
+        # failures before the rate limit: held reference, reversed wiring, drive off
+        if not math.isnan(E[_E_HOLD, i]):
+            n_c = E[_E_HOLD, i]
+        n_c *= E[_E_SIGN, i]
+        drive_off = E[_E_DRIVE_OFF, i] != 0.0
+        if drive_off:
+            n_c = 0.0
+        # 3: rate limit (no supply: drive off, no reference)
+        if powered:
+            step_max = P[_P_RATE, i] * h
+            S[0, i] += min(max(n_c - S[0, i], -step_max), step_max)
+        else:
+            S[0, i] = 0.0
+        # 4: first-order shaft lag, exact over the step
+        S[1, i] = S[0, i] + (S[1, i] - S[0, i]) * decay[i]
+        if powered and not math.isnan(E[_E_STUCK, i]):
+            S[1, i] = E[_E_STUCK, i]
+        n_max = P[_P_N_MAX, i]
+        n = min(max(S[1, i] + E[_E_DISTURBANCE, i], -n_max), n_max)
+        # 5: thrust with inflow loss, T = rho D^3 n max(K_T0 D |n| - a max(sign(n) V_a, 0), 0)
+        V_a = 0.0
+        for j in range(6):
+            V_a += T[j, i] * nu_r[j]  # V_a = T^T nu_r
+        D = P[_P_D, i]
+        if n >= 0.0:
+            K_T0, K_Q = P[_P_KT_FWD, i], P[_P_KQ_FWD, i]
+        else:
+            K_T0, K_Q = P[_P_KT_REV, i], P[_P_KQ_REV, i]
+        unloading = 0.0
+        if n > 0.0:
+            unloading = max(V_a, 0.0)
+        elif n < 0.0:
+            unloading = max(-V_a, 0.0)
+        K_T_D_n = max(K_T0 * D * abs(n) - P[_P_INFLOW, i] * unloading, 0.0)
+        thrust = rho * D**3 * n * K_T_D_n * E[_E_THRUST_FACTOR, i]
+        # 6: shaft power 2 pi n Q, Q = rho D^5 K_Q |n| n
+        P_shaft = 0.0
+        if powered and not drive_off:
+            P_shaft = 2.0 * math.pi * n * (rho * D**5 * K_Q * abs(n) * n)
+        out[0, i] = n
+        out[1, i] = thrust
+        out[2, i] = P_shaft
+        out[3, i] = P_shaft / P[_P_EFF, i]
+        out[4, i] = V_a
+    return False

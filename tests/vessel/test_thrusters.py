@@ -191,3 +191,41 @@ def test_repeated_thruster_ids_are_refused_with_the_position(tmp_path: Path) -> 
     line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if s == "thrusters:")
     with pytest.raises(InputError, match=rf"twice.yaml:{line + 1}:\d+: thrusters: .*repeated: 1"):
         load_propulsion(bad)
+
+
+def test_axial_inflow_is_d_dot_velocity_of_the_thruster_point() -> None:
+    b = bank(*load_propulsion("sf30k").thrusters)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        nu_r = rng.normal(size=6)
+        v_point = nu_r[:3] + np.cross(nu_r[3:], b.positions)  # v + omega x r, per thruster
+        expected = np.einsum("ij,ij->i", v_point, b.directions)
+        np.testing.assert_allclose(b.axial_inflow(nu_r), expected, atol=1e-12)
+
+
+def test_compiled_step_matches_the_readable_stages() -> None:
+    # the oracle: stages 1-6 of thrusters.py composed from the readable numpy functions
+    b = bank(*load_propulsion("minerva").thrusters)
+    rng = np.random.default_rng(5)
+    ref = np.zeros(5)
+    shaft = np.zeros(5)
+    for k in range(400):
+        h = (0.01, 0.02, 0.05)[k % 3]
+        c = rng.uniform(-1.2, 1.2, 5) * (rng.uniform(size=5) > 0.1)  # some exact zeros
+        c[rng.uniform(size=5) < 0.1] = 0.01  # inside the dead band
+        nu_r = rng.normal(scale=0.5, size=6)
+        powered = k % 50 < 40
+        if powered:
+            ref = ref + np.clip(b.commanded_speed(c) - ref, -b.rate_limit * h, b.rate_limit * h)
+        else:
+            ref = np.zeros(5)
+        shaft = ref + (shaft - ref) * np.exp(-h / b.time_constant)
+        n = np.clip(shaft, -b.n_max, b.n_max)
+        thrust = b.thrust_from_speed(n, b.axial_inflow(nu_r))
+        power = b.shaft_power_from_speed(n) if powered else np.zeros(5)
+
+        out = b.step(h, c, nu_r, powered)
+        np.testing.assert_allclose(out, thrust, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(b.speed, n, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(b.shaft_power, power, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(b.electrical_power, power / b.efficiency, rtol=1e-12, atol=1e-9)
