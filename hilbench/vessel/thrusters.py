@@ -71,11 +71,6 @@ def thrust_configuration(thrusters: list[ThrusterParams]) -> Array:
     return np.column_stack(columns)
 
 
-def bollard_thrust(D: float, K_T: float, n: float, rho: float = RHO_SEAWATER) -> float:
-    """N, T = rho D^4 K_T |n| n at J = 0."""
-    return rho * D**4 * K_T * abs(n) * n
-
-
 class ThrusterBank:
     """All thrusters of a vessel, stepped together; arrays are in `ids` order."""
 
@@ -216,6 +211,9 @@ class ThrusterBank:
             raise ValueError(f"expected {len(self.ids)} thruster commands, got {commands.shape}")
         if h <= 0.0:
             raise ValueError(f"step h must be positive, got {h}")
+        if not all(math.isfinite(x) for x in commands.tolist()):
+            bad = [self.ids[i] for i in np.flatnonzero(~np.isfinite(commands))]
+            raise ValueError(f"non-finite command for thruster(s) {', '.join(bad)}")
         if h != self._decay_h:
             self._decay_h, self._decay = h, np.exp(-h / self._time_constant)
         self.t += h
@@ -224,18 +222,11 @@ class ThrusterBank:
                 self._disturbance(i, e, h) for i, e in enumerate(self._effects)
             ]
         self._out = np.empty((5, len(self.ids)))
-        non_finite = _step_kernel(
+        _step_kernel(
             h, commands, np.asarray(nu_r, dtype=float), bool(powered), self._P, self._E,
             self.T, self._decay, self._S, self._out, self.rho,
         )  # fmt: skip
-        if non_finite:
-            self._refuse_non_finite(commands)
         return self._out[1]
-
-    def _refuse_non_finite(self, commands: Array) -> None:
-        bad = [self.ids[i] for i in np.flatnonzero(~np.isfinite(commands))]
-        if bad:
-            raise ValueError(f"non-finite command for thruster(s) {', '.join(bad)}")
 
     def _disturbance(self, i: int, e: Effect, h: float) -> float:
         """rev/s added to the shaft speed at the end of this step by an oscillating or noisy
@@ -317,12 +308,8 @@ def _step_kernel(h, c, nu_r, powered, P, E, T, decay, S, out, rho):  # type: ign
     """One step of every thruster, stages 1-6 of the module docstring, in scalars.
 
     S (state: reference, shaft) is updated in place; out receives speed, thrust, shaft
-    power, electrical power and V_a. Returns True, touching nothing, if a command is not
-    finite.
+    power, electrical power and V_a. The caller has checked that c is finite.
     """
-    for i in range(c.shape[0]):
-        if not math.isfinite(c[i]):
-            return True
     for i in range(c.shape[0]):
         # 1-2: clip, dead band, sign-sqrt map to a commanded speed
         ci = min(max(c[i], -1.0), 1.0)
@@ -373,4 +360,3 @@ def _step_kernel(h, c, nu_r, powered, P, E, T, decay, S, out, rho):  # type: ign
         out[2, i] = P_shaft
         out[3, i] = P_shaft / P[_P_EFF, i]
         out[4, i] = V_a
-    return False
