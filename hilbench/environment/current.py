@@ -20,10 +20,17 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, NonNegativeFloat, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    NonNegativeFloat,
+    field_validator,
+    model_validator,
+)
 
 from hilbench.frames import Vec3, wrap_2pi
 
@@ -78,59 +85,93 @@ class DepthProfile(_Strict):
         return self
 
 
+def _number_or_process(schema: dict[str, Any]) -> None:
+    """JSON Schema: the YAML may give a plain number where a process is expected."""
+    ref = schema.pop("$ref", None)
+    if ref is not None:
+        schema["anyOf"] = [{"type": "number"}, {"$ref": ref}]
+
+
+def _constant(value: float) -> GaussMarkov:
+    return GaussMarkov(mean=value, mu=0.0, sigma=0.0)
+
+
 class CurrentConfig(_Strict):
     """Current at the vehicle. YAML speaks m/s and degrees; the model works in radians.
 
     speed: a number (constant, m/s) or a Gauss-Markov process in m/s.
     direction: a number (constant, deg toward, from north clockwise) or a process in deg.
+    A number is read as the constant process {mean: number, mu: 0, sigma: 0}, so an error
+    inside a process points at its own key.
     """
 
-    speed: float | GaussMarkov = Field(0.0, description="m/s, or a Gauss-Markov process")
-    direction: float | GaussMarkov = Field(
-        0.0, description="deg, where the current flows toward, from north clockwise"
+    speed: GaussMarkov = Field(
+        default_factory=lambda: _constant(0.0),
+        description="m/s: a number (constant) or a Gauss-Markov process",
+        json_schema_extra=_number_or_process,
+    )
+    direction: GaussMarkov = Field(
+        default_factory=lambda: _constant(0.0),
+        description="deg, where the current flows toward, from north clockwise: a number "
+        "(constant) or a Gauss-Markov process",
+        json_schema_extra=_number_or_process,
     )
     profile: DepthProfile | None = Field(None, description="optional variation over depth")
 
-    @model_validator(mode="after")
-    def _physical(self) -> CurrentConfig:
-        speed = self.speed
-        lowest = speed if isinstance(speed, float | int) else speed.min
-        if isinstance(speed, float | int) and speed < 0:
+    @field_validator("speed", "direction", mode="before")
+    @classmethod
+    def _number_is_a_constant(cls, v: Any) -> Any:
+        if isinstance(v, int | float) and not isinstance(v, bool):
+            return {"mean": float(v), "mu": 0.0, "sigma": 0.0}
+        if not isinstance(v, dict | GaussMarkov):
+            raise ValueError(
+                "expected a number (a constant) or a Gauss-Markov process "
+                "{mean, mu, sigma, initial, min, max}"
+            )
+        return v
+
+    @field_validator("speed")
+    @classmethod
+    def _speed_not_negative(cls, v: GaussMarkov) -> GaussMarkov:
+        if is_constant(v) and v.mean < 0:
             raise ValueError("speed must be >= 0 (reverse the direction instead)")
-        if isinstance(speed, GaussMarkov) and (lowest is None or lowest < 0):
+        if not is_constant(v) and (v.min is None or v.min < 0):
             raise ValueError("a Gauss-Markov speed needs min >= 0 (a speed is not negative)")
-        if self.profile is not None and self.profile.kind == "speed" and _mean(speed) <= 0:
+        return v
+
+    @model_validator(mode="after")
+    def _profile_scale(self) -> CurrentConfig:
+        if self.profile is not None and self.profile.kind == "speed" and self.speed.mean <= 0:
             raise ValueError("a 'speed' profile needs a mean speed > 0 to scale by")
         return self
 
 
-def _mean(p: float | GaussMarkov) -> float:
-    return float(p) if isinstance(p, float | int) else p.mean
+def is_constant(p: GaussMarkov) -> bool:
+    return p.mu == 0.0 and p.sigma == 0.0 and p.initial in (None, p.mean)
 
 
 class _Process:
-    """One scalar channel: constant, or eq. 3.20 on the deviation from the mean."""
+    """One scalar channel: eq. 3.20 on the deviation from the mean (constant if mu = sigma = 0)."""
 
-    def __init__(self, spec: float | GaussMarkov, scale: float) -> None:
+    def __init__(self, spec: GaussMarkov, scale: float) -> None:
         # scale converts the YAML unit to SI (1 for m/s, pi/180 for degrees)
-        if isinstance(spec, GaussMarkov):
-            self.mean = spec.mean * scale
-            self.value = (spec.mean if spec.initial is None else spec.initial) * scale
-            self.mu = spec.mu
-            self.sigma = spec.sigma * scale
-            self.lo = -math.inf if spec.min is None else spec.min * scale
-            self.hi = math.inf if spec.max is None else spec.max * scale
-        else:
-            self.mean = self.value = float(spec) * scale
-            self.mu, self.sigma = 0.0, 0.0
-            self.lo, self.hi = -math.inf, math.inf
+        self.mean = spec.mean * scale
+        self.value = (spec.mean if spec.initial is None else spec.initial) * scale
+        self.mu = spec.mu
+        self.sigma = spec.sigma * scale
+        self.lo = -math.inf if spec.min is None else spec.min * scale
+        self.hi = math.inf if spec.max is None else spec.max * scale
+        self._h = math.nan  # step of the cached transition
+        self._phi, self._q = 1.0, 0.0
 
     def step(self, h: float, rng: np.random.Generator) -> None:
         if self.sigma == 0.0 and self.mu == 0.0:
             return
-        phi, q = exact_gauss_markov(self.mu, self.sigma, h)
+        if h != self._h:
+            self._h = h
+            self._phi, self._q = exact_gauss_markov(self.mu, self.sigma, h)
         x = self.value - self.mean
-        x = phi * x + q * rng.standard_normal()
+        x = self._phi * x + self._q * rng.standard_normal()
         self.value = min(max(self.mean + x, self.lo), self.hi)  # saturation element
 
     def set(self, value: float, what: str) -> None:
@@ -158,7 +199,7 @@ class CurrentModel:
         profile = config.profile
         self._profile_depths = np.array([d for d, _ in profile.points]) if profile else None
         self._profile_values = np.array([v for _, v in profile.points]) if profile else None
-        self._profile_reference = _mean(config.speed)  # U_mean of the config, fixed
+        self._profile_reference = config.speed.mean  # U_mean of the config, fixed
 
     @property
     def speed(self) -> float:

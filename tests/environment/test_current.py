@@ -117,11 +117,29 @@ def test_same_seed_same_current_bit_for_bit() -> None:
 def test_bad_current_config_is_positioned(tmp_path: Path) -> None:
     f = tmp_path / "c.yaml"
     f.write_text("speed:\n  mean: 0.5\n  mu: -1\n  sigma: 0.1\n  min: 0\n")
-    with pytest.raises(InputError, match=r"c.yaml:3:7: speed.GaussMarkov.mu|c.yaml:3:7: speed"):
+    with pytest.raises(InputError, match=r"c.yaml:3:7: speed.mu: Input should be greater"):
+        load_model(CurrentConfig, f)
+    line = "speed: {mean: 0.3, mu: 0.1, sigma: 0.1, min: 0, maxx: 1}"
+    f.write_text(line + "\n")
+    column = line.index("maxx") + 1
+    with pytest.raises(InputError, match=rf"c.yaml:1:{column}: speed.maxx: unknown key"):
         load_model(CurrentConfig, f)
     f.write_text("speed: -0.2\n")
-    with pytest.raises(InputError, match="speed must be >= 0"):
+    with pytest.raises(InputError, match=r"c.yaml:1:8: speed: .*speed must be >= 0"):
+        load_model(CurrentConfig, f)
+    f.write_text("speed: fast\n")
+    with pytest.raises(InputError, match=r"expected a number .* or a Gauss-Markov process"):
         load_model(CurrentConfig, f)
     f.write_text("speed: {mean: 0.5, mu: 0.1, sigma: 0.1}\n")
     with pytest.raises(InputError, match="min >= 0"):
         load_model(CurrentConfig, f)
+    f.write_text("direction: {mean: 0, mu: 0, sigma: 1, min: -10}\n")
+    with pytest.raises(InputError, match=r"random walk .* needs both min and max"):
+        load_model(CurrentConfig, f)
+
+
+def test_json_schema_documents_number_or_process() -> None:
+    schema = CurrentConfig.model_json_schema()
+    speed = schema["properties"]["speed"]
+    assert speed["anyOf"][0] == {"type": "number"}
+    assert "GaussMarkov" in speed["anyOf"][1]["$ref"]
