@@ -108,4 +108,15 @@ def test_a_300_s_run_is_cheap() -> None:
         object.__setattr__(tr, "t", k * 0.02)
         suite.sample(tr)
         suite.deliver(k * 0.02)
-    assert time.perf_counter() - start < 1.5
+    assert time.perf_counter() - start < 3.0  # ~0.3 s on an idle core
+
+
+def test_every_log_key_is_documented() -> None:
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "sensors.md").read_text()
+    section = doc[doc.index("## Log columns") :]
+    suite = SensorSuite(load_sensor_suite("minerva"), np.random.default_rng(1))
+    for key in suite.log_row():
+        name = key.split(".", 2)[2].removesuffix("_true")
+        assert name in section, f"{key} is not described in docs/sensors.md"
