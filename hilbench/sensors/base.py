@@ -152,6 +152,11 @@ class Sensor(ABC, Generic[C]):
         self, t: float, t_arrival: float, valid: bool, values: list[float], reading: Reading
     ) -> Measurement: ...
 
+    @property
+    def last_output(self) -> Measurement | None:
+        """The last message this sensor produced (delivered or still on its way)."""
+        return self._last_message
+
     # --- faults ------------------------------------------------------------------------
     def field_names(self) -> tuple[str, ...]:
         return tuple(f.name for f in self.FIELDS)

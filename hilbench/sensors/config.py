@@ -63,6 +63,14 @@ class SensorSuiteConfig(BaseModel):
             if s.name in seen:
                 raise ValueError(f"sensor name '{s.name}' used twice")
             seen.add(s.name)
+        gps = [s.name for s in sensors if s.kind == "gps"]
+        for s in sensors:
+            ref = getattr(s, "reference", None)
+            if ref is not None and ref not in gps:
+                known = ", ".join(gps) or "none"
+                raise ValueError(
+                    f"sensor '{s.name}': reference '{ref}' is not a gps sensor; gps sensors: {known}"
+                )
         return sensors
 
 

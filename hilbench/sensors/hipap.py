@@ -8,9 +8,11 @@ arm of R, so the position error grows with slant range:
 
 The fix arrives R / c (one-way acoustic travel of the reply) plus `latency` (APOS and
 Navipac processing) after the instant it describes. The position is given relative to the
-transducer in the ship frame (x forward, y starboard) and north-up via the ship's gyro, and
-in NED through the ship's position (GPS) and heading. Wild points, high-variance stretches
-and short freezes (figures 4.7-4.10) come from the sensor's `behaviour` list.
+transducer in the ship frame (x forward, y starboard), north-up via the ship's heading, and
+in NED through the ship's position and heading. With `reference: gps` those come from the
+GPS sensor's latest fix, as Navipac combines them, so GPS error and GPS faults show in the
+HiPAP's NED output; without it, from the true ship pose plus `heading_noise`. Wild points,
+high-variance stretches and short freezes (figures 4.7-4.10) come from the `behaviour` list.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from pydantic import Field, NonNegativeFloat, PositiveFloat
 
 from hilbench.frames import Rzyx
 from hilbench.sensors.base import Degrees, FieldSpec, Reading, Sensor, SensorConfigBase
-from hilbench.sensors.messages import HipapFix
+from hilbench.sensors.gps import Gps
+from hilbench.sensors.messages import GpsFix, HipapFix
 from hilbench.sensors.truth import VehicleTruth
 
 
@@ -41,13 +44,16 @@ class HipapConfig(SensorConfigBase):
     sound_speed: PositiveFloat = Field(1500.0, description="m/s, mean sound speed c")
     max_range: PositiveFloat = Field(4000.0, description="m, no fix beyond this slant range")
     transponder: str = Field("B01", max_length=8, description="transponder code in $PSIMSSB")
+    reference: str | None = Field(
+        None, description="name of the GPS sensor giving ship position and heading (None: truth)"
+    )
 
 
 @dataclass(frozen=True)
 class _Geometry:
-    transducer_north: float
+    transducer_north: float  # m, where the system believes the transducer is
     transducer_east: float
-    heading: float  # rad, ship gyro as the HiPAP used it
+    heading: float  # rad, ship heading as the HiPAP system used it
     sigma: float  # m, expected 1-sigma 3-D accuracy at this range
 
 
@@ -70,6 +76,23 @@ class Hipap(Sensor[HipapConfig]):
     def __init__(self, config: HipapConfig, rng: np.random.Generator) -> None:
         super().__init__(config, rng)
         self._r = tuple(float(x) for x in config.position)
+        self.reference: Gps | None = None  # linked by the suite from config.reference
+
+    def ship_pose(self, truth: VehicleTruth) -> tuple[float, float, float]:
+        """(north, east, heading) of the ship's reference point as the HiPAP system knows it.
+
+        From the reference GPS's latest fix: antenna minus its lever arm, rotated by the
+        fix's gyro heading. Before the first fix (or without a reference): the true pose,
+        with the HiPAP's own gyro noise.
+        """
+        fix = self.reference.last_output if self.reference is not None else None
+        if isinstance(fix, GpsFix) and self.reference is not None:
+            ax, ay, _ = self.reference.config.position
+            c, s = math.cos(fix.heading), math.sin(fix.heading)
+            return fix.north - (c * ax - s * ay), fix.east - (s * ax + c * ay), fix.heading
+        ship = truth.ship
+        psi = ship.heading + self.config.heading_noise * float(self.rng.standard_normal())
+        return ship.north, ship.east, psi
 
     def measure(self, truth: VehicleTruth) -> Reading:
         c = self.config
@@ -92,20 +115,22 @@ class Hipap(Sensor[HipapConfig]):
         if c.max_range < R:
             return Reading([], [], (tp_n, tp_e, tp_d), available=False)
         n0, n1, n2 = (float(x) for x in self.rng.standard_normal(3))
-        psi = ship.heading + c.heading_noise * float(self.rng.standard_normal())
         sigma_R, sigma_perp = c.noise, R * c.angle_noise
         ex, ey, ez = _ssbl_error(lx, ly, lz, R, sigma_R * n0, sigma_perp * n1, sigma_perp * n2)
-        # measured = ideal + noise in the north-up frame of the ship's (gyro) heading
+        # the ship-frame measurement placed in NED with the ship pose the system knows
+        ship_n, ship_e, psi = self.ship_pose(truth)
         cp, sp = math.cos(psi), math.sin(psi)
-        ideal_n = td_n + cp * lx - sp * ly
-        ideal_e = td_e + sp * lx + cp * ly
+        known_n = ship_n + cp * tx - sp * ty
+        known_e = ship_e + sp * tx + cp * ty
+        ideal_n = known_n + cp * lx - sp * ly
+        ideal_e = known_e + sp * lx + cp * ly
         noise = [cp * ex - sp * ey, sp * ex + cp * ey, ez]
         sigma = math.sqrt(sigma_R**2 + 2.0 * sigma_perp**2)
         return Reading(
             ideal=[ideal_n, ideal_e, tz + lz],
             noise=noise,
             true=(tp_n, tp_e, tp_d),
-            context=_Geometry(td_n, td_e, psi, sigma),
+            context=_Geometry(known_n, known_e, psi, sigma),
             travel_time=R / c.sound_speed,
         )
 

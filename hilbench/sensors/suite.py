@@ -60,6 +60,11 @@ class SensorSuite:
             _make_sensor(c, g, config) for c, g in zip(config.sensors, children, strict=True)
         ]
         self._by_name = {s.name: s for s in self._sensors}
+        for s in self._sensors:
+            if isinstance(s, Hipap) and s.config.reference is not None:
+                gps = self._by_name[s.config.reference]
+                assert isinstance(gps, Gps)  # SensorSuiteConfig checked it
+                s.reference = gps
         self._queue: list[tuple[float, int, Queued]] = []
         self._seq = 0
         self._handles = 0

@@ -7,8 +7,10 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 from sensorkit import run, suite_of, truth
 
+from hilbench.sensors.faults import SensorFaultSpec
 from hilbench.sensors.truth import ShipState
 
 CLEAN = {
@@ -111,3 +113,24 @@ def test_out_of_range_gives_no_fix() -> None:
     suite = suite_of({**CLEAN, "max_range": 100.0})
     assert run(suite, 3.0, eta=(0.0, 0.0, 90.0, 0, 0, 0))  # 86 m slant
     assert run(suite_of({**CLEAN, "max_range": 100.0}), 3.0, eta=(0.0, 0.0, 120.0, 0, 0, 0)) == []
+
+
+def test_ned_goes_through_the_reference_gps_and_carries_its_error() -> None:
+    # a 3 m GPS north bias moves the HiPAP's NED fix by 3 m; its ship-relative values stay
+    gps = {"kind": "gps", "name": "gps", "rate": 1.0, "noise": 0.0, "heading_noise": 0.0}
+    gps["position"] = [2.0, 1.0, -10.0]
+    ship = ShipState(5.0, 5.0, math.radians(40.0))
+    eta = (35.0, 45.0, 80.0, 0, 0, 0)
+    suite = suite_of({**CLEAN, "reference": "gps"}, gps)
+    suite.inject("gps", SensorFaultSpec(kind="bias", field="north", value=3.0), 0.0)
+    msgs = [m for m in run(suite, 4.0, eta=eta, ship=ship) if m.sensor == "hipap"]
+    first, later = msgs[0], msgs[1:]
+    assert (first.north, first.east) == pytest.approx((35.0, 45.0), abs=1e-9)  # no fix yet
+    for m in later:
+        assert (m.north, m.east) == pytest.approx((38.0, 45.0), abs=1e-9)
+        assert (m.north_rel, m.east_rel) == pytest.approx((30.0, 40.0), abs=1e-9)
+
+
+def test_reference_must_name_a_gps_sensor() -> None:
+    with pytest.raises(ValidationError, match="reference 'imu' is not a gps sensor"):
+        suite_of({**CLEAN, "reference": "imu"}, {"kind": "imu", "name": "imu", "rate": 1.0})
