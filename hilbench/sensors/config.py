@@ -69,7 +69,8 @@ class SensorSuiteConfig(BaseModel):
             if ref is not None and ref not in gps:
                 known = ", ".join(gps) or "none"
                 raise ValueError(
-                    f"sensor '{s.name}': reference '{ref}' is not a gps sensor; gps sensors: {known}"
+                    f"sensor '{s.name}': reference '{ref}' is not a gps sensor; "
+                    f"gps sensors: {known}"
                 )
         return sensors
 
