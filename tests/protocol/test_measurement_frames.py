@@ -12,15 +12,54 @@ from hilbench.sensors.messages import DepthReading, DvlReading, GpsFix, HipapFix
 
 UTC = 1398297600.0 + 8 * 3600 + 30 * 60 + 15.25  # 2014-04-24 08:30:15.25
 
-GPS = GpsFix("gps", 12.5, 12.6, True, math.radians(63.44), math.radians(10.38), 11.2, -3.4,
-             math.radians(123.4), 2, 9, 0.8, UTC)  # fmt: skip
-HIPAP = HipapFix("hipap", 13.0, 13.4, False, "B01", 5.5, -2.25, 4.0, 3.75, 101.5, 60.1, -7.2,
-                 0.45, UTC + 0.5)  # fmt: skip
+GPS = GpsFix(
+    "gps",
+    12.5,
+    12.6,
+    True,
+    math.radians(63.44),
+    math.radians(10.38),
+    11.2,
+    -3.4,
+    math.radians(123.4),
+    2,
+    9,
+    0.8,
+    UTC,
+)
+HIPAP = HipapFix(
+    "hipap", 13.0, 13.4, False, "B01", 5.5, -2.25, 4.0, 3.75, 101.5, 60.1, -7.2, 0.45, UTC + 0.5
+)
 DEPTH = DepthReading("pressure", 1.0, 1.05, True, 1_123_456.7, 100.123)
-IMU = ImuReading("imu", 2.0, 2.01, True, math.radians(350.0), 3, math.radians(350.0),
-                 math.radians(1.5), -math.radians(2.5), 0.01, -0.02, 0.03)  # fmt: skip
-DVL = DvlReading("dvl", 3.0, 3.2, True, False, 0.1234, -0.05, 0.0, 0.2, 0.1, -0.01,
-                 (10.0, 10.5, 11.0, 11.5), 10.7)  # fmt: skip
+IMU = ImuReading(
+    "imu",
+    2.0,
+    2.01,
+    True,
+    math.radians(350.0),
+    3,
+    math.radians(350.0),
+    math.radians(1.5),
+    -math.radians(2.5),
+    0.01,
+    -0.02,
+    0.03,
+)
+DVL = DvlReading(
+    "dvl",
+    3.0,
+    3.2,
+    True,
+    False,
+    0.1234,
+    -0.05,
+    0.0,
+    0.2,
+    0.1,
+    -0.01,
+    (10.0, 10.5, 11.0, 11.5),
+    10.7,
+)
 
 # Round-off the formats fix: m to 1 mm (3 decimals), m/s to 0.1 mm/s, degrees to 1e-4 or
 # 1e-3, latitude to 1e-6 minute = 1e-6/60 degrees, time of day to 1 ms.

@@ -12,8 +12,9 @@ from hilbench.protocol.rov_string import RovString, decode_rov_string, encode_ro
 
 
 def test_navipac_field_order_and_units():
-    s = NavipacString(1.5, -2.25, 100.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 7, 8, 9, 10, 11, 12,
-                      math.radians(45.0))  # fmt: skip
+    s = NavipacString(
+        1.5, -2.25, 100.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 7, 8, 9, 10, 11, 12, math.radians(45.0)
+    )
     assert encode_navipac(s) == (
         "!init;1.500;-2.250;100.000;0.1000;0.2000;0.3000;0.4000;0.5000;0.6000;"
         "7.000;8.000;9.000;10.000;11.000;12.000;45.000\r\n"

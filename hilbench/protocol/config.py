@@ -1,0 +1,95 @@
+"""The `link:` block of a test case: which transport, where, how paced, and its faults.
+
+Plain data with a schema (pydantic); the scenario room embeds LinkConfig and LinkFaultSpec.
+Times are simulated seconds unless the field says wall-clock.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, model_validator
+
+FaultKind = Literal["latency", "jitter", "loss", "corrupt", "drop", "silent"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class LinkFaultSpec(_Strict):
+    """A fault on the link itself, active in [start, end) (docs/protocol.md, 'Link faults')."""
+
+    kind: FaultKind = Field(
+        description="latency: every message delayed by `latency`; jitter: plus a uniform "
+        "[0, jitter) each; loss: each message dropped with `probability`; corrupt: one byte of "
+        "each telegram flipped with `probability` (the CRC rejects it); drop: connection "
+        "closed, reopened at `end`; silent: the control system's telegrams are discarded"
+    )
+    start: float = Field(ge=0, description="s, simulated time the fault begins")
+    end: float | None = Field(None, description="s, when it clears; none = until cleared")
+    latency: float = Field(0.0, ge=0, le=60, description="s, for kind latency")
+    jitter: float = Field(0.0, ge=0, le=60, description="s, for kind jitter")
+    probability: float = Field(0.0, ge=0, le=1, description="for kinds loss and corrupt")
+
+    @model_validator(mode="after")
+    def _parameters(self) -> LinkFaultSpec:
+        needed = {"latency": self.latency, "jitter": self.jitter}.get(self.kind)
+        if needed is not None and needed <= 0:
+            raise ValueError(f"a {self.kind} fault needs a positive '{self.kind}' (s)")
+        if self.kind in ("loss", "corrupt") and self.probability <= 0:
+            raise ValueError(f"a {self.kind} fault needs a positive 'probability'")
+        if self.end is not None and self.end <= self.start:
+            raise ValueError("'end' must be after 'start'")
+        return self
+
+
+class LinkConfig(_Strict):
+    """`link:` in a test case. `kind` is the thesis's switch between SIL and HIL (4.4.2)."""
+
+    kind: Literal["inprocess", "tcp", "serial"] = Field(
+        "inprocess", description="inprocess: direct calls; tcp: SIL; serial: HIL (pyserial)"
+    )
+    pacing: Literal["lockstep", "realtime"] = Field(
+        "lockstep", description="lockstep: a step waits for its telegram; realtime: wall clock"
+    )
+    host: str = Field("127.0.0.1", description="address the bench listens on")
+    port: int = Field(0, ge=0, le=65535, description="operator channel port; 0 = any free")
+    data_port: int = Field(0, ge=0, le=65535, description="TCP data link port; 0 = any free")
+    udp_targets: list[str] = Field(
+        default_factory=list, description="HOST:PORT receivers of the raw NMEA streams"
+    )
+    serial_device: str | None = Field(None, description="bench side serial port, kind serial")
+    baud: PositiveInt = Field(115200, description="serial line speed, 8N1")
+    control_command: list[str] | None = Field(
+        None,
+        description="argv the bench starts as the control system, '{host}' and '{port}' "
+        "replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, m:C]",
+    )
+    watchdog_timeout: PositiveFloat = Field(
+        1.0, description="s simulated without a valid telegram before the thrusters stop"
+    )
+    step_timeout: PositiveFloat = Field(2.0, description="s wall-clock a lockstep step waits")
+    silent_timeout: PositiveFloat = Field(
+        10.0, description="s wall-clock without any valid telegram before a LinkError"
+    )
+    connect_timeout: PositiveFloat = Field(10.0, description="s wall-clock to connect/reset")
+    write_timeout: PositiveFloat = Field(5.0, description="s wall-clock a send may block")
+    max_frames_per_step: PositiveInt = Field(64, description="more in one step is a flood")
+    max_bad_telegrams: PositiveInt = Field(8, description="malformed telegrams in a row = garbage")
+    simulation_period: PositiveFloat = Field(0.150, description="s, real-time simulation loop")
+    communication_period: PositiveFloat = Field(0.010, description="s, real-time comm loop")
+    faults: list[LinkFaultSpec] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> LinkConfig:
+        if self.kind == "serial" and not self.serial_device:
+            raise ValueError("link kind serial needs 'serial_device'")
+        for target in self.udp_targets:
+            host, sep, port = target.rpartition(":")
+            if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+                raise ValueError(f"udp target {target!r} is not HOST:PORT")
+        ratio = self.simulation_period / self.communication_period
+        if abs(ratio - round(ratio)) > 1e-9:
+            raise ValueError("simulation_period must be a whole multiple of communication_period")
+        return self

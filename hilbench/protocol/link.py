@@ -1,0 +1,246 @@
+"""The link between the plant and the control system, the same for every transport.
+
+`make_link(config, cs, rng)` returns a `Link`; the simulation loop calls reset(config) once
+and step(inp) -> ControlOutput every control period, whatever `config.kind` is:
+  inprocess  cs.step is called directly
+  tcp        RemoteControlSystem over TCP (SIL)
+  serial     RemoteControlSystem with a serial data link (HIL)
+
+The Link adds what a real link does to the messages (the faults of LinkFaultSpec, drawn from
+the generator it is given) and the plant's watchdog: when no valid telegram has arrived for
+`watchdog_timeout` simulated seconds (counted from the first step when none has arrived
+yet), every thruster is commanded to zero until one does. Before the first telegram the
+plant holds zero as well, without the watchdog counting as tripped. `signals()` gives the values the
+loop logs as `link.*` (link.watchdog is 1.0 while tripped).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Protocol
+
+import numpy as np
+
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlStatus,
+    ControlSystem,
+)
+from hilbench.protocol.config import FaultKind, LinkConfig, LinkFaultSpec
+from hilbench.protocol.errors import ProtocolError
+from hilbench.protocol.remote import RemoteControlSystem
+from hilbench.protocol.telegram import (
+    commands_from_telegram,
+    decode_telegram,
+    telegram_from_commands,
+)
+from hilbench.protocol.udp import NmeaUdpSender
+from hilbench.sensors.messages import AnyMeasurement
+
+TIME_EPSILON = 1e-9  # s; k * dt in floating point must not trip the watchdog a step early
+
+
+class Peer(Protocol):
+    """What the Link talks to: a control system in this process or at the far end of a wire."""
+
+    def reset(self, config: ControlConfig) -> None: ...
+
+    def exchange(self, inp: ControlInput) -> ControlOutput | None: ...
+
+    def disconnect(self) -> None: ...
+
+    def reconnect(self) -> None: ...
+
+    def close(self) -> None: ...
+
+
+class InProcessPeer:
+    def __init__(self, cs: ControlSystem) -> None:
+        self.cs = cs
+
+    def reset(self, config: ControlConfig) -> None:
+        self.cs.reset(config)
+
+    def exchange(self, inp: ControlInput) -> ControlOutput | None:
+        return self.cs.step(inp)
+
+    def disconnect(self) -> None:
+        """Nothing to close: while dropped the Link simply stops calling."""
+
+    def reconnect(self) -> None:
+        """The control system object kept its state, as a reconnecting process does."""
+
+    def close(self) -> None:
+        """The caller owns the control system object."""
+
+
+@dataclasses.dataclass(order=True)
+class _Delayed:
+    release: float
+    order: int
+    item: object = dataclasses.field(compare=False)
+
+
+class Link:
+    def __init__(
+        self,
+        peer: Peer,
+        config: LinkConfig,
+        rng: np.random.Generator,
+        udp: NmeaUdpSender | None = None,
+    ) -> None:
+        self.peer, self.cfg, self.rng, self.udp = peer, config, rng, udp
+        self.faults: list[LinkFaultSpec] = list(config.faults)
+        self._ids: list[str] = []
+        self._inbound: list[_Delayed] = []  # measurements on their way to the control system
+        self._outbound: list[_Delayed] = []  # outputs on their way to the plant
+        self._order = 0
+        self._held = ControlOutput({}, ControlStatus())
+        self._last_valid: float | None = None
+        self._t0: float | None = None
+        self._dropped = False
+        self.watchdog_tripped = False
+        self.counts = {"lost": 0, "corrupted": 0, "discarded": 0, "reconnects": 0, "received": 0}
+
+    # --- faults ---------------------------------------------------------------------------
+
+    def inject(self, fault: LinkFaultSpec) -> None:
+        """Add a fault (its start/end still apply; start it now with start=t)."""
+        self.faults.append(fault)
+
+    def clear(self, kind: FaultKind, t: float) -> None:
+        """End every active fault of `kind` at time t."""
+        self.faults = [
+            f.model_copy(update={"end": t}) if f.kind == kind and self._active(f, t) else f
+            for f in self.faults
+        ]
+
+    @staticmethod
+    def _active(f: LinkFaultSpec, t: float) -> bool:
+        return f.start <= t and (f.end is None or t < f.end)
+
+    def _now(self, kind: FaultKind, t: float) -> list[LinkFaultSpec]:
+        return [f for f in self.faults if f.kind == kind and self._active(f, t)]
+
+    def _delay(self, t: float) -> float:
+        latency = sum(f.latency for f in self._now("latency", t))
+        jitter = sum(f.jitter for f in self._now("jitter", t))
+        return latency + (jitter * float(self.rng.random()) if jitter > 0 else 0.0)
+
+    def _lost(self, t: float) -> bool:
+        return any(self.rng.random() < f.probability for f in self._now("loss", t))
+
+    # --- the loop's interface -------------------------------------------------------------
+
+    def reset(self, config: ControlConfig) -> None:
+        self._ids = [t.id for t in config.thrusters]
+        self._held = ControlOutput(dict.fromkeys(self._ids, 0.0), ControlStatus())
+        self._inbound, self._outbound, self._last_valid, self._t0 = [], [], None, None
+        self.peer.reset(config)
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        t = inp.t
+        self._t0 = t if self._t0 is None else self._t0
+        if self.udp is not None:
+            for m in inp.measurements:
+                self.udp.send(m)
+        dropped = bool(self._now("drop", t))
+        if dropped and not self._dropped:
+            self.peer.disconnect()
+        elif self._dropped and not dropped:
+            self.peer.reconnect()
+            self.counts["reconnects"] += 1
+        self._dropped = dropped
+        if not dropped:
+            self._send(inp)
+        self._deliver_outputs(t)
+        return self._apply_watchdog(t)
+
+    def _send(self, inp: ControlInput) -> None:
+        t = inp.t
+        for m in inp.measurements:
+            if self._lost(t):
+                self.counts["lost"] += 1
+                continue
+            delay = self._delay(t)
+            item = dataclasses.replace(m, t_arrival=m.t_arrival + delay) if delay > 0 else m
+            self._push(self._inbound, t + delay, item)
+        ready = self._pop(self._inbound, t)
+        measurements: tuple[AnyMeasurement, ...] = tuple(ready)  # type: ignore[arg-type]
+        out = self.peer.exchange(dataclasses.replace(inp, measurements=measurements))
+        if out is None:
+            return
+        if self._now("silent", t):
+            self.counts["discarded"] += 1
+        elif self._lost(t):
+            self.counts["lost"] += 1
+        elif not self._survives_corruption(out, t):
+            self.counts["corrupted"] += 1
+        else:
+            self._push(self._outbound, t + self._delay(t), out)
+
+    def _survives_corruption(self, out: ControlOutput, t: float) -> bool:
+        """Flip one byte of the telegram with the fault's probability and decode it again."""
+        for f in self._now("corrupt", t):
+            if self.rng.random() >= f.probability:
+                continue
+            data = bytearray(telegram_from_commands(0, self._ids, out.thruster_commands))
+            data[int(self.rng.integers(len(data)))] ^= int(self.rng.integers(1, 256))
+            try:
+                commands_from_telegram(decode_telegram(bytes(data)), self._ids)
+            except ProtocolError:
+                return False
+        return True
+
+    def _deliver_outputs(self, t: float) -> None:
+        for out in self._pop(self._outbound, t):
+            assert isinstance(out, ControlOutput)
+            self._held = out
+            self._last_valid = t
+            self.counts["received"] += 1
+
+    def _apply_watchdog(self, t: float) -> ControlOutput:
+        start = self._last_valid if self._last_valid is not None else self._t0
+        silent_for = t - (start if start is not None else t)
+        self.watchdog_tripped = silent_for > self.cfg.watchdog_timeout + TIME_EPSILON
+        if self._last_valid is None or self.watchdog_tripped:
+            return ControlOutput(dict.fromkeys(self._ids, 0.0), self._held.status)
+        commands = {i: self._held.thruster_commands.get(i, 0.0) for i in self._ids}
+        return ControlOutput(commands, self._held.status)
+
+    def _push(self, queue: list[_Delayed], release: float, item: object) -> None:
+        self._order += 1
+        queue.append(_Delayed(release, self._order, item))
+
+    @staticmethod
+    def _pop(queue: list[_Delayed], t: float) -> list[object]:
+        ready = sorted(d for d in queue if d.release <= t + 1e-12)
+        queue[:] = [d for d in queue if d.release > t + 1e-12]
+        return [d.item for d in ready]
+
+    def signals(self) -> dict[str, float]:
+        """For the log: link.watchdog, link.dropped, link.lost, link.corrupted, ..."""
+        values = {"watchdog": float(self.watchdog_tripped), "dropped": float(self._dropped)}
+        values.update({k: float(v) for k, v in self.counts.items()})
+        if isinstance(self.peer, RemoteControlSystem):
+            values.update({k: float(v) for k, v in self.peer.counters.items()})
+        return values
+
+    def close(self) -> None:
+        self.peer.close()
+        if self.udp is not None:
+            self.udp.close()
+
+
+def make_link(config: LinkConfig, cs: ControlSystem | None, rng: np.random.Generator) -> Link:
+    """The link `config.kind` names; `cs` is required for inprocess and ignored otherwise
+    (a remote control system is the process at the far end: config.control_command or one
+    started by the caller, which connects to `link.peer.address`)."""
+    udp = NmeaUdpSender(config.udp_targets) if config.udp_targets else None
+    if config.kind == "inprocess":
+        if cs is None:
+            raise ValueError("link kind inprocess needs a control system object")
+        return Link(InProcessPeer(cs), config, rng, udp)
+    return Link(RemoteControlSystem(config), config, rng, udp)

@@ -1,0 +1,92 @@
+"""Pacing: lockstep (the default, deterministic) and real time (the wall clock).
+
+Lockstep needs no clock: RemoteControlSystem.exchange waits, per tick, for the telegram that
+carries the tick's sequence number or until `step_timeout`; the in-process link is a call.
+
+Real time follows the thesis's two loops (section 4.4): a simulation loop every 0.150 s and a
+communication loop every 0.010 s. `RealTimePacer` keeps a fixed grid of deadlines
+t0 + k * period on time.monotonic(); wait() sleeps to the next one and records how late the
+loop woke (lateness >= 0). An overrun does not shift later deadlines: the loop catches up, so
+lateness measures the schedule, not just the last iteration. `TwoLoopPacer` runs both loops on
+the communication grid, the simulation loop on every n-th tick.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class RealTimePacer:
+    period: float  # s
+    clock: Callable[[], float] = time.monotonic
+    sleep: Callable[[float], None] = time.sleep
+    lateness: list[float] = field(default_factory=list)  # s, per iteration
+    _t0: float | None = None
+    _k: int = 0
+
+    def start(self) -> None:
+        self._t0, self._k, self.lateness = self.clock(), 0, []
+
+    @property
+    def iteration(self) -> int:
+        return self._k
+
+    def wait(self) -> float:
+        """Sleep until the next deadline; the lateness of this wake-up (s)."""
+        if self._t0 is None:
+            self.start()
+        assert self._t0 is not None
+        self._k += 1
+        deadline = self._t0 + self._k * self.period
+        remaining = deadline - self.clock()
+        if remaining > 0:
+            self.sleep(remaining)
+        late = max(0.0, self.clock() - deadline)
+        self.lateness.append(late)
+        return late
+
+    def summary_ms(self) -> dict[str, float]:
+        """p50, p99 and max lateness in milliseconds."""
+        return lateness_summary_ms(self.lateness)
+
+
+def lateness_summary_ms(lateness: list[float]) -> dict[str, float]:
+    if not lateness:
+        return {"p50": 0.0, "p99": 0.0, "max": 0.0}
+    a = np.asarray(lateness) * 1e3
+    return {
+        "p50": float(np.percentile(a, 50)),
+        "p99": float(np.percentile(a, 99)),
+        "max": float(a.max()),
+    }
+
+
+@dataclass
+class TwoLoopPacer:
+    """The thesis's simulation loop (slow) and communication loop (fast) on one clock."""
+
+    simulation_period: float = 0.150
+    communication_period: float = 0.010
+    clock: Callable[[], float] = time.monotonic
+    sleep: Callable[[float], None] = time.sleep
+    simulation_lateness: list[float] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        ratio = self.simulation_period / self.communication_period
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError("simulation_period must be a whole multiple of communication_period")
+        self.every = round(ratio)
+        self.communication = RealTimePacer(self.communication_period, self.clock, self.sleep)
+
+    def wait(self) -> bool:
+        """Wait for the next communication tick; True when the simulation loop is due too."""
+        late = self.communication.wait()
+        due = self.communication.iteration % self.every == 0
+        if due:
+            self.simulation_lateness.append(late)
+        return due

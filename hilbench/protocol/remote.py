@@ -1,0 +1,260 @@
+"""The bench side of a separate-process control system: `RemoteControlSystem`.
+
+It meets the ControlSystem contract (reset/step) by talking to a peer over the operator
+channel and a data link (docs/protocol.md):
+
+  bench listens on host:port (operator channel); the control system connects and says
+    {"type":"hello","protocol":1}
+  bench answers {"type":"link","kind":"tcp","host":H,"port":P,"resume":false}
+    (or "kind":"serial": use your own serial device); the control system opens the data link
+  bench {"type":"reset","config":{...}}          -> control system {"type":"ready"}
+  per step: measurement frames on the data link, then
+  bench {"type":"tick","step":k,"t":t,"frames":n,"commands":[...]}
+                                                 -> telegram with sequence k mod 65536 on the
+                                                    data link, {"type":"status","step":k,...}
+  bench {"type":"bye"} at the end.
+
+Lockstep: step() waits for the telegram and status of tick k until `step_timeout`; real
+time: step() sends and takes whatever telegram has arrived, without waiting. A peer that
+stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkError.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import subprocess
+import time
+from typing import Any
+
+from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, ControlStatus
+from hilbench.protocol.config import LinkConfig
+from hilbench.protocol.errors import LinkError, ProtocolError
+from hilbench.protocol.framing import encode_line
+from hilbench.protocol.measurement_frames import encode_measurement
+from hilbench.protocol.operator import (
+    PROTOCOL_VERSION,
+    command_to_json,
+    config_to_json,
+    status_from_json,
+)
+from hilbench.protocol.session import Session
+from hilbench.protocol.streams import SerialStream, SocketStream, Stream, accept, listen
+from hilbench.protocol.telegram import commands_from_telegram, decode_telegram
+
+
+class RemoteControlSystem:
+    def __init__(self, config: LinkConfig) -> None:
+        if config.kind not in ("tcp", "serial"):
+            raise ValueError(f"RemoteControlSystem serves links tcp and serial, not {config.kind}")
+        self.cfg = config
+        self._server = listen(config.host, config.port)
+        self._data_server = listen(config.host, config.data_port) if config.kind == "tcp" else None
+        self._serial: Stream | None = None
+        if config.kind == "serial":
+            assert config.serial_device is not None  # LinkConfig checks this
+            self._serial = SerialStream(config.serial_device, config.baud)
+        self._session: Session | None = None
+        self._process: subprocess.Popen[bytes] | None = None
+        self._config: ControlConfig | None = None
+        self._ids: list[str] = []
+        self._step = 0
+        self._last_valid_wall = time.monotonic()
+        self._status = ControlStatus()
+        self._held: ControlOutput | None = None
+        self.counters = {"telegrams": 0, "bad_telegrams": 0, "stale_telegrams": 0, "timeouts": 0}
+        if config.control_command:
+            self._spawn(config.control_command)
+
+    @property
+    def address(self) -> tuple[str, int]:
+        """Where the control system connects its operator channel (port 0 resolved)."""
+        host, port = self._server.getsockname()[:2]
+        return str(host), int(port)
+
+    def _spawn(self, command: list[str]) -> None:
+        host, port = self.address
+        argv = [a.replace("{host}", host).replace("{port}", str(port)) for a in command]
+        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL)
+
+    # --- connection ---------------------------------------------------------------------
+
+    def connect(self, resume: bool = False) -> None:
+        deadline = time.monotonic() + self.cfg.connect_timeout
+        sock = accept(self._server, deadline, "operator channel")
+        operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)
+        hello = self._first_message(operator, deadline)
+        if hello.get("type") != "hello" or hello.get("protocol") != PROTOCOL_VERSION:
+            operator.close()
+            raise LinkError(
+                "garbage", f"expected hello with protocol {PROTOCOL_VERSION}, got {str(hello)[:80]}"
+            )
+        link: dict[str, Any] = {"type": "link", "kind": self.cfg.kind, "resume": resume}
+        if self._data_server is not None:
+            link["host"], link["port"] = self._data_server.getsockname()[:2]
+        operator.write(encode_line(link))
+        if self._data_server is not None:
+            data: Stream = SocketStream(
+                accept(self._data_server, deadline, "data link"),
+                "data link",
+                self.cfg.write_timeout,
+            )
+        else:
+            assert self._serial is not None
+            data = self._serial
+        self._session = Session(operator, data)
+        self._last_valid_wall = time.monotonic()
+
+    def _first_message(self, operator: Stream, deadline: float) -> dict[str, Any]:
+        probe = Session(operator, operator)
+        while time.monotonic() < deadline:
+            messages, _ = probe.poll(deadline)
+            if messages:
+                return messages[0]
+        operator.close()
+        raise LinkError(
+            "silent",
+            f"the control system connected but said nothing within "
+            f"{self.cfg.connect_timeout:.1f} s",
+        )
+
+    def disconnect(self) -> None:
+        """Drop the connection (the link fault 'drop'); the peer is expected to reconnect."""
+        if self._session is not None:
+            self._session.close(data_too=self._serial is None)
+            self._session = None
+
+    def reconnect(self) -> None:
+        self.connect(resume=True)
+
+    def _require(self) -> Session:
+        if self._session is None:
+            raise LinkError("closed", "no control system connected")
+        return self._session
+
+    # --- the contract --------------------------------------------------------------------
+
+    def reset(self, config: ControlConfig) -> None:
+        if self._session is None:
+            self.connect()
+        session = self._require()
+        self._config, self._ids = config, [t.id for t in config.thrusters]
+        self._step, self._held = 0, None
+        session.send_json({"type": "reset", "config": config_to_json(config)})
+        deadline = time.monotonic() + self.cfg.connect_timeout
+        while time.monotonic() < deadline:
+            messages, frames = session.poll(deadline)
+            if frames:
+                raise LinkError("garbage", "data arrived on the data link before any tick")
+            for m in messages:
+                if m["type"] == "ready":
+                    return
+                self._unexpected(m)
+        raise LinkError("silent", f"no 'ready' within {self.cfg.connect_timeout:.1f} s of reset")
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        """The contract's step: the new output, or the last one held when none arrived."""
+        out = self.exchange(inp)
+        if out is not None:
+            self._held = out
+        return self._held if self._held is not None else ControlOutput({}, ControlStatus())
+
+    def exchange(self, inp: ControlInput) -> ControlOutput | None:
+        """Send tick k with its measurements; the output for tick k (lockstep), the newest
+        that has arrived (real time), or None."""
+        session = self._require()
+        k = self._step
+        self._step += 1
+        for m in inp.measurements:
+            session.send_frame(encode_measurement(m))
+        tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
+        tick["commands"] = [command_to_json(c) for c in inp.commands]
+        session.send_json(tick)
+        lockstep = self.cfg.pacing == "lockstep"
+        deadline = time.monotonic() + (self.cfg.step_timeout if lockstep else 0.0)
+        commands = self._collect(session, k, deadline, lockstep)
+        if commands is None:
+            self.counters["timeouts"] += lockstep
+            silent = time.monotonic() - self._last_valid_wall
+            if silent > self.cfg.silent_timeout:
+                raise LinkError(
+                    "silent",
+                    f"no valid telegram for {silent:.1f} s "
+                    f"(silent_timeout {self.cfg.silent_timeout} s)",
+                )
+            return None
+        self._last_valid_wall = time.monotonic()
+        return ControlOutput(thruster_commands=commands, status=self._status)
+
+    def _collect(
+        self, session: Session, k: int, deadline: float, lockstep: bool
+    ) -> dict[str, float] | None:
+        """Read telegrams and status until tick k's have both arrived or `deadline`."""
+        commands: dict[str, float] | None = None
+        have_status, received, bad_run = False, 0, 0
+        while True:
+            messages, frames = session.poll(deadline)
+            received += len(messages) + len(frames)
+            if received > self.cfg.max_frames_per_step:
+                raise LinkError(
+                    "flood",
+                    f"more than {self.cfg.max_frames_per_step} messages "
+                    f"from the control system in one step",
+                )
+            for frame in frames:
+                try:
+                    telegram = decode_telegram(frame)
+                    got = commands_from_telegram(telegram, self._ids)
+                except ProtocolError as exc:
+                    self.counters["bad_telegrams"] += 1
+                    bad_run += 1
+                    if bad_run >= self.cfg.max_bad_telegrams:
+                        raise LinkError(
+                            "garbage", f"{bad_run} malformed telegrams in a row, last: {exc}"
+                        ) from None
+                    continue
+                bad_run = 0
+                if lockstep and telegram.sequence != k % 65536:
+                    self.counters["stale_telegrams"] += 1
+                    continue
+                commands = got
+                self.counters["telegrams"] += 1
+            for m in messages:
+                if m["type"] == "status" and (not lockstep or m.get("step") == k):
+                    self._status = status_from_json_or_link_error(m)
+                    have_status = True
+                elif m["type"] != "status":
+                    self._unexpected(m)
+            if (commands is not None and have_status) or time.monotonic() >= deadline:
+                return commands
+
+    def _unexpected(self, m: dict[str, Any]) -> None:
+        if m["type"] == "error":
+            raise LinkError(
+                "peer_error", f"the control system reported: {str(m.get('message'))[:200]}"
+            )
+        raise LinkError("garbage", f"unexpected operator message type {m['type'][:40]!r}")
+
+    def close(self) -> None:
+        if self._session is not None:
+            with contextlib.suppress(LinkError):
+                self._session.send_json({"type": "bye"})
+            self._session.close()
+            self._session = None
+        if self._serial is not None:
+            self._serial.close()
+        self._server.close()
+        if self._data_server is not None:
+            self._data_server.close()
+        if self._process is not None:
+            try:
+                self._process.wait(timeout=5.0)
+            except subprocess.TimeoutExpired:
+                self._process.kill()
+                self._process.wait()
+
+
+def status_from_json_or_link_error(m: dict[str, Any]) -> ControlStatus:
+    try:
+        return status_from_json(m)
+    except ProtocolError as exc:
+        raise LinkError("garbage", f"malformed status: {exc}") from None

@@ -1,0 +1,238 @@
+"""The control-system side of the link: run any ControlSystem as its own process.
+
+  hilbench control --connect HOST:PORT --system package.module:ClassName [--serial DEVICE]
+  python -m hilbench.protocol.serve --connect HOST:PORT --system package.module:ClassName
+
+The control system connects to the bench (the bench listens; it starts first and may start
+this process itself). It decodes the measurement frames back into hilbench.sensors.messages
+objects, calls cs.step once per tick and answers with a telegram and a status line. After a
+dropped connection it reconnects for up to `reconnect_timeout` and carries on with its state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import re
+import sys
+import time
+from typing import Any
+
+from hilbench.control.contract import ControlInput, ControlSystem
+from hilbench.protocol.errors import LinkError, ProtocolError
+from hilbench.protocol.measurement_frames import decode_measurement
+from hilbench.protocol.operator import (
+    PROTOCOL_VERSION,
+    command_from_json,
+    config_from_json,
+    integer,
+    number,
+    status_to_json,
+)
+from hilbench.protocol.session import Session
+from hilbench.protocol.streams import SerialStream, SocketStream, Stream, connect, parse_address
+from hilbench.protocol.telegram import telegram_from_commands
+from hilbench.sensors.messages import AnyMeasurement
+
+FRAME_WAIT = 2.0  # s wall-clock a tick waits for the measurement frames it announces
+
+
+class _BenchGoneError(Exception):
+    """The bench said bye, or did not come back after a drop."""
+
+
+def serve_control_system(
+    cs: ControlSystem,
+    host: str,
+    port: int,
+    *,
+    serial_device: str | None = None,
+    baud: int = 115200,
+    data_stream: Stream | None = None,
+    connect_timeout: float = 10.0,
+    reconnect_timeout: float = 10.0,
+    idle_timeout: float = 600.0,
+    log: Any = sys.stderr,
+) -> int:
+    """Serve `cs` to the bench at host:port until it says bye; 0 on a clean end, 1 otherwise.
+
+    The operator channel is TCP to host:port. The data link is what the bench's link message
+    names: a TCP port, or a serial line (`serial_device` at `baud`, or an already-open
+    `data_stream`, e.g. the master side of a pseudo-terminal).
+    """
+    serial_stream = data_stream
+    if serial_stream is None and serial_device:
+        serial_stream = SerialStream(serial_device, baud)
+    server = _Server(cs, idle_timeout, log)
+    timeout = connect_timeout
+    try:
+        while True:
+            try:
+                session = _open(host, port, serial_stream, time.monotonic() + timeout)
+            except LinkError as exc:
+                print(f"hilbench control: {exc}", file=log)
+                return 1
+            try:
+                server.run(session)
+                return 0
+            except LinkError as exc:
+                if exc.reason != "closed":
+                    print(f"hilbench control: {exc}", file=log)
+                    return 1
+                timeout = reconnect_timeout  # dropped: try to come back
+            finally:
+                session.close(data_too=serial_stream is None)
+    except _BenchGoneError:
+        return 0
+    finally:
+        if serial_stream is not None:
+            serial_stream.close()
+
+
+def _open(host: str, port: int, serial_stream: Stream | None, deadline: float) -> Session:
+    operator = SocketStream(connect(host, port, deadline, "operator channel"), "operator channel")
+    probe = Session(operator, operator)
+    probe.send_json({"type": "hello", "protocol": PROTOCOL_VERSION})
+    while time.monotonic() < deadline:
+        messages, _ = probe.poll(deadline)
+        if not messages:
+            continue
+        link = messages[0]
+        if link.get("type") != "link" or link.get("kind") not in ("tcp", "serial"):
+            raise LinkError("garbage", f"expected a link message, got {str(link)[:80]}")
+        if link["kind"] == "serial":
+            if serial_stream is None:
+                raise LinkError("closed", "the bench uses a serial data link: give --serial")
+            return Session(operator, serial_stream)
+        data_host, data_port = str(link.get("host")), link.get("port")
+        if not isinstance(data_port, int):
+            raise LinkError("garbage", "link message without an integer 'port'")
+        data = SocketStream(connect(data_host, data_port, deadline, "data link"), "data link")
+        return Session(operator, data)
+    raise LinkError("silent", "the bench did not answer hello")
+
+
+class _Server:
+    def __init__(self, cs: ControlSystem, idle_timeout: float, log: Any) -> None:
+        self.cs, self.idle_timeout, self.log = cs, idle_timeout, log
+        self.ids: list[str] | None = None
+        self.received: list[AnyMeasurement | None] = []  # None: a frame that did not decode
+
+    def run(self, session: Session) -> None:
+        self.received = []  # frames of a dropped connection are lost with it
+        queue: list[dict[str, Any]] = []
+        while True:
+            if not queue:
+                messages, frames = session.poll(time.monotonic() + self.idle_timeout)
+                if not messages and not frames:
+                    raise LinkError("silent", f"no word from the bench for {self.idle_timeout} s")
+                self._take(frames)
+                queue += messages
+                continue
+            message = queue.pop(0)
+            kind = message["type"]
+            if kind == "bye":
+                raise _BenchGoneError
+            if kind == "reset":
+                self.reset(session, message)
+            elif kind == "tick":
+                self.tick(session, message, queue)
+            else:
+                raise LinkError("garbage", f"unexpected message type {kind[:40]!r}")
+
+    def _take(self, frames: list[bytes]) -> None:
+        for frame in frames:
+            try:
+                self.received.append(decode_measurement(frame))
+            except ProtocolError as exc:
+                print(f"hilbench control: measurement frame dropped: {exc}", file=self.log)
+                self.received.append(None)
+
+    def reset(self, session: Session, message: dict[str, Any]) -> None:
+        try:
+            config = config_from_json(message.get("config", {}))
+        except ProtocolError as exc:
+            session.send_json({"type": "error", "message": str(exc)})
+            raise LinkError("garbage", str(exc)) from None
+        self.ids = [t.id for t in config.thrusters]
+        self.cs.reset(config)
+        session.send_json({"type": "ready"})
+
+    def tick(self, session: Session, message: dict[str, Any], queue: list[dict[str, Any]]) -> None:
+        try:
+            step, t = integer(message, "step", "tick"), number(message, "t", "tick")
+            n_frames = integer(message, "frames", "tick")
+            commands = tuple(
+                command_from_json(c, f"tick.commands[{i}]")
+                for i, c in enumerate(message.get("commands", []))
+            )
+        except ProtocolError as exc:
+            raise LinkError("garbage", str(exc)) from None
+        if self.ids is None:
+            raise LinkError("garbage", "tick before reset")
+        deadline = time.monotonic() + FRAME_WAIT
+        while len(self.received) < n_frames and time.monotonic() < deadline:
+            messages, frames = session.poll(deadline)
+            self._take(frames)
+            queue += messages
+        arrived = self.received[:n_frames]
+        del self.received[:n_frames]
+        inp = ControlInput(t, tuple(m for m in arrived if m is not None), commands)
+        try:
+            out = self.cs.step(inp)
+            payload = telegram_from_commands(step % 65536, self.ids, out.thruster_commands)
+        except Exception as exc:  # the system under test failed: tell the bench, then stop
+            session.send_json({"type": "error", "message": f"{type(exc).__name__}: {exc}"})
+            raise LinkError("peer_error", f"control system raised {type(exc).__name__}") from exc
+        session.send_frame(payload)
+        session.send_json(status_to_json(step, out.status))
+
+
+_SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")
+
+
+def load_system(spec: str) -> ControlSystem:
+    """'package.module:ClassName' -> an instance (importlib, never eval)."""
+    if not _SYSTEM.fullmatch(spec):
+        raise ValueError(f"--system must be module:Class, got {spec!r}")
+    module_name, class_name = spec.split(":")
+    module = importlib.import_module(module_name)
+    cls = getattr(module, class_name, None)
+    if not isinstance(cls, type):
+        raise ValueError(f"{module_name} has no class {class_name}")
+    system = cls()
+    if not isinstance(system, ControlSystem):
+        raise ValueError(f"{spec} does not have reset(config) and step(inp)")
+    return system
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hilbench control", description=__doc__.split("\n")[0])
+    p.add_argument("--connect", required=True, metavar="HOST:PORT", help="bench operator port")
+    p.add_argument("--system", required=True, metavar="MODULE:CLASS", help="ControlSystem class")
+    p.add_argument("--serial", metavar="DEVICE", help="serial data link (the bench's kind serial)")
+    p.add_argument("--baud", type=int, default=115200)
+    p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S")
+    return p
+
+
+def control_main(argv: list[str]) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        host, port = parse_address(args.connect)
+        system = load_system(args.system)
+    except (ValueError, ImportError) as exc:
+        print(f"hilbench control: {exc}", file=sys.stderr)
+        return 2
+    return serve_control_system(
+        system,
+        host,
+        port,
+        serial_device=args.serial,
+        baud=args.baud,
+        connect_timeout=args.connect_timeout,
+    )
+
+
+if __name__ == "__main__":
+    sys.exit(control_main(sys.argv[1:]))

@@ -1,0 +1,72 @@
+"""One connection between bench and control system: the operator channel and the data link.
+
+The operator channel (TCP, JSON lines) carries the session: hello, link, reset, tick,
+status, bye. The data link (TCP or serial, length-prefixed frames) carries measurement
+frames to the control system and telegrams back. Both sides use this class.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from hilbench.protocol.errors import LinkError, ProtocolError
+from hilbench.protocol.framing import FrameDecoder, LineDecoder, encode_frame, encode_line
+from hilbench.protocol.streams import Stream, readable
+
+MAX_READ_PER_POLL = 4 * 65_536  # bytes taken from one stream in one poll (bounded memory)
+
+
+class Session:
+    def __init__(self, operator: Stream, data: Stream) -> None:
+        self.operator, self.data = operator, data
+        self._lines, self._frames = LineDecoder(), FrameDecoder()
+
+    def send_json(self, message: dict[str, Any]) -> None:
+        self.operator.write(encode_line(message))
+
+    def send_frame(self, payload: bytes) -> None:
+        self.data.write(encode_frame(payload))
+
+    def poll(self, deadline: float) -> tuple[list[dict[str, Any]], list[bytes]]:
+        """Wait until either channel has bytes (or `deadline`), then decode what arrived.
+
+        A channel whose bytes do not decode is out of step for good: LinkError("garbage").
+        """
+        messages: list[dict[str, Any]] = []
+        frames: list[bytes] = []
+        streams = [self.operator] if self.data is self.operator else [self.operator, self.data]
+        closed: LinkError | None = None
+        for stream in readable(streams, deadline):
+            try:
+                data = self._read_some(stream)
+            except LinkError as exc:
+                closed = exc  # report it after what the other channel delivered (a bye)
+                continue
+            try:
+                if stream is self.operator:
+                    messages += self._lines.feed(data)
+                else:
+                    frames += self._frames.feed(data)
+            except ProtocolError as exc:
+                raise LinkError("garbage", f"{stream.name}: {exc}") from None
+        if closed is not None and not messages and not frames:
+            raise closed
+        return messages, frames
+
+    def _read_some(self, stream: Stream) -> bytes:
+        data = stream.read_available()
+        while len(data) < MAX_READ_PER_POLL and readable([stream], time.monotonic()):
+            try:
+                more = stream.read_available()
+            except LinkError:
+                break  # decode what came before the close; the next poll reports it
+            if not more:
+                break
+            data += more
+        return data
+
+    def close(self, data_too: bool = True) -> None:
+        self.operator.close()
+        if data_too:
+            self.data.close()

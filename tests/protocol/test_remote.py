@@ -1,0 +1,172 @@
+"""A lockstep session over TCP (and serial) against a small in-test control system."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+from protocol_test_controller import (
+    CrashingController,
+    ProportionalController,
+    control_config,
+    measurements_at,
+)
+
+from hilbench.control.contract import ControlInput, OperatorCommand
+from hilbench.protocol.config import LinkConfig
+from hilbench.protocol.errors import LinkError
+from hilbench.protocol.link import Link, make_link
+from hilbench.protocol.serve import control_main, serve_control_system
+from hilbench.protocol.streams import FdStream
+
+HERE = Path(__file__).parent
+SETPOINT = OperatorCommand("setpoint", {"north": 12.0, "east": -3.0, "depth": 5.0, "heading": 1.0})
+COMMANDS = {0: (OperatorCommand("mode", {"mode": "dp"}), SETPOINT)}
+
+
+def _inputs(n: int) -> list[ControlInput]:
+    return [ControlInput(0.1 * k, measurements_at(k), COMMANDS.get(k, ())) for k in range(n)]
+
+
+def _run(link: Link, n: int) -> list:
+    link.reset(control_config())
+    return [link.step(inp) for inp in _inputs(n)]
+
+
+def _serve_in_thread(link: Link, cs, **kw) -> threading.Thread:
+    host, port = link.peer.address  # type: ignore[attr-defined]
+    thread = threading.Thread(
+        target=serve_control_system, args=(cs, host, port), kwargs=kw, daemon=True
+    )
+    thread.start()
+    return thread
+
+
+def _assert_same_outputs(local: list, remote: list) -> None:
+    # Round-off: 1/32767 per command from the telegram, plus gain x 1 mm of position and
+    # 0.2 x 1e-3 deg of heading; 5e-5 covers both.
+    for k, (a, b) in enumerate(zip(local, remote, strict=True)):
+        assert a.thruster_commands.keys() == b.thruster_commands.keys(), k
+        for i in a.thruster_commands:
+            assert b.thruster_commands[i] == pytest.approx(a.thruster_commands[i], abs=5e-5), k
+        assert b.status.mode == a.status.mode
+        np.testing.assert_allclose(b.status.eta_hat, a.status.eta_hat, atol=1e-3)
+
+
+def test_lockstep_tcp_equals_inprocess():
+    n = 40
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), n)
+    link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
+    cs = ProportionalController()
+    thread = _serve_in_thread(link, cs)
+    remote = _run(link, n)
+    link.close()
+    thread.join(timeout=5)
+    assert not thread.is_alive()
+    _assert_same_outputs(local, remote)
+    assert remote[-1].status.signals["steps"] == n
+    assert remote[5].thruster_commands["1"] != 0.0  # the setpoint command crossed the wire
+    assert link.signals()["telegrams"] == n
+
+
+def test_serial_over_a_pty_pair_equals_inprocess():
+    master, slave = os.openpty()
+    n = 20
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), n)
+    cfg = LinkConfig(kind="serial", serial_device=os.ttyname(slave), connect_timeout=5)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    thread = _serve_in_thread(
+        link, ProportionalController(), data_stream=FdStream(master, "pty master")
+    )
+    remote = _run(link, n)
+    link.close()
+    thread.join(timeout=5)
+    os.close(slave)
+    _assert_same_outputs(local, remote)
+
+
+def test_dropped_connection_reconnects_and_the_watchdog_trips_meanwhile():
+    drop = {"kind": "drop", "start": 1.0, "end": 2.5}
+    cfg = LinkConfig(kind="tcp", connect_timeout=5, watchdog_timeout=0.5, faults=[drop])
+    link = make_link(cfg, None, np.random.default_rng(1))
+    cs = ProportionalController()
+    thread = _serve_in_thread(link, cs, reconnect_timeout=5)
+    link.reset(control_config())
+    tripped = []
+    for inp in _inputs(40):
+        out = link.step(inp)
+        tripped.append(link.watchdog_tripped)
+        if link.watchdog_tripped:
+            assert all(c == 0.0 for c in out.thruster_commands.values())
+    link.close()
+    thread.join(timeout=5)
+    # last valid telegram at t = 0.9; watchdog 0.5 s -> tripped from t = 1.5 (k = 15) until
+    # the first telegram after the reconnect at t = 2.5 (k = 25)
+    assert [k for k, x in enumerate(tripped) if x] == list(range(15, 25))
+    assert link.signals()["reconnects"] == 1
+    assert cs.steps == 40 - 15  # no ticks while dropped (k = 10..24)
+
+
+def test_crashing_control_system_is_a_link_error():
+    link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
+    _serve_in_thread(link, CrashingController())
+    with pytest.raises(LinkError, match="controller fell over") as info:
+        _run(link, 10)
+    assert info.value.reason == "peer_error"
+    link.close()
+
+
+def test_control_main_runs_a_separate_process():
+    cmd = [
+        sys.executable,
+        "-m",
+        "hilbench.protocol.serve",
+        "--connect",
+        "{host}:{port}",
+        "--system",
+        "protocol_test_controller:ProportionalController",
+    ]
+    env_path = os.pathsep.join([str(HERE), str(HERE.parents[1])])
+    os.environ["PYTHONPATH"] = env_path + os.pathsep + os.environ.get("PYTHONPATH", "")
+    try:
+        cfg = LinkConfig(kind="tcp", control_command=cmd, connect_timeout=20)
+        link = make_link(cfg, None, np.random.default_rng(1))
+        remote = _run(link, 10)
+        link.close()
+    finally:
+        os.environ["PYTHONPATH"] = os.environ["PYTHONPATH"][len(env_path) + 1 :]
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
+    _assert_same_outputs(local, remote)
+
+
+def test_control_main_rejects_a_bad_system_name(capsys):
+    assert control_main(["--connect", "127.0.0.1:9", "--system", "os:system()"]) == 2
+    assert "module:Class" in capsys.readouterr().err
+    assert control_main(["--connect", "nohost", "--system", "a:B"]) == 2
+
+
+def test_control_main_reports_an_absent_bench():
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hilbench.protocol.serve",
+            "--connect",
+            "127.0.0.1:1",
+            "--system",
+            "protocol_test_controller:ProportionalController",
+            "--connect-timeout",
+            "0.2",
+        ],
+        env={**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), str(HERE.parents[1])])},
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert result.returncode == 1
+    assert "cannot connect" in result.stderr
