@@ -1,0 +1,29 @@
+"""Shared pieces of the test-case schema: the strict base model and typed quantities."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from hilbench.scenario.units import quantity
+
+IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
+
+
+class Strict(BaseModel):
+    """Unknown keys are errors; NaN and infinity are refused; defaults are validated too."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+# A YAML number in the documented unit, or a string with a unit of the same kind ("2 min").
+Seconds = Annotated[float, *quantity("s")]
+Meters = Annotated[float, *quantity("m")]
+Degrees = Annotated[float, *quantity("deg")]
+MetersPerSecond = Annotated[float, *quantity("m/s")]
+DegreesPerSecond = Annotated[float, *quantity("deg/s")]
+
+PositiveSeconds = Annotated[Seconds, Field(gt=0)]
+NonNegativeSeconds = Annotated[Seconds, Field(ge=0)]
+Identifier = Annotated[str, Field(pattern=IDENTIFIER)]

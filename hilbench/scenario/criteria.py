@@ -1,0 +1,74 @@
+"""Acceptance criteria as a test case writes them.
+
+    - name: position kept
+      expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.3 m
+      marginal: 0.25 m            # pass below 0.25, marginal in [0.25, 0.3), fail from 0.3
+      after: thruster_loss + 10 s # the window: during: [t0, t1] | after: ... [until: | within:]
+
+The expression must give one verdict over the window: a comparison of reduced values, a
+temporal form (always, eventually, holds_for, settles, raised), or `and`/`or`/`not` of those.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import Field, field_validator, model_validator
+
+from hilbench.scenario.base import Strict
+from hilbench.scenario.fields import CriterionText, TimeRef
+from hilbench.scenario.units import UNITS, parse_si, unit
+
+MarginalValue = Annotated[
+    float | str, Field(description="number (in `unit`, else SI) or text with a unit: '0.25 m'")
+]
+
+
+class Criterion(Strict):
+    name: str = Field(min_length=1, description="shown in reports; unique within the test")
+    expect: CriterionText = Field(description="the criterion in the criteria language")
+    marginal: MarginalValue | None = Field(
+        None, description="start of the marginal band, on the passing side of the limit"
+    )
+    unit: str | None = Field(
+        None, description="unit to report measured value and limit in (e.g. deg, cm)"
+    )
+    during: tuple[TimeRef, TimeRef] | None = Field(
+        None, description="window [start, end]: seconds or 'event + 10 s', 'end - 60 s'"
+    )
+    after: TimeRef | None = Field(None, description="window start: 'event_name + 10 s'")
+    until: TimeRef | None = Field(None, description="window end, with after:")
+    within: TimeRef | None = Field(None, description="window length from after:, e.g. '30 s'")
+    description: str = Field("", description="free text for the report")
+
+    @field_validator("unit")
+    @classmethod
+    def _known_unit(cls, v: str | None) -> str | None:
+        if v is not None and v not in UNITS:
+            unit(v)  # raises with the list of known units
+        return v
+
+    @field_validator("marginal")
+    @classmethod
+    def _marginal_quantity(cls, v: float | str | None) -> float | str | None:
+        if isinstance(v, str):
+            parse_si(v)  # raises on a malformed number or an unknown unit
+        return v
+
+    @model_validator(mode="after")
+    def _one_window(self) -> Criterion:
+        if self.during is not None and self.after is not None:
+            raise ValueError("give during: or after:, not both")
+        if (self.until is not None or self.within is not None) and self.after is None:
+            raise ValueError("until: and within: go with after:")
+        if self.until is not None and self.within is not None:
+            raise ValueError("give until: or within:, not both")
+        return self
+
+    def marginal_si(self) -> float | None:
+        """The marginal band's start in SI (a bare number is in `unit` if given)."""
+        if self.marginal is None:
+            return None
+        if isinstance(self.marginal, str):
+            return parse_si(self.marginal)
+        return self.marginal * (UNITS[self.unit].factor if self.unit else 1.0)

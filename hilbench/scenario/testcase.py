@@ -1,0 +1,112 @@
+"""The test case: one YAML file (after `extends:` and `matrix:`) as a pydantic model."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, PrivateAttr, model_validator
+
+from hilbench.scenario.base import PositiveSeconds, Strict
+from hilbench.scenario.criteria import Criterion
+from hilbench.scenario.environment import Environment
+from hilbench.scenario.events import Event
+from hilbench.scenario.setup import (
+    ControlSetup,
+    InitialState,
+    LinkSetup,
+    Sensors,
+    SensorSetup,
+    Uncertainty,
+    Vessel,
+)
+from hilbench.scenario.sources import Doc
+from hilbench.yamlload import Loc, Mark, Problem
+
+TEST_ID = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
+TAG = r"^[A-Za-z_][A-Za-z0-9_]*$"
+MatrixValue = str | int | float | bool
+
+
+class TestCase(Strict):
+    """One test item. Times in s, lengths in m, angles in degrees (the schema converts)."""
+
+    __test__ = False  # not a pytest class
+
+    id: str | None = Field(
+        None, pattern=TEST_ID, description="unique id; default: the file name without .yaml"
+    )
+    title: str = Field("", description="one line for the report")
+    category: Literal["functional", "failure", "performance", "integration"] = Field(
+        "functional", description="kind of test"
+    )
+    tags: list[Annotated[str, Field(pattern=TAG)]] = Field(
+        default_factory=list, description="pytest markers (select with -m)"
+    )
+    requirements: list[str] = Field(default_factory=list, description="requirement ids covered")
+    fmea: list[str] = Field(default_factory=list, description="FMEA item ids covered")
+    purpose: str = Field("", description="what the test shows")
+    preconditions: list[str] = Field(default_factory=list, description="stated before the run")
+    extends: str | None = Field(
+        None, description="path of a base test case, relative to this file; merged under it"
+    )
+    matrix: dict[str, list[MatrixValue]] | None = Field(
+        None, description="parameter -> values; one item per combination, ${name} substituted"
+    )
+
+    vessel: Vessel = Field(description="vessel fixture name, or {fixture, overrides}")
+    sensors: Sensors = Field(
+        default_factory=SensorSetup,
+        description="sensor suite fixture name or {fixture, overrides}; default: the vessel's",
+    )
+    uncertainty: Uncertainty = Field(default_factory=Uncertainty)
+    environment: Environment = Field(default_factory=Environment)
+    link: LinkSetup = Field(default_factory=LinkSetup)
+    control: ControlSetup = Field(
+        default_factory=lambda: ControlSetup(reference={}),
+        description="the control system under test; default: the reference one",
+    )
+    initial: InitialState = Field(default_factory=InitialState)
+    duration: PositiveSeconds = Field(description="s of simulated time")
+    seed: int = Field(0, ge=0, description="seeds every random generator of the run")
+    step: PositiveSeconds | None = Field(None, description="s, plant step; default: the bench's")
+    control_period: PositiveSeconds | None = Field(
+        None, description="s between control-system calls; default: the bench's"
+    )
+    log_period: PositiveSeconds | None = Field(
+        None, description="s between log rows; default: the bench's"
+    )
+    events: list[Event] = Field(default_factory=list, description="in any order")
+    criteria: list[Criterion] = Field(default_factory=list, description="acceptance criteria")
+
+    _source: str = PrivateAttr("")
+    _doc: Doc = PrivateAttr(default_factory=lambda: Doc({}))
+    _parameters: dict[str, Any] = PrivateAttr(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _name_events(self) -> TestCase:
+        for i, ev in enumerate(self.events):
+            if ev.name is None:
+                ev.name = f"{ev.action}_{i}"
+        return self
+
+    @property
+    def source(self) -> str:
+        """Path of the YAML file the test case was written in."""
+        return self._source
+
+    @property
+    def parameters(self) -> dict[str, Any]:
+        """This item's matrix values ({} for a test case without a matrix)."""
+        return dict(self._parameters)
+
+    @property
+    def event_names(self) -> list[str]:
+        return [ev.name for ev in self.events if ev.name is not None]
+
+    def where(self, loc: Loc) -> tuple[str, Mark | None]:
+        """(file, mark) of the deepest node along loc (an `extends` base may be another file)."""
+        return self._doc.place(loc)
+
+    def problem(self, loc: Loc, message: str, offset: int | None = None) -> Problem:
+        """A problem positioned at loc, `offset` characters into its text if given."""
+        return self._doc.problem(loc, message, offset=offset)
