@@ -1,0 +1,128 @@
+"""Comparing two runs: a known change is found, ranked and gated on."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from report_synthetic import criterion, item, write_run
+
+from hilbench.report.compare import compare_main, compare_runs
+
+
+def two_runs(
+    tmp_path: Path, b_position_error: float, b_status: str = "passed"
+) -> tuple[Path, Path]:
+    def items(pos: float, status: str, verdict: str) -> list:  # type: ignore[type-arg]
+        return [
+            item(
+                "hold",
+                status,
+                [
+                    criterion("position error", pos, 2.0, verdict),
+                    criterion("heading error", 1.0, 5.0, "pass", unit="deg"),
+                ],
+                log_file=None,
+            ),
+            item(
+                "steady", "passed", [criterion("position error", 0.5, 2.0, "pass")], log_file=None
+            ),
+        ]
+
+    verdict_b = "fail" if b_position_error > 2.0 else "pass"
+    a = write_run(tmp_path / "a", items(1.0, "passed", "pass"), run_id="run-a")
+    b = write_run(tmp_path / "b", items(b_position_error, b_status, verdict_b), run_id="run-b")
+    return a, b
+
+
+def test_a_worse_criterion_is_ranked_first_with_its_change_relative_to_the_limit(
+    tmp_path: Path,
+) -> None:
+    a, b = two_runs(tmp_path, b_position_error=1.6)
+    comparison = compare_runs(a, b)
+    worst = comparison.criteria[0]
+    # (1.6 - 1.0) / 2.0 = 30 % of the limit more
+    assert (worst.item_id, worst.name) == ("hold", "position error")
+    assert worst.worse_pct == pytest.approx(30.0)
+    assert worst.change_pct_of_a == pytest.approx(60.0)
+    assert worst.regression
+    assert comparison.regressions == 1
+    unchanged = [c for c in comparison.criteria if c is not worst]
+    assert all(c.worse_pct == pytest.approx(0.0) and not c.regression for c in unchanged)
+
+
+def test_change_below_the_threshold_is_not_a_regression(tmp_path: Path) -> None:
+    a, b = two_runs(tmp_path, b_position_error=1.06)  # 3 % of the limit
+    assert compare_runs(a, b, threshold_pct=5.0).regressions == 0
+    assert compare_runs(a, b, threshold_pct=2.0).regressions == 1
+
+
+def test_status_change_is_reported_and_gates_with_fail_on_regression(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a, b = two_runs(tmp_path, b_position_error=2.6, b_status="failed")
+    out = tmp_path / "cmp.html"
+    assert compare_main([str(a), str(b), "--out", str(out)]) == 0  # reports, no gate
+    assert compare_main([str(a), str(b), "--fail-on-regression", "--out", str(out)]) == 1
+    console = capsys.readouterr().out
+    assert "REGRESSION  hold: passed -> failed" in console
+    assert "+80.0%" in console  # (2.6 - 1.0) / 2.0
+    page = out.read_text(encoding="utf-8")
+    assert "run-a" in page and "run-b" in page and "+80.0" in page
+
+
+def test_identical_runs_pass_the_gate(tmp_path: Path) -> None:
+    a, b = two_runs(tmp_path, b_position_error=1.0)
+    assert compare_main([str(a), str(b), "--fail-on-regression"]) == 0
+    assert (b / "compare.html").is_file()
+
+
+def test_at_least_criteria_get_worse_when_the_value_falls(tmp_path: Path) -> None:
+    # a margin that must stay >= 10 %: falling from 40 to 25 uses 150 % more of the limit
+    a = write_run(
+        tmp_path / "a",
+        [
+            item(
+                "m",
+                "passed",
+                [criterion("thrust margin", 40.0, 10.0, "pass", unit="%")],
+                log_file=None,
+            )
+        ],
+    )
+    b = write_run(
+        tmp_path / "b",
+        [
+            item(
+                "m",
+                "passed",
+                [criterion("thrust margin", 25.0, 10.0, "pass", unit="%")],
+                log_file=None,
+            )
+        ],
+    )
+    change = compare_runs(a, b).criteria[0]
+    assert not change.at_most
+    assert change.worse_pct == pytest.approx(150.0)
+
+
+def test_removed_items_and_criteria_are_regressions(tmp_path: Path) -> None:
+    a = write_run(
+        tmp_path / "a",
+        [
+            item("x", "passed", [criterion("e", 1.0, 2.0, "pass")], log_file=None),
+            item("y", "passed", [], log_file=None),
+        ],
+    )
+    b = write_run(tmp_path / "b", [item("x", "passed", [], log_file=None)])
+    comparison = compare_runs(a, b)
+    assert [i.kind for i in comparison.items] == ["unchanged", "removed"]
+    assert comparison.criteria[0].verdict_b is None and comparison.criteria[0].regression
+    assert comparison.regressions == 2
+
+
+def test_bad_run_directory_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    a, _ = two_runs(tmp_path, 1.0)
+    assert compare_main([str(a), str(tmp_path / "missing")]) == 2
+    assert "not a directory" in capsys.readouterr().err
+    assert compare_main([str(a), str(a), "--threshold", "-3"]) == 2
