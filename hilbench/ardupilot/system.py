@@ -57,6 +57,8 @@ class ArduSubConfig:
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
     parameters: Mapping[str, float] = field(default_factory=dict)  # PARAM_SET at start
+    ekf_origin: tuple[float, float] | None = None  # rad (lat, lon): SET_GPS_GLOBAL_ORIGIN
+    # at start, for runs without GPS (the DVL alone gives the EKF no origin)
     sitl_command: tuple[str, ...] = ()  # start ArduSub as a child process; () = running one
     sitl_log: Path | None = None  # where the child's output goes
 
@@ -150,6 +152,8 @@ class ArduSubInTheLoop:
             self.link.request_streams()
             for name, value in self.config.parameters.items():
                 self.link.set_parameter(name, value)
+            if self.config.ekf_origin is not None:
+                self.link.set_ekf_origin(*self.config.ekf_origin, 0.0)
         return self._frame(frame)
 
     def exchange(

@@ -147,6 +147,7 @@ class FakeMavlinkAutopilot:
         self.deltas: list[Any] = []
         self.targets: list[Any] = []
         self.failsafes: list[str] = []
+        self.origin: tuple[int, int, int] | None = None  # degE7, degE7, mm
         self._last_gcs_heartbeat: float | None = None
         self._last_manual: float | None = None
         self._next_heartbeat = 0.0
@@ -214,6 +215,8 @@ class FakeMavlinkAutopilot:
             self.gcs.mav.param_value_send(name.encode(), m.param_value, 9, len(self.params), 0)
         elif kind == "VISION_POSITION_DELTA":
             self.deltas.append(m)
+        elif kind == "SET_GPS_GLOBAL_ORIGIN":
+            self.origin = (m.latitude, m.longitude, m.altitude)
         elif kind in ("SET_POSITION_TARGET_GLOBAL_INT", "SET_POSITION_TARGET_LOCAL_NED"):
             self.targets.append(m)
 

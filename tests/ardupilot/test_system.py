@@ -1,3 +1,4 @@
+import math
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -55,7 +56,9 @@ def bench() -> Iterator[Bench]:
     fake_json = FakeJsonAutopilot(physics.address, frame_rate=RATE)
     link = MavlinkLink(mav.url("gcs"))
     dvl = DvlMavlinkSender(mav.url("dvl"), DvlDeltaEncoder(rate=5.0))
-    config = ArduSubConfig(parameters={"SIM_GPS1_ENABLE": 0.0})
+    config = ArduSubConfig(
+        parameters={"SIM_GPS1_ENABLE": 0.0}, ekf_origin=(math.radians(63.4), math.radians(10.4))
+    )
     sut = ArduSubInTheLoop(config, physics=physics, link=link, dvl=dvl)
     yield Bench(sut, fake_json, mav)
     sut.close()
@@ -89,6 +92,7 @@ def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) 
     assert reply["velocity"] == pytest.approx([0.0, 0.0, 1.0])
     assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0  # set at start
     assert bench.mav.intervals  # streams requested
+    assert bench.mav.origin == (634_000_000, 104_000_000, 0)  # degE7, degE7, mm at the surface
 
 
 def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
