@@ -3,9 +3,10 @@
 Plant: Minerva, Kirkeby master model (thesis A.1.1: M_RB A.1, M_A A.2, D_NL A.3, D_L A.4,
 net buoyancy 5 N, r_G = [0, 0, 0.12], r_B = [0, 0, -0.15]), 6 DOF, thesis eq. 3.17-3.18 with
 an irrotational current, RK4 at 0.05 s. Thrusters: the Minerva layout of issue #3 (its thrust
-configuration matrix reproduced from positions and directions), thrust = T_max c|c| behind a
-first-order lag. Sensors: HiPAP 1 Hz (0.2 m, 1 s delay), DVL 5 Hz (mounted rotated -45 deg
-at [-0.79, 0, -0.10]), pressure 5 Hz, IMU 10 Hz; noise from a seeded generator.
+configuration matrix reproduced from positions and directions), bollard thrust = T_max c
+(docs/thrusters.md: n = sign(c) sqrt|c| n_max) behind a first-order lag. Sensors: HiPAP
+1 Hz (0.2 m, 1 s delay), DVL 5 Hz (mounted rotated -45 deg at [-0.79, 0, -0.10]), pressure
+5 Hz, IMU 10 Hz; noise from a seeded generator.
 """
 
 from __future__ import annotations
@@ -60,15 +61,15 @@ def minerva_nominal() -> NominalModel:
 
 
 def minerva_thrusters() -> tuple[ThrusterInfo, ...]:
-    """Issue #3's layout: 1 lateral, 2-3 vertical, 4-5 aft horizontal ~10 deg off x."""
+    """fixtures/propulsion/minerva.yaml (issue #3): 1 lateral, 2-3 vertical, 4-5 aft ~10 deg."""
     a = math.radians(10.0)
     ca, sa = math.cos(a), math.sin(a)
     return (
-        ThrusterInfo("1", np.array([0.166, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), 140.0, 87.0),
-        ThrusterInfo("2", np.array([0.0, 0.2, 0.0]), np.array([0.0, 0.0, 1.0]), 250.0, 156.0),
-        ThrusterInfo("3", np.array([0.0, -0.2, 0.0]), np.array([0.0, 0.0, 1.0]), 250.0, 156.0),
-        ThrusterInfo("4", np.array([-0.55, -0.243, 0.0]), np.array([ca, -sa, 0.0]), 250.0, 156.0),
-        ThrusterInfo("5", np.array([-0.55, 0.243, 0.0]), np.array([ca, sa, 0.0]), 250.0, 156.0),
+        ThrusterInfo("1", np.array([0.166, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), 317.5, 198.4),
+        ThrusterInfo("2", np.array([0.0, 0.2, 0.0]), np.array([0.0, 0.0, 1.0]), 350.2, 218.8),
+        ThrusterInfo("3", np.array([0.0, -0.2, 0.0]), np.array([0.0, 0.0, 1.0]), 350.2, 218.8),
+        ThrusterInfo("4", np.array([-0.51, -0.25, 0.0]), np.array([ca, -sa, 0.0]), 350.2, 218.8),
+        ThrusterInfo("5", np.array([-0.51, 0.25, 0.0]), np.array([ca, sa, 0.0]), 350.2, 218.8),
     )
 
 
@@ -334,8 +335,7 @@ def run(
                 0.0
                 if thruster_loss and tid in thruster_loss and t >= thruster_loss[tid]
                 else (info[tid].max_thrust_forward if c >= 0 else info[tid].max_thrust_reverse)
-                * c
-                * abs(max(-1.0, min(1.0, c)))
+                * max(-1.0, min(1.0, c))
                 for tid, c in ((th.id, cmd.get(th.id, 0.0)) for th in config.thrusters)
             ]
         )

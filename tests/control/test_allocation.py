@@ -56,8 +56,8 @@ def test_weights_shift_thrust_to_the_cheaper_thruster() -> None:
 def test_saturation_clamps_and_keeps_the_other_dofs() -> None:
     result = allocator().allocate(np.array([2000.0, 0.0, 0.0, 0.0]))
     c10 = math.cos(math.radians(10.0))
-    assert result.thrust[3] == pytest.approx(250.0) and result.thrust[4] == pytest.approx(250.0)
-    assert result.tau_achieved[0] == pytest.approx(2 * 250.0 * c10)
+    assert result.thrust[3] == pytest.approx(350.2) and result.thrust[4] == pytest.approx(350.2)
+    assert result.tau_achieved[0] == pytest.approx(2 * 350.2 * c10)
     np.testing.assert_allclose(result.tau_achieved[1:], 0.0, atol=1e-6)
     assert result.saturated[0] and not result.saturated[1:].any()
 
@@ -81,11 +81,18 @@ def test_unknown_thruster_is_refused() -> None:
         allocator().set_failed("9", True)
 
 
-def test_quadratic_command_law_inverts_thrust() -> None:
+def test_linear_command_law_inverts_thrust() -> None:
     a = allocator()
-    f = np.array([35.0, -39.0, 0.0, 250.0, -300.0])
+    f = np.array([35.0, -39.0, 0.0, 350.2, -300.0])
     c = a.command(f)
-    assert c["1"] == pytest.approx(math.sqrt(35.0 / 140.0))
-    assert c["2"] == pytest.approx(-math.sqrt(39.0 / 156.0))
+    assert c["1"] == pytest.approx(35.0 / 317.5) and c["2"] == pytest.approx(-39.0 / 218.8)
     assert c["3"] == 0.0 and c["4"] == pytest.approx(1.0) and c["5"] == pytest.approx(-1.0)
-    np.testing.assert_allclose(a.thrust_of_command(c), [35.0, -39.0, 0.0, 250.0, -156.0])
+    np.testing.assert_allclose(a.thrust_of_command(c), [35.0, -39.0, 0.0, 350.2, -218.8])
+
+
+def test_quadratic_command_law_for_speed_commanded_drives() -> None:
+    a = ThrustAllocator(minerva_thrusters(), np.ones(5), np.ones(4), command_law="quadratic")
+    c = a.command(np.array([35.0, -39.0, 0.0, 0.0, 0.0]))
+    assert c["1"] == pytest.approx(math.sqrt(35.0 / 317.5))
+    assert c["2"] == pytest.approx(-math.sqrt(39.0 / 218.8))
+    np.testing.assert_allclose(a.thrust_of_command(c), [35.0, -39.0, 0.0, 0.0, 0.0])

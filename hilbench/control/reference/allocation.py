@@ -71,7 +71,7 @@ class ThrustAllocator:
     thrusters: tuple[ThrusterInfo, ...]
     weights: np.ndarray
     priority: np.ndarray
-    command_law: str = "quadratic"
+    command_law: str = "linear"
     reallocate_on_failure: bool = True
     failed: set[str] = field(default_factory=set)
 
@@ -122,7 +122,7 @@ class ThrustAllocator:
         return Allocation(f, achieved, saturated)
 
     def command(self, thrust: np.ndarray) -> dict[str, float]:
-        """Normalised commands in [-1, 1]: thrust = f_max c|c| (quadratic: shaft speed ~ c)."""
+        """Normalised commands in [-1, 1]: c = f / f_max (linear) or sqrt(f / f_max) (quadratic)."""
         out: dict[str, float] = {}
         for i, tid in enumerate(self.ids):
             f = float(thrust[i])

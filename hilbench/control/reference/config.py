@@ -1,10 +1,11 @@
 """Configuration of the reference DP system (`ReferenceDPConfig`), with per-vessel tunings.
 
-A test case tunes the reference system through `ControlConfig.parameters["reference_dp"]`,
-a mapping of overrides deep-merged into the defaults of the selected tuning:
+A test case tunes the reference system through its `control: reference:` mapping (which
+arrives as `ControlConfig.parameters`; a `reference_dp` key in there is used instead if
+present), deep-merged into the defaults of the selected tuning:
 
-    parameters:
-      reference_dp:
+    control:
+      reference:
         tuning: minerva            # or sf30k; default: chosen from the nominal model's name
         controller: {bandwidth: [0.3, 0.3, 0.3, 0.5]}
         signal: {wild_point_gate: null}   # disable the HiPAP wild-point filter
@@ -146,8 +147,10 @@ class AllocationConfig(_Section):
         "heading and depth before horizontal position (an ROV that gives up its heading "
         "spins: yaw damping is small)",
     )
-    command_law: Literal["quadratic", "linear"] = Field(
-        default="quadratic", description="thrust ~ c|c| (shaft speed ~ c) or thrust ~ c"
+    command_law: Literal["linear", "quadratic"] = Field(
+        default="linear",
+        description="bollard thrust ~ c (hilbench's thrusters: n = sign(c) sqrt|c| n_max, "
+        "docs/thrusters.md) or thrust ~ c|c| (a drive taking a speed command)",
     )
     reallocate_on_failure: bool = Field(default=True, description="remove a failed thruster")
 
@@ -233,11 +236,12 @@ def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 
 
 def config_from_parameters(parameters: dict[str, Any], model_name: str) -> ReferenceDPConfig:
-    """Build the configuration from `ControlConfig.parameters` (key "reference_dp").
+    """Build the configuration from `ControlConfig.parameters`: the overrides themselves (a
+    test case's `control: {reference: {...}}`) or, beside other keys, under "reference_dp".
 
     Raises InputError naming the offending field (e.g. `reference_dp.controller.Kp`).
     """
-    raw = parameters.get("reference_dp", {})
+    raw = parameters.get("reference_dp", parameters)
     if not isinstance(raw, dict):
         raise InputError([Problem("parameters", None, "reference_dp", "must be a mapping")])
     tuning = raw.get("tuning", tuning_for_model(model_name))

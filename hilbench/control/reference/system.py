@@ -51,6 +51,7 @@ from hilbench.control.reference.signal_processing import (
     dvl_body_velocity,
     hipap_origin_north_east,
     pressure_origin_depth,
+    sensor_value,
 )
 from hilbench.sensors.messages import (
     AnyMeasurement,
@@ -255,6 +256,8 @@ class ReferenceDP:
     # --- measurements ----------------------------------------------------------------------
 
     def process(self, m: AnyMeasurement) -> None:
+        if not all(math.isfinite(v) for v in (m.t, *sensor_value(m))):
+            return  # untrusted input: a non-finite reading is no reading
         self.health.observe(m)
         if not m.valid:
             return
