@@ -99,6 +99,76 @@ def minerva_config(parameters: dict | None = None, period: float = 0.1) -> Contr
     )
 
 
+# SF 30k, Berg (thesis A.3): A.21, A.22, A.23, A.24; net buoyancy 209.4 N. The CoB is put on
+# the z axis above the CoG (A.3 prints z up; the x/y offsets would trim it 12 deg nose up,
+# see fixtures/vessels/sf30k-berg.yaml), so the harness vehicle floats level.
+SF30K_M_RB = np.array(
+    [
+        [1862.9, 0, 0, 0, 0, 0],
+        [0, 1862.9, 0, 0, 0, 0],
+        [0, 0, 1862.9, 0, 0, 0],
+        [0, 0, 0, 525.4, 1.4, 33.4],
+        [0, 0, 0, 1.4, 794.2, 2.6],
+        [0, 0, 0, 33.4, 2.6, 691.2],
+    ]
+)
+SF30K_M_A = np.array(
+    [
+        [779.8, -68.8, -103.3, 8.5, -165.5, -7.8],
+        [-68.8, 1222.0, 51.3, 409.4, -5.8, 62.7],
+        [-103.3, 51.3, 3659.9, 6.1, -386.4, 10.8],
+        [8.5, 409.4, 6.1, 534.9, -10.0, 21.0],
+        [-165.5, -5.8, -386.4, -10.0, 842.7, -1.1],
+        [-7.8, 62.7, 10.8, 21.0, -1.1, 224.3],
+    ]
+)
+
+
+def sf30k_nominal() -> NominalModel:
+    W30 = 1862.9 * G
+    return NominalModel(
+        "sf30k-berg",
+        SF30K_M_RB,
+        SF30K_M_A,
+        np.diag([74.8, 69.5, 728.4, 268.8, 309.8, 105.0]),
+        np.array([748.2, 992.5, 1821.0, 672.0, 774.4, 523.3]),
+        W30,
+        W30 + 209.4,
+        np.zeros(3),
+        np.array([0.0, 0.0, -0.3872]),
+    )
+
+
+def sf30k_thrusters() -> tuple[ThrusterInfo, ...]:
+    """fixtures/propulsion/sf30k.yaml: four vectored horizontal at 45 deg, two vertical."""
+    c = math.sqrt(0.5)
+    horizontal = [
+        ((0.85, 0.55), (c, -c)),
+        ((0.85, -0.55), (c, c)),
+        ((-0.85, 0.55), (c, c)),
+        ((-0.85, -0.55), (c, -c)),
+    ]
+    out = [
+        ThrusterInfo(str(i + 1), np.array([x, y, 0.2]), np.array([dx, dy, 0.0]), 683.4, 427.2)
+        for i, ((x, y), (dx, dy)) in enumerate(horizontal)
+    ]
+    out += [
+        ThrusterInfo(str(5 + i), np.array([x, 0.0, -0.4]), np.array([0.0, 0.0, 1.0]), 683.4, 427.2)
+        for i, x in enumerate((0.55, -0.55))
+    ]
+    return tuple(out)
+
+
+def sf30k_config(parameters: dict | None = None, period: float = 0.1) -> ControlConfig:
+    return ControlConfig(
+        sf30k_nominal(),
+        sf30k_thrusters(),
+        minerva_sensors(),
+        period,
+        parameters=parameters or {},
+    )
+
+
 # --- plant ---------------------------------------------------------------------------------
 
 
@@ -113,39 +183,48 @@ def coriolis(M: np.ndarray, nu: np.ndarray) -> np.ndarray:
     return C
 
 
-def restoring(eta: np.ndarray) -> np.ndarray:
-    """g(eta), thesis eq. 3.12 (CoG and CoB on the z axis)."""
+def restoring(eta: np.ndarray, v: NominalModel) -> np.ndarray:
+    """g(eta), Fossen 2011 eq. 4.6 (thesis eq. 3.12 when CoG and CoB are on the z axis)."""
     phi, th = eta[3], eta[4]
-    zg_W_zb_B = R_G[2] * W - R_B[2] * B
+    W, B = v.W, v.B
+    xg, yg, zg = v.r_g
+    xb, yb, zb = v.r_b
+    sth, cth, sphi, cphi = math.sin(th), math.cos(th), math.sin(phi), math.cos(phi)
     return np.array(
         [
-            (W - B) * math.sin(th),
-            -(W - B) * math.cos(th) * math.sin(phi),
-            -(W - B) * math.cos(th) * math.cos(phi),
-            zg_W_zb_B * math.cos(th) * math.sin(phi),
-            zg_W_zb_B * math.sin(th),
-            0.0,
+            (W - B) * sth,
+            -(W - B) * cth * sphi,
+            -(W - B) * cth * cphi,
+            -(yg * W - yb * B) * cth * cphi + (zg * W - zb * B) * cth * sphi,
+            (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cphi,
+            -(xg * W - xb * B) * cth * sphi - (yg * W - yb * B) * sth,
         ]
     )
 
 
-def plant_derivative(x: np.ndarray, tau: np.ndarray, current_ned: np.ndarray) -> np.ndarray:
+def plant_derivative(
+    x: np.ndarray, tau: np.ndarray, current_ned: np.ndarray, v: NominalModel
+) -> np.ndarray:
     """Thesis eq. 3.17-3.18 with nu_r = nu - nu_c (irrotational, constant current)."""
     eta, nu = x[:6], x[6:]
     R = Rzyx(eta[3], eta[4], eta[5])
     nu_c = np.concatenate([R.T @ current_ned, np.zeros(3)])
     nu_r = nu - nu_c
-    damping = D_L @ nu_r + D_NL * np.abs(nu_r) * nu_r
-    rhs = tau - coriolis(M_RB, nu) @ nu - coriolis(M_A, nu_r) @ nu_r - damping - restoring(eta)
-    nu_dot = np.linalg.solve(M_RB + M_A, rhs)
+    damping = v.D_L @ nu_r + v.D_NL * np.abs(nu_r) * nu_r
+    rhs = (
+        tau - coriolis(v.M_RB, nu) @ nu - coriolis(v.M_A, nu_r) @ nu_r - damping - restoring(eta, v)
+    )
+    nu_dot = np.linalg.solve(v.M_RB + v.M_A, rhs)
     return np.concatenate([J(eta) @ nu, nu_dot])
 
 
-def rk4(x: np.ndarray, tau: np.ndarray, current: np.ndarray, h: float) -> np.ndarray:
-    k1 = plant_derivative(x, tau, current)
-    k2 = plant_derivative(x + 0.5 * h * k1, tau, current)
-    k3 = plant_derivative(x + 0.5 * h * k2, tau, current)
-    k4 = plant_derivative(x + h * k3, tau, current)
+def rk4(
+    x: np.ndarray, tau: np.ndarray, current: np.ndarray, h: float, v: NominalModel
+) -> np.ndarray:
+    k1 = plant_derivative(x, tau, current, v)
+    k2 = plant_derivative(x + 0.5 * h * k1, tau, current, v)
+    k3 = plant_derivative(x + 0.5 * h * k2, tau, current, v)
+    k4 = plant_derivative(x + h * k3, tau, current, v)
     return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
@@ -340,7 +419,7 @@ def run(
             ]
         )
         thrust += lag * (target - thrust)
-        x = rk4(x, T6 @ thrust, current, h)
+        x = rk4(x, T6 @ thrust, current, h, config.vessel)
     return Run(
         np.array(rec["t"]),
         np.array(rec["eta"]),

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from harness import Run, SensorSim, minerva_config, run
+from harness import Run, SensorSim, minerva_config, run, sf30k_config
 
 from hilbench.control.contract import OperatorCommand
 from hilbench.control.reference import ReferenceDP
@@ -181,3 +181,23 @@ def test_operator_flags_a_thruster_failed() -> None:
     r = run(ReferenceDP(), 40.0, commands=[(0.0, HOLD), (20.0, failed)])
     assert r.first_alarm("thruster_failure_1") == pytest.approx(20.0)
     assert r.cmd_of("1")[r.t >= 20.0].max() == 0.0
+
+
+@pytest.mark.parametrize("thruster", ["1", "4"])
+def test_sf30k_holds_after_losing_a_horizontal_thruster(thruster: str) -> None:
+    """SF 30k has four vectored horizontal thrusters: three still span surge, sway and yaw."""
+    r = run(
+        ReferenceDP(),
+        140.0,
+        config=sf30k_config(),
+        commands=[(0.0, HOLD)],
+        current_ned=(0.3, -0.2, 0.0),
+        thruster_loss={thruster: 100.0},
+    )
+    raised = r.first_alarm(f"thruster_failure_{thruster}")
+    assert raised is not None and raised - 100.0 < 10.0
+    assert horizontal(r, 100.0).max() < 2.0
+    settled = r.t > raised + 5.0
+    assert math.degrees(np.abs(r.eta[settled, 5]).max()) < 5.0
+    flagged = [k for k, v in r.alarms[-1].items() if v and k.startswith("thruster_failure")]
+    assert flagged == [f"thruster_failure_{thruster}"]

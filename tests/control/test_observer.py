@@ -92,3 +92,15 @@ def test_dead_reckoning_integrates_the_dvl_velocity() -> None:
         )
         kf.fuse(Observation("heading", t, HEADING_AND_RATE, np.zeros(2), np.eye(2) * 1e-4))
     assert abs(kf.eta4[0] - 0.2 * 59.9) < 0.3
+
+
+def test_jacobian_matches_finite_differences() -> None:
+    kf = observer()
+    kf.attitude = (0.05, 0.2)  # rolled and trimmed nose up
+    x = np.array([1.0, 2.0, 50.0, 0.7, 0.3, -0.1, 0.05, 0.02, 20.0, -15.0, 3.0, 1.0])
+    tau = np.array([10.0, -5.0, 2.0, 1.0])
+    h = 1e-6
+    numeric = np.column_stack(
+        [(kf.f(x + h * e, tau) - kf.f(x - h * e, tau)) / (2 * h) for e in np.eye(12)]
+    )
+    np.testing.assert_allclose(kf.F(x), numeric, atol=1e-6)

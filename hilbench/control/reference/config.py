@@ -203,13 +203,12 @@ TUNINGS: dict[str, dict[str, Any]] = {
         "observer": {"q_force": (60.0, 60.0, 60.0, 20.0), "q_bias": (3.0, 3.0, 3.0, 1.0)},
         "guidance": {"omega": (0.2, 0.2, 0.2, 0.25)},
         "controller": {
-            "bandwidth": (0.25, 0.25, 0.25, 0.35),
+            "bandwidth": (0.25, 0.25, 0.25, 0.6),
             "integral_limit": (500.0, 500.0, 500.0, 200.0),
         },
         "alarms": {
             "thruster_rated_power": 3000.0,
             "power_limit": 18000.0,
-            "failure_min_impulse": 400.0,
         },
     },
     "generic": {"tuning": "generic"},

@@ -7,13 +7,17 @@ A generalised-momentum residual (De Luca's disturbance observer, in the 4-DOF pl
 
 converges with time constant 1/K_o to the force the model does not explain. Its slow part
 (current, umbilical) is removed with a long low-pass; what remains after a thruster stops is
-a step of -T_i f_i. Over a forgetting window the missing fraction alpha_i of every thruster's
-expected force (T_i f_i, lagged by the same 1/K_o) is fitted jointly by least squares,
+a step of -T_i f_i. Over a forgetting window, one hypothesis per thruster (a single fault)
+fits the missing fraction alpha_i of that thruster's expected force phi_i = T_i f_i (lagged
+by the same 1/K_o) by least squares,
 
-    min_alpha  sum_t | r_hp(t) + sum_i alpha_i phi_i(t) |_W^2,
+    min_alpha_i  sum_t | r_hp(t) + alpha_i phi_i(t) |_W^2,
 
-and a thruster whose commanded impulse is large enough and alpha_i above `failure_ratio` is
-declared failed (latched until the operator clears it).
+and the best hypothesis is declared a failure (latched until the operator clears it) when
+the thruster was commanded enough, alpha_i exceeds `failure_ratio`, it explains at least
+half of the residual's energy and clearly more than any rival. A joint fit of all alphas is
+not identifiable with redundant thrusters (SF 30k: T_1 + T_2 = T_3 + T_4); two thrusters with
+the same column (Minerva's vertical pair, in the 4 controlled DOFs) cannot be told apart.
 """
 
 from __future__ import annotations
@@ -33,8 +37,9 @@ SLOW_TIME_CONSTANT = 60.0  # s, the environment's force as seen by the residual
 SETTLE_TIME = 20.0  # s after start: the slow part tracks fast, no decisions
 SETTLE_TIME_CONSTANT = 2.0  # s
 MIN_EXPLAINED = 0.5  # fraction of the residual's energy the failure hypothesis must explain
+MIN_MARGIN = 0.2  # ... and by how much more than the next-best hypothesis
+MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and no rival
 MOMENT_ARM = 0.5  # m, weights a yaw moment against a force in the fit
-REGULARISATION = 1e-3
 
 
 @dataclass
@@ -49,18 +54,20 @@ class ThrusterMonitor:
     r_slow: np.ndarray = field(default_factory=lambda: np.zeros(4))
     alpha: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _phi: np.ndarray = field(default_factory=lambda: np.zeros((4, 0)))
-    _G: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    _G: np.ndarray = field(default_factory=lambda: np.zeros(0))  # sum |phi_i|_W^2 per thruster
     _h: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _impulse: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _rr: float = 0.0
     explained: float = 0.0
+    shares: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _elapsed: float = 0.0
 
     def _size(self) -> None:
         n = len(self.allocator.ids)
-        if self._G.shape != (n, n):
-            self._phi, self._G = np.zeros((4, n)), np.zeros((n, n))
+        if self._G.shape != (n,):
+            self._phi, self._G = np.zeros((4, n)), np.zeros(n)
             self._h, self._impulse, self.alpha = np.zeros(n), np.zeros(n), np.zeros(n)
+            self.shares = np.zeros(n)
 
     def residual(self, dt: float, tau_expected: np.ndarray, nu: np.ndarray) -> None:
         """Advance the generalised-momentum residual r by dt."""
@@ -93,35 +100,50 @@ class ThrusterMonitor:
         self.decide()
 
     def fit(self, dt: float, r_hp: np.ndarray, thrust: np.ndarray) -> None:
+        """Single-fault hypotheses: alpha_i = h_i / G_ii and the share of the residual's energy
+        that thruster i alone explains, h_i^2 / (G_ii rr)."""
         forget = math.exp(-dt / self.cfg.failure_window)
         w = np.array([1.0, 1.0, 1.0, 1.0 / MOMENT_ARM**2])
-        self._G = forget * self._G + (self._phi.T * w) @ self._phi * dt
+        self._G = forget * self._G + np.einsum("ji,j,ji->i", self._phi, w, self._phi) * dt
         self._h = forget * self._h - (self._phi.T * w) @ r_hp * dt
         self._impulse = forget * self._impulse + np.abs(thrust) * dt
         self._rr = forget * self._rr + float(r_hp @ (w * r_hp)) * dt
-        scale = max(float(np.trace(self._G)), 1e-9)
-        n = len(self.alpha)
-        self.alpha = np.linalg.solve(self._G + REGULARISATION * scale * np.eye(n), self._h)
-        left = self._rr - 2.0 * self.alpha @ self._h + self.alpha @ self._G @ self.alpha
-        self.explained = 1.0 - left / self._rr if self._rr > 0 else 0.0
+        G = np.maximum(self._G, 1e-12)
+        self.alpha = self._h / G
+        self.shares = self._h**2 / (G * self._rr) if self._rr > 0 else np.zeros_like(G)
 
     def restart(self) -> None:
         """Forget the evidence and let the slow part settle again (after a reallocation the
         failed thruster's force leaves the regressors but not yet the residual)."""
         self._elapsed = 0.0
         self._G[:], self._h[:], self._impulse[:], self._rr = 0.0, 0.0, 0.0, 0.0
+        self.shares[:] = 0.0
 
     def decide(self) -> None:
-        for i, tid in enumerate(self.allocator.ids):
-            if tid in self.allocator.failed or tid in self.detected:
-                continue
-            enough = self._impulse[i] >= self.cfg.failure_min_impulse
-            explained = self.explained >= MIN_EXPLAINED
-            if enough and explained and self.alpha[i] > self.cfg.failure_ratio:
-                self.detected.add(tid)
-                self.allocator.set_failed(tid, True)
-                self.restart()
-                return
+        """The best single-fault hypothesis, if it explains the residual and no rival does."""
+        candidates = [  # a lost thruster misses at most all of its thrust
+            i
+            for i, tid in enumerate(self.allocator.ids)
+            if tid not in self.allocator.failed
+            and tid not in self.detected
+            and self.alpha[i] <= MAX_MISSING
+        ]
+        if not candidates:
+            return
+        ranked = sorted(candidates, key=lambda i: -self.shares[i])
+        best = ranked[0]
+        rival = self.shares[ranked[1]] if len(ranked) > 1 else 0.0
+        self.explained = float(self.shares[best])
+        if (
+            self._impulse[best] >= self.cfg.failure_min_impulse
+            and self.explained >= MIN_EXPLAINED
+            and self.explained - rival >= MIN_MARGIN
+            and self.alpha[best] > self.cfg.failure_ratio
+        ):
+            tid = self.allocator.ids[best]
+            self.detected.add(tid)
+            self.allocator.set_failed(tid, True)
+            self.restart()
 
     def clear(self, thruster_id: str) -> None:
         self.detected.discard(thruster_id)

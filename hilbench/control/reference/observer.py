@@ -2,8 +2,10 @@
 
 State x = [N, E, D, psi, u, v, w, r, b_N, b_E, b_D, b_psi]: NED position and continuous
 heading, BODY velocities, and NED force biases, propagated with the 4-DOF control plant
-(`model.py`). Every sensor measures states directly (after signal processing), so H is a row
-selection and only the prediction is linearised.
+(`model.py`); the position kinematics use the full R(Theta) with the IMU's roll and pitch
+(a trimmed vehicle's surge has a vertical component). Every sensor measures states
+directly (after signal processing), so H is a row selection and only the prediction is
+linearised.
 
 Each sensor is fused at its own measurement time t, not at its arrival: the filter predicts
 to t and updates. A message that arrives late (HiPAP's acoustic and processing delay, ~1 s)
@@ -23,6 +25,7 @@ import numpy as np
 from hilbench.control.reference.config import ObserverConfig
 from hilbench.control.reference.model import R4, ControlPlant4
 from hilbench.control.reference.signal_processing import mahalanobis_squared
+from hilbench.frames import Rzyx, skew
 
 N, E, D, PSI, U, V, W, R, BN, BE, BD, BPSI = range(12)
 NX = 12
@@ -69,6 +72,7 @@ class KalmanObserver:
     _entries: list[_Entry] = field(default_factory=list)
     _base: tuple[float, np.ndarray, np.ndarray] | None = None
     last_innovation: dict[str, Innovation] = field(default_factory=dict)
+    attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
 
     def start(self, t: float, x0: np.ndarray, P0_diag: np.ndarray) -> None:
         self.t, self.x, self.P = t, x0.astype(float).copy(), np.diag(P0_diag.astype(float))
@@ -78,11 +82,16 @@ class KalmanObserver:
 
     # --- model -----------------------------------------------------------------------------
 
+    def rotation(self, psi: float) -> np.ndarray:
+        """R(Theta) BODY -> NED with the measured roll and pitch (thesis eq. 3.3)."""
+        return Rzyx(self.attitude[0], self.attitude[1], psi)
+
     def f(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """x_dot of the control plant (model.py), biases constant."""
         psi, nu, b = x[PSI], x[U : R + 1], x[BN:]
         dx = np.zeros(NX)
-        dx[N : PSI + 1] = R4(psi) @ nu
+        dx[N : D + 1] = self.rotation(psi) @ nu[:3]
+        dx[PSI] = nu[3]  # psi_dot = r at small roll and pitch
         b_body = R4(psi).T @ b
         dx[U : R + 1] = (
             tau - self.plant.damping(nu) + b_body + self.plant.restoring()
@@ -92,13 +101,12 @@ class KalmanObserver:
     def F(self, x: np.ndarray) -> np.ndarray:
         """Jacobian df/dx of `f`."""
         c, s = math.cos(x[PSI]), math.sin(x[PSI])
-        u, v = x[U], x[V]
         bn, be = x[BN], x[BE]
         m, p = self.plant.m, self.plant
         out = np.zeros((NX, NX))
-        out[N, PSI], out[N, U], out[N, V] = -u * s - v * c, c, -s
-        out[E, PSI], out[E, U], out[E, V] = u * c - v * s, s, c
-        out[D, W] = 1.0
+        Rot = self.rotation(float(x[PSI]))
+        out[N : D + 1, U : W + 1] = Rot
+        out[N : D + 1, PSI] = skew(np.array([0.0, 0.0, 1.0])) @ Rot @ x[U : W + 1]  # dR/dpsi
         out[PSI, R] = 1.0
         nu = x[U : R + 1]
         for j in range(4):

@@ -284,6 +284,7 @@ class ReferenceDP:
 
     def fuse_imu(self, m: ImuReading, mount: SensorMounting | None) -> None:
         self.attitude = (m.roll, m.pitch)
+        self.observer.attitude = self.attitude
         self.omega = np.array([m.p, m.q, m.r])
         o = self.cfg.observer
         psi = self.imu_heading(m, mount)
