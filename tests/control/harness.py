@@ -202,6 +202,18 @@ def restoring(eta: np.ndarray, v: NominalModel) -> np.ndarray:
     )
 
 
+_M_INV: dict[int, tuple[NominalModel, np.ndarray]] = {}
+
+
+def inverse_inertia(v: NominalModel) -> np.ndarray:
+    """(M_RB + M_A)^-1, computed once per vessel (thesis eq. 3.4)."""
+    hit = _M_INV.get(id(v))
+    if hit is None or hit[0] is not v:
+        hit = (v, np.linalg.inv(v.M_RB + v.M_A))
+        _M_INV[id(v)] = hit
+    return hit[1]
+
+
 def plant_derivative(
     x: np.ndarray, tau: np.ndarray, current_ned: np.ndarray, v: NominalModel
 ) -> np.ndarray:
@@ -214,7 +226,7 @@ def plant_derivative(
     rhs = (
         tau - coriolis(v.M_RB, nu) @ nu - coriolis(v.M_A, nu_r) @ nu_r - damping - restoring(eta, v)
     )
-    nu_dot = np.linalg.solve(v.M_RB + v.M_A, rhs)
+    nu_dot = inverse_inertia(v) @ rhs
     return np.concatenate([J(eta) @ nu, nu_dot])
 
 

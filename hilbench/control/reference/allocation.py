@@ -51,12 +51,11 @@ def priority_least_squares(
     return np.asarray(np.linalg.solve(A, T.T @ Q @ tau))
 
 
-def spans_demand(T: np.ndarray, tau: np.ndarray) -> bool:
-    """Whether T has full rank over the DOFs tau asks for (zero rows need not be spanned)."""
-    rows = [j for j in range(T.shape[0]) if abs(tau[j]) > 0 or np.any(np.abs(T[j]) > 0)]
-    if not rows or T.shape[1] == 0:
+def spans_all_dofs(T: np.ndarray) -> bool:
+    """Whether the thrusters (columns of T) can meet any demand in the DOFs (rows) exactly."""
+    if T.shape[1] < T.shape[0]:
         return False
-    return int(np.linalg.matrix_rank(T[rows], tol=RANK_TOL)) == len(rows)
+    return int(np.linalg.matrix_rank(T, tol=RANK_TOL)) == T.shape[0]
 
 
 @dataclass
@@ -81,6 +80,7 @@ class ThrustAllocator:
         self.f_max = np.array([th.max_thrust_forward for th in self.thrusters])
         self.f_min = -np.array([th.max_thrust_reverse for th in self.thrusters])
         self.ids = [th.id for th in self.thrusters]
+        self._pinv: dict[tuple[int, ...], np.ndarray | None] = {}
 
     def set_failed(self, thruster_id: str, failed: bool) -> None:
         if thruster_id not in self.ids:
@@ -93,10 +93,14 @@ class ThrustAllocator:
         return [i for i, tid in enumerate(self.ids) if tid not in self.failed]
 
     def solve(self, free: list[int], tau: np.ndarray) -> np.ndarray:
-        T, w = self.T[:, free], self.weights[free]
-        if len(free) >= T.shape[0] and spans_demand(T, tau):
-            return weighted_pseudo_inverse(T, w) @ tau
-        return priority_least_squares(T, tau, w, self.priority)
+        key = tuple(free)
+        if key not in self._pinv:  # the sets of free thrusters are few: keep their inverses
+            T, w = self.T[:, free], self.weights[free]
+            self._pinv[key] = weighted_pseudo_inverse(T, w) if spans_all_dofs(T) else None
+        pinv = self._pinv[key]
+        if pinv is not None:
+            return np.asarray(pinv @ tau)
+        return priority_least_squares(self.T[:, free], tau, self.weights[free], self.priority)
 
     def allocate(self, tau: np.ndarray) -> Allocation:
         """Saturating, redistributing allocation of tau (surge, sway, heave, yaw)."""

@@ -73,6 +73,7 @@ class KalmanObserver:
     _base: tuple[float, np.ndarray, np.ndarray] | None = None
     last_innovation: dict[str, Innovation] = field(default_factory=dict)
     attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
+    _Qc: tuple[ObserverConfig, np.ndarray] | None = None
 
     def start(self, t: float, x0: np.ndarray, P0_diag: np.ndarray) -> None:
         self.t, self.x, self.P = t, x0.astype(float).copy(), np.diag(P0_diag.astype(float))
@@ -120,7 +121,12 @@ class KalmanObserver:
         return out
 
     def Q_rate(self) -> np.ndarray:
-        """Continuous process-noise intensity (per second)."""
+        """Continuous process-noise intensity (per second), kept while the config is."""
+        if self._Qc is None or self._Qc[0] is not self.cfg:
+            self._Qc = (self.cfg, self._Q_rate())
+        return self._Qc[1]
+
+    def _Q_rate(self) -> np.ndarray:
         q = np.zeros(NX)
         q[N : PSI + 1] = 1e-6
         q[U : R + 1] = (np.asarray(self.cfg.q_force) / self.plant.m) ** 2
