@@ -29,7 +29,7 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_USAGE
     out = Path(args.out) if args.out else default_run_dir()
     pytest_args = [*args.paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
-    pytest_args += ["-p", "hilbench.runner.plugin", "--rootdir", str(Path.cwd())]
+    pytest_args += ["--rootdir", str(Path.cwd())]
     pytest_args += ["-o", "addopts=", "-o", "testpaths=", "-q"]
     for flag, value in (("-k", args.k), ("-m", args.m), ("--junitxml", args.junitxml)):
         if value:
@@ -81,7 +81,7 @@ def _cmd_list(args: argparse.Namespace, extra: list[str]) -> int:
     try:
         for path in args.paths:
             for case in load_testcases(Path(path)):
-                rows.append((case.id, case.category, ",".join(case.tags), ",".join(case.fmea)))
+                rows.append((str(case.id), case.category, ",".join(case.tags), ",".join(case.fmea)))
     except InputError as exc:
         print(exc, file=sys.stderr)
         return EXIT_USAGE

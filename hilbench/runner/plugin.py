@@ -90,7 +90,9 @@ class YamlTestFile(pytest.File):
             item.add_marker("hilbench")
             item.add_marker(case.category)
             for tag in case.tags:
-                item.add_marker(tag.replace("-", "_"))
+                marker = tag.replace("-", "_")
+                self.config.addinivalue_line("markers", f"{marker}: test-case tag")
+                item.add_marker(marker)
             yield item
 
 

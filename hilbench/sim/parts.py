@@ -16,8 +16,10 @@ from hilbench.sensors.truth import ShipState, VehicleTruth
 
 
 class PlantPart(Protocol):
-    default_step: float
-    nu_dot: np.ndarray
+    @property
+    def default_step(self) -> float: ...
+    @property
+    def nu_dot(self) -> np.ndarray: ...
 
     def step(
         self,
@@ -35,11 +37,16 @@ class PlantPart(Protocol):
 
 
 class ThrustersPart(Protocol):
-    ids: list[str]
-    T: np.ndarray
-    speed: np.ndarray
-    thrust: np.ndarray
-    electrical_power: np.ndarray
+    @property
+    def ids(self) -> list[str]: ...
+    @property
+    def T(self) -> np.ndarray: ...
+    @property
+    def speed(self) -> np.ndarray: ...
+    @property
+    def thrust(self) -> np.ndarray: ...
+    @property
+    def electrical_power(self) -> np.ndarray: ...
 
     def step(
         self, h: float, commands: np.ndarray, nu_r: np.ndarray, powered: bool
@@ -53,8 +60,10 @@ class ThrustersPart(Protocol):
 
 
 class SupplyPart(Protocol):
-    tripped: bool
-    total_power: float
+    @property
+    def tripped(self) -> bool: ...
+    @property
+    def total_power(self) -> float: ...
 
     def step(self, h: float, electrical_power_total: float) -> bool: ...
 
