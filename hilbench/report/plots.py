@@ -250,10 +250,10 @@ def track_figure(frame: dict[str, FloatArray], title: str) -> Figureish:
     fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
     ax = fig.subplots()
     _style_axes(ax)
-    t = frame["t"]
+    stride = max(1, len(frame["t"]) // MAX_POINTS)  # one stride for both: points stay paired
     for role in common:
-        _, e = decimate(t, _column(frame, east[role]))
-        _, n = decimate(t, _column(frame, north[role]))
+        e = _column(frame, east[role])[::stride]
+        n = _column(frame, north[role])[::stride]
         ax.plot(e, n, **STYLE[role])  # type: ignore[arg-type]
     ax.set_xlabel("east [m]", fontsize=7)
     ax.set_ylabel("north [m]", fontsize=7)

@@ -6,6 +6,7 @@ import contextlib
 import signal
 import threading
 import time
+import traceback
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,8 +80,8 @@ def simulate(case: Any, run_dir: Path, seed: int | None, timeout: float) -> Outc
         return Outcome("error", f"invalid setup: {exc}", seed=seed)
     except WallClockTimeout as exc:
         return Outcome("error", f"timeout: {exc} (control system hung?)", seed=seed)
-    except Exception as exc:  # a setup the bench could not build: ERROR with the reason
-        return Outcome("error", f"setup failed: {type(exc).__name__}: {exc}", seed=seed)
+    except Exception as exc:  # a bench fault: ERROR with the reason and where it arose
+        return Outcome("error", f"bench error: {_where(exc)}", seed=seed)
     outcome = Outcome(
         None,
         log=result.log,
@@ -96,6 +97,12 @@ def simulate(case: Any, run_dir: Path, seed: int | None, timeout: float) -> Outc
         outcome.status = "error"
         outcome.reason = str(result.error)
     return outcome
+
+
+def _where(exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    at = f" (at {Path(frames[-1].filename).name}:{frames[-1].lineno})" if frames else ""
+    return f"{type(exc).__name__}: {exc}{at}"
 
 
 def _save_log(run_dir: Path, item_id: str, log: pd.DataFrame) -> str:

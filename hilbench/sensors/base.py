@@ -259,7 +259,8 @@ class Sensor(ABC, Generic[C]):
         if self.resolution > 0.0:
             q = self.resolution
             for i in self._quantised:
-                values[i] = round(values[i] / q) * q
+                if math.isfinite(values[i]):  # NaN marks "no value" (e.g. DVL out of range)
+                    values[i] = round(values[i] / q) * q
         t_arrival = t + self.config.latency + reading.travel_time + extra
         t_arrival = max(t_arrival, self._last_arrival)  # a serial line does not reorder
         self._last_arrival = t_arrival

@@ -54,6 +54,8 @@ class InProcessLink:
         if "disconnect" in self.faults:
             inp = ControlInput(t=t, measurements=(), commands=inp.commands)
         out = self.inner.step(inp)
+        if not isinstance(out, ControlOutput):
+            raise TypeError(f"step() returned {type(out).__name__}, not ControlOutput")
         if not self._lost():
             self._in_flight.append((t + self._delay(), out))
         while self._in_flight and self._in_flight[0][0] <= t + 1e-9:

@@ -1,0 +1,123 @@
+"""The runner end to end: `hilbench run` on small YAML test cases in a temporary folder."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import textwrap
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from hilbench.cli import main
+
+BASE = """
+vessel: minerva-kirkeby-master
+initial: {{north: 0, east: 0, depth: 50, heading: 0}}
+duration: {duration} s
+seed: {seed}
+control: {control}
+events:
+  - name: dp_on
+    at: 0 s
+    command: {{mode: dp, setpoint: {{north: 0, east: 0, depth: 50, heading: 0}}}}
+criteria:
+  - name: depth kept
+    expect: max(abs(truth.down - cmd.setpoint.depth)) < {limit} m
+"""
+
+
+def write_case(
+    folder: Path,
+    name: str,
+    *,
+    control: str = "{reference: {}}",
+    limit: float = 1.0,
+    duration: float = 8,
+    seed: int = 1,
+) -> Path:
+    path = folder / f"{name}.yaml"
+    body = BASE.format(control=control, limit=limit, duration=duration, seed=seed)
+    path.write_text(f"id: {name}\ntitle: {name}\n" + textwrap.dedent(body), encoding="utf-8")
+    return path
+
+
+def run(args: list[str], report: bool = False) -> int:
+    quiet = [] if report else ["--hilbench-no-report"]
+    return main(["run", *args, "-p", "no:cacheprovider", *quiet])
+
+
+def record(out: Path) -> dict[str, dict]:  # type: ignore[type-arg]
+    data = json.loads((out / "record.json").read_text())
+    return {item["id"]: item for item in data["items"]}
+
+
+def test_pass_fail_and_error_are_distinct_and_the_run_goes_on(tmp_path: Path) -> None:
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    write_case(cases, "a-pass")
+    write_case(cases, "b-fail", limit=1e-6)
+    write_case(cases, "c-crash", control="{module: 'runner_cs_samples:Crash'}")
+    write_case(cases, "d-garbage", control="{module: 'runner_cs_samples:Garbage'}")
+    write_case(cases, "e-pass-after-errors")
+    out, junit = tmp_path / "out", tmp_path / "junit.xml"
+    code = run([str(cases), "--out", str(out), "--junitxml", str(junit)], report=True)
+    assert code == 1
+    items = record(out)
+    assert {k: v["status"] for k, v in items.items()} == {
+        "a-pass": "passed",
+        "b-fail": "failed",
+        "c-crash": "error",
+        "d-garbage": "error",
+        "e-pass-after-errors": "passed",
+    }
+    assert "RuntimeError: observer matrix not positive definite" in items["c-crash"]["reason"]
+    assert "not ControlOutput" in items["d-garbage"]["reason"]
+    (crit,) = items["b-fail"]["criteria"]
+    assert crit["verdict"] == "fail" and crit["limit"] == pytest.approx(1e-6)
+    assert crit["measured"] > 1e-6 and crit["first_violation"] is not None
+    cases_xml = {c.get("name"): c for c in ET.parse(junit).getroot().iter("testcase")}
+    assert cases_xml["b-fail"].find("failure") is not None
+    assert cases_xml["c-crash"].find("error") is not None
+    assert cases_xml["a-pass"].find("failure") is None and cases_xml["a-pass"].find("error") is None
+    assert (out / "index.html").is_file() and (out / "logs" / "a-pass.parquet").is_file()
+
+
+def test_a_hanging_control_system_is_stopped_by_the_wall_clock_limit(tmp_path: Path) -> None:
+    case = write_case(tmp_path, "hang", control="{module: 'runner_cs_samples:Hang'}", duration=30)
+    out = tmp_path / "out"
+    assert run([str(case), "--out", str(out), "--timeout", "2"]) == 1
+    item = record(out)["hang"]
+    assert item["status"] == "error" and "wall-clock limit of 2 s exceeded" in item["reason"]
+
+
+def _log_hash(out: Path, item: str) -> str:
+    return hashlib.sha256((out / "logs" / f"{item}.parquet").read_bytes()).hexdigest()
+
+
+def test_same_seed_same_log_bit_for_bit_and_another_seed_differs(tmp_path: Path) -> None:
+    case = write_case(tmp_path, "det", duration=5)
+    outs = [tmp_path / n for n in ("one", "two", "three")]
+    run([str(case), "--out", str(outs[0])])
+    run([str(case), "--out", str(outs[1])])
+    run([str(case), "--out", str(outs[2]), "--seed", "7"])
+    a, b, c = (pd.read_parquet(o / "logs" / "det.parquet") for o in outs)
+    pd.testing.assert_frame_equal(a, b)
+    assert _log_hash(outs[0], "det") == _log_hash(outs[1], "det")
+    assert not a["sensor.hipap.north"].equals(c["sensor.hipap.north"])
+
+
+def test_validation_errors_exit_2_with_file_and_line_and_nothing_runs(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    case = write_case(tmp_path, "bad")
+    case.write_text(case.read_text().replace("duration: 8 s", "duraton: 8 s"))
+    out = tmp_path / "out"
+    assert run([str(case), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"{case}:" in err and "duraton: unknown key" in err
+    assert not out.exists()
+    assert main(["validate", str(case)]) == 2
+    assert main(["validate", str(tmp_path / "missing.yaml")]) == 2
