@@ -211,6 +211,9 @@ class Link:
         return ControlOutput(commands, self._held.status)
 
     def _push(self, queue: list[_Delayed], release: float, item: object) -> None:
+        # A stream (TCP, serial) delays messages but keeps their order: no overtaking.
+        if queue:
+            release = max(release, queue[-1].release)
         self._order += 1
         queue.append(_Delayed(release, self._order, item))
 

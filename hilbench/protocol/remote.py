@@ -82,7 +82,8 @@ class RemoteControlSystem:
         deadline = time.monotonic() + self.cfg.connect_timeout
         sock = accept(self._server, deadline, "operator channel")
         operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)
-        hello = self._first_message(operator, deadline)
+        session = Session(operator)
+        hello = self._first_message(session, deadline)
         if hello.get("type") != "hello" or hello.get("protocol") != PROTOCOL_VERSION:
             operator.close()
             raise LinkError(
@@ -101,16 +102,17 @@ class RemoteControlSystem:
         else:
             assert self._serial is not None
             data = self._serial
-        self._session = Session(operator, data)
+        session.attach(data)
+        self._session = session
         self._last_valid_wall = time.monotonic()
 
-    def _first_message(self, operator: Stream, deadline: float) -> dict[str, Any]:
-        probe = Session(operator, operator)
+    def _first_message(self, session: Session, deadline: float) -> dict[str, Any]:
         while time.monotonic() < deadline:
-            messages, _ = probe.poll(deadline)
+            messages, _ = session.poll(deadline)
             if messages:
+                session.unread(messages[1:])
                 return messages[0]
-        operator.close()
+        session.close()
         raise LinkError(
             "silent",
             f"the control system connected but said nothing within "

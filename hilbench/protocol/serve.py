@@ -16,7 +16,7 @@ import importlib
 import re
 import sys
 import time
-from typing import Any
+from typing import Any, TextIO
 
 from hilbench.control.contract import ControlInput, ControlSystem
 from hilbench.protocol.errors import LinkError, ProtocolError
@@ -52,7 +52,7 @@ def serve_control_system(
     connect_timeout: float = 10.0,
     reconnect_timeout: float = 10.0,
     idle_timeout: float = 600.0,
-    log: Any = sys.stderr,
+    log: TextIO | None = None,
 ) -> int:
     """Serve `cs` to the bench at host:port until it says bye; 0 on a clean end, 1 otherwise.
 
@@ -60,6 +60,7 @@ def serve_control_system(
     names: a TCP port, or a serial line (`serial_device` at `baud`, or an already-open
     `data_stream`, e.g. the master side of a pseudo-terminal).
     """
+    log = log if log is not None else sys.stderr  # looked up now: test runners swap it
     serial_stream = data_stream
     if serial_stream is None and serial_device:
         serial_stream = SerialStream(serial_device, baud)
@@ -91,29 +92,33 @@ def serve_control_system(
 
 def _open(host: str, port: int, serial_stream: Stream | None, deadline: float) -> Session:
     operator = SocketStream(connect(host, port, deadline, "operator channel"), "operator channel")
-    probe = Session(operator, operator)
-    probe.send_json({"type": "hello", "protocol": PROTOCOL_VERSION})
+    session = Session(operator)
+    session.send_json({"type": "hello", "protocol": PROTOCOL_VERSION})
     while time.monotonic() < deadline:
-        messages, _ = probe.poll(deadline)
+        messages, _ = session.poll(deadline)
         if not messages:
             continue
         link = messages[0]
+        session.unread(messages[1:])  # the reset may come in the same read as the link
         if link.get("type") != "link" or link.get("kind") not in ("tcp", "serial"):
             raise LinkError("garbage", f"expected a link message, got {str(link)[:80]}")
         if link["kind"] == "serial":
             if serial_stream is None:
                 raise LinkError("closed", "the bench uses a serial data link: give --serial")
-            return Session(operator, serial_stream)
+            session.attach(serial_stream)
+            return session
         data_host, data_port = str(link.get("host")), link.get("port")
         if not isinstance(data_port, int):
             raise LinkError("garbage", "link message without an integer 'port'")
-        data = SocketStream(connect(data_host, data_port, deadline, "data link"), "data link")
-        return Session(operator, data)
+        session.attach(
+            SocketStream(connect(data_host, data_port, deadline, "data link"), "data link")
+        )
+        return session
     raise LinkError("silent", "the bench did not answer hello")
 
 
 class _Server:
-    def __init__(self, cs: ControlSystem, idle_timeout: float, log: Any) -> None:
+    def __init__(self, cs: ControlSystem, idle_timeout: float, log: TextIO) -> None:
         self.cs, self.idle_timeout, self.log = cs, idle_timeout, log
         self.ids: list[str] | None = None
         self.received: list[AnyMeasurement | None] = []  # None: a frame that did not decode

@@ -18,14 +18,26 @@ MAX_READ_PER_POLL = 4 * 65_536  # bytes taken from one stream in one poll (bound
 
 
 class Session:
-    def __init__(self, operator: Stream, data: Stream) -> None:
+    """Starts with the operator channel alone (the hello/link handshake); attach() the data
+    link once it is open. Messages read ahead of their turn can be put back with unread()."""
+
+    def __init__(self, operator: Stream, data: Stream | None = None) -> None:
         self.operator, self.data = operator, data
         self._lines, self._frames = LineDecoder(), FrameDecoder()
+        self._unread: list[dict[str, Any]] = []
+
+    def attach(self, data: Stream) -> None:
+        self.data = data
+
+    def unread(self, messages: list[dict[str, Any]]) -> None:
+        self._unread = messages + self._unread
 
     def send_json(self, message: dict[str, Any]) -> None:
         self.operator.write(encode_line(message))
 
     def send_frame(self, payload: bytes) -> None:
+        if self.data is None:
+            raise LinkError("closed", "no data link attached")
         self.data.write(encode_frame(payload))
 
     def poll(self, deadline: float) -> tuple[list[dict[str, Any]], list[bytes]]:
@@ -33,9 +45,11 @@ class Session:
 
         A channel whose bytes do not decode is out of step for good: LinkError("garbage").
         """
-        messages: list[dict[str, Any]] = []
+        messages, self._unread = self._unread, []
         frames: list[bytes] = []
-        streams = [self.operator] if self.data is self.operator else [self.operator, self.data]
+        if messages:
+            deadline = time.monotonic()  # hand those over now, with whatever else is waiting
+        streams = [self.operator] if self.data is None else [self.operator, self.data]
         closed: LinkError | None = None
         for stream in readable(streams, deadline):
             try:
@@ -68,5 +82,5 @@ class Session:
 
     def close(self, data_too: bool = True) -> None:
         self.operator.close()
-        if data_too:
+        if data_too and self.data is not None:
             self.data.close()
