@@ -10,7 +10,16 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, model_validator
 
-FaultKind = Literal["latency", "jitter", "loss", "corrupt", "drop", "silent"]
+# The names of the test-case language (hilbench.scenario.events.LinkFaultKind).
+FaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+FAULT_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "latency": ("extra",),
+    "jitter": ("std",),
+    "packet_loss": ("probability",),
+    "corrupt": ("probability",),
+    "disconnect": (),
+    "silent": (),
+}
 
 
 class _Strict(BaseModel):
@@ -21,24 +30,27 @@ class LinkFaultSpec(_Strict):
     """A fault on the link itself, active in [start, end) (docs/protocol.md, 'Link faults')."""
 
     kind: FaultKind = Field(
-        description="latency: every message delayed by `latency`; jitter: plus a uniform "
-        "[0, jitter) each; loss: each message dropped with `probability`; corrupt: one byte of "
-        "each telegram flipped with `probability` (the CRC rejects it); drop: connection "
-        "closed, reopened at `end`; silent: the control system's telegrams are discarded"
+        description="latency: every message delayed by `extra`; jitter: each message delayed "
+        "by a further |N(0, std)|; packet_loss: each message dropped with `probability`; "
+        "corrupt: one byte of each telegram flipped with `probability` (the CRC rejects it); "
+        "disconnect: connection closed, reopened at `end`; silent: the control system's "
+        "telegrams never arrive"
     )
-    start: float = Field(ge=0, description="s, simulated time the fault begins")
+    start: float = Field(0.0, ge=0, description="s, simulated time the fault begins")
     end: float | None = Field(None, description="s, when it clears; none = until cleared")
-    latency: float = Field(0.0, ge=0, le=60, description="s, for kind latency")
-    jitter: float = Field(0.0, ge=0, le=60, description="s, for kind jitter")
-    probability: float = Field(0.0, ge=0, le=1, description="for kinds loss and corrupt")
+    extra: float = Field(0.0, ge=0, le=60, description="s, added latency (kind latency)")
+    std: float = Field(0.0, ge=0, le=60, description="s, jitter standard deviation (jitter)")
+    probability: float = Field(0.0, ge=0, le=1, description="packet_loss and corrupt")
 
     @model_validator(mode="after")
     def _parameters(self) -> LinkFaultSpec:
-        needed = {"latency": self.latency, "jitter": self.jitter}.get(self.kind)
-        if needed is not None and needed <= 0:
-            raise ValueError(f"a {self.kind} fault needs a positive '{self.kind}' (s)")
-        if self.kind in ("loss", "corrupt") and self.probability <= 0:
-            raise ValueError(f"a {self.kind} fault needs a positive 'probability'")
+        for name in FAULT_PARAMETERS[self.kind]:
+            if getattr(self, name) <= 0:
+                raise ValueError(f"a {self.kind} fault needs a positive '{name}'")
+        unused = [n for n in ("extra", "std", "probability") if getattr(self, n) and
+                  n not in FAULT_PARAMETERS[self.kind]]  # fmt: skip
+        if unused:
+            raise ValueError(f"a {self.kind} fault takes no {', '.join(unused)}")
         if self.end is not None and self.end <= self.start:
             raise ValueError("'end' must be after 'start'")
         return self

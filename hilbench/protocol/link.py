@@ -39,6 +39,14 @@ from hilbench.protocol.telegram import (
 from hilbench.protocol.udp import NmeaUdpSender
 from hilbench.sensors.messages import AnyMeasurement
 
+COUNTS = (
+    "measurements_lost",  # packet_loss on the way to the control system
+    "telegrams_lost",  # packet_loss on the way back
+    "corrupted",  # telegrams the CRC rejected
+    "discarded",  # telegrams of a silent control system
+    "received",  # telegrams that reached the thrusters
+    "reconnects",
+)
 TIME_EPSILON = 1e-9  # s; k * dt in floating point must not trip the watchdog a step early
 
 
@@ -98,39 +106,47 @@ class Link:
         self._outbound: list[_Delayed] = []  # outputs on their way to the plant
         self._order = 0
         self._held = ControlOutput({}, ControlStatus())
+        self._status = ControlStatus()
         self._last_valid: float | None = None
         self._t0: float | None = None
         self._dropped = False
+        self._t_last = 0.0
         self.watchdog_tripped = False
-        self.counts = {"lost": 0, "corrupted": 0, "discarded": 0, "reconnects": 0, "received": 0}
+        self.counts = dict.fromkeys(COUNTS, 0)
 
     # --- faults ---------------------------------------------------------------------------
 
-    def inject(self, fault: LinkFaultSpec) -> None:
-        """Add a fault (its start/end still apply; start it now with start=t)."""
+    def inject(
+        self, fault: LinkFaultSpec | FaultKind, params: dict[str, float] | None = None
+    ) -> None:
+        """Add a fault: a LinkFaultSpec (its start/end apply), or a kind and its parameters
+        as the test-case language names them ({"extra": 0.5}), active from the current step."""
+        if not isinstance(fault, LinkFaultSpec):
+            fault = LinkFaultSpec(kind=fault, start=self._t_last, **(params or {}))
         self.faults.append(fault)
 
-    def clear(self, kind: FaultKind, t: float) -> None:
-        """End every active fault of `kind` at time t."""
+    def clear(self, kind: FaultKind | None = None) -> None:
+        """End the active faults of `kind` (every kind: None) now."""
+        t = self._t_last
         self.faults = [
-            f.model_copy(update={"end": t}) if f.kind == kind and self._active(f, t) else f
-            for f in self.faults
+            f for f in self.faults if not (self._active(f, t) and kind in (None, f.kind))
         ]
 
     @staticmethod
     def _active(f: LinkFaultSpec, t: float) -> bool:
-        return f.start <= t and (f.end is None or t < f.end)
+        return f.start <= t + TIME_EPSILON and (f.end is None or t < f.end - TIME_EPSILON)
 
     def _now(self, kind: FaultKind, t: float) -> list[LinkFaultSpec]:
         return [f for f in self.faults if f.kind == kind and self._active(f, t)]
 
     def _delay(self, t: float) -> float:
-        latency = sum(f.latency for f in self._now("latency", t))
-        jitter = sum(f.jitter for f in self._now("jitter", t))
-        return latency + (jitter * float(self.rng.random()) if jitter > 0 else 0.0)
+        delay = sum(f.extra for f in self._now("latency", t))
+        for f in self._now("jitter", t):
+            delay += abs(f.std * float(self.rng.standard_normal()))
+        return delay
 
     def _lost(self, t: float) -> bool:
-        return any(self.rng.random() < f.probability for f in self._now("loss", t))
+        return any(self.rng.random() < f.probability for f in self._now("packet_loss", t))
 
     # --- the loop's interface -------------------------------------------------------------
 
@@ -143,10 +159,11 @@ class Link:
     def step(self, inp: ControlInput) -> ControlOutput:
         t = inp.t
         self._t0 = t if self._t0 is None else self._t0
+        self._t_last = t
         if self.udp is not None:
             for m in inp.measurements:
                 self.udp.send(m)
-        dropped = bool(self._now("drop", t))
+        dropped = bool(self._now("disconnect", t))
         if dropped and not self._dropped:
             self.peer.disconnect()
         elif self._dropped and not dropped:
@@ -162,9 +179,9 @@ class Link:
         t = inp.t
         for m in inp.measurements:
             if self._lost(t):
-                self.counts["lost"] += 1
+                self.counts["measurements_lost"] += 1
                 continue
-            delay = self._delay(t)
+            delay = self._release(self._inbound, t + self._delay(t)) - t
             item = dataclasses.replace(m, t_arrival=m.t_arrival + delay) if delay > 0 else m
             self._push(self._inbound, t + delay, item)
         ready = self._pop(self._inbound, t)
@@ -172,10 +189,11 @@ class Link:
         out = self.peer.exchange(dataclasses.replace(inp, measurements=measurements))
         if out is None:
             return
+        self._status = out.status  # status comes on the operator channel, not in the telegram
         if self._now("silent", t):
             self.counts["discarded"] += 1
         elif self._lost(t):
-            self.counts["lost"] += 1
+            self.counts["telegrams_lost"] += 1
         elif not self._survives_corruption(out, t):
             self.counts["corrupted"] += 1
         else:
@@ -206,14 +224,17 @@ class Link:
         silent_for = t - (start if start is not None else t)
         self.watchdog_tripped = silent_for > self.cfg.watchdog_timeout + TIME_EPSILON
         if self._last_valid is None or self.watchdog_tripped:
-            return ControlOutput(dict.fromkeys(self._ids, 0.0), self._held.status)
+            return ControlOutput(dict.fromkeys(self._ids, 0.0), self._status)
         commands = {i: self._held.thruster_commands.get(i, 0.0) for i in self._ids}
-        return ControlOutput(commands, self._held.status)
+        return ControlOutput(commands, self._status)
+
+    @staticmethod
+    def _release(queue: list[_Delayed], release: float) -> float:
+        """A stream (TCP, serial) delays messages but keeps their order: no overtaking."""
+        return max(release, queue[-1].release) if queue else release
 
     def _push(self, queue: list[_Delayed], release: float, item: object) -> None:
-        # A stream (TCP, serial) delays messages but keeps their order: no overtaking.
-        if queue:
-            release = max(release, queue[-1].release)
+        release = self._release(queue, release)
         self._order += 1
         queue.append(_Delayed(release, self._order, item))
 
@@ -224,12 +245,23 @@ class Link:
         return [d.item for d in ready]
 
     def signals(self) -> dict[str, float]:
-        """For the log: link.watchdog, link.dropped, link.lost, link.corrupted, ..."""
-        values = {"watchdog": float(self.watchdog_tripped), "dropped": float(self._dropped)}
+        """watchdog (1 while tripped), disconnected (1 while dropped), dropped (telegrams that
+        never reached the thrusters), the counts above, and a remote peer's counters."""
+        lost = self.counts["telegrams_lost"] + self.counts["corrupted"] + self.counts["discarded"]
+        values = {
+            "watchdog": float(self.watchdog_tripped),
+            "disconnected": float(self._dropped),
+            "dropped": float(lost),
+            "faults": float(sum(self._active(f, self._t_last) for f in self.faults)),
+        }
         values.update({k: float(v) for k, v in self.counts.items()})
         if isinstance(self.peer, RemoteControlSystem):
             values.update({k: float(v) for k, v in self.peer.counters.items()})
         return values
+
+    def log_row(self) -> dict[str, float]:
+        """signals() as the loop logs them: link.watchdog, link.dropped, ..."""
+        return {f"link.{k}": v for k, v in self.signals().items()}
 
     def close(self) -> None:
         self.peer.close()

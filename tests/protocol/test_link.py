@@ -56,7 +56,7 @@ def test_no_fault_applies_each_output_at_once():
 
 
 def test_latency_delays_both_directions():
-    cs, _link, outs, _ = _run([{"kind": "latency", "start": 1.0, "end": 2.0, "latency": 0.3}])
+    cs, _link, outs, _ = _run([{"kind": "latency", "start": 1.0, "end": 2.0, "extra": 0.3}])
     # the output of t = 1.0 reaches the plant at 1.3; until then the plant holds t = 0.9's
     assert _produced_at(outs[12]) == pytest.approx(0.9)
     assert _produced_at(outs[13]) == pytest.approx(1.0)
@@ -66,21 +66,26 @@ def test_latency_delays_both_directions():
     assert late[0][2] == pytest.approx(1.31)
 
 
-def test_jitter_is_bounded_and_seeded():
-    fault = [{"kind": "jitter", "start": 0.0, "jitter": 0.5}]
-    _, _, a, _ = _run(fault, seed=3)
+def test_jitter_is_seeded_ordered_and_never_early():
+    fault = [{"kind": "jitter", "start": 0.0, "std": 0.2}]
+    cs, _, a, _ = _run(fault, seed=3)
     _, _, b, _ = _run(fault, seed=3)
     _, _, c, _ = _run(fault, seed=4)
     assert a == b and a != c
     produced = [_produced_at(o) for o in a]
     assert produced == sorted(produced)  # a stream link delays but never reorders
-    for k, o in enumerate(a[1:], start=1):
-        age = k * DT - _produced_at(o)
-        assert -1e-9 <= age <= 0.5 + DT + 1e-9, k  # at most jitter old, plus one step
+    ages = [k * DT - p for k, p in enumerate(produced)]
+    assert min(ages) >= -1e-9 and max(ages) > DT  # late, some by more than a step
+    shifts = [ta - m_ta for (_, _, ta), m_ta in zip(cs.seen, _arrivals(), strict=False)]
+    assert min(shifts) >= 0.0
+
+
+def _arrivals() -> list[float]:
+    return [m.t_arrival for k in range(50) for m in measurements_at(k)]
 
 
 def test_total_loss_trips_the_watchdog_after_its_timeout():
-    _, link, outs, tripped = _run([{"kind": "loss", "start": 1.0, "probability": 1.0}])
+    _, link, outs, tripped = _run([{"kind": "packet_loss", "start": 1.0, "probability": 1.0}])
     # last telegram at t = 0.9; tripped once more than 1.0 s has passed: from t = 2.0 (k = 20)
     assert tripped.index(True) == 20 and all(tripped[20:])
     assert _produced_at(outs[19]) == pytest.approx(0.9)
@@ -89,16 +94,13 @@ def test_total_loss_trips_the_watchdog_after_its_timeout():
 
 
 def test_partial_loss_is_a_fraction_and_seeded():
-    fault = [{"kind": "loss", "start": 0.0, "probability": 0.3}]
+    fault = [{"kind": "packet_loss", "start": 0.0, "probability": 0.3}]
     _, a, _, _ = _run(fault, n=200, seed=1)
     _, b, _, _ = _run(fault, n=200, seed=1)
     assert a.counts == b.counts
-    total = (
-        a.counts["lost"] + a.counts["received"] + sum(len(measurements_at(k)) for k in range(200))
-    )
-    # messages = measurements + outputs; lost ones are counted once each
-    fraction = a.counts["lost"] / (total - a.counts["lost"])
-    assert 0.2 < fraction < 0.4
+    sent = sum(len(measurements_at(k)) for k in range(200))  # 860 measurements
+    assert 0.25 < a.counts["measurements_lost"] / sent < 0.35  # 3 sigma = 0.047
+    assert 0.2 < a.counts["telegrams_lost"] / 200 < 0.4  # one telegram per step, 3 sigma 0.1
 
 
 def test_corrupted_telegrams_are_rejected_by_the_crc():
@@ -109,7 +111,7 @@ def test_corrupted_telegrams_are_rejected_by_the_crc():
 
 
 def test_drop_stops_calls_and_reconnects():
-    cs, link, _, tripped = _run([{"kind": "drop", "start": 1.0, "end": 1.5}])
+    cs, link, _, tripped = _run([{"kind": "disconnect", "start": 1.0, "end": 1.5}])
     assert [t for t in cs.calls if 1.0 <= t < 1.5 - 1e-9] == []
     assert link.counts["reconnects"] == 1
     assert not any(tripped)  # 0.6 s without telegrams is inside the 1.0 s watchdog
@@ -129,14 +131,16 @@ def test_inject_and_clear_at_run_time():
     tripped = []
     for k in range(40):
         t = k * DT
-        if k == 10:
-            link.inject(LinkFaultSpec(kind="silent", start=t))
-        if k == 20:
-            link.clear("silent", t)
         link.step(ControlInput(t, ()))
+        if k == 9:  # an event between the steps at 0.9 and 1.0, as the loop fires them
+            link.inject("silent", {})
+        if k == 19:
+            link.clear("silent")
         tripped.append(link.watchdog_tripped)
-    # last telegram at t = 0.9; 1.2 - 0.9 = 0.3 > 0.25 -> tripped from k = 12 to the clear
+    # injected at t = 0.9 after that step's telegram arrived; 1.2 - 0.9 = 0.3 > 0.25 ->
+    # tripped from k = 12 until the first step after the clear
     assert [k for k, x in enumerate(tripped) if x] == list(range(12, 20))
+    assert link.log_row()["link.watchdog"] == 0.0
 
 
 def test_watchdog_counts_from_the_first_step_when_nothing_ever_arrives():
@@ -168,10 +172,11 @@ def test_nmea_streams_over_udp():
 @pytest.mark.parametrize(
     "spec, fragment",
     [
-        ({"kind": "latency", "start": 0}, "positive 'latency'"),
-        ({"kind": "loss", "start": 0}, "positive 'probability'"),
+        ({"kind": "latency", "start": 0}, "positive 'extra'"),
+        ({"kind": "silent", "start": 0, "extra": 1.0}, "takes no extra"),
+        ({"kind": "packet_loss", "start": 0}, "positive 'probability'"),
         ({"kind": "silent", "start": 2, "end": 1}, "after 'start'"),
-        ({"kind": "loss", "start": 0, "probability": 2}, "less than or equal"),
+        ({"kind": "packet_loss", "start": 0, "probability": 2}, "less than or equal"),
         ({"kind": "meteor", "start": 0}, "latency"),
     ],
 )

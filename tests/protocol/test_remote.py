@@ -91,7 +91,7 @@ def test_serial_over_a_pty_pair_equals_inprocess():
 
 
 def test_dropped_connection_reconnects_and_the_watchdog_trips_meanwhile():
-    drop = {"kind": "drop", "start": 1.0, "end": 2.5}
+    drop = {"kind": "disconnect", "start": 1.0, "end": 2.5}
     cfg = LinkConfig(kind="tcp", connect_timeout=5, watchdog_timeout=0.5, faults=[drop])
     link = make_link(cfg, None, np.random.default_rng(1))
     cs = ProportionalController()
