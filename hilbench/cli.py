@@ -146,19 +146,30 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("-o", "--output", help="write to this file")
     schema.set_defaults(func=_cmd_schema)
 
-    for name, module, func, text in (
-        ("report", "hilbench.report", "report_main", "regenerate a run's HTML report"),
-        ("compare", "hilbench.report", "compare_main", "compare two runs"),
-        ("control", "hilbench.protocol", "control_main", "serve a control system over a link"),
-        ("qualify", "hilbench.qualify", "qualify_main", "score the test program on mutants"),
+    for name, text in (
+        ("report", "regenerate a run's HTML report (hilbench report --help)"),
+        ("compare", "compare two runs, or a run with a sea trial"),
+        ("control", "serve a control system over a SIL/HIL link"),
+        ("qualify", "score the test program on faulty control systems (mutants)"),
     ):
-        p = sub.add_parser(name, help=text, add_help=False)
-        p.add_argument("rest", nargs=argparse.REMAINDER)
-        p.set_defaults(func=_delegate(module, func))
+        sub.add_parser(name, help=text, add_help=False)
     return parser
 
 
+DELEGATED = {
+    "report": ("hilbench.report", "report_main"),
+    "compare": ("hilbench.report", "compare_main"),
+    "control": ("hilbench.protocol", "control_main"),
+    "qualify": ("hilbench.qualify", "qualify_main"),
+}
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in DELEGATED:  # the room parses its own arguments
+        module, func = DELEGATED[argv[0]]
+        args = argparse.Namespace(command=argv[0], rest=argv[1:])
+        return _delegate(module, func)(args, [])
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     if args.command is None:

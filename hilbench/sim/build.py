@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,13 +21,14 @@ from hilbench.environment.current import CurrentConfig, CurrentModel, GaussMarko
 from hilbench.environment.seabed import SeabedConfig
 from hilbench.environment.ship import ShipConfig, ShipModel, ShipPath
 from hilbench.environment.waves import WaveComponents, WaveConfig, wave_components
+from hilbench.protocol.config import LinkConfig
+from hilbench.protocol.link import make_link
 from hilbench.scenario import TestCase, parse_expression
 from hilbench.scenario.environment import Environment
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.faults import SensorFaultSpec
 from hilbench.sensors.suite import SensorSuite
 from hilbench.sim.events import ScheduledEvent, Trigger
-from hilbench.sim.inprocess import InProcessLink
 from hilbench.sim.loop import Parts, Simulation, Timing
 from hilbench.vessel.params import load_vessel
 from hilbench.vessel.plant import Plant, nominal_model
@@ -72,11 +74,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
     sensor_fixture = case.sensors.fixture or vessel.sensors
     suite = SensorSuite(load_sensor_suite(sensor_fixture, case.sensors.overrides or None), rng[4])
     control, identity = make_control_system(case)
-    link = InProcessLink(control, rng[5]) if case.link.kind == "inprocess" else None
-    if link is None:
-        control, link = _wire_link(case, control)
-    else:
-        control = link
+    link = make_link(link_config(case), control, rng[5])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
     config = ControlConfig(
@@ -96,7 +94,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
         ship=ShipModel(ship_config(env)),
         seabed=seabed_config(env),
         sensors=suite,
-        control=control,
+        control=link,
         control_config=config,
         waves=waves,
         link=link,
@@ -186,8 +184,34 @@ def seabed_config(env: Environment) -> SeabedConfig:
     )
 
 
-def make_control_system(case: TestCase) -> tuple[ControlSystem, dict[str, Any]]:
+REFERENCE_CLASS = "hilbench.control.reference:ReferenceDP"
+
+
+def link_config(case: TestCase) -> LinkConfig:
+    """The test case's `link:`; a remote control system is started as its own process."""
+    link, c = case.link, case.control
+    options: dict[str, Any] = dict(link.options)
+    if link.kind != "inprocess" and "control_command" not in options:
+        if c.command is not None:
+            options["control_command"] = list(c.command)
+        else:
+            system = c.module or REFERENCE_CLASS
+            connect = ["--connect", "{host}:{port}", "--system", system]
+            options["control_command"] = [sys.executable, "-m", "hilbench.cli", "control", *connect]
+    try:
+        return LinkConfig(kind=link.kind, pacing=link.pacing, **options)
+    except (TypeError, ValueError) as exc:
+        raise InputError([case.problem(("link", "options"), str(exc))]) from None
+
+
+def make_control_system(case: TestCase) -> tuple[ControlSystem | None, dict[str, Any]]:
+    """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
+    if case.link.kind != "inprocess":
+        name = c.module or (" ".join(c.command) if c.command else "hilbench reference DP")
+        kind = "reference" if c.reference is not None else "module" if c.module else "command"
+        params = dict(c.reference) if c.reference is not None else dict(c.parameters)
+        return None, {"name": name, "kind": kind, "link": case.link.kind, "parameters": params}
     if c.reference is not None:
         from hilbench.control.reference import ReferenceDP
 
@@ -219,13 +243,8 @@ def make_control_system(case: TestCase) -> tuple[ControlSystem, dict[str, Any]]:
             "version": str(version),
             "parameters": dict(c.parameters),
         }
-    raise BuildSkipped("external control-system commands need link: tcp or serial")
-
-
-def _wire_link(case: TestCase, control: ControlSystem) -> tuple[ControlSystem, Any]:
-    from hilbench.sim.wire import wire_link
-
-    return wire_link(case, control)
+    message = "an external control-system command needs link kind tcp or serial"
+    raise InputError([case.problem(("control", "command"), message)])
 
 
 # -- events -------------------------------------------------------------------------------

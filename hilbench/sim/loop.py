@@ -172,6 +172,10 @@ class Simulation:
                 self._plant_step(h)
         except SimulationError as exc:
             error = exc
+        finally:
+            close = getattr(parts.control, "close", None)
+            if callable(close):
+                close()
         log = self.recorder.frame()
         return SimResult(
             log=log,
@@ -234,6 +238,8 @@ class Simulation:
             raise
         except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
             name = type(exc).__name__
+            if name == "LinkError":
+                raise SimulationError("link", str(exc), self.t) from exc
             raise SimulationError(
                 "control", f"control system raised {name}: {exc}", self.t
             ) from exc
