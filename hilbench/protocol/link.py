@@ -72,7 +72,10 @@ class InProcessPeer:
         self.cs.reset(config)
 
     def exchange(self, inp: ControlInput) -> ControlOutput | None:
-        return self.cs.step(inp)
+        out = self.cs.step(inp)
+        if not isinstance(out, ControlOutput):  # the contract's boundary: refuse, never guess
+            raise TypeError(f"step() returned {type(out).__name__}, not ControlOutput")
+        return out
 
     def disconnect(self) -> None:
         """Nothing to close: while dropped the Link simply stops calling."""
