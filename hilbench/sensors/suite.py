@@ -167,17 +167,24 @@ class SensorSuite:
         return handle
 
     def clear(self, sensor: str, handle_or_kind: str | None, t: float) -> None:
-        """Clear one fault (handle), all of a kind, or all injected faults (None) of a sensor."""
+        """Clear one fault (handle), all of a kind, or all injected faults (None) of a sensor.
+
+        Idempotent: clearing a kind with none active, or a fault that already ended (its
+        duration ran out), does nothing. A string that is neither a kind nor a handle this
+        suite issued for the sensor is a ValueError.
+        """
         s = self._sensor(sensor)
         injected = [f for f in s.faults if not f.background]
         if handle_or_kind is None:
             gone = injected
         else:
             gone = [f for f in injected if handle_or_kind in (f.handle, f.kind)]
-            if not gone:
+            issued = {e.handle for e in self._events if e.sensor == sensor}
+            if not gone and handle_or_kind not in FAULT_BITS and handle_or_kind not in issued:
                 active = ", ".join(f.handle for f in injected) or "none"
                 raise ValueError(
-                    f"no active fault '{handle_or_kind}' on sensor '{sensor}'; active: {active}"
+                    f"no fault '{handle_or_kind}' on sensor '{sensor}' (neither a fault kind "
+                    f"nor a handle); active: {active}"
                 )
         self._remove(s, gone, t)
 

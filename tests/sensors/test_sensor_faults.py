@@ -226,8 +226,11 @@ def test_several_faults_at_once_logged_and_cleared() -> None:
         (4.0, a, "end"),
         (5.0, c, "end"),
     ]
-    with pytest.raises(ValueError, match="no active fault 'bias'"):
-        suite.clear("pg", "bias", 6.0)
+    suite.clear("pg", "bias", 6.0)  # none active: nothing to do
+    suite.clear("pg", a, 6.0)  # already ended
+    assert len(suite.fault_events) == 6
+    with pytest.raises(ValueError, match=r"no fault 'pg\.bias\.99'"):
+        suite.clear("pg", "pg.bias.99", 6.0)
 
 
 def test_duration_clears_the_fault_at_its_end_time() -> None:
