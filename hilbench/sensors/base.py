@@ -6,7 +6,8 @@ sensor's own standard deviations), the true values it logs and a model-specific 
 `build(...)` turns the final values into a typed message. Everything else happens here, in
 this order, for every sample:
 
-    schedule      next_t += 1 / rate (exact on average, no drift); reduced_rate stretches it
+    schedule      next_t += 1 / rate (exact on average, no drift), or the model's longer
+                  sample_period(); reduced_rate stretches it
     dropout       no message
     noise         value = ideal + gain * noise   (gain: product of noise_scale/high_variance)
     wild_points   an outlier of `magnitude` in a random direction over the selected fields
@@ -157,6 +158,10 @@ class Sensor(ABC, Generic[C]):
         """The last message this sensor produced (delivered or still on its way)."""
         return self._last_message
 
+    def sample_period(self) -> float:
+        """s until the next sample; a model may lengthen it (the HiPAP's ping round trip)."""
+        return self.period
+
     # --- faults ------------------------------------------------------------------------
     def field_names(self) -> tuple[str, ...]:
         return tuple(f.name for f in self.FIELDS)
@@ -199,14 +204,14 @@ class Sensor(ABC, Generic[C]):
         out: list[Queued] = []
         t = truth.t
         while t + EPS_T >= self.next_t:
-            period = self.period
+            q = self._one(truth)
+            if q is not None:
+                out.append(q)
+            period = self.sample_period()  # after measuring: it may depend on this sample
             for f in self.faults:
                 if f.spec.kind == "reduced_rate":
                     period *= f.spec.factor or 1.0
             self.next_t += period
-            q = self._one(truth)
-            if q is not None:
-                out.append(q)
         return out
 
     def _one(self, truth: VehicleTruth) -> Queued | None:
@@ -266,6 +271,7 @@ class Sensor(ABC, Generic[C]):
         message = self.build(t, t_arrival, valid, values, reading)
         if whole_freeze is not None:
             message = self._freeze_message(whole_freeze, message, t, t_arrival, valid)
+            wild = False  # the repeated message, not this sample's outlier, is delivered
         self._last_values = values
         self._last_message = message
         return Queued(t_arrival, message, reading.true, wild)

@@ -124,6 +124,8 @@ class SensorFaultSpec(BaseModel):
             raise ValueError(f"{', '.join(stray)} does not apply to {self.kind}")
         if self.low is not None and self.high is not None and self.high < self.low:
             raise ValueError("random needs low <= high")
+        if self.kind == "reduced_rate" and self.factor is not None and self.factor < 1.0:
+            raise ValueError("reduced_rate needs factor >= 1 (the rate is divided by it)")
         if self.episode is not None and self.mean_interval is None:
             raise ValueError("episode needs mean_interval")
         return self

@@ -7,7 +7,8 @@ arm of R, so the position error grows with slant range:
     e = sigma_R n_0 l + R sigma_theta (n_1 e_1 + n_2 e_2)     (l: line of sight; e_1, e_2 across)
 
 The fix arrives R / c (one-way acoustic travel of the reply) plus `latency` (APOS and
-Navipac processing) after the instant it describes. The position is given relative to the
+Navipac processing) after the instant it describes, and the next ping waits for the round
+trip 2 R / c, so the update rate drops at long range. The position is given relative to the
 transducer in the ship frame (x forward, y starboard), north-up via the ship's heading, and
 in NED through the ship's position and heading. With `reference: gps` those come from the
 GPS sensor's latest fix, as Navipac combines them, so GPS error and GPS faults show in the
@@ -77,6 +78,11 @@ class Hipap(Sensor[HipapConfig]):
         super().__init__(config, rng)
         self._r = tuple(float(x) for x in config.position)
         self.reference: Gps | None = None  # linked by the suite from config.reference
+        self._slant_range = 0.0
+
+    def sample_period(self) -> float:
+        """The next ping waits at least for the reply: 2 R / c (1 Hz holds to R = 750 m)."""
+        return max(self.period, 2.0 * self._slant_range / self.config.sound_speed)
 
     def ship_pose(self, truth: VehicleTruth) -> tuple[float, float, float]:
         """(north, east, heading) of the ship's reference point as the HiPAP system knows it.
@@ -112,6 +118,7 @@ class Hipap(Sensor[HipapConfig]):
         # line of sight in the ship frame
         lx, ly, lz = cs * dn + ss * de, -ss * dn + cs * de, dd
         R = math.sqrt(lx * lx + ly * ly + lz * lz)
+        self._slant_range = R
         if c.max_range < R:
             return Reading([], [], (tp_n, tp_e, tp_d), available=False)
         n0, n1, n2 = (float(x) for x in self.rng.standard_normal(3))

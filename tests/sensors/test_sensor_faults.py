@@ -264,6 +264,8 @@ def test_spec_validation() -> None:
         SensorFaultSpec.model_validate({"kind": "bias", "value": 1.0, "valu": 2.0})
     with pytest.raises(ValidationError):
         SensorFaultSpec.model_validate({"kind": "bias", "value": "1.0"})  # strict
+    with pytest.raises(ValidationError, match="factor >= 1"):
+        SensorFaultSpec(kind="reduced_rate", factor=0.5)
     with pytest.raises(ValidationError, match="low <= high"):
         SensorFaultSpec(kind="random", low=2.0, high=1.0)
     suite = suite_of(PRESSURE)

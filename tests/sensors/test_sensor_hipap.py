@@ -51,9 +51,9 @@ def test_delay_is_acoustic_travel_plus_processing() -> None:
 def test_noise_along_and_across_the_line_of_sight() -> None:
     # sigma_R along l; R sigma_theta across it (two components), R = |(60, 80, 96)| = 138.6 m
     sigma_R, sigma_theta = 0.2, math.radians(0.3)
-    suite = suite_of({**CLEAN, "rate": 10.0, "noise": sigma_R, "angle_noise": 0.3})
+    suite = suite_of({**CLEAN, "rate": 5.0, "noise": sigma_R, "angle_noise": 0.3})
     p = np.array([60.0, 80.0, 100.0])
-    msgs = run(suite, 600.0, h=0.1, eta=(*p, 0, 0, 0))
+    msgs = run(suite, 1200.0, h=0.2, eta=(*p, 0, 0, 0))
     d = p - np.array([0.0, 0.0, 4.0])
     R = float(np.linalg.norm(d))
     l = d / R
@@ -134,3 +134,30 @@ def test_ned_goes_through_the_reference_gps_and_carries_its_error() -> None:
 def test_reference_must_name_a_gps_sensor() -> None:
     with pytest.raises(ValidationError, match="reference 'imu' is not a gps sensor"):
         suite_of({**CLEAN, "reference": "imu"}, {"kind": "imu", "name": "imu", "rate": 1.0})
+
+
+def test_minerva_hipap_shows_a_wild_point_about_every_four_minutes() -> None:
+    # thesis 5.4: "on average approximately every 4th minute"; over 4 h at 1 Hz the count of
+    # flagged fixes is binomial(n, 1 - exp(-1/240)), less the few hidden by freeze episodes
+    from hilbench.sensors.config import load_sensor_suite
+    from hilbench.sensors.suite import SensorSuite
+
+    only = {"sensors": {"pressure": None, "imu": None, "dvl": None}}
+    suite = SensorSuite(load_sensor_suite("minerva", only), np.random.default_rng(9))
+    wild = fixes = 0
+    for k in range(4 * 3600):
+        suite.sample(truth(float(k), eta=(40.0, 30.0, 100.0, 0, 0, 0)))
+        for m in suite.deliver(float(k)):
+            if m.sensor == "hipap":
+                fixes += 1
+                wild += suite.log_row()["sensor.hipap.wild"] == 1.0
+    p = -math.expm1(-1.0 / 240.0)
+    assert abs(wild - fixes * p) < 4 * math.sqrt(fixes * p)
+
+
+def test_update_rate_drops_when_the_round_trip_outlasts_the_ping_interval() -> None:
+    # 1 Hz up to 750 m; at 1500 m slant range the round trip 2 R / c = 2 s sets the period
+    far = run(suite_of(CLEAN), 60.0, eta=(900.0, 1200.0, 4.0, 0, 0, 0))
+    assert np.diff([m.t for m in far]) == pytest.approx(2.0, abs=0.021)
+    near = run(suite_of(CLEAN), 60.0, eta=(300.0, 400.0, 4.0, 0, 0, 0))
+    assert np.diff([m.t for m in near]) == pytest.approx(1.0, abs=1e-9)
