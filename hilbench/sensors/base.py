@@ -216,57 +216,34 @@ class Sensor(ABC, Generic[C]):
 
     def _one(self, truth: VehicleTruth) -> Queued | None:
         t = truth.t
-        faults = [f for f in self.faults if f.engage(t)]
+        faults = sorted((f for f in self.faults if f.engage(t)), key=_apply_order)
         if any(f.kind == "dropout" for f in faults):
             return None
         reading = self.measure(truth)
         if not reading.available:
             return None
-        gain = [1.0] * len(self.FIELDS)
-        for f in faults:
-            if f.kind in ("noise_scale", "high_variance"):
-                for i in f.fields:
-                    gain[i] *= f.spec.factor or 1.0
-        values = [x + g * n for x, g, n in zip(reading.ideal, gain, reading.noise, strict=True)]
+        values = self._noisy(reading, faults)
         wild = False
-        extra = 0.0
-        valid = True
         whole_freeze: ActiveFault | None = None
         for f in faults:
-            kind = f.kind
-            if kind == "wild_points":
+            if f.kind == "wild_points":
                 self._wild_point(f, values)
                 wild = True
-            elif kind == "bias":
-                for i in f.fields:
-                    values[i] += f.si(f.spec.value)
-            elif kind == "drift":
-                for i in f.fields:
-                    values[i] += f.si(f.spec.rate) * (t - f.t_start)
-            elif kind == "stuck":
-                for i in f.fields:
-                    values[i] = f.si(f.spec.value)
-            elif kind == "random":
-                for i in f.fields:
-                    values[i] = f.rng.uniform(f.si(f.spec.low), f.si(f.spec.high))
-            elif kind == "latency":
-                extra += f.spec.extra or 0.0
-            elif kind == "invalid_flag":
-                valid = False
-            elif kind == "freeze":
-                if f.spec.field is None:
-                    whole_freeze = f
-                else:
-                    self._freeze_fields(f, values)
+            elif f.kind == "freeze" and f.spec.field is None:
+                whole_freeze = f
+            elif f.kind == "freeze":
+                self._freeze_fields(f, values)
+            else:
+                _offset_or_replace(f, values, t)
         for f in self.faults:
             if f.kind == "freeze" and not f.engaged:
                 f.held, f.held_message = None, None
-        if self.resolution > 0.0:
-            q = self.resolution
-            for i in self._quantised:
-                values[i] = round(values[i] / q) * q
-        t_arrival = t + self.config.latency + reading.travel_time + extra
-        t_arrival = max(t_arrival, self._last_arrival)  # a serial line does not reorder
+        self._quantise(values)
+        valid = not any(f.kind == "invalid_flag" for f in faults)
+        extra = sum(f.spec.extra or 0.0 for f in faults if f.kind == "latency")
+        t_arrival = max(  # per sensor FIFO: a serial line does not reorder
+            t + self.config.latency + reading.travel_time + extra, self._last_arrival
+        )
         self._last_arrival = t_arrival
         message = self.build(t, t_arrival, valid, values, reading)
         if whole_freeze is not None:
@@ -275,6 +252,21 @@ class Sensor(ABC, Generic[C]):
         self._last_values = values
         self._last_message = message
         return Queued(t_arrival, message, reading.true, wild)
+
+    def _noisy(self, reading: Reading, faults: list[ActiveFault]) -> list[float]:
+        """ideal + gain * noise, gain the product of the engaged noise factors per field."""
+        gain = [1.0] * len(self.FIELDS)
+        for f in faults:
+            if f.kind in ("noise_scale", "high_variance"):
+                for i in f.fields:
+                    gain[i] *= f.spec.factor or 1.0
+        return [x + g * n for x, g, n in zip(reading.ideal, gain, reading.noise, strict=True)]
+
+    def _quantise(self, values: list[float]) -> None:
+        q = self.resolution
+        if q > 0.0:
+            for i in self._quantised:
+                values[i] = round(values[i] / q) * q
 
     def _wild_point(self, f: ActiveFault, values: list[float]) -> None:
         """Add an outlier of length `magnitude` in a uniformly random direction."""
@@ -300,3 +292,25 @@ class Sensor(ABC, Generic[C]):
         held = f.held_message
         assert isinstance(held, Measurement)
         return dataclasses.replace(held, t=t, t_arrival=t_arrival, valid=held.valid and valid)
+
+
+_ORDER = {"wild_points": 0, "bias": 1, "drift": 2, "stuck": 3, "random": 4, "freeze": 5}
+
+
+def _apply_order(f: ActiveFault) -> int:
+    """Faults act in the documented order whatever the order they were injected in."""
+    return _ORDER.get(f.kind, -1)
+
+
+def _offset_or_replace(f: ActiveFault, values: list[float], t: float) -> None:
+    """bias, drift, stuck and random on the fault's fields (other kinds do not touch values)."""
+    kind = f.kind
+    for i in f.fields:
+        if kind == "bias":
+            values[i] += f.si(f.spec.value)
+        elif kind == "drift":
+            values[i] += f.si(f.spec.rate) * (t - f.t_start)
+        elif kind == "stuck":
+            values[i] = f.si(f.spec.value)
+        elif kind == "random":
+            values[i] = f.rng.uniform(f.si(f.spec.low), f.si(f.spec.high))

@@ -25,7 +25,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, NonNegativeFloat, PositiveFloat
 
-from hilbench.frames import Rzyx
+from hilbench.frames import ned_from_body
 from hilbench.sensors.base import Degrees, FieldSpec, Reading, Sensor, SensorConfigBase
 from hilbench.sensors.gps import Gps
 from hilbench.sensors.messages import GpsFix, HipapFix
@@ -76,7 +76,7 @@ class Hipap(Sensor[HipapConfig]):
 
     def __init__(self, config: HipapConfig, rng: np.random.Generator) -> None:
         super().__init__(config, rng)
-        self._r = tuple(float(x) for x in config.position)
+        self._r = np.asarray(config.position, dtype=float)
         self.reference: Gps | None = None  # linked by the suite from config.reference
         self._slant_range = 0.0
 
@@ -103,17 +103,12 @@ class Hipap(Sensor[HipapConfig]):
     def measure(self, truth: VehicleTruth) -> Reading:
         c = self.config
         ship = truth.ship
-        eta = truth.eta
         cs, ss = math.cos(ship.heading), math.sin(ship.heading)
         tx, ty, tz = c.transducer_position
         td_n = ship.north + cs * tx - ss * ty
         td_e = ship.east + ss * tx + cs * ty
-        # transponder (lever arm at the rear): p = eta_1 + R(Theta) r  (thesis eq. 3.3)
-        R_nb = Rzyx(float(eta[3]), float(eta[4]), float(eta[5]))
-        r = self._r
-        tp_n = float(eta[0]) + R_nb[0, 0] * r[0] + R_nb[0, 1] * r[1] + R_nb[0, 2] * r[2]
-        tp_e = float(eta[1]) + R_nb[1, 0] * r[0] + R_nb[1, 1] * r[1] + R_nb[1, 2] * r[2]
-        tp_d = float(eta[2]) + R_nb[2, 0] * r[0] + R_nb[2, 1] * r[1] + R_nb[2, 2] * r[2]
+        # transponder at the rear: p = eta_1 + R(Theta) r, so turning moves it
+        tp_n, tp_e, tp_d = (float(x) for x in ned_from_body(truth.eta, self._r))
         dn, de, dd = tp_n - td_n, tp_e - td_e, tp_d - tz
         # line of sight in the ship frame
         lx, ly, lz = cs * dn + ss * de, -ss * dn + cs * de, dd

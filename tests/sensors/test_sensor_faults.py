@@ -273,3 +273,13 @@ def test_spec_validation() -> None:
         suite.inject("pg", spec(kind="bias", field="north", value=1.0), 0.0)
     with pytest.raises(ValueError, match="unknown sensor 'dvl'"):
         suite.inject("dvl", spec(kind="dropout"), 0.0)
+
+
+def test_faults_act_in_the_documented_order_not_the_injection_order() -> None:
+    # stuck comes after bias and drift: whatever was injected first, the output is the constant
+    suite = suite_of(PRESSURE)
+    suite.inject("pg", spec(kind="stuck", value=7.0), 0.0)
+    suite.inject("pg", spec(kind="bias", value=1.0), 0.0)
+    assert all(m.depth == 7.0 for m in drive(suite, 0, 2))
+    suite.clear("pg", "stuck", 2.0)
+    assert all(m.depth == pytest.approx(depth_at(m.t) + 1.0) for m in drive(suite, 2.5, 4))
