@@ -65,3 +65,13 @@ def test_unknown_key_and_duplicate_name(tmp_path: Path) -> None:
     )
     with pytest.raises(InputError, match="sensor name 'a' used twice"):
         load_sensor_suite(bad)
+
+
+def test_dump_speaks_degrees_again_so_a_dump_validates_to_the_same_config() -> None:
+    from hilbench.sensors.config import SensorSuiteConfig
+
+    config = load_sensor_suite("minerva")
+    dumped = config.model_dump(mode="json")
+    assert dumped["sensors"][4]["orientation"] == [0.0, 0.0, 45.0]
+    assert dumped["origin"]["latitude"] == pytest.approx(63.46)
+    assert SensorSuiteConfig.model_validate(dumped) == config

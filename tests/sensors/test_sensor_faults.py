@@ -283,3 +283,44 @@ def test_faults_act_in_the_documented_order_not_the_injection_order() -> None:
     assert all(m.depth == 7.0 for m in drive(suite, 0, 2))
     suite.clear("pg", "stuck", 2.0)
     assert all(m.depth == pytest.approx(depth_at(m.t) + 1.0) for m in drive(suite, 2.5, 4))
+
+
+def _err(msgs: list[Any]) -> np.ndarray:
+    return np.array([m.depth - depth_at(m.t) for m in msgs])
+
+
+EFFECT: dict[str, tuple[dict[str, Any], Any]] = {
+    "dropout": ({}, lambda w: w == []),
+    "freeze": ({}, lambda w: len({m.depth for m in w}) == 1 and all(m.valid for m in w)),
+    "bias": ({"value": 1.0}, lambda w: abs(np.mean(_err(w)) - 1.0) < 0.01),
+    "drift": ({"rate": 0.5}, lambda w: abs(_err(w)[-1] - 0.5 * (w[-1].t - 2.0)) < 0.05),
+    "noise_scale": ({"factor": 20.0}, lambda w: np.std(_err(w)) > 0.1),
+    "wild_points": (
+        {"mean_interval": 1.0, "magnitude": 5.0},
+        lambda w: any(abs(abs(e) - 5.0) < 0.05 for e in _err(w)),
+    ),
+    "stuck": ({"value": 3.0}, lambda w: all(m.depth == 3.0 for m in w)),
+    "random": ({"low": 0.0, "high": 1.0}, lambda w: all(0.0 <= m.depth <= 1.0 for m in w)),
+    "latency": ({"extra": 1.0}, lambda w: all(abs(m.t_arrival - m.t - 1.05) < 1e-9 for m in w)),
+    "reduced_rate": ({"factor": 2.0}, lambda w: np.allclose(np.diff([m.t for m in w]), 0.5)),
+    "invalid_flag": ({}, lambda w: w and not any(m.valid for m in w)),
+    "high_variance": (
+        {"factor": 20.0, "mean_interval": 1.0, "episode": 2.0},
+        lambda w: np.max(np.abs(_err(w))) > 0.1,
+    ),
+}
+
+
+@pytest.mark.parametrize("kind", FAULT_KINDS)
+def test_every_fault_kind_acts_and_clears(kind: str) -> None:
+    # a 0.01 m noisy gauge at 4 Hz, 0.05 s latency; the fault is on from 2 s to 10 s
+    params, acted = EFFECT[kind]
+    suite = suite_of({**PRESSURE, "noise": 0.01, "latency": 0.05}, seed=1)
+    msgs = drive(suite, 0, 40, at={2.0: inject(kind, **params), 10.0: clear(kind)})
+    assert acted(window(msgs, 2.0, 10.0)), f"{kind} had no visible effect"
+    assert suite.log_row()["sensor.pg.fault"] == 0.0
+    after = window(msgs, 12.0, 40.0)
+    assert len(after) == 112  # 4 Hz again
+    assert np.max(np.abs(_err(after))) < 5 * 0.01
+    assert all(m.valid for m in after)
+    assert all(m.t_arrival - m.t == pytest.approx(0.05) for m in after)
