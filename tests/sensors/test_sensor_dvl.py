@@ -6,7 +6,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from sensorkit import run, suite_of
+
+from hilbench.frames import Rzyx
 
 BETA = math.radians(30.0)
 CLEAN = {
@@ -118,3 +122,26 @@ def test_bottom_lock_lost_at_steep_incidence() -> None:
     m = one(cfg, seabed_slope=(3.0, 0.0), seabed_depth=55.0)
     assert not m.bottom_lock
     assert m.altitudes[0] == 0.0 and m.altitudes[2] > 0.0
+
+
+angles = st.floats(-180.0, 180.0)
+small = st.floats(-1.0, 1.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    orientation=st.tuples(st.floats(-20, 20), st.floats(-20, 20), angles),
+    position=st.tuples(small, small, small),
+    nu=st.tuples(small, small, small, small, small, small),
+)
+def test_documented_inverse_recovers_the_body_velocity(
+    orientation: tuple[float, float, float],
+    position: tuple[float, float, float],
+    nu: tuple[float, ...],
+) -> None:
+    # what a control system does with the mounting data: nu_1 = R_bs v_dvl - omega x r
+    cfg = {**CLEAN, "orientation": list(orientation), "position": list(position)}
+    m = one(cfg, nu=nu)
+    R_bs = Rzyx(*(math.radians(a) for a in orientation))
+    v = R_bs @ np.array([m.u_b, m.v_b, m.w_b]) - np.cross(nu[3:], position)
+    assert v == pytest.approx(np.array(nu[:3]), abs=1e-9)
