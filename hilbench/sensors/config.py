@@ -25,7 +25,7 @@ from hilbench.sensors.gps import GpsConfig
 from hilbench.sensors.hipap import HipapConfig
 from hilbench.sensors.imu import ImuConfig
 from hilbench.sensors.pressure import PressureConfig
-from hilbench.yamlload import InputError, LoadedYaml, Problem, read_yaml, validate
+from hilbench.yamlload import InputError, LoadedYaml, Problem, format_loc, read_yaml, validate
 
 FIXTURE_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "sensors"
 
@@ -158,7 +158,17 @@ def load_sensor_suite(
         return SensorSuiteConfig.model_validate(data)
     except ValidationError as exc:
         problems = [
-            Problem(where, None, ".".join(str(p) for p in e["loc"]), e["msg"])
+            Problem(where, None, _override_path(data, e["loc"]), e["msg"])
             for e in exc.errors(include_url=False)
         ]
         raise InputError(problems) from None
+
+
+def _override_path(data: dict[str, Any], loc: tuple[int | str, ...]) -> str:
+    """('sensors', 0, 'hipap', 'rate') -> 'overrides.sensors.hipap.rate' (as the user wrote it)."""
+    if len(loc) >= 2 and loc[0] == "sensors" and isinstance(loc[1], int):
+        entry = data["sensors"][loc[1]]
+        name = entry.get("name", loc[1]) if isinstance(entry, dict) else loc[1]
+        rest = loc[3:] if len(loc) > 2 and loc[2] in KIND_CONFIGS else loc[2:]
+        return format_loc(("overrides", "sensors", str(name), *rest))
+    return format_loc(("overrides", *loc))

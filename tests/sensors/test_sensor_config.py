@@ -33,7 +33,7 @@ def test_overrides_merge_and_remove() -> None:
     assert next(s for s in c.sensors if s.name == "hipap").rate == 0.5
     with pytest.raises(InputError, match="unknown sensor 'sonar'"):
         load_sensor_suite("minerva", {"sensors": {"sonar": {"rate": 1.0}}})
-    with pytest.raises(InputError, match=r"with overrides.*rate"):
+    with pytest.raises(InputError, match=r"with overrides\): overrides\.sensors\.hipap\.rate:"):
         load_sensor_suite("minerva", {"sensors": {"hipap": {"rate": -1.0}}})
 
 
