@@ -100,26 +100,28 @@ class Dvl(Sensor[DvlConfig]):
     def __init__(self, config: DvlConfig, rng: np.random.Generator) -> None:
         super().__init__(config, rng)
         self._r = np.asarray(config.position, dtype=float)
-        self._R_bs = Rzyx(*config.orientation)
-        self._beams_s = [np.asarray(b) for b in beam_directions(config.beam_angle)]
+        self._R_sb = Rzyx(*config.orientation).T
+        # beam directions in BODY, one per column: R_bs b_i (fixed by the mounting)
+        beams_s = np.array(beam_directions(config.beam_angle)).T
+        self._beams_b = Rzyx(*config.orientation) @ beams_s
         self._cos_incidence_min = math.cos(config.max_incidence)
 
     def measure(self, truth: VehicleTruth) -> Reading:
         c = self.config
         eta, nu = truth.eta, truth.nu
         R_nb = Rzyx(float(eta[3]), float(eta[4]), float(eta[5]))
-        v_point = np.asarray(nu[:3], dtype=float) + np.cross(nu[3:6], self._r)
+        v_point = np.asarray(nu[:3], dtype=float) + _cross(nu[3:6], self._r)  # v + omega x r
         v_c_body = R_nb.T @ np.asarray(truth.current_ned, dtype=float)
-        R_sb = self._R_bs.T
-        v_bottom = [float(x) for x in R_sb @ v_point]
-        v_water = [float(x) for x in R_sb @ (v_point - v_c_body)]
+        v_bottom = [float(x) for x in self._R_sb @ v_point]
+        v_water = [float(x) for x in self._R_sb @ (v_point - v_c_body)]
         w = self.rng.standard_normal(6)
         sd = (c.noise,) * 3 + (c.water_noise,) * 3
         noise = [s * float(x) for s, x in zip(sd, w, strict=True)]
-        beams = self._beams(truth, R_nb)
+        p = np.asarray(eta[:3], dtype=float) + R_nb @ self._r  # the DVL point in NED
+        beams = self._beams(truth, p, R_nb @ self._beams_b)
         noise.append(beams.noise_mean)
         bottom = v_bottom if beams.bottom_lock else [math.nan] * 3
-        true = (*v_bottom, *v_water, self._vertical_altitude(truth, R_nb))
+        true = (*v_bottom, *v_water, _height_above_seabed(truth, p))
         return Reading(
             ideal=[*bottom, *v_water, beams.ideal_mean],
             noise=noise,
@@ -127,31 +129,28 @@ class Dvl(Sensor[DvlConfig]):
             context=beams,
         )
 
-    def _beams(self, truth: VehicleTruth, R_nb: np.ndarray) -> _Beams:
+    def _beams(self, truth: VehicleTruth, p: np.ndarray, d_ned: np.ndarray) -> _Beams:
+        """The four beams from the DVL point p along the columns of d_ned (NED)."""
         c = self.config
-        eta = truth.eta
-        p = np.asarray(eta[:3], dtype=float) + R_nb @ self._r
         p3 = (float(p[0]), float(p[1]), float(p[2]))
-        origin = (float(eta[0]), float(eta[1]))
+        origin = (float(truth.eta[0]), float(truth.eta[1]))
         s_n, s_e = truth.seabed_slope
-        normal = np.array([-s_n, -s_e, 1.0]) / math.sqrt(s_n * s_n + s_e * s_e + 1.0)
-        R_ns = R_nb @ self._R_bs
+        k = 1.0 / math.sqrt(s_n * s_n + s_e * s_e + 1.0)  # seabed normal k (-s_n, -s_e, 1)
         cb = math.cos(c.beam_angle)
         w = self.rng.standard_normal(4)
         measured: list[float] = []
         ideal_good: list[float] = []
         noise_good: list[float] = []
-        for b, wi in zip(self._beams_s, w, strict=True):
-            d = R_ns @ b
-            d3 = (float(d[0]), float(d[1]), float(d[2]))
+        for i in range(4):
+            d3 = (float(d_ned[0, i]), float(d_ned[1, i]), float(d_ned[2, i]))
             a = beam_range(p3, d3, origin, truth.seabed_depth, truth.seabed_slope) * cb
-            ok = (
+            cos_incidence = k * (d3[2] - s_n * d3[0] - s_e * d3[1])
+            if (
                 math.isfinite(a)
                 and c.min_altitude <= a <= c.max_altitude
-                and float(d @ normal) >= self._cos_incidence_min
-            )
-            if ok:
-                e = c.altitude_noise * float(wi)
+                and (cos_incidence >= self._cos_incidence_min)
+            ):
+                e = c.altitude_noise * float(w[i])
                 ideal_good.append(a)
                 noise_good.append(e)
                 measured.append(a + e)
@@ -163,15 +162,6 @@ class Dvl(Sensor[DvlConfig]):
             ideal_mean=sum(ideal_good) / n if n else 0.0,
             noise_mean=sum(noise_good) / n if n else 0.0,
             bottom_lock=n >= c.min_beams,
-        )
-
-    def _vertical_altitude(self, truth: VehicleTruth, R_nb: np.ndarray) -> float:
-        """True height of the DVL point above the seabed, straight down in NED."""
-        eta = truth.eta
-        p = np.asarray(eta[:3], dtype=float) + R_nb @ self._r
-        s_n, s_e = truth.seabed_slope
-        return float(
-            truth.seabed_depth + s_n * (p[0] - float(eta[0])) + s_e * (p[1] - float(eta[1])) - p[2]
         )
 
     def build(
@@ -194,3 +184,18 @@ class Dvl(Sensor[DvlConfig]):
             altitudes=beams.altitudes,
             altitude=altitude,
         )
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (np.cross costs tens of microseconds per call)."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def _height_above_seabed(truth: VehicleTruth, p: np.ndarray) -> float:
+    """True height of the NED point p above the seabed plane, straight down."""
+    s_n, s_e = truth.seabed_slope
+    n0, e0 = float(truth.eta[0]), float(truth.eta[1])
+    seabed = truth.seabed_depth + s_n * (float(p[0]) - n0) + s_e * (float(p[1]) - e0)
+    return seabed - float(p[2])
