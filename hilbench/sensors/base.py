@@ -266,7 +266,8 @@ class Sensor(ABC, Generic[C]):
         q = self.resolution
         if q > 0.0:
             for i in self._quantised:
-                values[i] = round(values[i] / q) * q
+                if math.isfinite(values[i]):  # NaN marks "no value" (DVL without bottom lock)
+                    values[i] = round(values[i] / q) * q
 
     def _wild_point(self, f: ActiveFault, values: list[float]) -> None:
         """Add an outlier of length `magnitude` in a uniformly random direction."""

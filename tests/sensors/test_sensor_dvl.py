@@ -145,3 +145,10 @@ def test_documented_inverse_recovers_the_body_velocity(
     R_bs = Rzyx(*(math.radians(a) for a in orientation))
     v = R_bs @ np.array([m.u_b, m.v_b, m.w_b]) - np.cross(nu[3:], position)
     assert v == pytest.approx(np.array(nu[:3]), abs=1e-9)
+
+
+def test_lost_bottom_lock_with_a_resolution_does_not_break_quantisation() -> None:
+    # the NaN of a missing bottom-track velocity must pass the rounding untouched
+    m = one({**CLEAN, "resolution": 0.001, "max_altitude": 10.0}, nu=(0.1234, 0, 0, 0, 0, 0))
+    assert not m.bottom_lock and math.isnan(m.u_b)
+    assert m.u_w == pytest.approx(round(0.1234 * math.cos(math.pi / 4), 3), abs=1e-12)
