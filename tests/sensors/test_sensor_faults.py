@@ -324,3 +324,11 @@ def test_every_fault_kind_acts_and_clears(kind: str) -> None:
     assert np.max(np.abs(_err(after))) < 5 * 0.01
     assert all(m.valid for m in after)
     assert all(m.t_arrival - m.t == pytest.approx(0.05) for m in after)
+
+
+def test_the_test_case_language_mirrors_these_fault_kinds_and_parameters() -> None:
+    # hilbench.scenario repeats the table so YAML mistakes get their line; it must not drift
+    from hilbench.scenario.events import SENSOR_FAULT_PARAMETERS
+    from hilbench.sensors.faults import _PARAMETERS
+
+    assert SENSOR_FAULT_PARAMETERS == _PARAMETERS
