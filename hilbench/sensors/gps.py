@@ -1,8 +1,8 @@
 """Ship GPS and gyro (thesis 4.5.2): the antenna position as latitude/longitude, and heading.
 
 The GPS is far less noisy than the HiPAP and updates once a second (figures 4.7-4.9). Its
-error is a first-order Gauss-Markov process per axis, discretised exactly so its statistics
-do not depend on the sample interval dt:
+error is a first-order Gauss-Markov process per axis (hilbench.sensors.noise), discretised
+exactly so its statistics do not depend on the sample interval dt:
 
     x_k+1 = a x_k + sqrt(1 - a^2) sigma w_k,   a = exp(-dt / T)     (T = 0: white noise)
 
@@ -24,6 +24,7 @@ from hilbench.frames import wrap_2pi
 from hilbench.sensors.base import Degrees, FieldSpec, Reading, Sensor, SensorConfigBase
 from hilbench.sensors.geodesy import GeodeticOrigin, ned_to_geodetic
 from hilbench.sensors.messages import GpsFix
+from hilbench.sensors.noise import GaussMarkov
 from hilbench.sensors.truth import VehicleTruth
 
 
@@ -58,8 +59,8 @@ class Gps(Sensor[GpsConfig]):
     def __init__(self, config: GpsConfig, rng: np.random.Generator, origin: GeodeticOrigin) -> None:
         super().__init__(config, rng)
         self._origin = _Origin(origin.latitude, origin.longitude, origin.height)
-        self._error = [0.0, 0.0]
-        self._t_last: float | None = None
+        self._error_n = GaussMarkov(config.noise, config.correlation_time)
+        self._error_e = GaussMarkov(config.noise, config.correlation_time)
 
     def measure(self, truth: VehicleTruth) -> Reading:
         c = self.config
@@ -68,23 +69,16 @@ class Gps(Sensor[GpsConfig]):
         ax, ay, _ = c.position
         north = ship.north + cs * ax - ss * ay
         east = ship.east + ss * ax + cs * ay
-        self._advance_error(truth.t)
+        w = self.rng.standard_normal(2)
+        error_n = self._error_n.step(truth.t, float(w[0]))
+        error_e = self._error_e.step(truth.t, float(w[1]))
         heading_error = c.heading_noise * float(self.rng.standard_normal())
         heading = wrap_2pi(ship.heading)
         return Reading(
             ideal=[north, east, heading],
-            noise=[self._error[0], self._error[1], heading_error],
+            noise=[error_n, error_e, heading_error],
             true=(north, east, heading),
         )
-
-    def _advance_error(self, t: float) -> None:
-        """One exact Gauss-Markov step over the time since the previous fix."""
-        sigma, T = self.config.noise, self.config.correlation_time
-        w = self.rng.standard_normal(2)
-        a = 0.0 if T <= 0.0 or self._t_last is None else math.exp(-(t - self._t_last) / T)
-        b = sigma * math.sqrt(1.0 - a * a)
-        self._error = [a * self._error[0] + b * float(w[0]), a * self._error[1] + b * float(w[1])]
-        self._t_last = t
 
     def build(
         self, t: float, t_arrival: float, valid: bool, values: list[float], reading: Reading

@@ -7,7 +7,9 @@ R_bs = R(orientation) relative to BODY, and the angular rate in that frame:
 
 Heading, pitch and roll are the zyx Euler angles of R_ns. The noise is white, low in
 amplitude and high in frequency, strongest in the yaw rate (figure 4.12); heading accuracy
-about 0.4 deg [33]. The ROV string carries the heading as complete turns plus an angle,
+about 0.4 deg [33]. An optional slowly wandering heading error (magnetic disturbance, bias
+instability) is a Gauss-Markov process of std `heading_bias` and time constant `bias_time`.
+The ROV string carries the heading as complete turns plus an angle,
 psi_cont = 2 pi n_turns + phi_C with phi_C in [0, 2 pi), where psi_cont is the measured
 heading unwrapped from its first sample (so n_turns starts at 0 and may go negative).
 """
@@ -18,11 +20,12 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, NonNegativeFloat
 
 from hilbench.frames import Rzyx, wrap_2pi, wrap_pi
 from hilbench.sensors.base import Degrees, FieldSpec, Reading, Sensor, SensorConfigBase
 from hilbench.sensors.messages import ImuReading
+from hilbench.sensors.noise import GaussMarkov
 from hilbench.sensors.truth import VehicleTruth
 
 TWO_PI = 2.0 * math.pi
@@ -34,6 +37,12 @@ class ImuConfig(SensorConfigBase):
     tilt_noise: Degrees = Field(0.2, ge=0, description="deg, roll and pitch std")
     rate_noise: Degrees = Field(0.3, ge=0, description="deg/s, yaw-rate r std")
     tilt_rate_noise: Degrees = Field(0.1, ge=0, description="deg/s, p and q std")
+    heading_bias: Degrees = Field(
+        0.0, ge=0, description="deg, std of a slowly wandering heading error (0: none)"
+    )
+    bias_time: NonNegativeFloat = Field(
+        300.0, description="s, Gauss-Markov time constant of the heading error"
+    )
 
 
 def euler_zyx(R: np.ndarray) -> tuple[float, float, float]:
@@ -72,6 +81,7 @@ class Imu(Sensor[ImuConfig]):
         self._R_bs = Rzyx(*config.orientation)
         self._aligned = not any(config.orientation)
         self._psi_cont: float | None = None
+        self._bias = GaussMarkov(config.heading_bias, config.bias_time)
 
     def measure(self, truth: VehicleTruth) -> Reading:
         c = self.config
@@ -87,12 +97,11 @@ class Imu(Sensor[ImuConfig]):
         w = self.rng.standard_normal(6)
         sd: tuple[float, ...] = (c.noise, c.tilt_noise, c.tilt_noise)
         sd += (c.tilt_rate_noise, c.tilt_rate_noise, c.rate_noise)
+        noise = [s * float(x) for s, x in zip(sd, w, strict=True)]
+        if c.heading_bias > 0.0:  # drawn only when configured: the white stream stays the same
+            noise[0] += self._bias.step(truth.t, float(self.rng.standard_normal()))
         true = (heading, wrap_pi(roll), pitch, p, q, r)
-        return Reading(
-            ideal=list(true),
-            noise=[s * float(x) for s, x in zip(sd, w, strict=True)],
-            true=true,
-        )
+        return Reading(ideal=list(true), noise=noise, true=true)
 
     def build(
         self, t: float, t_arrival: float, valid: bool, values: list[float], reading: Reading

@@ -60,3 +60,12 @@ def test_mounting_misalignment() -> None:
     # a roll misalignment of 3 deg shows as roll on a level vehicle
     m = run(suite_of({**CLEAN, "orientation": [3.0, 0, 0]}), 0.05)[0]
     assert m.roll == pytest.approx(math.radians(3.0), abs=1e-12)
+
+
+def test_optional_heading_bias_wanders_with_its_time_constant() -> None:
+    # Gauss-Markov, exact: lag-1 autocorrelation exp(-dt / T) at dt = 1 s, T = 10 s
+    cfg = {**CLEAN, "rate": 1.0, "heading_bias": 1.0, "bias_time": 10.0}
+    msgs = run(suite_of(cfg), 20_000.0, h=1.0, eta=(0, 0, 50.0, 0, 0, 2.0))
+    e = np.array([m.heading for m in msgs]) - 2.0
+    assert np.corrcoef(e[:-1], e[1:])[0, 1] == pytest.approx(math.exp(-0.1), abs=0.02)
+    assert np.std(e) == pytest.approx(math.radians(1.0), rel=0.1)
