@@ -36,6 +36,7 @@ from pydantic import (
     NonNegativeFloat,
     PlainSerializer,
     PositiveFloat,
+    field_validator,
 )
 
 from hilbench.sensors.faults import ActiveFault, SensorFaultSpec
@@ -77,6 +78,14 @@ class SensorConfigBase(BaseModel):
         description="always-on imperfections (e.g. the HiPAP's wild points), same kinds as faults",
     )
     source: str = Field("", description="where the numbers come from; 'assumed: why' if guessed")
+
+    @field_validator("behaviour")
+    @classmethod
+    def _always_on(cls, behaviour: list[SensorFaultSpec]) -> list[SensorFaultSpec]:
+        for spec in behaviour:
+            if spec.duration is not None:
+                raise ValueError("behaviour is always on: use episode, not duration")
+        return behaviour
 
 
 @dataclass(frozen=True)

@@ -75,3 +75,13 @@ def test_dump_speaks_degrees_again_so_a_dump_validates_to_the_same_config() -> N
     assert dumped["sensors"][4]["orientation"] == [0.0, 0.0, 45.0]
     assert dumped["origin"]["latitude"] == pytest.approx(63.46)
     assert SensorSuiteConfig.model_validate(dumped) == config
+
+
+def test_behaviour_is_always_on(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "sensors:\n  - kind: hipap\n    name: hipap\n    rate: 1\n"
+        "    behaviour:\n      - {kind: freeze, duration: 3}\n"
+    )
+    with pytest.raises(InputError, match=r"bad.yaml:6:7: sensors\[0\].behaviour: .*not duration"):
+        load_sensor_suite(bad)
