@@ -103,12 +103,12 @@ def test_a_300_s_run_is_cheap() -> None:
 
     suite = SensorSuite(load_sensor_suite("minerva"), np.random.default_rng(1))
     tr = truth(0.0)
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: robust to a busy machine
     for k in range(15_000):  # 300 s at h = 0.02
         object.__setattr__(tr, "t", k * 0.02)
         suite.sample(tr)
         suite.deliver(k * 0.02)
-    assert time.perf_counter() - start < 3.0  # ~0.3 s on an idle core
+    assert time.process_time() - start < 3.0  # ~0.3 s on an idle core
 
 
 def test_every_log_key_is_documented() -> None:
