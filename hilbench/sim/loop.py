@@ -179,13 +179,29 @@ class Simulation:
         log = self.recorder.frame()
         return SimResult(
             log=log,
-            events=self.event_log,
+            events=self._with_sensor_fault_events(),
             alarms=self._alarm_records(),
             end_time=self.t,
             ended_by=ended_by,
             wall_time=time.perf_counter() - wall0,
             error=error,
         )
+
+    def _with_sensor_fault_events(self) -> list[EventRecord]:
+        """The event log plus each sensor fault's start and end (a fault with a `duration`
+        ends by itself, inside the sensor room), in time order."""
+        faults = getattr(self.parts.sensors, "fault_events", [])
+        extra = [
+            EventRecord(
+                name=f"{f.sensor}.{f.kind}.{f.action}",
+                kind=f"sensor_fault_{f.action}",
+                t=f.t,
+                detail=f"{f.kind} on {f.sensor} ({f.handle}) {f.action}",
+            )
+            for f in faults
+            if f.action == "end"
+        ]
+        return sorted(self.event_log + extra, key=lambda e: e.t)
 
     def _reset_control(self) -> None:
         try:

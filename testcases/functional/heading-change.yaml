@@ -1,0 +1,33 @@
+extends: _minerva.yaml
+id: heading-change
+title: Heading change 0 to 90 deg and through north, Minerva
+tags: [minerva, dp, heading]
+requirements: [REQ-DP-HEADING]
+purpose: >
+  A 90 deg turn on the spot, then a turn through north (90 -> 330 deg, the short way
+  round), to catch heading wrap-around errors at 0/360 deg.
+duration: 200 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: turn_east
+    at: 10 s
+    command: {setpoint: {heading: 90}}
+  - name: turn_through_north
+    at: 100 s
+    command: {setpoint: {heading: 330}}
+criteria:
+  - name: heading settles within 2 deg after the first turn
+    expect: settles(wrap(truth.yaw - cmd.setpoint.heading), 2 deg, within=60 s)
+    during: [turn_east, turn_through_north]
+  - name: turn through north takes the short way and settles
+    expect: settles(wrap(truth.yaw - cmd.setpoint.heading), 2 deg, within=60 s)
+    after: turn_through_north
+  - name: never swings the long way round
+    expect: max(abs(wrap(truth.yaw - rad(330)))) < 130 deg
+    unit: deg
+    after: turn_through_north
+  - name: position held while turning
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1.5 m
+    after: turn_east

@@ -1,0 +1,32 @@
+extends: _minerva.yaml
+id: setpoint-step-north
+title: 10 m setpoint step to the north, Minerva
+tags: [minerva, dp, setpoint]
+requirements: [REQ-DP-SETPOINT]
+purpose: >
+  A 10 m setpoint change settles within 0.5 m in less than 60 s with less than 20 %
+  overshoot, while depth and heading are held.
+preconditions:
+  - station keeping at the origin for 20 s before the step
+duration: 120 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: step
+    at: 20 s
+    command: {setpoint: {north: 10}}
+criteria:
+  - name: settles within 0.5 m in 60 s
+    expect: settles(truth.north - cmd.setpoint.north, 0.5 m, within=60 s)
+    after: step
+  - name: overshoot below 20 %
+    expect: max(truth.north) < 12 m
+    after: step
+  - name: depth held
+    expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
+    after: step
+  - name: heading held
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 5 deg
+    unit: deg
+    after: step
