@@ -113,7 +113,12 @@ class ThrusterBank:
         self._S = np.zeros((2, n))  # state: rate-limited reference n_ref, shaft speed
         self._time_constant = self.time_constant.copy()  # with any 'slow' factor applied
         self._decay_h, self._decay = math.nan, np.ones(n)  # exp(-h / T), cached per h
-        self._out = np.zeros((5, n))  # speed, thrust, shaft power, electrical power, V_a
+        # after each step (rows of a fresh array every step, so they are safe to keep):
+        self.speed = np.zeros(n)  # rev/s, shaft speed n (with an oscillating/noisy failure)
+        self.thrust = np.zeros(n)  # N, along each thruster's direction
+        self.shaft_power = np.zeros(n)  # W, P = 2 pi n Q
+        self.electrical_power = np.zeros(n)  # W, drawn from the supply: P / eta, 0 drive off
+        self._V_a = np.zeros(n)  # m/s, axial inflow
         self._failures: dict[str, tuple[str, float]] = {}  # id -> (mode, t injected)
         self._effects: list[Effect] = [NOMINAL] * n
         self._disturbed = False  # an oscillating or noisy failure is active
@@ -121,31 +126,10 @@ class ThrusterBank:
         self.failure_events: list[tuple[float, str, str]] = []  # (t, id, "begin <mode>"|...)
         self._refresh_effects()
 
-    # -- the state after the last step (fresh arrays every step: safe to keep) ---------------
     @property
     def reference(self) -> Array:
         """rev/s, the rate-limited speed reference n_ref."""
         return self._S[0].copy()
-
-    @property
-    def speed(self) -> Array:
-        """rev/s, the shaft speed n (including an oscillating or noisy failure)."""
-        return self._out[0]
-
-    @property
-    def thrust(self) -> Array:
-        """N, along each thruster's direction."""
-        return self._out[1]
-
-    @property
-    def shaft_power(self) -> Array:
-        """W, P = 2 pi n Q."""
-        return self._out[2]
-
-    @property
-    def electrical_power(self) -> Array:
-        """W, drawn from the supply: P / eta, 0 with the drive off."""
-        return self._out[3]
 
     # -- what a control system may know -------------------------------------------------
     def info(self) -> tuple[ThrusterInfo, ...]:
@@ -196,7 +180,7 @@ class ThrusterBank:
     @property
     def advance_ratio(self) -> Array:
         """J = sign(n) V_a / (|n| D) of the last step (0 where the shaft stands still)."""
-        n, V_a = self._out[0], self._out[4]
+        n, V_a = self.speed, self._V_a
         absn = np.abs(n)
         spinning = absn > 1e-9
         return np.where(spinning, np.sign(n) * V_a / (np.where(spinning, absn, 1.0) * self.D), 0.0)
@@ -221,12 +205,13 @@ class ThrusterBank:
             self._E[_E_DISTURBANCE] = [
                 self._disturbance(i, e, h) for i, e in enumerate(self._effects)
             ]
-        self._out = np.empty((5, len(self.ids)))
+        out = np.empty((5, len(self.ids)))
         _step_kernel(
             h, commands, np.asarray(nu_r, dtype=float), bool(powered), self._P, self._E,
-            self.T, self._decay, self._S, self._out, self.rho,
+            self.T, self._decay, self._S, out, self.rho,
         )  # fmt: skip
-        return self._out[1]
+        self.speed, self.thrust, self.shaft_power, self.electrical_power, self._V_a = out
+        return self.thrust
 
     def _disturbance(self, i: int, e: Effect, h: float) -> float:
         """rev/s added to the shaft speed at the end of this step by an oscillating or noisy
