@@ -172,3 +172,12 @@ def test_failure_spec_validates_params_per_mode() -> None:
         ThrusterFailureSpec.model_validate({"mode": "slow", "params": {"factor": 0.5}})
     with pytest.raises(ValidationError, match="mode"):
         ThrusterFailureSpec.model_validate({"mode": "melted"})
+
+
+def test_noisy_failure_is_deterministic_for_a_seed() -> None:
+    def record() -> list[float]:
+        b = make_bank()
+        b.inject("a", "noisy", {"amplitude": 0.1}, t=0.0)
+        return [float(b.step(H, np.array([0.5, 0.5]), np.zeros(6), True)[0]) for _ in range(200)]
+
+    assert record() == record()

@@ -3,6 +3,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilbench.frames import RHO_SEAWATER
 from hilbench.vessel.thruster_params import ThrusterParams
@@ -229,3 +231,36 @@ def test_compiled_step_matches_the_readable_stages() -> None:
         np.testing.assert_allclose(b.speed, n, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(b.shaft_power, power, rtol=1e-12, atol=1e-9)
         np.testing.assert_allclose(b.electrical_power, power / b.efficiency, rtol=1e-12, atol=1e-9)
+
+
+def test_forward_motion_unloads_the_aft_thrusters_of_minerva() -> None:
+    # u = 1 m/s: aft thrusters see V_a = cos 10 deg, J = V_a / (n D); verticals see nothing
+    b = bank(*load_propulsion("minerva").thrusters)
+    nu_r = np.array([1.0, 0, 0, 0, 0, 0])
+    for _ in range(500):
+        b.step(0.01, np.ones(5), nu_r, powered=True)
+    n = 24.65
+    J = math.cos(math.radians(10)) / (n * 0.22)
+    assert b.thrust[3] == pytest.approx(RHO_SEAWATER * 0.22**4 * (0.24 - 0.3 * J) * n**2, rel=1e-4)
+    assert b.thrust[1] == pytest.approx(b.max_thrust_forward[1], rel=1e-9)
+
+
+MINERVA = load_propulsion("minerva").thrusters
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    commands=st.lists(st.floats(-3, 3), min_size=5, max_size=5),
+    nu_r=st.lists(st.floats(-3, 3), min_size=6, max_size=6),
+    powered=st.booleans(),
+    steps=st.integers(1, 20),
+)
+def test_thrust_never_exceeds_bollard_maximum_and_power_is_not_negative(
+    commands: list[float], nu_r: list[float], powered: bool, steps: int
+) -> None:
+    b = bank(*MINERVA)
+    for _ in range(steps):
+        b.step(0.05, np.array(commands), np.array(nu_r), powered)
+        limit = np.where(b.thrust >= 0, b.max_thrust_forward, b.max_thrust_reverse)
+        assert np.all(np.abs(b.thrust) <= limit * (1 + 1e-12))
+        assert np.all(b.shaft_power >= 0) and np.all(b.electrical_power >= b.shaft_power)
