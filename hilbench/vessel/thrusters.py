@@ -3,8 +3,9 @@
 One step of the model, per thruster, in this order (docs/thrusters.md):
 
   1. command c clipped to [-1, 1]; |c| below the dead band is 0
-  2. commanded shaft speed n_c = sign(c) sqrt(|c|) n_max, so bollard thrust is linear in c
-     (a control system allocates force f and sends c = f / f_max)
+  2. commanded shaft speed n_c = c n_max: the command is a shaft-speed command, as Njord's
+     (thesis 4.4: the simulator "will get the commanded thrust in propeller speed"), so
+     bollard thrust is c |c| T_max and a control system sends c = sign(f) sqrt(|f| / T_max)
   3. rate limit on the reference: |n_ref,k+1 - n_ref,k| <= R h
   4. first-order shaft dynamics T n_dot = n_ref - n, exact over the step:
      n_{k+1} = n_ref + (n_k - n_ref) e^{-h/T}
@@ -149,7 +150,7 @@ class ThrusterBank:
         """Stages 1-2: normalised command -> commanded shaft speed n_c (rev/s)."""
         c = np.minimum(np.maximum(commands, -1.0), 1.0)
         c = c * (np.abs(c) >= self.dead_band)
-        return np.sign(c) * np.sqrt(np.abs(c)) * self.n_max
+        return c * self.n_max
 
     def axial_inflow(self, nu_r: Array) -> Array:
         """m/s, V_a = d . (v_r + omega x r) of each thruster through the water.
@@ -296,11 +297,11 @@ def _step_kernel(h, c, nu_r, powered, P, E, T, decay, S, out, rho):  # type: ign
     power, electrical power and V_a. The caller has checked that c is finite.
     """
     for i in range(c.shape[0]):
-        # 1-2: clip, dead band, sign-sqrt map to a commanded speed
+        # 1-2: clip, dead band, command -> commanded shaft speed
         ci = min(max(c[i], -1.0), 1.0)
         if abs(ci) < P[_P_DEAD_BAND, i]:
             ci = 0.0
-        n_c = math.copysign(math.sqrt(abs(ci)), ci) * P[_P_N_MAX, i]
+        n_c = ci * P[_P_N_MAX, i]
         # failures before the rate limit: held reference, reversed wiring, drive off
         if not math.isnan(E[_E_HOLD, i]):
             n_c = E[_E_HOLD, i]

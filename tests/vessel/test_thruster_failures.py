@@ -105,32 +105,32 @@ def test_slow_multiplies_the_time_constant() -> None:
 
 
 def test_oscillating_adds_a_sinusoid_of_the_given_amplitude_and_frequency() -> None:
-    b = settled(0.25)  # n = 0.5 n_max
+    b = settled(0.5)  # n = 0.5 n_max
     t0 = b.t
     b.inject("a", "oscillating", {"amplitude": 0.1, "frequency": 2.0}, t=t0)
     speeds = []
     for _ in range(100):  # 1 s = two periods
-        b.step(H, np.array([0.25, 0.25]), np.zeros(6), powered=True)
+        b.step(H, np.array([0.5, 0.5]), np.zeros(6), powered=True)
         speeds.append(b.speed[0] - b.speed[1])
     expected = [0.1 * N_MAX * math.sin(2 * math.pi * 2.0 * (k + 1) * H) for k in range(100)]
     np.testing.assert_allclose(speeds, expected, atol=1e-9)
-    clears_to_nominal(b, 0.25)
+    clears_to_nominal(b, 0.5)
 
 
 def test_noisy_adds_noise_of_the_given_standard_deviation() -> None:
-    b = settled(0.25)
+    b = settled(0.5)
     b.inject("a", "noisy", {"amplitude": 0.05, "correlation_time": 0.05}, t=b.t)
     d = []
     for _ in range(20000):
-        b.step(H, np.array([0.25, 0.25]), np.zeros(6), powered=True)
+        b.step(H, np.array([0.5, 0.5]), np.zeros(6), powered=True)
         d.append(b.speed[0] - b.speed[1])
     assert np.std(d) == pytest.approx(0.05 * N_MAX, rel=0.05)
     assert abs(np.mean(d)) < 0.01 * N_MAX
-    clears_to_nominal(b, 0.25)
+    clears_to_nominal(b, 0.5)
 
 
 def test_ignores_commands_keeps_its_last_speed() -> None:
-    b = settled(0.64)
+    b = settled(0.8)
     b.inject("a", "ignores_commands", {}, t=b.t)
     run(b, 0.0, 6.0)
     assert b.speed[0] == pytest.approx(0.8 * N_MAX, rel=1e-6)

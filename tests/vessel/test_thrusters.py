@@ -100,10 +100,13 @@ def test_bollard_thrust_at_full_speed_is_rho_D4_KT_n2() -> None:
     assert b.thrust[0] == pytest.approx(-RHO_SEAWATER * 0.22**4 * 0.15 * 25.0**2, rel=1e-9)
 
 
-def test_bollard_thrust_is_linear_in_the_command() -> None:
+def test_command_is_a_shaft_speed_so_bollard_thrust_is_quadratic_in_it() -> None:
     b = bank(one_thruster())
-    run(b, 0.36, 5.0)  # n = sqrt(0.36) n_max, thrust = 0.36 T_max
+    run(b, 0.6, 5.0)  # n = 0.6 n_max, thrust = 0.36 T_max
+    assert b.speed[0] == pytest.approx(0.6 * 25.0, rel=1e-9)
     assert b.thrust[0] == pytest.approx(0.36 * b.max_thrust_forward[0], rel=1e-9)
+    run(b, -0.5, 5.0)  # reverse: 0.25 of the reverse maximum
+    assert b.thrust[0] == pytest.approx(-0.25 * b.max_thrust_reverse[0], rel=1e-9)
 
 
 def test_dead_band_and_clipping() -> None:
@@ -135,7 +138,7 @@ def test_inflow_includes_rotation_at_the_thruster() -> None:
 def test_shaft_power_scales_with_speed_cubed_at_bollard() -> None:
     b = bank(one_thruster())
     powers = []
-    for c in (0.25, 1.0):  # n = 0.5 n_max and n_max
+    for c in (0.5, 1.0):  # n = 0.5 n_max and n_max
         run(b, c, 5.0)
         powers.append(b.shaft_power[0])
     assert powers[1] / powers[0] == pytest.approx(8.0, rel=1e-6)
