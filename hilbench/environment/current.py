@@ -18,11 +18,13 @@ toward, measured from north, clockwise; the current is horizontal (thesis 3.1.8)
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 from typing import Any, Literal
 
 import numpy as np
+import numpy.typing as npt
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -33,6 +35,8 @@ from pydantic import (
 )
 
 from hilbench.frames import Vec3, wrap_2pi
+
+Array = npt.NDArray[np.float64]
 
 
 class _Strict(BaseModel):
@@ -75,7 +79,7 @@ class DepthProfile(_Strict):
     """
 
     kind: Literal["factor", "speed"] = "factor"
-    points: list[tuple[float, NonNegativeFloat]] = Field(min_length=1)
+    points: list[tuple[float, NonNegativeFloat]] = Field(min_length=1, max_length=1000)
 
     @model_validator(mode="after")
     def _increasing_depth(self) -> DepthProfile:
@@ -196,10 +200,13 @@ class CurrentModel:
         self._rng = rng
         self._speed = _Process(config.speed, 1.0)
         self._direction = _Process(config.direction, math.pi / 180.0)
-        profile = config.profile
-        self._profile_depths = np.array([d for d, _ in profile.points]) if profile else None
-        self._profile_values = np.array([v for _, v in profile.points]) if profile else None
-        self._profile_reference = config.speed.mean  # U_mean of the config, fixed
+        # the profile as depth factors f_i at depths d_i (a 'speed' profile divided by U_mean)
+        points = config.profile.points if config.profile is not None else []
+        scale = 1.0
+        if config.profile is not None and config.profile.kind == "speed":
+            scale = 1.0 / config.speed.mean  # validated > 0
+        self._profile_depths = [float(d) for d, _ in points]
+        self._profile_factors = [float(v) * scale for _, v in points]
 
     @property
     def speed(self) -> float:
@@ -228,17 +235,32 @@ class CurrentModel:
             self._direction.set(float(direction), "current direction")
 
     def depth_factor(self, depth: float) -> float:
-        """Multiplier of U(t) at a depth (1 without a profile)."""
-        if self._profile_depths is None or self._profile_values is None:
+        """Multiplier f(depth) of U(t): linear between the profile's points, constant beyond
+        its ends, 1 without a profile."""
+        d, f = self._profile_depths, self._profile_factors
+        if not d:
             return 1.0
-        value = float(np.interp(depth, self._profile_depths, self._profile_values))
-        profile = self.config.profile
-        if profile is not None and profile.kind == "speed":
-            return value / self._profile_reference
-        return value
+        if depth <= d[0]:
+            return f[0]
+        if depth >= d[-1]:
+            return f[-1]
+        i = bisect.bisect_right(d, depth)
+        w = (depth - d[i - 1]) / (d[i] - d[i - 1])
+        return f[i - 1] + w * (f[i] - f[i - 1])
 
     def velocity_ned(self, depth: float) -> Vec3:
         """m/s, water velocity in NED at a depth (horizontal; thesis 3.1.8)."""
         U = self.speed * self.depth_factor(depth)
         beta = self._direction.value
         return np.array([U * math.cos(beta), U * math.sin(beta), 0.0])
+
+    def profile_ned(self) -> tuple[Array, Array] | None:
+        """The current over depth for the umbilical: depths (n,) and NED velocities (n, 3) at
+        the profile's points, piecewise linear between them and constant beyond (exactly as
+        velocity_ned); None without a profile (the same current at every depth)."""
+        if not self._profile_depths:
+            return None
+        beta = self._direction.value
+        U = self.speed * np.array(self._profile_factors)
+        v = np.column_stack([U * math.cos(beta), U * math.sin(beta), np.zeros_like(U)])
+        return np.array(self._profile_depths), v

@@ -143,3 +143,27 @@ def test_json_schema_documents_number_or_process() -> None:
     speed = schema["properties"]["speed"]
     assert speed["anyOf"][0] == {"type": "number"}
     assert "GaussMarkov" in speed["anyOf"][1]["$ref"]
+
+
+def test_profile_for_the_umbilical_matches_velocity_at_every_depth() -> None:
+    cfg = CurrentConfig.model_validate(
+        {
+            "speed": {"mean": 0.5, "mu": 0.1, "sigma": 0.05, "min": 0, "max": 1},
+            "direction": 60,
+            "profile": {"kind": "speed", "points": [[0, 0.5], [40, 0.4], [200, 0.1]]},
+        }
+    )
+    m = CurrentModel(cfg, np.random.default_rng(2))
+    for _ in range(50):
+        m.step(1.0)
+    profile = m.profile_ned()
+    assert profile is not None
+    depths, v = profile
+    for depth in (0.0, 10.0, 40.0, 123.0, 200.0, 350.0):
+        # the plant interpolates the points linearly and holds the ends
+        expected = [np.interp(depth, depths, v[:, j]) for j in range(3)]
+        np.testing.assert_allclose(m.velocity_ned(depth), expected, atol=1e-12)
+    # at 40 m the measured 0.4 m/s scaled by U(t) / U_mean, toward 60 deg
+    north = m.speed * (0.4 / 0.5) * math.cos(math.radians(60))
+    assert m.velocity_ned(40.0)[0] == pytest.approx(north, rel=1e-12)
+    assert CurrentModel(CurrentConfig(speed=0.3), np.random.default_rng(0)).profile_ned() is None
