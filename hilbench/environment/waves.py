@@ -98,7 +98,7 @@ class WaveComponents:
 
 
 def jonswap(omega: Array, Hs: float, Tp: float, gamma: float = 3.3) -> Array:
-    """JONSWAP spectrum S(omega) [m^2 s/rad] (DNV-RP-C205 eq. 3.5.5.1; Fossen eq. 8.70 form).
+    """JONSWAP spectrum S(omega) [m^2 s/rad] (DNV-RP-C205 section 3.5.5).
 
     S = A_gamma S_PM gamma^exp(-(omega - omega_p)^2 / (2 s^2 omega_p^2)), s = 0.07 / 0.09,
     S_PM = 5/16 Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega/omega_p)^-4), A_gamma = 1 - 0.287 ln gamma.

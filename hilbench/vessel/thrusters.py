@@ -11,7 +11,8 @@ One step of the model, per thruster, in this order (docs/thrusters.md):
      n_{k+1} = n_ref + (n_k - n_ref) e^{-h/T}
   5. thrust T = rho D^4 K_T(J) |n| n, K_T forward or reverse by the sign of n, with the
      advance ratio J = V_a / (|n| D) from the axial inflow V_a of the water at the thruster:
-     K_T(J) = K_T0 - a max(J, 0), never below 0 (Fossen 2011 section 6.7; Carlton ch. 6)
+     K_T(J) = K_T0 - a max(J, 0), never below 0 (Fossen 2011 ch. 12; Carlton, Marine
+     Propellers and Propulsion)
   6. shaft torque Q = rho D^5 K_Q |n| n, shaft power P = 2 pi n Q, electrical P / eta
 
 Without supply power the drive is off: the reference drops to 0, the shaft coasts down with
@@ -63,7 +64,7 @@ def unit_direction(t: ThrusterParams) -> Array:
 
 
 def thrust_configuration(thrusters: list[ThrusterParams]) -> Array:
-    """T(alpha), 6 x n: column i is [d_i; r_i x d_i] (Fossen 2011 eq. 11.6), tau = T f."""
+    """T(alpha), 6 x n: column i is [d_i; r_i x d_i] (Fossen 2011 ch. 12), tau = T f."""
     columns = []
     for t in thrusters:
         d = unit_direction(t)
