@@ -54,6 +54,14 @@ class PowerSupply:
             self.over_limit_for = 0.0
         return not self.tripped
 
+    def log_row(self) -> dict[str, float]:
+        """The supply's signals for the log (W, s)."""
+        return {
+            "power.hotel": 0.0 if self.tripped else self.params.hotel_load,
+            "power.limit": self.params.limit,
+            "power.over_limit_for": self.over_limit_for,
+        }
+
     def trip(self, t: float) -> None:
         """Inject a supply trip at time t (e.g. a test case's power-failure event)."""
         if not self.tripped:

@@ -230,6 +230,17 @@ class ThrusterBank:
             return float(self._noise[i])
         return 0.0
 
+    def log_row(self) -> dict[str, float]:
+        """Per-thruster signals beside the loop's speed and thrust columns (SI units)."""
+        row: dict[str, float] = {}
+        ref, J = self._S[0], self.advance_ratio
+        for i, tid in enumerate(self.ids):
+            row[f"thruster.{tid}.reference"] = float(ref[i])
+            row[f"thruster.{tid}.advance_ratio"] = float(J[i])
+            row[f"thruster.{tid}.shaft_power"] = float(self.shaft_power[i])
+            row[f"thruster.{tid}.electrical_power"] = float(self.electrical_power[i])
+        return row
+
     @property
     def tau(self) -> Array:
         """Generalised thrust force tau = T f from the last step's thrust (thesis eq. 3.16)."""

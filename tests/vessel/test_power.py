@@ -81,3 +81,13 @@ def test_minerva_at_full_power_trips_its_supply_and_the_thrust_dies_away() -> No
     assert s.events[0][1].startswith("trip: 12")
     assert np.all(np.abs(bank.thrust) < 1e-3 * bank.max_thrust_forward)  # 30 tau later
     assert np.all(bank.electrical_power == 0.0)
+
+
+def test_log_row_reports_the_overload_timer() -> None:
+    s = supply(trip_after=2.0)
+    s.step(0.5, 4500.0)
+    assert s.log_row() == {
+        "power.hotel": 1000.0,
+        "power.limit": 5000.0,
+        "power.over_limit_for": 0.5,
+    }

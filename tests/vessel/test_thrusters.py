@@ -267,3 +267,12 @@ def test_thrust_never_exceeds_bollard_maximum_and_power_is_not_negative(
         limit = np.where(b.thrust >= 0, b.max_thrust_forward, b.max_thrust_reverse)
         assert np.all(np.abs(b.thrust) <= limit * (1 + 1e-12))
         assert np.all(b.shaft_power >= 0) and np.all(b.electrical_power >= b.shaft_power)
+
+
+def test_log_row_names_each_thruster_signal() -> None:
+    b = bank(one_thruster(id="7"))
+    run(b, 1.0, 5.0, nu_r=np.array([0.5, 0, 0, 0, 0, 0]))
+    row = b.log_row()
+    assert row["thruster.7.reference"] == pytest.approx(25.0)
+    assert row["thruster.7.advance_ratio"] == pytest.approx(0.5 / (25.0 * 0.22))
+    assert row["thruster.7.electrical_power"] == pytest.approx(row["thruster.7.shaft_power"] / 0.7)
