@@ -54,12 +54,20 @@ class WaveConfig(BaseModel):
     components: int = Field(100, ge=1, le=MAX_COMPONENTS, description="jonswap: number")
     omega_min: PositiveFloat | None = Field(None, description="rad/s; default 0.5 omega_p")
     omega_max: PositiveFloat | None = Field(None, description="rad/s; default 4 omega_p")
+    spreading: float | None = Field(
+        None,
+        ge=1.0,
+        le=50.0,
+        description="jonswap: exponent n of the cos^n directional spreading about `direction` "
+        "(DNV-RP-C205 3.5.8; 2-4 for wind sea); none: long-crested",
+    )
 
     @model_validator(mode="after")
     def _fields_fit_kind(self) -> WaveConfig:
         regular = {"amplitude": self.amplitude, "period": self.period}
         jonswap = {"Hs": self.Hs, "Tp": self.Tp}
         bands = {"omega_min": self.omega_min, "omega_max": self.omega_max}
+        bands["spreading"] = self.spreading
         if self.kind == "regular":
             need, refuse = regular, {**jonswap, **bands}
         else:
@@ -119,7 +127,8 @@ def deep_water_wave_number(omega: Array) -> Array:
 def wave_components(config: WaveConfig, rng: np.random.Generator) -> WaveComponents:
     """Discretise the sea. A JONSWAP sea uses equal bins, one frequency drawn inside each
     (so the record does not repeat every 2 pi / d_omega), a_i = sqrt(2 S(omega_i) d_omega),
-    and phases uniform on [0, 2 pi)."""
+    and phases uniform on [0, 2 pi). A short-crested sea gives each component one direction
+    drawn from the spreading function (one direction per frequency: no phase locking)."""
     beta = math.radians(config.direction)
     if config.kind == "regular":
         assert config.amplitude is not None and config.period is not None  # validated
@@ -137,13 +146,26 @@ def wave_components(config: WaveConfig, rng: np.random.Generator) -> WaveCompone
     d_omega = (hi - lo) / n
     omega = lo + d_omega * (np.arange(n) + rng.uniform(0.0, 1.0, n))
     amplitude = np.sqrt(2.0 * jonswap(omega, config.Hs, config.Tp, config.gamma) * d_omega)
+    phase = rng.uniform(0.0, 2.0 * math.pi, n)
+    direction = np.full(n, beta)
+    if config.spreading is not None:  # drawn after the phases: long-crested seeds unchanged
+        direction = beta + spreading_angles(config.spreading, n, rng)
     return WaveComponents(
         amplitude=amplitude,
         omega=omega,
         k=deep_water_wave_number(omega),
-        direction=np.full(n, beta),
-        phase=rng.uniform(0.0, 2.0 * math.pi, n),
+        direction=direction,
+        phase=phase,
     )
+
+
+def spreading_angles(exponent: float, count: int, rng: np.random.Generator) -> Array:
+    """rad, angles from the mean direction drawn from D(theta) ~ cos^n(theta) on
+    |theta| <= pi/2 (DNV-RP-C205 3.5.8), by inverting its cumulative distribution."""
+    grid = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 2001)
+    pdf = np.cos(grid) ** exponent
+    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (pdf[1:] + pdf[:-1]) * np.diff(grid))])
+    return np.interp(rng.uniform(0.0, 1.0, count), cdf / cdf[-1], grid)
 
 
 def _theta(c: WaveComponents, north: float, east: float, t: float) -> Array:

@@ -109,3 +109,22 @@ def test_wave_config_refuses_mixed_fields() -> None:
         WaveConfig(kind="jonswap", Hs=1.0, Tp=6.0, amplitude=1.0)
     with pytest.raises(ValidationError, match="omega_min"):
         WaveConfig(kind="jonswap", Hs=1.0, Tp=6.0, omega_min=3.0, omega_max=2.0)
+
+
+def test_short_crested_sea_spreads_directions_as_cos_n() -> None:
+    # D(theta) = (2 / pi) cos^2(theta): E[cos^2] = (2 / pi) int cos^4 = 3/4, E[sin] = 0
+    cfg = WaveConfig(kind="jonswap", Hs=2.0, Tp=7.0, direction=45, components=2000, spreading=2)
+    c = wave_components(cfg, RNG(8))
+    rel = c.direction - math.radians(45)
+    assert np.all(np.abs(rel) <= math.pi / 2)
+    assert np.mean(np.cos(rel) ** 2) == pytest.approx(0.75, abs=0.015)  # std of mean 0.006
+    assert abs(np.mean(np.sin(rel))) < 0.03
+    assert significant_wave_height(c) == pytest.approx(2.0, rel=0.03)  # energy unchanged
+    # long-crested with the same seed: same frequencies and phases, one direction
+    long = wave_components(cfg.model_copy(update={"spreading": None}), RNG(8))
+    assert np.array_equal(long.phase, c.phase) and np.all(long.direction == math.radians(45))
+
+
+def test_spreading_is_for_irregular_seas_only() -> None:
+    with pytest.raises(ValidationError, match="spreading do not apply to regular"):
+        WaveConfig(kind="regular", amplitude=1.0, period=5.0, spreading=2)
