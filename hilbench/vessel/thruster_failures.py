@@ -65,7 +65,7 @@ class OscillatingParams(_Strict):
 
 class NoisyParams(_Strict):
     amplitude: float = Field(gt=0, le=1, description="standard deviation, fraction of n_max")
-    correlation_time: float = Field(0.5, gt=0, description="s, 1/mu of the noise process")
+    correlation_time: float = Field(0.5, gt=0, le=3600, description="s, 1/mu of the noise")
 
 
 class IgnoresCommandsParams(_Strict):
