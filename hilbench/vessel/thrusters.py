@@ -247,6 +247,12 @@ class ThrusterBank:
         return self.T @ self.thrust
 
     # -- failures -----------------------------------------------------------------------
+    def check_failure(self, id: str, mode: str, params: dict[str, Any]) -> None:
+        """Raise ValueError (naming the thruster, mode or parameter) if inject() would; for
+        a test-case builder to report a bad failure event before the run starts."""
+        self._require(id)
+        parse_params(mode, params)
+
     def inject(self, id: str, mode: str, params: dict[str, Any], t: float) -> None:
         """Start failure `mode` on thruster `id` at time t (replaces any active one)."""
         i = self._require(id)

@@ -3,6 +3,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilbench.environment.current import CurrentConfig, CurrentModel
 from hilbench.yamlload import InputError, load_model
@@ -167,3 +169,20 @@ def test_profile_for_the_umbilical_matches_velocity_at_every_depth() -> None:
     north = m.speed * (0.4 / 0.5) * math.cos(math.radians(60))
     assert m.velocity_ned(40.0)[0] == pytest.approx(north, rel=1e-12)
     assert CurrentModel(CurrentConfig(speed=0.3), np.random.default_rng(0)).profile_ned() is None
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    mu=st.floats(0.0, 2.0),
+    sigma=st.floats(0.0, 1.0),
+    lo=st.floats(0.0, 0.5),
+    width=st.floats(0.0, 1.0),
+    h=st.floats(0.01, 5.0),
+)
+def test_saturation_holds_for_any_process(
+    mu: float, sigma: float, lo: float, width: float, h: float
+) -> None:
+    hi = lo + width
+    cfg = gm_speed(mu, sigma, mean=lo + 0.5 * width, min=lo, max=hi)
+    x = sample(cfg, h, 200)
+    assert np.all(x >= lo) and np.all(x <= hi)

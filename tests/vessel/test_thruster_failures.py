@@ -163,6 +163,10 @@ def test_bad_failures_are_refused_clearly() -> None:
         b.inject("c", "loss", {}, t=0.0)
     with pytest.raises(ValueError, match="no active failure"):
         b.clear("a", 0.0)
+    with pytest.raises(ValueError, match="'slow': factor"):
+        b.check_failure("a", "slow", {"factor": 0.5})
+    b.check_failure("b", "slow", {"factor": 3})  # valid: nothing injected
+    assert b.active_failures() == {}
 
 
 def test_failure_spec_validates_params_per_mode() -> None:
