@@ -276,3 +276,24 @@ def test_log_row_names_each_thruster_signal() -> None:
     assert row["thruster.7.reference"] == pytest.approx(25.0)
     assert row["thruster.7.advance_ratio"] == pytest.approx(0.5 / (25.0 * 0.22))
     assert row["thruster.7.electrical_power"] == pytest.approx(row["thruster.7.shaft_power"] / 0.7)
+
+
+def test_minerva_fixture_gives_about_the_thesis_top_speed() -> None:
+    # Thesis 3.2.1: Minerva's top speed is 2 knots. Full forward on the two aft thrusters,
+    # with the inflow loss, against the Kirkeby master damping (A.3, A.4: 292 |u| u + 29 u)
+    # and no umbilical, the balance speed must be a little above 2 kn, below 3 kn.
+    b = bank(*MINERVA)
+    n = b.n_max.copy()
+    n[:3] = 0.0  # lateral and verticals off
+
+    def surplus(u: float) -> float:
+        nu_r = np.array([u, 0, 0, 0, 0, 0])
+        X = (b.T @ b.thrust_from_speed(n, b.axial_inflow(nu_r)))[0]
+        return float(X - (292 * u * u + 29 * u))
+
+    lo, hi = 0.0, 3.0
+    for _ in range(60):  # bisection on the monotone surplus
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if surplus(mid) > 0 else (lo, mid)
+    knots = lo * 3600 / 1852
+    assert 2.0 < knots < 3.0
