@@ -2,17 +2,18 @@
 
 Paced by simulated time (ArduSub's clock is the JSON physics timestamp in lockstep): each
 `tick(t)` sends what is due (HEARTBEAT at 1 Hz as a GCS, MANUAL_CONTROL at 10 Hz with the
-stick state, neutral throttle z = 500) and reads what ArduSub sent, updating `signals`,
-the `cs.*` values the bench logs:
+stick state, neutral throttle z = 500) and reads what ArduSub sent into `signals` (the sim
+loop logs them as cs.signal.<name>, and the mode as cs.mode):
 
-    cs.mode, cs.mode_number, cs.armed, cs.system_status       HEARTBEAT
-    cs.statustext, cs.statustext_severity (+ `statustexts`)   STATUSTEXT
-    cs.ekf_flags, cs.ekf.velocity_variance, ...               EKF_STATUS_REPORT
-    cs.sys_status.sensors_health, ..., cs.battery_voltage     SYS_STATUS
-    cs.attitude.roll/pitch/yaw (rad), cs.attitude.p/q/r       ATTITUDE
-    cs.estimate.north/east/depth, cs.estimate.vn/ve/vd        LOCAL_POSITION_NED
-    cs.param.<NAME>                                            PARAM_VALUE (after a set)
-    cs.command_ack.<command id>                                COMMAND_ACK result
+    mode, mode_number, armed, system_status                   HEARTBEAT
+    statustext, statustext_severity (+ `statustexts`)         STATUSTEXT
+    ekf_flags, ekf.velocity_variance, ...                     EKF_STATUS_REPORT
+    sys_status.sensors_health, ..., battery_voltage           SYS_STATUS
+    attitude.roll/pitch/yaw (rad), attitude.p/q/r             ATTITUDE
+    estimate.north/east/depth, estimate.vn/ve/vd              LOCAL_POSITION_NED
+    depth                                                     GLOBAL_POSITION_INT
+    param.<NAME>                                              PARAM_VALUE (after a set)
+    command_ack.<command id>                                  COMMAND_ACK result
 
 `cut()` silences the ground station (link-loss tests) until `restore()`.
 pymavlink is imported lazily (the `ardusub` extra); MAVLink 2 is required, since
@@ -178,7 +179,7 @@ class MavlinkLink:
         """Block (wall time) until ArduSub's first HEARTBEAT, sending ours once a second."""
         deadline = time.monotonic() + timeout
         next_send = 0.0
-        while "cs.mode_number" not in self.signals:
+        while "mode_number" not in self.signals:
             now = time.monotonic()
             if now >= deadline:
                 raise MavlinkTimeoutError(
@@ -283,52 +284,52 @@ class MavlinkLink:
     def _on_heartbeat(self, m: Any) -> None:
         if m.type == MAV_TYPE_GCS:
             return
-        self.signals["cs.mode_number"] = float(m.custom_mode)
-        self.signals["cs.mode"] = MODE_NAMES.get(m.custom_mode, f"MODE_{m.custom_mode}")
-        self.signals["cs.armed"] = 1.0 if m.base_mode & MAV_MODE_FLAG_SAFETY_ARMED else 0.0
-        self.signals["cs.system_status"] = float(m.system_status)
+        self.signals["mode_number"] = float(m.custom_mode)
+        self.signals["mode"] = MODE_NAMES.get(m.custom_mode, f"MODE_{m.custom_mode}")
+        self.signals["armed"] = 1.0 if m.base_mode & MAV_MODE_FLAG_SAFETY_ARMED else 0.0
+        self.signals["system_status"] = float(m.system_status)
 
     def _on_statustext(self, m: Any) -> None:
         text = m.text if isinstance(m.text, str) else m.text.decode("ascii", "replace")
         self.statustexts.append((self._t, int(m.severity), text))
-        self.signals["cs.statustext"] = text
-        self.signals["cs.statustext_severity"] = float(m.severity)
+        self.signals["statustext"] = text
+        self.signals["statustext_severity"] = float(m.severity)
 
     def _on_ekf_status_report(self, m: Any) -> None:
-        self.signals["cs.ekf_flags"] = float(m.flags)
+        self.signals["ekf_flags"] = float(m.flags)
         for field in ("velocity_variance", "pos_horiz_variance", "pos_vert_variance"):
-            self.signals[f"cs.ekf.{field}"] = float(getattr(m, field))
-        self.signals["cs.ekf.compass_variance"] = float(m.compass_variance)
+            self.signals[f"ekf.{field}"] = float(getattr(m, field))
+        self.signals["ekf.compass_variance"] = float(m.compass_variance)
 
     def _on_sys_status(self, m: Any) -> None:
-        self.signals["cs.sys_status.sensors_present"] = float(m.onboard_control_sensors_present)
-        self.signals["cs.sys_status.sensors_enabled"] = float(m.onboard_control_sensors_enabled)
-        self.signals["cs.sys_status.sensors_health"] = float(m.onboard_control_sensors_health)
-        self.signals["cs.sys_status.load"] = m.load / 10.0  # per cent
-        self.signals["cs.battery_voltage"] = m.voltage_battery / 1000.0  # V
+        self.signals["sys_status.sensors_present"] = float(m.onboard_control_sensors_present)
+        self.signals["sys_status.sensors_enabled"] = float(m.onboard_control_sensors_enabled)
+        self.signals["sys_status.sensors_health"] = float(m.onboard_control_sensors_health)
+        self.signals["sys_status.load"] = m.load / 10.0  # per cent
+        self.signals["battery_voltage"] = m.voltage_battery / 1000.0  # V
 
     def _on_attitude(self, m: Any) -> None:
         for name, value in (
             ("roll", m.roll), ("pitch", m.pitch), ("yaw", m.yaw),
             ("p", m.rollspeed), ("q", m.pitchspeed), ("r", m.yawspeed),
         ):  # fmt: skip
-            self.signals[f"cs.attitude.{name}"] = float(value)
+            self.signals[f"attitude.{name}"] = float(value)
 
     def _on_local_position_ned(self, m: Any) -> None:
         for name, value in (
             ("north", m.x), ("east", m.y), ("depth", m.z), ("vn", m.vx), ("ve", m.vy), ("vd", m.vz),
         ):  # fmt: skip
-            self.signals[f"cs.estimate.{name}"] = float(value)
+            self.signals[f"estimate.{name}"] = float(value)
 
     def _on_global_position_int(self, m: Any) -> None:
-        self.signals["cs.depth"] = -m.relative_alt / 1000.0  # m below home (the surface)
+        self.signals["depth"] = -m.relative_alt / 1000.0  # m below home (the surface)
 
     def _on_param_value(self, m: Any) -> None:
         name = m.param_id if isinstance(m.param_id, str) else m.param_id.decode("ascii")
-        self.signals[f"cs.param.{name.rstrip(chr(0))}"] = float(m.param_value)
+        self.signals[f"param.{name.rstrip(chr(0))}"] = float(m.param_value)
 
     def _on_command_ack(self, m: Any) -> None:
-        self.signals[f"cs.command_ack.{m.command}"] = float(m.result)
+        self.signals[f"command_ack.{m.command}"] = float(m.result)
 
     def close(self) -> None:
         self.conn.close()

@@ -25,18 +25,28 @@ Operator commands (hilbench.control.contract.OperatorCommand) understood here:
 
 from __future__ import annotations
 
+import math
 import subprocess
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
+
+import numpy as np
 
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.fdm import fdm_from_truth
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, Frame
 from hilbench.ardupilot.mavlink_link import MavlinkLink
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
-from hilbench.control.contract import ControlStatus, OperatorCommand
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlStatus,
+    OperatorCommand,
+)
+from hilbench.frames import Rzyx, Vec6
 from hilbench.sensors.messages import AnyMeasurement, DvlReading, ImuReading
 from hilbench.sensors.truth import VehicleTruth
 
@@ -53,6 +63,7 @@ class ArduSubConfig:
     json_bind: tuple[str, int] = ("127.0.0.1", 9002)  # 9002 + 10 * SITL instance
     json_timeout: float = 5.0  # s of wall time without a servo packet before failing
     mavlink_url: str | None = "tcp:127.0.0.1:5760"  # ArduSub SERIAL0; None: no GCS link
+    heartbeat_timeout: float = 60.0  # s of wall time for ArduSub's first HEARTBEAT; 0: no wait
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
@@ -126,11 +137,11 @@ class ArduSubInTheLoop:
         self.dvl = dvl
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
 
-    def start(self, mavlink_timeout: float = 60.0) -> ArduSubFrame:
+    def start(self) -> ArduSubFrame:
         """Start the SITL if configured, wait for the first frame, open MAVLink and the DVL.
 
-        mavlink_timeout: s of wall time to wait for ArduSub's first HEARTBEAT (0: do not
-        wait); then the cs.* streams are requested and `config.parameters` are set.
+        Waits up to `config.heartbeat_timeout` for ArduSub's first HEARTBEAT, then requests
+        the streams the cs.* signals come from and sets `config.parameters`.
         """
         if self.config.sitl_command and self._process is None:
             self._log = open(self.config.sitl_log, "wb") if self.config.sitl_log else None  # noqa: SIM115
@@ -147,8 +158,8 @@ class ArduSubInTheLoop:
             encoder = DvlDeltaEncoder(self.config.dvl_mounting_rpy, self.config.dvl_rate)
             self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder)
         if self.link is not None:
-            if mavlink_timeout > 0:
-                self.link.wait_heartbeat(mavlink_timeout)
+            if self.config.heartbeat_timeout > 0:
+                self.link.wait_heartbeat(self.config.heartbeat_timeout)
             self.link.request_streams()
             for name, value in self.config.parameters.items():
                 self.link.set_parameter(name, value)
@@ -217,35 +228,35 @@ class ArduSubInTheLoop:
             )
 
     def status(self) -> ControlStatus:
-        """What ArduSub reported, as the bench logs it under cs.*."""
+        """What ArduSub reported (the sim loop logs it as cs.mode, cs.estimate.*,
+        cs.alarm.* and cs.signal.<name>)."""
         signals: dict[str, float] = {}
         mode = "unknown"
-        if self.link is not None:
-            for k, v in self.link.signals.items():
-                if isinstance(v, str):
-                    mode = v if k == "cs.mode" else mode
-                else:
-                    signals[k] = v
+        reported = self.link.signals if self.link is not None else {}
+        for k, v in reported.items():
+            if isinstance(v, str):
+                mode = v if k == "mode" else mode
+            else:
+                signals[k] = v
         s = self.physics.stats
-        signals.update(
-            {
-                "cs.ardupilot.frames": float(s.frames),
-                "cs.ardupilot.duplicates": float(s.duplicates),
-                "cs.ardupilot.restarts": float(s.restarts),
-                "cs.ardupilot.lost": float(s.lost),
-                "cs.ardupilot.malformed": float(s.malformed),
-            }
-        )
+        signals["ardupilot.frames"] = float(s.frames)
+        signals["ardupilot.duplicates"] = float(s.duplicates)
+        signals["ardupilot.restarts"] = float(s.restarts)
+        signals["ardupilot.lost"] = float(s.lost)
+        signals["ardupilot.malformed"] = float(s.malformed)
         if self.dvl is not None:
-            signals["cs.dvl.sent"] = float(self.dvl.encoder.sent)
-            signals["cs.dvl.skipped"] = float(self.dvl.encoder.skipped)
+            signals["dvl.sent"] = float(self.dvl.encoder.sent)
+            signals["dvl.skipped"] = float(self.dvl.encoder.skipped)
         alarms: dict[str, bool] = {}
-        if "cs.ekf_flags" in signals:
-            flags = int(signals["cs.ekf_flags"])
+        if "ekf_flags" in signals:
+            flags = int(signals["ekf_flags"])
             alarms["ekf_attitude_lost"] = not flags & EKF_ATTITUDE
             alarms["ekf_velocity_lost"] = not flags & EKF_VELOCITY_HORIZ
             alarms["ekf_position_lost"] = not flags & (EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS)
-        return ControlStatus(mode=mode, alarms=alarms, signals=signals)
+        eta_hat, nu_hat = estimate_from_signals(signals)
+        return ControlStatus(
+            mode=mode, eta_hat=eta_hat, nu_hat=nu_hat, alarms=alarms, signals=signals
+        )
 
     def close(self, timeout: float = 5.0) -> None:
         """Close the links and end the SITL child (terminate, then kill after timeout)."""
@@ -272,3 +283,58 @@ class ArduSubInTheLoop:
             restarted=frame.restarted,
             lost=frame.lost,
         )
+
+
+def estimate_from_signals(signals: Mapping[str, float]) -> tuple[Vec6, Vec6]:
+    """ArduSub's own estimate as eta_hat, nu_hat (NaN until reported).
+
+    eta_hat from LOCAL_POSITION_NED and ATTITUDE; nu_hat = [R^T v_ned; p, q, r].
+    """
+    nan = math.nan
+
+    def get(key: str) -> float:
+        return float(signals.get(key, nan))
+
+    roll, pitch, yaw = get("attitude.roll"), get("attitude.pitch"), get("attitude.yaw")
+    eta_hat = np.array(
+        [get("estimate.north"), get("estimate.east"), get("estimate.depth"), roll, pitch, yaw]
+    )
+    v_ned = np.array([get("estimate.vn"), get("estimate.ve"), get("estimate.vd")])
+    angles_known = all(math.isfinite(a) for a in (roll, pitch, yaw))
+    v_body = Rzyx(roll, pitch, yaw).T @ v_ned if angles_known else np.full(3, nan)
+    rates = [get("attitude.p"), get("attitude.q"), get("attitude.r")]
+    return eta_hat, np.concatenate([v_body, rates])
+
+
+class ArduSubControlSystem:
+    """ArduSub behind the bench's ControlSystem contract (reset/step), for the sim loop.
+
+    The one exception to the wall: ArduPilot's JSON interface is fed the plant's state, so
+    the builder hands this adapter `truth`, a callable returning the loop's VehicleTruth
+    at the current step (ArduSub simulates its own IMU, compass, baro and GPS from it).
+    The loop's control period must equal ArduPilot's frame period (1 / SIM_RATE_HZ): each
+    step() answers the frame ArduSub is waiting on and returns the PWM of the next one.
+    """
+
+    def __init__(self, sut: ArduSubInTheLoop, truth: Callable[[], VehicleTruth]) -> None:
+        self.sut = sut
+        self.truth = truth
+        self.period = 0.0
+
+    def reset(self, config: ControlConfig) -> None:
+        self.period = config.control_period
+        self._check(self.sut.start())
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        frame = self.sut.exchange(self.truth(), inp.measurements, inp.commands)
+        self._check(frame)
+        return ControlOutput(thruster_commands=frame.thruster_commands, status=self.sut.status())
+
+    def _check(self, frame: ArduSubFrame) -> None:
+        if frame.restarted:
+            raise RuntimeError("ArduSub restarted during the run (its frame count went back)")
+        if abs(frame.dt - self.period) > 1e-6:
+            raise RuntimeError(
+                f"ArduSub runs frames of {frame.dt:g} s (SIM_RATE_HZ {1 / frame.dt:g}) but the "
+                f"test case's control period is {self.period:g} s; make them equal"
+            )

@@ -8,6 +8,7 @@ import pytest
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
 from hilbench.frames import RHO_SEAWATER, G, skew
 from hilbench.vessel.thruster_params import PropulsionParams
+from hilbench.vessel.thrusters import ThrusterBank
 from hilbench.yamlload import load_model, read_yaml
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -35,12 +36,12 @@ def test_propulsion_fixture_validates_with_eight_t200s(propulsion: PropulsionPar
 
 
 def test_bollard_thrust_at_full_command_is_the_t200_figure(propulsion: PropulsionParams) -> None:
-    # T = K_T rho n^2 D^4: 5.25 kgf forward and 4.1 kgf reverse at 16 V
+    # T = K_T rho n^2 D^4: 51.4 N forward and 39.9 N reverse at 16 V, dead band 1472..1528 us
     t = propulsion.thrusters[0]
     scale = 1025.0 * t.max_speed**2 * t.diameter**4
-    assert t.K_T_forward * scale == pytest.approx(5.25 * 9.81, rel=2e-3)
-    assert t.K_T_reverse * scale == pytest.approx(4.1 * 9.81, rel=2e-3)
-    assert t.dead_band == pytest.approx(25 / 400)
+    assert t.K_T_forward * scale == pytest.approx(51.4, rel=2e-3)
+    assert t.K_T_reverse * scale == pytest.approx(39.9, rel=2e-3)
+    assert t.dead_band == pytest.approx(28 / 400)
 
 
 @pytest.mark.parametrize(
@@ -93,3 +94,21 @@ def test_vessel_fixture_is_consistent_with_eq_3_9_and_its_weight_and_buoyancy() 
     assert len(data["D_NL"]) == 6 and min(data["D_NL"]) > 0
     assert data["propulsion"] == "bluerov2-heavy"
     assert (ROOT / "fixtures" / "propulsion" / f"{data['propulsion']}.yaml").exists()
+
+
+@pytest.mark.parametrize(
+    ("pwm", "thrust"),
+    [(1900, 51.4), (1100, -39.9), (1700, 0.5 * 51.4), (1520, 0.0), (1500, 0.0)],
+)
+def test_ardusub_pwm_through_the_thruster_model_gives_the_t200_bollard_thrust(
+    propulsion: PropulsionParams, pwm: int, thrust: float
+) -> None:
+    # command (pwm - 1500) / 400; thrust = command * T_max outside the 1472..1528 us dead band
+    fmap = FrameMap("vectored_6dof", tuple(t.id for t in propulsion.thrusters))
+    bank = ThrusterBank(list(propulsion.thrusters), np.random.default_rng(0))
+    commands = fmap.commands([pwm] + [1500] * 15)
+    u = np.array([commands[tid] for tid in bank.ids])
+    for _ in range(400):  # 1 s at 400 Hz: many time constants of 0.1 s
+        out = bank.step(0.0025, u, np.zeros(6), powered=True)
+    assert out[0] == pytest.approx(thrust, rel=2e-3, abs=1e-9)
+    assert np.all(out[1:] == 0.0)

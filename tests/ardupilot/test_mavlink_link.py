@@ -1,3 +1,5 @@
+import threading
+import time
 from collections.abc import Iterator
 
 import pytest
@@ -6,7 +8,7 @@ pytest.importorskip("pymavlink")
 
 from fake_autopilot import FS_GCS_TIMEOUT, FakeMavlinkAutopilot
 
-from hilbench.ardupilot.mavlink_link import ARDUSUB_MODES, MavlinkLink
+from hilbench.ardupilot.mavlink_link import ARDUSUB_MODES, MavlinkLink, MavlinkTimeoutError
 
 
 @pytest.fixture
@@ -54,7 +56,7 @@ def test_heartbeat_at_1_hz_and_manual_control_at_10_hz_in_simulated_time(
     assert len(times) == 31  # t = 0.0, 0.1, ..., 3.0
     assert times[1] - times[0] == pytest.approx(0.1, abs=0.021)
     assert all(m.z == 500 and m.x == 0 for _, m in fake.manual)  # neutral sticks
-    assert link.signals["cs.mode"] == "MANUAL" and link.signals["cs.armed"] == 0.0
+    assert link.signals["mode"] == "MANUAL" and link.signals["armed"] == 0.0
     assert fake.failsafes == []
 
 
@@ -66,13 +68,13 @@ def test_arm_and_mode_change_show_in_the_captured_heartbeat(
     link.set_mode("alt_hold")
     t = _run(link, fake, t + 0.02, t + 1.5)
     assert fake.armed and fake.mode == 2
-    assert link.signals["cs.armed"] == 1.0
-    assert link.signals["cs.mode"] == "ALT_HOLD" and link.signals["cs.mode_number"] == 2.0
-    assert link.signals["cs.command_ack.400"] == 0.0  # accepted
+    assert link.signals["armed"] == 1.0
+    assert link.signals["mode"] == "ALT_HOLD" and link.signals["mode_number"] == 2.0
+    assert link.signals["command_ack.400"] == 0.0  # accepted
     assert any(text == "Mode 2" for _, _, text in link.statustexts)
     link.disarm()
     _run(link, fake, t + 0.02, t + 1.5)
-    assert link.signals["cs.armed"] == 0.0
+    assert link.signals["armed"] == 0.0
 
 
 def test_unknown_mode_is_refused_with_the_known_ones(link: MavlinkLink) -> None:
@@ -89,11 +91,11 @@ def test_streams_are_requested_and_captured_as_cs_signals(
     assert fake.intervals[30] == pytest.approx(1e5)  # ATTITUDE at 10 Hz
     assert fake.intervals[193] == pytest.approx(5e5)  # EKF_STATUS_REPORT at 2 Hz
     s = link.signals
-    assert s["cs.attitude.yaw"] == pytest.approx(1.5) and s["cs.attitude.r"] == pytest.approx(0.1)
-    assert s["cs.ekf_flags"] == 0x01FF
-    assert s["cs.ekf.pos_vert_variance"] == pytest.approx(0.3)
-    assert s["cs.battery_voltage"] == pytest.approx(16.0) and s["cs.sys_status.load"] == 12.5
-    assert s["cs.estimate.depth"] == pytest.approx(3.0)
+    assert s["attitude.yaw"] == pytest.approx(1.5) and s["attitude.r"] == pytest.approx(0.1)
+    assert s["ekf_flags"] == 0x01FF
+    assert s["ekf.pos_vert_variance"] == pytest.approx(0.3)
+    assert s["battery_voltage"] == pytest.approx(16.0) and s["sys_status.load"] == 12.5
+    assert s["estimate.depth"] == pytest.approx(3.0)
 
 
 def test_sim_parameter_fault_is_set_and_echoed(
@@ -103,8 +105,8 @@ def test_sim_parameter_fault_is_set_and_echoed(
     link.set_parameter("SIM_BARO_DISABLE", 1)
     _run(link, fake, t + 0.02, t + 1.0)
     assert fake.params["SIM_BARO_DISABLE"] == 1.0
-    assert link.signals["cs.param.SIM_BARO_DISABLE"] == 1.0
-    assert link.signals["cs.ekf_flags"] == 0  # the fake's EKF loses its flags without a baro
+    assert link.signals["param.SIM_BARO_DISABLE"] == 1.0
+    assert link.signals["ekf_flags"] == 0  # the fake's EKF loses its flags without a baro
 
 
 def test_parameter_names_longer_than_mavlink_allows_are_refused(link: MavlinkLink) -> None:
@@ -123,7 +125,7 @@ def test_cut_link_brings_surface_mode_after_the_gcs_failsafe_timeout(
         t = cut_at + 0.02 * k
         link.tick(t)
         fake.service(t)
-        if surfaced_at is None and link.signals.get("cs.mode") == "SURFACE":
+        if surfaced_at is None and link.signals.get("mode") == "SURFACE":
             surfaced_at = t
     assert surfaced_at is not None
     # the fake's last heartbeat is seen at <= 1 s before the cut; the failsafe fires after 5 s
@@ -152,3 +154,30 @@ def test_sticks_are_range_checked_and_sent(link: MavlinkLink, fake: FakeMavlinkA
     assert (fake.manual[-1][1].x, fake.manual[-1][1].z) == (300, 700)
     with pytest.raises(ValueError, match="z=1200"):
         link.set_sticks(z=1200)
+
+
+def test_wait_heartbeat_returns_once_ardusub_answers(
+    link: MavlinkLink, fake: FakeMavlinkAutopilot
+) -> None:
+    stop = threading.Event()
+
+    def serve() -> None:
+        t = 0.0
+        while not stop.is_set() and t < 5.0:  # bounded: 5 s of fake time
+            fake.service(t)
+            t += 0.02
+            time.sleep(0.005)
+
+    server = threading.Thread(target=serve)
+    server.start()
+    try:
+        link.wait_heartbeat(timeout=3.0)
+    finally:
+        stop.set()
+        server.join(timeout=5.0)
+    assert link.signals["mode"] == "MANUAL"
+
+
+def test_wait_heartbeat_times_out_with_a_clear_error(link: MavlinkLink) -> None:
+    with pytest.raises(MavlinkTimeoutError, match=r"no HEARTBEAT from ArduSub \(system 1\)"):
+        link.wait_heartbeat(timeout=0.3)

@@ -13,8 +13,21 @@ from fake_autopilot import FakeJsonAutopilot, FakeMavlinkAutopilot
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
 from hilbench.ardupilot.mavlink_link import MavlinkLink
-from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, sitl_command
-from hilbench.control.contract import OperatorCommand
+from hilbench.ardupilot.system import (
+    ArduSubConfig,
+    ArduSubControlSystem,
+    ArduSubInTheLoop,
+    estimate_from_signals,
+    sitl_command,
+)
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlSystem,
+    NominalModel,
+    OperatorCommand,
+)
 from hilbench.sensors.messages import DvlReading
 from hilbench.sensors.truth import ShipState, VehicleTruth
 
@@ -57,7 +70,9 @@ def bench() -> Iterator[Bench]:
     link = MavlinkLink(mav.url("gcs"))
     dvl = DvlMavlinkSender(mav.url("dvl"), DvlDeltaEncoder(rate=5.0))
     config = ArduSubConfig(
-        parameters={"SIM_GPS1_ENABLE": 0.0}, ekf_origin=(math.radians(63.4), math.radians(10.4))
+        parameters={"SIM_GPS1_ENABLE": 0.0},
+        ekf_origin=(math.radians(63.4), math.radians(10.4)),
+        heartbeat_timeout=0.0,  # the fake answers only when serviced, in simulated time
     )
     sut = ArduSubInTheLoop(config, physics=physics, link=link, dvl=dvl)
     yield Bench(sut, fake_json, mav)
@@ -81,7 +96,7 @@ def test_default_frame_map_numbers_the_thrusters_as_ardusub_motors() -> None:
 
 def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) -> None:
     bench.json.send(frame_count=0)
-    first = bench.sut.start(mavlink_timeout=0)
+    first = bench.sut.start()
     assert first.dt == pytest.approx(0.02) and set(first.thruster_commands.values()) == {0.0}
     bench.json.pwm[0], bench.json.pwm[4] = 1900, 1300
     out = bench.step()
@@ -99,7 +114,7 @@ def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
     bench: Bench,
 ) -> None:
     bench.json.send(frame_count=0)
-    bench.sut.start(mavlink_timeout=0)
+    bench.sut.start()
     for _ in range(25):
         bench.step()
     bench.step(commands=[OperatorCommand("arm"), OperatorCommand("mode", {"mode": "dp"})])
@@ -109,18 +124,18 @@ def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
     for _ in range(60):
         bench.step()
     status = bench.sut.status()
-    assert status.mode == "POSHOLD" and status.signals["cs.armed"] == 1.0
-    assert status.signals["cs.param.SIM_BARO_DISABLE"] == 1.0
+    assert status.mode == "POSHOLD" and status.signals["armed"] == 1.0
+    assert status.signals["param.SIM_BARO_DISABLE"] == 1.0
     assert status.alarms["ekf_velocity_lost"]  # the fake's EKF without its baro
-    assert status.signals["cs.ardupilot.frames"] == 1 + 88
-    assert status.signals["cs.dvl.sent"] == 1.0
+    assert status.signals["ardupilot.frames"] == 1 + 88
+    assert status.signals["dvl.sent"] == 1.0
     (delta,) = bench.mav.deltas
     assert delta.position_delta[0] == pytest.approx(0.2 * 0.2)  # 0.2 m/s over 1/5 s
 
 
 def test_link_cut_command_brings_surface_mode_from_the_gcs_failsafe(bench: Bench) -> None:
     bench.json.send(frame_count=0)
-    bench.sut.start(mavlink_timeout=0)
+    bench.sut.start()
     for _ in range(50):
         bench.step()
     bench.step(commands=[OperatorCommand("link", {"connected": False})])
@@ -156,3 +171,47 @@ def test_a_sitl_child_process_is_ended_with_the_test(tmp_path) -> None:  # type:
         fake_json.close()
     assert process.returncode is not None  # terminated, not left running
     assert (tmp_path / "sitl.log").exists()
+
+
+def _control_config(period: float) -> ControlConfig:
+    nominal = NominalModel("n", np.eye(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6),
+                           1.0, 1.0, np.zeros(3), np.zeros(3))  # fmt: skip
+    return ControlConfig(vessel=nominal, thrusters=(), sensors=(), control_period=period)
+
+
+def test_estimate_from_signals_rotates_the_ned_velocity_into_body() -> None:
+    # heading east (yaw 90 deg) and moving north: that is 1 m/s to port, v = -1
+    eta, nu = estimate_from_signals(
+        {"estimate.north": 3.0, "estimate.east": 4.0, "estimate.depth": 5.0,
+         "attitude.roll": 0.0, "attitude.pitch": 0.0, "attitude.yaw": math.pi / 2,
+         "estimate.vn": 1.0, "estimate.ve": 0.0, "estimate.vd": 0.2,
+         "attitude.p": 0.0, "attitude.q": 0.0, "attitude.r": 0.1}
+    )  # fmt: skip
+    np.testing.assert_allclose(eta, [3, 4, 5, 0, 0, math.pi / 2])
+    np.testing.assert_allclose(nu, [0.0, -1.0, 0.2, 0.0, 0.0, 0.1], atol=1e-12)
+    eta, nu = estimate_from_signals({})
+    assert np.isnan(eta).all() and np.isnan(nu).all()
+
+
+def test_control_system_adapter_answers_each_frame_with_the_loops_truth(bench: Bench) -> None:
+    cs = ArduSubControlSystem(bench.sut, truth=bench.truth)
+    assert isinstance(cs, ControlSystem)
+    bench.json.send(frame_count=0)
+    cs.reset(_control_config(1.0 / RATE))
+    bench.json.pwm[2] = 1800
+    bench.frame = 1
+    bench.json.send(frame_count=1)
+    out = cs.step(ControlInput(t=bench.frame / RATE, measurements=()))
+    assert isinstance(out, ControlOutput)
+    assert out.thruster_commands["3"] == pytest.approx(0.75)
+    assert bench.json.read_reply()["timestamp"] == pytest.approx(0.02)
+    assert out.status.signals["ardupilot.frames"] == 2.0
+
+
+def test_control_system_adapter_refuses_a_frame_period_unlike_the_control_period(
+    bench: Bench,
+) -> None:
+    cs = ArduSubControlSystem(bench.sut, truth=bench.truth)
+    bench.json.send(frame_count=0)
+    with pytest.raises(RuntimeError, match=r"frames of 0\.02 s \(SIM_RATE_HZ 50\).*0\.01 s"):
+        cs.reset(_control_config(0.01))
