@@ -9,8 +9,11 @@ is the reply's `timestamp`. One frame, seen from the bench:
     physics.reply(fdm_from_truth(truth))  # state at the end of the period
 
 What the driver copes with (libraries/SITL/examples/JSON/readme.md):
-- duplicates: ArduPilot resends the same frame (same frame count) when no reply came; the
-  driver re-sends its last reply instead of stepping the plant twice;
+- duplicates: ArduPilot resends the same frame (same frame count) when no reply came. A
+  resend queued while the plant was still stepping is stale (the reply about to go out
+  answers it) and is dropped; one arriving after the reply means the reply was lost, and
+  is answered with the same reply again. Either way the plant is not stepped twice, and
+  ArduPilot never gets a spare line it would take as the next frame's reply;
 - restarts: a frame count that goes backwards means the SITL was restarted; the frame is
   flagged `restarted` so the caller can reset (or fail) the run;
 - silence: no valid packet within `timeout` seconds of wall time raises AutopilotSilentError;
@@ -23,6 +26,7 @@ from __future__ import annotations
 import select
 import socket
 import time
+from collections import deque
 from dataclasses import dataclass
 
 from hilbench.ardupilot.json_codec import (
@@ -34,6 +38,7 @@ from hilbench.ardupilot.json_codec import (
 )
 
 MAX_DATAGRAM = 2048  # bytes read per datagram; a valid packet is 40 or 72
+MAX_QUEUED = 1000  # datagrams looked at per reply (bounded work per frame)
 
 
 class AutopilotSilentError(TimeoutError):
@@ -55,7 +60,8 @@ class Frame:
 @dataclass
 class LinkStats:
     frames: int = 0  # new frames handed to the caller
-    duplicates: int = 0  # resent frames answered with the previous reply
+    duplicates: int = 0  # resent frames (answered again, or dropped when stale)
+    stale: int = 0  # of those, resends queued before the reply went out (not answered)
     restarts: int = 0
     lost: int = 0
     malformed: int = 0
@@ -87,6 +93,7 @@ class ArduPilotJsonPhysics:
         self._peer: tuple[str, int] | None = None
         self._last_line: bytes | None = None
         self._bad_in_a_row = 0
+        self._pending: deque[tuple[bytes, tuple[str, int]]] = deque()
 
     @property
     def address(self) -> tuple[str, int]:
@@ -126,6 +133,7 @@ class ArduPilotJsonPhysics:
         if self._peer is None:
             raise RuntimeError("reply() before any servo packet: there is no autopilot to answer")
         line = encode_fdm_line(state)
+        self._set_aside_stale_resends()
         self._sock.sendto(line, self._peer)
         self._last_line = line
 
@@ -138,7 +146,28 @@ class ArduPilotJsonPhysics:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    def _set_aside_stale_resends(self) -> None:
+        """Before replying: drop resends of the current frame already queued (the reply
+        answers them); keep anything else, in order, for receive()."""
+        current = self._last.frame_count if self._last is not None else None
+        for _ in range(MAX_QUEUED):
+            try:
+                data, peer = self._sock.recvfrom(MAX_DATAGRAM)
+            except (BlockingIOError, ConnectionRefusedError):
+                return
+            try:
+                packet = decode_servo_packet(data)
+            except ServoPacketError:
+                packet = None
+            if packet is not None and packet.frame_count == current:
+                self.stats.duplicates += 1
+                self.stats.stale += 1
+            else:
+                self._pending.append((data, (str(peer[0]), int(peer[1]))))
+
     def _read(self, deadline: float) -> tuple[bytes, tuple[str, int]]:
+        if self._pending:
+            return self._pending.popleft()
         while True:
             remaining = deadline - time.monotonic()
             if remaining <= 0 or not select.select([self._sock], [], [], remaining)[0]:

@@ -112,6 +112,23 @@ class FakeJsonAutopilot:
             raise TimeoutError("no JSON reply from the physics")
         return parse_like_ardupilot(lines[-1])
 
+    def run_lockstep(self, frames: int, resend_after: float, give_up: float = 5.0) -> list[dict]:
+        """ArduPilot's loop: send a frame, wait for its reply, resending the same frame every
+        `resend_after` s until one comes (SIM_JSON resends after 1 s), then the next frame."""
+        replies: list[dict[str, Any]] = []
+        deadline = time.monotonic() + give_up
+        for n in range(frames):
+            self.send(frame_count=n)
+            while True:
+                lines = self.read_lines(timeout=resend_after)
+                if lines:
+                    replies.append(parse_like_ardupilot(lines[-1]))
+                    break
+                if time.monotonic() > deadline:
+                    return replies
+                self.send(frame_count=n)  # no reply yet: the same frame again
+        return replies
+
     def close(self) -> None:
         self.sock.close()
 

@@ -1,4 +1,5 @@
 import struct
+import threading
 import time
 from collections.abc import Iterator
 
@@ -133,3 +134,49 @@ def test_thirty_two_channel_packets_are_accepted(physics: ArduPilotJsonPhysics) 
 def test_reply_before_any_packet_is_a_usage_error(physics: ArduPilotJsonPhysics) -> None:
     with pytest.raises(RuntimeError, match="before any servo packet"):
         physics.reply(_state(0.0))
+
+
+def test_a_slow_physics_step_gets_resent_frames_answered_without_double_steps(
+    physics: ArduPilotJsonPhysics, autopilot: FakeJsonAutopilot
+) -> None:
+    # the autopilot resends every 50 ms; frame 1 takes the physics 200 ms to compute
+    result: list[list[dict]] = []
+    runner = threading.Thread(target=lambda: result.append(autopilot.run_lockstep(3, 0.05)))
+    runner.start()
+    steps = []
+    try:
+        for n in range(3):
+            frame = physics.receive()
+            steps.append(frame.packet.frame_count)
+            if n == 1:
+                time.sleep(0.2)
+            physics.reply(_state(t=(n + 1) * 0.01))
+    finally:
+        runner.join(timeout=5.0)
+    assert steps == [0, 1, 2]  # each frame stepped once
+    # the resends of frame 1 queued while it was computing are dropped, not answered
+    assert physics.stats.stale >= 2 and physics.stats.stale == physics.stats.duplicates
+    timestamps = [r["timestamp"] for r in result[0]]
+    assert timestamps == pytest.approx([0.01, 0.02, 0.03])
+
+
+def test_a_resend_queued_before_the_reply_is_dropped_not_answered(
+    physics: ArduPilotJsonPhysics, autopilot: FakeJsonAutopilot
+) -> None:
+    autopilot.send(frame_count=5)
+    physics.receive()
+    autopilot.send(frame_count=5)  # resent while the plant steps
+    physics.reply(_state(0.5))
+    assert len(autopilot.read_lines(timeout=0.2)) == 1  # one reply, no spare line
+    assert physics.stats.stale == 1 and physics.stats.duplicates == 1
+
+
+def test_a_new_frame_queued_before_the_reply_is_kept(
+    physics: ArduPilotJsonPhysics, autopilot: FakeJsonAutopilot
+) -> None:
+    autopilot.send(frame_count=10)
+    physics.receive()
+    autopilot.send(frame_count=0)  # the SITL restarted meanwhile
+    physics.reply(_state(0.1))
+    frame = physics.receive()
+    assert frame.packet.frame_count == 0 and frame.restarted
