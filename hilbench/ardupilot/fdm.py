@@ -52,11 +52,23 @@ def specific_force_body(eta: Vec6, a_ned: Vec3) -> Vec3:
     return R.T @ (np.asarray(a_ned) - G_NED)
 
 
-def fdm_from_truth(truth: VehicleTruth) -> FdmReply:
+def downward_range(truth: VehicleTruth) -> float:
+    """m, slant range along BODY z to a flat seabed: altitude / (cos phi cos theta).
+
+    The seabed plane's slope is ignored (the seabed depth under the vehicle is used);
+    0 when the vehicle is at or below the seabed, inf when tilted past 90 deg.
+    """
+    altitude = max(0.0, float(truth.seabed_depth) - float(truth.eta[2]))
+    c = math.cos(float(truth.eta[3])) * math.cos(float(truth.eta[4]))
+    return altitude / c if c > 0 else math.inf
+
+
+def fdm_from_truth(truth: VehicleTruth, rangefinder: bool = False) -> FdmReply:
     """The JSON reply for one frame: time, body rates, specific force, NED pose and velocity.
 
     Position is NED from the home point; with home altitude 0 (the sea surface), its down
-    component is the depth.
+    component is the depth. rangefinder: also send `rng_1`, the downward range to the
+    seabed, for ArduSub's SITL rangefinder (SURFTRAK mode).
     """
     eta, nu = np.asarray(truth.eta, dtype=float), np.asarray(truth.nu, dtype=float)
     R = Rzyx(eta[3], eta[4], eta[5])
@@ -69,4 +81,5 @@ def fdm_from_truth(truth: VehicleTruth) -> FdmReply:
         position=(float(eta[0]), float(eta[1]), float(eta[2])),
         quaternion=quaternion_from_euler(eta[3], eta[4], eta[5]),
         velocity=(float(v_ned[0]), float(v_ned[1]), float(v_ned[2])),
+        rng_1=downward_range(truth) if rangefinder else None,
     )

@@ -81,6 +81,7 @@ class FdmReply:
     position: tuple[float, float, float]  # m, NED from the home point
     quaternion: tuple[float, float, float, float]  # [w, x, y, z], BODY -> NED
     velocity: tuple[float, float, float]  # m/s, NED
+    rng_1: float | None = None  # m, range of ArduPilot's SITL rangefinder 1 (RNGFND1_TYPE 100)
 
 
 def _number(x: float, field: str) -> str:
@@ -106,6 +107,7 @@ def encode_fdm_line(reply: FdmReply) -> bytes:
         + '},"position":' + _array(reply.position, "position")
         + ',"velocity":' + _array(reply.velocity, "velocity")
         + ',"quaternion":' + _array(reply.quaternion, "quaternion")
+        + ("" if reply.rng_1 is None else ',"rng_1":' + _number(reply.rng_1, "rng_1"))
         + "}"
     )  # fmt: skip
     return b"\n" + text.encode("ascii") + b"\n"

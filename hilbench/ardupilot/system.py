@@ -67,6 +67,7 @@ class ArduSubConfig:
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
+    rangefinder: bool = False  # send rng_1 (downward range) for ArduSub's SITL rangefinder
     parameters: Mapping[str, float] = field(default_factory=dict)  # PARAM_SET at start
     ekf_origin: tuple[float, float] | None = None  # rad (lat, lon): SET_GPS_GLOBAL_ORIGIN
     # at start, for runs without GPS (the DVL alone gives the EKF no origin)
@@ -183,7 +184,7 @@ class ArduSubInTheLoop:
                 self.dvl.send(m, self._rates)
         if self.link is not None:
             self.link.tick(truth.t)
-        self.physics.reply(fdm_from_truth(truth))
+        self.physics.reply(fdm_from_truth(truth, self.config.rangefinder))
         return self._frame(self.physics.receive())
 
     def command(self, cmd: OperatorCommand) -> None:

@@ -29,6 +29,7 @@ KEYTABLE: tuple[tuple[str, str, str, bool], ...] = (
     ("", "attitude", "vector3", False),
     ("", "quaternion", "quaternion", False),
     ("", "velocity", "vector3", True),
+    ("", "rng_1", "double", False),
 )
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 

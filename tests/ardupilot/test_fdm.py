@@ -5,6 +5,7 @@ import pytest
 
 from hilbench.ardupilot.fdm import (
     acceleration_ned,
+    downward_range,
     fdm_from_truth,
     quaternion_from_euler,
     specific_force_body,
@@ -88,3 +89,12 @@ def test_fdm_reply_from_truth_carries_ned_velocity_and_body_rates() -> None:
     assert reply.gyro == (0.01, 0.02, 0.03)
     # omega x v = [q w - r v, r u - p w, p v - q u] = [0.002, 0.014, -0.01]
     assert reply.accel_body == pytest.approx((0.002, 0.014, -0.01 - G), abs=1e-12)
+
+
+def test_downward_range_is_altitude_over_cos_roll_cos_pitch() -> None:
+    # 50 m seabed, 10 m depth: 40 m altitude; rolled 60 deg: 40 / cos 60 = 80 m
+    truth = _truth([0, 0, 10, math.radians(60), 0, 0], [0] * 6, [0] * 6)
+    assert downward_range(truth) == pytest.approx(80.0)
+    assert fdm_from_truth(truth, rangefinder=True).rng_1 == pytest.approx(80.0)
+    assert fdm_from_truth(truth).rng_1 is None
+    assert downward_range(_truth([0, 0, 60, 0, 0, 0], [0] * 6, [0] * 6)) == 0.0

@@ -97,3 +97,11 @@ def test_a_non_finite_value_is_refused_rather_than_sent() -> None:
     bad = FdmReply(1.0, (float("nan"), 0, 0), (0, 0, -9.81), (0, 0, 0), (1, 0, 0, 0), (0, 0, 0))
     with pytest.raises(ValueError, match=r"imu\.gyro is nan"):
         encode_fdm_line(bad)
+
+
+def test_rangefinder_range_is_sent_as_rng_1_only_when_given() -> None:
+    assert b"rng_1" not in encode_fdm_line(_reply())
+    with_range = FdmReply(**{**_reply().__dict__, "rng_1": 12.5})
+    text = encode_fdm_line(with_range).decode().strip("\n")
+    assert json.loads(text)["rng_1"] == 12.5
+    assert text.endswith(',"rng_1":12.5}')

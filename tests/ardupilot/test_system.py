@@ -73,6 +73,7 @@ def bench() -> Iterator[Bench]:
         parameters={"SIM_GPS1_ENABLE": 0.0},
         ekf_origin=(math.radians(63.4), math.radians(10.4)),
         heartbeat_timeout=0.0,  # the fake answers only when serviced, in simulated time
+        rangefinder=True,
     )
     sut = ArduSubInTheLoop(config, physics=physics, link=link, dvl=dvl)
     yield Bench(sut, fake_json, mav)
@@ -105,6 +106,7 @@ def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) 
     assert reply["timestamp"] == pytest.approx(0.02)
     assert reply["position"] == pytest.approx([0.0, 0.0, 2.02])
     assert reply["velocity"] == pytest.approx([0.0, 0.0, 1.0])
+    assert reply["rng_1"] == pytest.approx(30.0 - 2.02)  # seabed 30 m, level
     assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0  # set at start
     assert bench.mav.intervals  # streams requested
     assert bench.mav.origin == (634_000_000, 104_000_000, 0)  # degE7, degE7, mm at the surface
