@@ -86,10 +86,11 @@ class DvlMavlinkSender:
         *,
         system_id: int = 1,
         component_id: int = MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY,
+        connect_retries: int = 3,
     ) -> None:
         self.encoder = encoder
         self.conn: Any = load_mavutil().mavlink_connection(
-            url, source_system=system_id, source_component=component_id
+            url, source_system=system_id, source_component=component_id, retries=connect_retries
         )
         self.enabled = True  # False: the DVL's cable is cut (nothing is sent)
 

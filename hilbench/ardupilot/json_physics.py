@@ -101,11 +101,15 @@ class ArduPilotJsonPhysics:
         host, port = self._sock.getsockname()[:2]
         return str(host), int(port)
 
-    def receive(self) -> Frame:
-        """Wait for the next new frame, answering duplicates and skipping malformed datagrams."""
-        deadline = time.monotonic() + self.timeout
+    def receive(self, timeout: float | None = None) -> Frame:
+        """Wait for the next new frame, answering duplicates and skipping malformed datagrams.
+
+        timeout: s of wall time, default `self.timeout` (longer for the SITL's boot).
+        """
+        wait = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + wait
         while True:
-            data, peer = self._read(deadline)
+            data, peer = self._read(deadline, wait)
             try:
                 packet = decode_servo_packet(data)
             except ServoPacketError as exc:
@@ -165,7 +169,7 @@ class ArduPilotJsonPhysics:
             else:
                 self._pending.append((data, (str(peer[0]), int(peer[1]))))
 
-    def _read(self, deadline: float) -> tuple[bytes, tuple[str, int]]:
+    def _read(self, deadline: float, wait: float) -> tuple[bytes, tuple[str, int]]:
         if self._pending:
             return self._pending.popleft()
         while True:
@@ -173,7 +177,7 @@ class ArduPilotJsonPhysics:
             if remaining <= 0 or not select.select([self._sock], [], [], remaining)[0]:
                 host, port = self.address
                 raise AutopilotSilentError(
-                    f"no servo packet from ArduPilot on {host}:{port} for {self.timeout:g} s "
+                    f"no servo packet from ArduPilot on {host}:{port} for {wait:g} s "
                     f"(is the SITL running with --model JSON, sending to this port?)"
                 )
             try:

@@ -131,11 +131,12 @@ class MavlinkLink:
         target_component: int = 1,
         heartbeat_period: float = 1.0,
         manual_control_period: float = 0.1,
+        connect_retries: int = 3,
     ) -> None:
         self._mavutil = load_mavutil()
         self.conn: Any = self._mavutil.mavlink_connection(
-            url, source_system=system_id, source_component=component_id
-        )
+            url, source_system=system_id, source_component=component_id, retries=connect_retries
+        )  # retries: TCP connection attempts, 1 s apart (the SITL may still be booting)
         self.mav: Any = self.conn.mav
         self.target_system = target_system
         self.target_component = target_component

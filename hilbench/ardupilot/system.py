@@ -5,8 +5,8 @@ so unlike an in-process control system it is given the plant's kinematics (that 
 ArduPilot's JSON SITL interface is); what stays behind the wall is everything else: the
 DVL reaches it only as VISION_POSITION_DELTA, the operator only over MAVLink.
 
-    sut = ArduSubInTheLoop(config)               # binds the JSON port, opens MAVLink
-    frame = sut.start()                          # first servo packet: commands, dt
+    sut = ArduSubInTheLoop(config)               # binds the JSON port
+    frame = sut.start()                          # SITL up, MAVLink connected, first frame
     while running:
         truth = plant.step(frame.thruster_commands, frame.dt)
         frame = sut.exchange(truth, measurements, commands)
@@ -37,7 +37,7 @@ import numpy as np
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.fdm import fdm_from_truth
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, Frame
-from hilbench.ardupilot.mavlink_link import MavlinkLink
+from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
 from hilbench.control.contract import (
     ControlConfig,
@@ -63,7 +63,8 @@ class ArduSubConfig:
     json_bind: tuple[str, int] = ("127.0.0.1", 9002)  # 9002 + 10 * SITL instance
     json_timeout: float = 5.0  # s of wall time without a servo packet before failing
     mavlink_url: str | None = "tcp:127.0.0.1:5760"  # ArduSub SERIAL0; None: no GCS link
-    heartbeat_timeout: float = 60.0  # s of wall time for ArduSub's first HEARTBEAT; 0: no wait
+    startup_timeout: float = 60.0  # s of wall time for the SITL's first servo packet (boot)
+    heartbeat_timeout: float = 10.0  # s of SIMULATED time for ArduSub's first HEARTBEAT
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
@@ -137,12 +138,16 @@ class ArduSubInTheLoop:
         self.link = link
         self.dvl = dvl
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
+        self.configured = False  # streams requested, parameters and EKF origin set
 
     def start(self) -> ArduSubFrame:
-        """Start the SITL if configured, wait for the first frame, open MAVLink and the DVL.
+        """Start the SITL if configured, connect MAVLink and the DVL, wait for the first frame.
 
-        Waits up to `config.heartbeat_timeout` for ArduSub's first HEARTBEAT, then requests
-        the streams the cs.* signals come from and sets `config.parameters`.
+        The order matters: ArduPilot's SITL waits for a connection on SERIAL0 before it runs,
+        and in lockstep it only runs while its frames are answered, so nothing here waits
+        for a HEARTBEAT. The streams the cs.* signals come from are requested, and
+        `config.parameters` and `config.ekf_origin` set, once the first HEARTBEAT arrives
+        during exchange() (see `configured`).
         """
         if self.config.sitl_command and self._process is None:
             self._log = open(self.config.sitl_log, "wb") if self.config.sitl_log else None  # noqa: SIM115
@@ -152,21 +157,13 @@ class ArduSubInTheLoop:
                 stdout=self._log or subprocess.DEVNULL,
                 stderr=subprocess.STDOUT,
             )
-        frame = self.physics.receive()
+        retries = max(1, round(self.config.startup_timeout))  # TCP connects, 1 s apart
         if self.link is None and self.config.mavlink_url:
-            self.link = MavlinkLink(self.config.mavlink_url)
+            self.link = MavlinkLink(self.config.mavlink_url, connect_retries=retries)
         if self.dvl is None and self.config.dvl_url:
             encoder = DvlDeltaEncoder(self.config.dvl_mounting_rpy, self.config.dvl_rate)
-            self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder)
-        if self.link is not None:
-            if self.config.heartbeat_timeout > 0:
-                self.link.wait_heartbeat(self.config.heartbeat_timeout)
-            self.link.request_streams()
-            for name, value in self.config.parameters.items():
-                self.link.set_parameter(name, value)
-            if self.config.ekf_origin is not None:
-                self.link.set_ekf_origin(*self.config.ekf_origin, 0.0)
-        return self._frame(frame)
+            self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder, connect_retries=retries)
+        return self._frame(self.physics.receive(timeout=self.config.startup_timeout))
 
     def exchange(
         self,
@@ -184,8 +181,27 @@ class ArduSubInTheLoop:
                 self.dvl.send(m, self._rates)
         if self.link is not None:
             self.link.tick(truth.t)
+            self._configure_when_ready(truth.t)
         self.physics.reply(fdm_from_truth(truth, self.config.rangefinder))
         return self._frame(self.physics.receive())
+
+    def _configure_when_ready(self, t: float) -> None:
+        link = self.link
+        if link is None or self.configured:
+            return
+        if "mode_number" not in link.signals:
+            if t > self.config.heartbeat_timeout:
+                raise MavlinkTimeoutError(
+                    f"no HEARTBEAT from ArduSub in {self.config.heartbeat_timeout:g} s of "
+                    f"simulated time on {self.config.mavlink_url}"
+                )
+            return
+        link.request_streams()
+        for name, value in self.config.parameters.items():
+            link.set_parameter(name, value)
+        if self.config.ekf_origin is not None:
+            link.set_ekf_origin(*self.config.ekf_origin, 0.0)
+        self.configured = True
 
     def command(self, cmd: OperatorCommand) -> None:
         """Carry out one operator command (see the module docstring for the kinds)."""

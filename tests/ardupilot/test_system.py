@@ -12,7 +12,7 @@ from fake_autopilot import FakeJsonAutopilot, FakeMavlinkAutopilot
 
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
-from hilbench.ardupilot.mavlink_link import MavlinkLink
+from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
 from hilbench.ardupilot.system import (
     ArduSubConfig,
     ArduSubControlSystem,
@@ -72,7 +72,7 @@ def bench() -> Iterator[Bench]:
     config = ArduSubConfig(
         parameters={"SIM_GPS1_ENABLE": 0.0},
         ekf_origin=(math.radians(63.4), math.radians(10.4)),
-        heartbeat_timeout=0.0,  # the fake answers only when serviced, in simulated time
+        heartbeat_timeout=2.0,  # s of simulated time
         rangefinder=True,
     )
     sut = ArduSubInTheLoop(config, physics=physics, link=link, dvl=dvl)
@@ -107,9 +107,23 @@ def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) 
     assert reply["position"] == pytest.approx([0.0, 0.0, 2.02])
     assert reply["velocity"] == pytest.approx([0.0, 0.0, 1.0])
     assert reply["rng_1"] == pytest.approx(30.0 - 2.02)  # seabed 30 m, level
-    assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0  # set at start
+    for _ in range(5):  # the fake answers the GCS heartbeat; then the bench configures it
+        bench.step()
+    assert bench.sut.configured
+    assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0
     assert bench.mav.intervals  # streams requested
     assert bench.mav.origin == (634_000_000, 104_000_000, 0)  # degE7, degE7, mm at the surface
+
+
+def test_no_heartbeat_within_the_simulated_timeout_is_a_clear_error(bench: Bench) -> None:
+    bench.json.send(frame_count=0)
+    bench.sut.start()
+    bench.mav.gcs.close()  # ArduSub's MAVLink side is gone
+    with pytest.raises(MavlinkTimeoutError, match=r"no HEARTBEAT from ArduSub in 2 s"):
+        for _ in range(200):  # 4 s of simulated time
+            bench.frame += 1
+            bench.json.send(frame_count=bench.frame)
+            bench.sut.exchange(bench.truth())
 
 
 def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
