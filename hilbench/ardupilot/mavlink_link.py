@@ -283,8 +283,8 @@ class MavlinkLink:
             handler(msg)
 
     def _on_heartbeat(self, m: Any) -> None:
-        if m.type == MAV_TYPE_GCS:
-            return
+        if m.type == MAV_TYPE_GCS or m.get_srcComponent() != self.target_component:
+            return  # another ground station, or a camera/gimbal component of the vehicle
         self.signals["mode_number"] = float(m.custom_mode)
         self.signals["mode"] = MODE_NAMES.get(m.custom_mode, f"MODE_{m.custom_mode}")
         self.signals["armed"] = 1.0 if m.base_mode & MAV_MODE_FLAG_SAFETY_ARMED else 0.0

@@ -155,8 +155,13 @@ class FakeMavlinkAutopilot:
         from hilbench.ardupilot.mavlink_link import load_mavutil
 
         mavutil = load_mavutil()
-        self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
-        self.dvl = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
+        # system 1, component 1 (MAV_COMP_ID_AUTOPILOT1), as ArduSub
+        self.gcs = mavutil.mavlink_connection(
+            "udpin:127.0.0.1:0", source_system=1, source_component=1
+        )
+        self.dvl = mavutil.mavlink_connection(
+            "udpin:127.0.0.1:0", source_system=1, source_component=1
+        )
         self.mode = MANUAL
         self.armed = False
         self.params: dict[str, float] = {"SIM_BARO_DISABLE": 0.0, "FS_GCS_ENABLE": 1.0}

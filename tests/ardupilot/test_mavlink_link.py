@@ -181,3 +181,15 @@ def test_wait_heartbeat_returns_once_ardusub_answers(
 def test_wait_heartbeat_times_out_with_a_clear_error(link: MavlinkLink) -> None:
     with pytest.raises(MavlinkTimeoutError, match=r"no HEARTBEAT from ArduSub \(system 1\)"):
         link.wait_heartbeat(timeout=0.3)
+
+
+def test_heartbeats_of_other_vehicle_components_do_not_set_the_mode(
+    link: MavlinkLink, fake: FakeMavlinkAutopilot
+) -> None:
+    _run(link, fake, 0.0, 1.0)
+    camera = fake.gcs.mav.srcComponent
+    fake.gcs.mav.srcComponent = 100  # MAV_COMP_ID_CAMERA on the same system
+    fake.gcs.mav.heartbeat_send(30, 8, 0, 9, 4)  # a camera claiming custom mode 9
+    fake.gcs.mav.srcComponent = camera
+    link.poll()
+    assert link.signals["mode"] == "MANUAL"
