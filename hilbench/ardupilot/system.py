@@ -139,6 +139,7 @@ class ArduSubInTheLoop:
         self.dvl = dvl
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
         self.configured = False  # streams requested, parameters and EKF origin set
+        self._physics_closed = False
 
     def start(self) -> ArduSubFrame:
         """Start the SITL if configured, connect MAVLink and the DVL, wait for the first frame.
@@ -276,10 +277,19 @@ class ArduSubInTheLoop:
         )
 
     def close(self, timeout: float = 5.0) -> None:
-        """Close the links and end the SITL child (terminate, then kill after timeout)."""
-        for closer in (self.dvl, self.link, self.physics):
-            if closer is not None:
-                closer.close()
+        """Close the links and end the SITL child (terminate, then kill after timeout).
+
+        Safe to call more than once, and after a failed start().
+        """
+        if self.dvl is not None:
+            self.dvl.close()
+            self.dvl = None
+        if self.link is not None:
+            self.link.close()
+            self.link = None
+        if not self._physics_closed:
+            self.physics.close()
+            self._physics_closed = True
         if self._process is not None:
             self._process.terminate()
             try:
@@ -291,6 +301,12 @@ class ArduSubInTheLoop:
         if self._log is not None:
             self._log.close()
             self._log = None
+
+    def __enter__(self) -> ArduSubInTheLoop:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def _frame(self, frame: Frame) -> ArduSubFrame:
         return ArduSubFrame(

@@ -11,7 +11,7 @@ pytest.importorskip("pymavlink")
 from fake_autopilot import FakeJsonAutopilot, FakeMavlinkAutopilot
 
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
-from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
+from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, AutopilotSilentError
 from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
 from hilbench.ardupilot.system import (
     ArduSubConfig,
@@ -231,3 +231,18 @@ def test_control_system_adapter_refuses_a_frame_period_unlike_the_control_period
     bench.json.send(frame_count=0)
     with pytest.raises(RuntimeError, match=r"frames of 0\.02 s \(SIM_RATE_HZ 50\).*0\.01 s"):
         cs.reset(_control_config(0.01))
+
+
+def test_a_failed_start_still_ends_the_sitl_child(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    # the stand-in never sends a servo packet: start() fails, the context ends the child
+    stand_in = (sys.executable, "-c", "import time; time.sleep(60)")
+    config = ArduSubConfig(
+        json_bind=("127.0.0.1", 0), mavlink_url=None, sitl_command=stand_in, startup_timeout=0.3
+    )
+    with pytest.raises(AutopilotSilentError), ArduSubInTheLoop(config) as sut:
+        try:
+            sut.start()
+        finally:
+            process = sut._process
+    assert process is not None and process.returncode is not None
+    sut.close()  # a second close is harmless
