@@ -7,6 +7,9 @@
 - `mavlink_link`: the operator channel (ground-station heartbeat, modes, arming, SIM_* faults)
   and the `cs.*` signals captured from ArduSub (needs pymavlink, the `ardusub` extra).
 - `dvl_mavlink`: hilbench's DVL reading as MAVLink VISION_POSITION_DELTA.
+- `sitl`: the SITL command line (home altitude 0) and the child process.
+- `system`: `ArduSubInTheLoop`, one lockstep exchange per frame over all three channels.
+- `control_system`: `ArduSubControlSystem`, the same behind the ControlSystem contract.
 
 Only `mavlink_link` and `dvl_mavlink` need pymavlink; they import it lazily.
 """

@@ -26,11 +26,9 @@ Operator commands (hilbench.control.contract.OperatorCommand) understood here:
 from __future__ import annotations
 
 import math
-import subprocess
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
 
 import numpy as np
 
@@ -39,13 +37,8 @@ from hilbench.ardupilot.fdm import fdm_from_truth
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, Frame
 from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
-from hilbench.control.contract import (
-    ControlConfig,
-    ControlInput,
-    ControlOutput,
-    ControlStatus,
-    OperatorCommand,
-)
+from hilbench.ardupilot.sitl import SitlProcess
+from hilbench.control.contract import ControlStatus, OperatorCommand
 from hilbench.frames import Rzyx, Vec6
 from hilbench.sensors.messages import AnyMeasurement, DvlReading, ImuReading
 from hilbench.sensors.truth import VehicleTruth
@@ -81,33 +74,6 @@ class ArduSubConfig:
         return FrameMap(self.frame, ids)
 
 
-def sitl_command(
-    binary: str | Path,
-    home: tuple[float, float, float],
-    *,
-    instance: int = 0,
-    speedup: float = 10.0,
-    defaults: Sequence[str | Path] = (),
-) -> tuple[str, ...]:
-    """The ArduSub SITL command line for the JSON physics, home at the surface.
-
-    home: (latitude deg, longitude deg, heading deg); the altitude is always 0, because
-    ArduSub recalibrates its depth sensor whenever it reads a positive altitude.
-    """
-    lat, lon, heading = home
-    cmd = [
-        str(binary),
-        "--model", "JSON:127.0.0.1",
-        "--home", f"{lat:.7f},{lon:.7f},0,{heading:g}",
-        "--speedup", f"{speedup:g}",
-        "-I", str(instance),
-        "-w",  # wipe stored parameters: every run starts from the same defaults
-    ]  # fmt: skip
-    if defaults:
-        cmd += ["--defaults", ",".join(str(d) for d in defaults)]
-    return tuple(cmd)
-
-
 @dataclass(frozen=True)
 class ArduSubFrame:
     """One lockstep frame as the bench sees it."""
@@ -132,8 +98,7 @@ class ArduSubInTheLoop:
     ) -> None:
         self.config = config
         self.frame_map = config.frame_map()
-        self._process: subprocess.Popen[bytes] | None = None
-        self._log: IO[bytes] | None = None
+        self.sitl: SitlProcess | None = None  # the child the bench started, if any
         self.physics = physics or ArduPilotJsonPhysics(config.json_bind, config.json_timeout)
         self.link = link
         self.dvl = dvl
@@ -150,14 +115,8 @@ class ArduSubInTheLoop:
         `config.parameters` and `config.ekf_origin` set, once the first HEARTBEAT arrives
         during exchange() (see `configured`).
         """
-        if self.config.sitl_command and self._process is None:
-            self._log = open(self.config.sitl_log, "wb") if self.config.sitl_log else None  # noqa: SIM115
-            self._process = subprocess.Popen(
-                list(self.config.sitl_command),
-                stdin=subprocess.DEVNULL,
-                stdout=self._log or subprocess.DEVNULL,
-                stderr=subprocess.STDOUT,
-            )
+        if self.config.sitl_command and self.sitl is None:
+            self.sitl = SitlProcess(self.config.sitl_command, self.config.sitl_log)
         retries = max(1, round(self.config.startup_timeout))  # TCP connects, 1 s apart
         if self.link is None and self.config.mavlink_url:
             self.link = MavlinkLink(self.config.mavlink_url, connect_retries=retries)
@@ -290,17 +249,9 @@ class ArduSubInTheLoop:
         if not self._physics_closed:
             self.physics.close()
             self._physics_closed = True
-        if self._process is not None:
-            self._process.terminate()
-            try:
-                self._process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self._process.kill()
-                self._process.wait(timeout)
-            self._process = None
-        if self._log is not None:
-            self._log.close()
-            self._log = None
+        if self.sitl is not None:
+            self.sitl.stop(timeout)
+            self.sitl = None
 
     def __enter__(self) -> ArduSubInTheLoop:
         return self
@@ -337,37 +288,3 @@ def estimate_from_signals(signals: Mapping[str, float]) -> tuple[Vec6, Vec6]:
     v_body = Rzyx(roll, pitch, yaw).T @ v_ned if angles_known else np.full(3, nan)
     rates = [get("attitude.p"), get("attitude.q"), get("attitude.r")]
     return eta_hat, np.concatenate([v_body, rates])
-
-
-class ArduSubControlSystem:
-    """ArduSub behind the bench's ControlSystem contract (reset/step), for the sim loop.
-
-    The one exception to the wall: ArduPilot's JSON interface is fed the plant's state, so
-    the builder hands this adapter `truth`, a callable returning the loop's VehicleTruth
-    at the current step (ArduSub simulates its own IMU, compass, baro and GPS from it).
-    The loop's control period must equal ArduPilot's frame period (1 / SIM_RATE_HZ): each
-    step() answers the frame ArduSub is waiting on and returns the PWM of the next one.
-    """
-
-    def __init__(self, sut: ArduSubInTheLoop, truth: Callable[[], VehicleTruth]) -> None:
-        self.sut = sut
-        self.truth = truth
-        self.period = 0.0
-
-    def reset(self, config: ControlConfig) -> None:
-        self.period = config.control_period
-        self._check(self.sut.start())
-
-    def step(self, inp: ControlInput) -> ControlOutput:
-        frame = self.sut.exchange(self.truth(), inp.measurements, inp.commands)
-        self._check(frame)
-        return ControlOutput(thruster_commands=frame.thruster_commands, status=self.sut.status())
-
-    def _check(self, frame: ArduSubFrame) -> None:
-        if frame.restarted:
-            raise RuntimeError("ArduSub restarted during the run (its frame count went back)")
-        if abs(frame.dt - self.period) > 1e-6:
-            raise RuntimeError(
-                f"ArduSub runs frames of {frame.dt:g} s (SIM_RATE_HZ {1 / frame.dt:g}) but the "
-                f"test case's control period is {self.period:g} s; make them equal"
-            )

@@ -10,16 +10,12 @@ pytest.importorskip("pymavlink")
 
 from fake_autopilot import FakeJsonAutopilot, FakeMavlinkAutopilot
 
+from hilbench.ardupilot.control_system import ArduSubControlSystem
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, AutopilotSilentError
 from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
-from hilbench.ardupilot.system import (
-    ArduSubConfig,
-    ArduSubControlSystem,
-    ArduSubInTheLoop,
-    estimate_from_signals,
-    sitl_command,
-)
+from hilbench.ardupilot.sitl import sitl_command
+from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, estimate_from_signals
 from hilbench.control.contract import (
     ControlConfig,
     ControlInput,
@@ -180,12 +176,14 @@ def test_a_sitl_child_process_is_ended_with_the_test(tmp_path) -> None:  # type:
     try:
         fake_json.send(frame_count=0)
         sut.start()
-        process = sut._process
-        assert process is not None and process.poll() is None
+        sitl = sut.sitl
+        assert sitl is not None and sitl.running
+        process = sitl.process
     finally:
         sut.close(timeout=5.0)
         fake_json.close()
-    assert process.returncode is not None  # terminated, not left running
+    assert process is not None and process.returncode is not None  # ended, not left running
+    assert not sitl.running
     assert (tmp_path / "sitl.log").exists()
 
 
@@ -243,6 +241,14 @@ def test_a_failed_start_still_ends_the_sitl_child(tmp_path) -> None:  # type: ig
         try:
             sut.start()
         finally:
-            process = sut._process
+            sitl = sut.sitl
+            process = sitl.process if sitl is not None else None
     assert process is not None and process.returncode is not None
     sut.close()  # a second close is harmless
+
+
+def test_a_missing_sitl_binary_is_a_clear_error(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from hilbench.ardupilot.sitl import SitlProcess
+
+    with pytest.raises(OSError, match="cannot start the ArduSub SITL '/nonexistent/ardusub'"):
+        SitlProcess(("/nonexistent/ardusub", "--model", "JSON"), tmp_path / "log")

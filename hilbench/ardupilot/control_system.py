@@ -1,0 +1,43 @@
+"""ArduSub behind the bench's ControlSystem contract, for the sim loop."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from hilbench.ardupilot.system import ArduSubFrame, ArduSubInTheLoop
+from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput
+from hilbench.sensors.truth import VehicleTruth
+
+
+class ArduSubControlSystem:
+    """ArduSub behind the bench's ControlSystem contract (reset/step), for the sim loop.
+
+    The one exception to the wall: ArduPilot's JSON interface is fed the plant's state, so
+    the builder hands this adapter `truth`, a callable returning the loop's VehicleTruth
+    at the current step (ArduSub simulates its own IMU, compass, baro and GPS from it).
+    The loop's control period must equal ArduPilot's frame period (1 / SIM_RATE_HZ): each
+    step() answers the frame ArduSub is waiting on and returns the PWM of the next one.
+    """
+
+    def __init__(self, sut: ArduSubInTheLoop, truth: Callable[[], VehicleTruth]) -> None:
+        self.sut = sut
+        self.truth = truth
+        self.period = 0.0
+
+    def reset(self, config: ControlConfig) -> None:
+        self.period = config.control_period
+        self._check(self.sut.start())
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        frame = self.sut.exchange(self.truth(), inp.measurements, inp.commands)
+        self._check(frame)
+        return ControlOutput(thruster_commands=frame.thruster_commands, status=self.sut.status())
+
+    def _check(self, frame: ArduSubFrame) -> None:
+        if frame.restarted:
+            raise RuntimeError("ArduSub restarted during the run (its frame count went back)")
+        if abs(frame.dt - self.period) > 1e-6:
+            raise RuntimeError(
+                f"ArduSub runs frames of {frame.dt:g} s (SIM_RATE_HZ {1 / frame.dt:g}) but the "
+                f"test case's control period is {self.period:g} s; make them equal"
+            )
