@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
-from hilbench.frames import RHO_SEAWATER, G, skew
+from hilbench.frames import G
+from hilbench.vessel.params import load_vessel
 from hilbench.vessel.thruster_params import PropulsionParams
-from hilbench.vessel.thrusters import ThrusterBank
-from hilbench.yamlload import load_model, read_yaml
+from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
+from hilbench.yamlload import load_model
 
 ROOT = Path(__file__).resolve().parents[2]
 PROPULSION = ROOT / "fixtures" / "propulsion" / "bluerov2-heavy.yaml"
@@ -79,21 +80,15 @@ def test_frame_map_for_the_heavy_uses_the_fixture_ids(propulsion: PropulsionPara
     assert fmap.commands([1900] + [1500] * 15)["1"] == 1.0
 
 
-def test_vessel_fixture_is_consistent_with_eq_3_9_and_its_weight_and_buoyancy() -> None:
-    data = read_yaml(ROOT / "fixtures" / "vessels" / "bluerov2-heavy.yaml").data
-    m, r_g, I_b = data["mass"], np.array(data["r_g"]), np.array(data["inertia"])
-    S = skew(r_g)
-    M_RB = np.block([[m * np.eye(3), -m * S], [m * S, I_b]])  # thesis eq. 3.9
-    np.testing.assert_allclose(np.array(data["M_RB"]), M_RB)
-    assert data["weight"] == pytest.approx(m * G, abs=0.05)
-    assert data["buoyancy"] == pytest.approx(RHO_SEAWATER * 0.0134 * G, abs=0.05)
-    for key in ("M_A", "D_L"):
-        mat = np.array(data[key])
-        assert mat.shape == (6, 6) and np.allclose(mat, mat.T)
-        assert np.all(np.linalg.eigvalsh(mat) >= 0)
-    assert len(data["D_NL"]) == 6 and min(data["D_NL"]) > 0
-    assert data["propulsion"] == "bluerov2-heavy"
-    assert (ROOT / "fixtures" / "propulsion" / f"{data['propulsion']}.yaml").exists()
+def test_vessel_fixture_validates_and_its_weight_and_buoyancy_follow_m_and_v() -> None:
+    v = load_vessel("bluerov2-heavy")
+    np.testing.assert_allclose(v.M_RB_matrix(), np.diag([13.5, 13.5, 13.5, 0.26, 0.23, 0.37]))
+    assert pytest.approx(13.5 * G) == v.W  # 132.4 N
+    assert v.displaced_volume == pytest.approx(0.0134, rel=1e-3)  # B = rho V g
+    # CoB 1 cm above the CoG at the origin: z_g W - z_b B = 0.01 B
+    assert v.metacentric_moment() == pytest.approx(0.01 * v.B)
+    assert v.propulsion == "bluerov2-heavy"
+    assert len(load_propulsion(v.propulsion).thrusters) == 8
 
 
 @pytest.mark.parametrize(
