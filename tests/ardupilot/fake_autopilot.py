@@ -15,6 +15,7 @@ from __future__ import annotations
 import re
 import select
 import socket
+import threading
 import time
 from typing import Any
 
@@ -113,9 +114,16 @@ class FakeJsonAutopilot:
             raise TimeoutError("no JSON reply from the physics")
         return parse_like_ardupilot(lines[-1])
 
-    def run_lockstep(self, frames: int, resend_after: float, give_up: float = 5.0) -> list[dict]:
+    def run_lockstep(
+        self,
+        frames: int,
+        resend_after: float,
+        give_up: float = 5.0,
+        stop: threading.Event | None = None,
+    ) -> list[dict]:
         """ArduPilot's loop: send a frame, wait for its reply, resending the same frame every
-        `resend_after` s until one comes (SIM_JSON resends after 1 s), then the next frame."""
+        `resend_after` s until one comes (SIM_JSON resends after 1 s), then the next frame.
+        Ends after `frames`, at the `give_up` deadline (wall s), or when `stop` is set."""
         replies: list[dict[str, Any]] = []
         deadline = time.monotonic() + give_up
         for n in range(frames):
@@ -125,7 +133,7 @@ class FakeJsonAutopilot:
                 if lines:
                     replies.append(parse_like_ardupilot(lines[-1]))
                     break
-                if time.monotonic() > deadline:
+                if time.monotonic() > deadline or (stop is not None and stop.is_set()):
                     return replies
                 self.send(frame_count=n)  # no reply yet: the same frame again
         return replies
