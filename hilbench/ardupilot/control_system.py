@@ -2,11 +2,28 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import replace
 
-from hilbench.ardupilot.system import ArduSubFrame, ArduSubInTheLoop
-from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput
+from hilbench.ardupilot.system import ArduSubConfig, ArduSubFrame, ArduSubInTheLoop
+from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, SensorMounting
 from hilbench.sensors.truth import VehicleTruth
+
+
+def with_dvl_mounting(config: ArduSubConfig, sensors: Sequence[SensorMounting]) -> ArduSubConfig:
+    """The DVL's mounting as ArduSub needs it: its orientation and rate for the encoder, and
+    its lever arm as VISO_POS_X/Y/Z (parameters the test case sets itself are kept)."""
+    dvl = next((m for m in sensors if m.kind == "dvl"), None)
+    if dvl is None or config.dvl_url is None:
+        return config
+    arm = {f"VISO_POS_{axis}": float(dvl.position[i]) for i, axis in enumerate("XYZ")}
+    return replace(
+        config,
+        dvl_mounting_rpy=(float(dvl.orientation[0]), float(dvl.orientation[1]),
+                          float(dvl.orientation[2])),
+        dvl_rate=float(dvl.rate),
+        parameters={**arm, **config.parameters},
+    )  # fmt: skip
 
 
 class ArduSubControlSystem:
@@ -25,7 +42,9 @@ class ArduSubControlSystem:
         self.period = 0.0
 
     def reset(self, config: ControlConfig) -> None:
+        """Take the DVL's installation from the control configuration, then start."""
         self.period = config.control_period
+        self.sut.config = with_dvl_mounting(self.sut.config, config.sensors)
         self._check(self.sut.start())
 
     def step(self, inp: ControlInput) -> ControlOutput:

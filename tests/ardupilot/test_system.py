@@ -252,3 +252,16 @@ def test_a_missing_sitl_binary_is_a_clear_error(tmp_path) -> None:  # type: igno
 
     with pytest.raises(OSError, match="cannot start the ArduSub SITL '/nonexistent/ardusub'"):
         SitlProcess(("/nonexistent/ardusub", "--model", "JSON"), tmp_path / "log")
+
+
+def test_the_dvl_installation_comes_from_the_control_configuration() -> None:
+    from hilbench.ardupilot.control_system import with_dvl_mounting
+    from hilbench.control.contract import SensorMounting
+
+    dvl = SensorMounting("dvl", "dvl", np.array([-0.79, 0.0, -0.10]), np.array([0, 0, -0.785]), 4.0)
+    base = ArduSubConfig(dvl_url="udpout:127.0.0.1:9", parameters={"VISO_POS_Z": 0.05})
+    cfg = with_dvl_mounting(base, [dvl])
+    assert cfg.dvl_mounting_rpy == pytest.approx((0.0, 0.0, -0.785)) and cfg.dvl_rate == 4.0
+    # the lever arm goes to ArduSub; a value the test case set itself wins
+    assert cfg.parameters == {"VISO_POS_X": -0.79, "VISO_POS_Y": 0.0, "VISO_POS_Z": 0.05}
+    assert with_dvl_mounting(ArduSubConfig(), [dvl]) == ArduSubConfig()  # no DVL link: as is
