@@ -2,6 +2,8 @@ import json
 import struct
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilbench.ardupilot.json_codec import (
     MAGIC_16,
@@ -105,3 +107,30 @@ def test_rangefinder_range_is_sent_as_rng_1_only_when_given() -> None:
     text = encode_fdm_line(with_range).decode().strip("\n")
     assert json.loads(text)["rng_1"] == 12.5
     assert text.endswith(',"rng_1":12.5}')
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.binary(max_size=100))
+def test_any_datagram_decodes_or_raises_a_servo_packet_error(data: bytes) -> None:
+    try:
+        packet = decode_servo_packet(data)
+    except ServoPacketError:
+        return
+    assert len(packet.pwm) in (16, 32) and packet.frame_rate > 0
+
+
+_finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.lists(_finite, min_size=16, max_size=16))
+def test_ardupilot_reads_back_every_value_it_is_sent(v: list[float]) -> None:
+    from fake_autopilot import parse_like_ardupilot
+
+    reply = FdmReply(abs(v[0]), (v[1], v[2], v[3]), (v[4], v[5], v[6]), (v[7], v[8], v[9]),
+                     (v[10], v[11], v[12], v[13]), (v[14], v[15], v[0]))  # fmt: skip
+    got = parse_like_ardupilot(encode_fdm_line(reply).decode().strip("\n"))
+    assert got["timestamp"] == reply.timestamp
+    assert got["gyro"] == list(reply.gyro) and got["accel_body"] == list(reply.accel_body)
+    assert got["position"] == list(reply.position) and got["velocity"] == list(reply.velocity)
+    assert got["quaternion"] == list(reply.quaternion)
