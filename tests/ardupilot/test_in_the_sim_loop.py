@@ -53,7 +53,7 @@ def test_vertical_thrust_from_ardusub_pwm_sinks_the_heavy_at_its_terminal_veloci
         supply=PowerSupply(propulsion.power),
         current=CurrentModel(CurrentConfig(), rng),
         ship=ShipModel(ShipConfig()),
-        seabed=SeabedConfig(depth=30.0),  # within the DVL's range (see report)
+        seabed=SeabedConfig(depth=30.0),  # the DVL in range
         sensors=sensors,
         control=control,
         control_config=config,
