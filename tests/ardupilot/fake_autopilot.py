@@ -15,6 +15,7 @@ from __future__ import annotations
 import re
 import select
 import socket
+import threading
 import time
 from typing import Any
 
@@ -29,6 +30,7 @@ KEYTABLE: tuple[tuple[str, str, str, bool], ...] = (
     ("", "attitude", "vector3", False),
     ("", "quaternion", "quaternion", False),
     ("", "velocity", "vector3", True),
+    ("", "rng_1", "double", False),
 )
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
@@ -112,6 +114,30 @@ class FakeJsonAutopilot:
             raise TimeoutError("no JSON reply from the physics")
         return parse_like_ardupilot(lines[-1])
 
+    def run_lockstep(
+        self,
+        frames: int,
+        resend_after: float,
+        give_up: float = 5.0,
+        stop: threading.Event | None = None,
+    ) -> list[dict]:
+        """ArduPilot's loop: send a frame, wait for its reply, resending the same frame every
+        `resend_after` s until one comes (SIM_JSON resends after 1 s), then the next frame.
+        Ends after `frames`, at the `give_up` deadline (wall s), or when `stop` is set."""
+        replies: list[dict[str, Any]] = []
+        deadline = time.monotonic() + give_up
+        for n in range(frames):
+            self.send(frame_count=n)
+            while True:
+                lines = self.read_lines(timeout=resend_after)
+                if lines:
+                    replies.append(parse_like_ardupilot(lines[-1]))
+                    break
+                if time.monotonic() > deadline or (stop is not None and stop.is_set()):
+                    return replies
+                self.send(frame_count=n)  # no reply yet: the same frame again
+        return replies
+
     def close(self) -> None:
         self.sock.close()
 
@@ -137,8 +163,13 @@ class FakeMavlinkAutopilot:
         from hilbench.ardupilot.mavlink_link import load_mavutil
 
         mavutil = load_mavutil()
-        self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
-        self.dvl = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1)
+        # system 1, component 1 (MAV_COMP_ID_AUTOPILOT1), as ArduSub
+        self.gcs = mavutil.mavlink_connection(
+            "udpin:127.0.0.1:0", source_system=1, source_component=1
+        )
+        self.dvl = mavutil.mavlink_connection(
+            "udpin:127.0.0.1:0", source_system=1, source_component=1
+        )
         self.mode = MANUAL
         self.armed = False
         self.params: dict[str, float] = {"SIM_BARO_DISABLE": 0.0, "FS_GCS_ENABLE": 1.0}
