@@ -13,11 +13,16 @@ with nu_r = nu - nu_c (3.10). Assumptions about the water:
   (from R_dot = R S(omega)), so M_A nu_r_dot = M_A nu_dot - M_A nu_c_dot and the term
   M_A nu_c_dot appears on the right-hand side ("current_inertia" in the breakdown).
 - The current is irrotational: no angular part in nu_c.
-- Waves: linear (Airy) deep-water particle kinematics at the vehicle's depth, evaluated at
-  its origin. The particle velocity adds to the current in nu_r (drag and C_A); the
-  particle acceleration acts through Froude-Krylov plus added mass, (rho V + M_A) a_w,
-  with the Froude-Krylov force at the CoB (tau_wave). The term -S(omega) on the wave
-  velocity and the vehicle's motion through the wave field (convective terms) are dropped.
+- Waves: linear (Airy) deep-water particle kinematics at the vehicle's origin. The particle
+  velocity v_w adds to the current: nu_c = [R^T (v_c + v_w); 0] in nu_r (drag, C_A). Its
+  BODY derivative is -S(omega) nu_c1 + R^T a_w with a_w the local particle acceleration
+  made the fluid's material acceleration Du/Dt = a_w + (v_w . grad) v_w (Morison's
+  inertia term). The R^T Du/Dt part acts through added mass and, with the Froude-Krylov
+  force rho V Du/Dt at the CoB, makes tau_wave = (rho V + M_A) [R^T Du/Dt; 0] (+ the
+  Froude-Krylov moment); the -S(omega) part is the "current_inertia" term. The convective
+  part is second order in the wave slope but not negligible near the surface: without it
+  the mean of Du/Dt (-k U^2, upwards, the second-order pressure) is missing and a neutral
+  vehicle at 3 m under 1 m, 5 s waves sinks by about 20 m in 40 s (found in testing).
 """
 
 from __future__ import annotations
@@ -195,10 +200,37 @@ def wave_kinematics(
     return velocity, acceleration
 
 
+def wave_convective_acceleration(
+    waves: WaveComponents, t: float, north: float, east: float, depth: float
+) -> Vec3:
+    """(v_w . grad) v_w in NED: the convective part of the particle's material acceleration.
+
+    Per component, with U = omega a e^{-k d}: dv/dN = k U cos(beta) [s cos(beta),
+    s sin(beta), -c], dv/dE = k U sin(beta) [same], dv/dd = -k v (s, c: sin, cos theta).
+    """
+    a, w, k, beta = waves.amplitude, waves.omega, waves.k, waves.direction
+    theta = w * t - k * (north * np.cos(beta) + east * np.sin(beta)) + waves.phase
+    U = w * a * np.exp(-k * max(depth, 0.0))
+    s, c = np.sin(theta), np.cos(theta)
+    shape = np.stack([s * np.cos(beta), s * np.sin(beta), -c])  # (3, n)
+    v_i = U * np.stack([c * np.cos(beta), c * np.sin(beta), s])  # (3, n)
+    gradient = np.stack(
+        [
+            (shape * (k * U * np.cos(beta))).sum(axis=1),  # d v / d north
+            (shape * (k * U * np.sin(beta))).sum(axis=1),  # d v / d east
+            (-k * v_i).sum(axis=1),  # d v / d down
+        ],
+        axis=1,
+    )
+    velocity, _ = wave_kinematics(waves, t, north, east, depth)
+    return gradient @ velocity
+
+
 def wave_force(
     M_A: Mat6, displaced_volume: float, r_b: Vec3, a_w_body: Vec3, rho: float = RHO_SEAWATER
 ) -> Vec6:
-    """tau_wave: Froude-Krylov rho V a_w (at the CoB) plus added mass M_A [a_w; 0]."""
+    """tau_wave: Froude-Krylov rho V a_w (at the CoB) plus added mass M_A [a_w; 0], a_w the
+    particle's material acceleration in BODY."""
     a6 = np.concatenate([a_w_body, np.zeros(3)])
     f_fk = rho * displaced_volume * np.asarray(a_w_body)
     return M_A @ a6 + np.concatenate([f_fk, np.cross(r_b, f_fk)])
@@ -246,12 +278,12 @@ def force_terms(
     eq. 3.18), such that (M_RB + M_A) nu_dot = sum of all of them."""
     eta, nu = x[:6], x[6:]
     nu_c = current_body(eta, current_ned)
-    nu_c_dot = current_body_derivative(nu, nu_c)
     R = Rzyx(eta[3], eta[4], eta[5])
     tau_wave = np.zeros(6)
     nu_w = np.zeros(6)
     if waves is not None and len(waves.amplitude) > 0:
         v_w, a_w = wave_kinematics(waves, t, eta[0], eta[1], eta[2])
+        a_w = a_w + wave_convective_acceleration(waves, t, eta[0], eta[1], eta[2])  # Du/Dt
         nu_w[:3] = R.T @ v_w
         tau_wave = wave_force(model.M_A, model.displaced_volume, model.r_b, R.T @ a_w)
     nu_r = nu - nu_c - nu_w
@@ -273,7 +305,7 @@ def force_terms(
         "restoring": -restoring(eta, model.W, model.B, model.r_g, model.r_b),
         "umbilical": tau_umbilical,
         "waves": tau_wave,
-        "current_inertia": model.M_A @ nu_c_dot,
+        "current_inertia": model.M_A @ current_body_derivative(nu, nu_c + nu_w),
     }
     terms["environment_total"] = sum(
         (v for name, v in terms.items() if name != "thrust"), start=np.zeros(6)

@@ -205,20 +205,38 @@ def derivative(
 
     # wave particle velocity and acceleration (linear, deep water), NED then BODY
     wvn = wve = wvd = wan = wae = wad = 0.0
+    # velocity gradient g_rc = d v_r / d x_c (x = north, east, down), for (v . grad) v
+    g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
     depth = x[2] if x[2] > 0.0 else 0.0
     for i in range(amp.shape[0]):
         cb, sb = math.cos(beta[i]), math.sin(beta[i])
         th = om[i] * t - kw[i] * (x[0] * cb + x[1] * sb) + phase[i]
         e = amp[i] * math.exp(-kw[i] * depth)
         c_th, s_th = math.cos(th), math.sin(th)
-        hv = om[i] * e * c_th
-        ha = -om[i] * om[i] * e * s_th
+        U = om[i] * e
+        hv = U * c_th
+        ha = -om[i] * U * s_th
         wvn += hv * cb
         wve += hv * sb
-        wvd += om[i] * e * s_th
+        wvd += U * s_th
         wan += ha * cb
         wae += ha * sb
-        wad += om[i] * om[i] * e * c_th
+        wad += om[i] * U * c_th
+        kU = kw[i] * U
+        sn, se, sd = s_th * cb, s_th * sb, -c_th
+        g00 += kU * cb * sn
+        g10 += kU * cb * se
+        g20 += kU * cb * sd
+        g01 += kU * sb * sn
+        g11 += kU * sb * se
+        g21 += kU * sb * sd
+        g02 -= kU * c_th * cb
+        g12 -= kU * c_th * sb
+        g22 -= kU * s_th
+    # material acceleration Du/Dt = a_w + (v_w . grad) v_w (see dynamics.py)
+    wan += g00 * wvn + g01 * wve + g02 * wvd
+    wae += g10 * wvn + g11 * wve + g12 * wvd
+    wad += g20 * wvn + g21 * wve + g22 * wvd
     wu = R[0] * wvn + R[3] * wve + R[6] * wvd
     wv = R[1] * wvn + R[4] * wve + R[7] * wvd
     ww = R[2] * wvn + R[5] * wve + R[8] * wvd
@@ -335,11 +353,12 @@ def derivative(
     terms[T_WAVE, 4] += zb * fkx - xb * fkz
     terms[T_WAVE, 5] += xb * fky - yb * fkx
 
-    # current inertia M_A nu_c_dot, nu_c_dot = [-omega x nu_c1; 0]
+    # M_A [-omega x nu_c1; 0]: the water's velocity (current and waves) turning in BODY
     p, q, r = nu[3], nu[4], nu[5]
-    dcu = -(q * cw - r * cv)
-    dcv = -(r * cu - p * cw)
-    dcw = -(p * cv - q * cu)
+    su, sv, sw = cu + wu, cv + wv, cw + ww
+    dcu = -(q * sw - r * sv)
+    dcv = -(r * su - p * sw)
+    dcw = -(p * sv - q * su)
     for i in range(6):
         terms[T_CUR, i] = (
             P[P_MA + 6 * i] * dcu + P[P_MA + 6 * i + 1] * dcv + P[P_MA + 6 * i + 2] * dcw

@@ -37,7 +37,8 @@ forces acting on the vehicle (right-hand side of eq. 3.18):
 - restoring: -g(eta)
 - umbilical: tau_umbilical
 - waves: tau_wave, Froude-Krylov plus added-mass inertia of the wave particle acceleration
-- current_inertia: M_A nu_c_dot, from the current turning in BODY as the vehicle turns
+- current_inertia: M_A [-omega x nu_c1; 0], the water's velocity (current plus wave
+  particle velocity) turning in BODY as the vehicle turns (part of M_A nu_r_dot)
 - environment_total: the sum of all terms but thrust (the thesis's figure 5.28, with signs)
 
 So (M_RB + M_A) nu_dot = thrust + environment_total.
@@ -150,7 +151,9 @@ class Plant:
         )
         self._Minv = np.linalg.inv(self.M)
         self._breakdown = np.zeros((len(BREAKDOWN_TERMS), 6))
-        self._nu_dot = np.zeros(6)
+        # BODY acceleration at the start of the last step (zeros before the first step);
+        # written in place by the kernel
+        self.nu_dot: Vec6 = np.zeros(6)
         self._out = np.zeros(12)
         self._no_waves = np.zeros(0)
         self._no_profile_z = np.zeros(0)
@@ -160,11 +163,6 @@ class Plant:
     def breakdown(self) -> ForceBreakdown:
         """Force terms at the start of the last step (zeros before the first step)."""
         return ForceBreakdown(self._breakdown)
-
-    @property
-    def nu_dot(self) -> Vec6:
-        """BODY acceleration at the start of the last step (zeros before the first step)."""
-        return self._nu_dot
 
     @staticmethod
     def initial_state(eta0: Any, nu0: Any = None) -> Vec:
@@ -223,7 +221,7 @@ class Plant:
             self._Minv,
             out,
             self._breakdown,
-            self._nu_dot,
+            self.nu_dot,
             MAX_PITCH,
             -self.surface_margin,
             MAX_SPEED,

@@ -18,6 +18,7 @@ from hilbench.vessel.dynamics import (
     restoring,
     restoring_from_forces,
     rk4_step,
+    wave_convective_acceleration,
     wave_kinematics,
 )
 from hilbench.vessel.params import load_vessel
@@ -158,3 +159,24 @@ def test_kinetic_energy_is_conserved_without_damping_restoring_or_forces() -> No
         x, _ = rk4_step(model, x, i * h, h, z6, np.zeros(3))
     assert abs(energy(x) - e0) / e0 < 1e-6
     assert np.abs(x[9:]).max() > 0.05  # still tumbling: the test exercised C(nu)
+
+
+def test_convective_acceleration_is_velocity_dot_the_numerical_gradient() -> None:
+    waves = SimpleNamespace(
+        amplitude=np.array([1.0, 0.5]),
+        omega=np.array([1.2566, 0.8]),
+        k=np.array([1.2566**2 / 9.81, 0.8**2 / 9.81]),
+        direction=np.array([0.4, -2.0]),
+        phase=np.array([0.3, 2.0]),
+    )
+    t, p = 1.7, np.array([3.0, -1.0, 4.0])
+    v, _ = wave_kinematics(waves, t, *p)
+    eps = 1e-6
+    grad = np.zeros((3, 3))
+    for j in range(3):
+        dp = np.zeros(3)
+        dp[j] = eps
+        grad[:, j] = (
+            wave_kinematics(waves, t, *(p + dp))[0] - wave_kinematics(waves, t, *(p - dp))[0]
+        ) / (2 * eps)
+    np.testing.assert_allclose(wave_convective_acceleration(waves, t, *p), grad @ v, atol=1e-8)

@@ -1,11 +1,12 @@
 """The plant against numbers the physics fixes (thesis eq. 3.17-3.18)."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from hilbench.frames import Rzyx
+from hilbench.frames import G, Rzyx
 from hilbench.vessel.params import load_vessel
 from hilbench.vessel.plant import BREAKDOWN_TERMS, DEFAULT_STEP, Plant, PlantDiverged
 
@@ -195,3 +196,66 @@ def test_step_does_not_mutate_its_input_and_is_repeatable() -> None:
     np.testing.assert_array_equal(x, x0)
     np.testing.assert_array_equal(a, b)
     assert rov.initial_state([1, 2, 3, 0, 0, 0]).shape == (12,)
+
+
+def regular_wave(amplitude: float = 1.0, period: float = 5.0) -> SimpleNamespace:
+    omega = 2 * math.pi / period
+    return SimpleNamespace(
+        amplitude=np.array([amplitude]),
+        omega=np.array([omega]),
+        k=np.array([omega**2 / G]),  # deep water
+        direction=np.array([0.0]),
+        phase=np.array([0.0]),
+    )
+
+
+def test_a_neutral_point_body_follows_the_particle_orbit_and_the_stokes_drift() -> None:
+    # Froude-Krylov only (rho V = m, no added mass, no damping, no moments): the body is a
+    # water particle. Linear theory: a closed orbit of radius a e^{-k d} and, to second
+    # order, a mean drift along the waves at the Stokes speed omega k a^2 e^{-2 k d}.
+    tiny = [[1e-9 if i == j else 0.0 for j in range(6)] for i in range(6)]
+    zero = [[0.0] * 6 for _ in range(6)]
+    body = load_vessel(
+        "minerva-fernandes-1",
+        {
+            "net_buoyancy": 0.0,
+            "umbilical": None,
+            "cog": [0, 0, 1e-3],
+            "cob": [0, 0, 0],
+            "M_A": tiny,
+            "damping": {"D_L": zero, "D_NL": [0.0] * 6},
+        },
+    )
+    rov, waves = Plant(body), regular_wave()
+    a, omega, k = 1.0, waves.omega[0], waves.k[0]
+    d0 = 3.0
+    x = rov.initial_state([0, 0, d0, 0, 0, 0], [omega * a * math.exp(-k * d0), 0, 0, 0, 0, 0])
+    h, north, down = 0.02, [], []
+    for i in range(round(60 / h)):
+        x = rov.step(x, i * h, h, np.zeros(6), NO_CURRENT, waves)
+        north.append(x[0])
+        down.append(x[2])
+    n, d = np.array(north[-round(30 / h) :]), np.array(down[-round(30 / h) :])
+    d_mean = d.mean()
+    assert (d.max() - d.min()) / 2 == pytest.approx(a * math.exp(-k * d_mean), rel=0.03)
+    assert abs(np.mean(down[: round(10 / h)]) - d_mean) < 0.01  # no vertical drift
+    drift = np.polyfit(np.arange(len(n)) * h, n, 1)[0]
+    assert drift == pytest.approx(omega * k * a**2 * math.exp(-2 * k * d_mean), rel=0.1)
+
+
+def test_waves_move_the_vehicle_near_the_surface_and_not_at_60_m() -> None:
+    # thesis 5.4: 1 m amplitude, 5 s period near the surface must visibly move the ROV
+    waves = regular_wave()
+    k = waves.k[0]
+    moved = {}
+    for depth in (3.0, 60.0):
+        rov = Plant(load_vessel("minerva-kirkeby-master", {"net_buoyancy": 0.0, "umbilical": None}))
+        x = rov.initial_state([0, 0, depth, 0, 0, 0])
+        north = []
+        for i in range(round(60 / DEFAULT_STEP)):
+            x = rov.step(x, i * DEFAULT_STEP, DEFAULT_STEP, np.zeros(6), NO_CURRENT, waves)
+            north.append(x[0])
+        last = np.array(north[-round(10 / DEFAULT_STEP) :])
+        moved[depth] = (last.max() - last.min()) / 2
+    assert moved[3.0] > 0.5 * math.exp(-k * 3.0)  # of the order of the orbit radius, 0.62 m
+    assert moved[60.0] < 1e-3  # e^{-k 60} = 6e-5
