@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from hilbench.frames import J
+from hilbench.vessel import kernel
 from hilbench.vessel.dynamics import (
     M_RB_from_mass,
     PlantModel,
@@ -21,7 +22,7 @@ from hilbench.vessel.dynamics import (
     wave_convective_acceleration,
     wave_kinematics,
 )
-from hilbench.vessel.params import load_vessel
+from hilbench.vessel.params import Damping, load_vessel
 
 RNG = np.random.default_rng(20140601)
 
@@ -134,31 +135,80 @@ def test_wave_acceleration_is_the_time_derivative_of_the_velocity() -> None:
 
 
 def test_kinetic_energy_is_conserved_without_damping_restoring_or_forces() -> None:
-    # d/dt (1/2 nu^T M nu) = -nu^T C(nu) nu = 0 by skew-symmetry (eq. 3.6); RK4 keeps it
+    # d/dt (1/2 nu^T M nu) = -nu^T C(nu) nu = 0 by skew-symmetry (eq. 3.6); RK4 keeps it.
+    # Run on the compiled kernel (equal to the oracle, test_kernel.py) for speed.
     v = load_vessel("sf30k-berg")
-    z6 = np.zeros(6)
+    zero6 = np.zeros(6)
+    P = kernel.pack_params(
+        v.M_RB_matrix(),
+        v.M_A_matrix(),
+        np.zeros((6, 6)),
+        zero6,
+        0.0,
+        0.0,
+        v.r_g,
+        v.r_b,
+        0.0,
+        Damping(D_L=((0.0,) * 6,) * 6, D_NL=(0.0,) * 6),
+        None,
+    )
+    M = v.M_RB_matrix() + v.M_A_matrix()
+    Minv = np.linalg.inv(M)
+    x0 = np.concatenate([[0, 0, 50, 0.05, -0.05, 0.2], [0.3, -0.2, 0.1, 0.03, -0.02, 0.2]])
+    x = x0.copy()
+
+    def energy(x: np.ndarray) -> float:
+        return 0.5 * float(x[6:] @ M @ x[6:])
+
+    e0, h = energy(x), 0.02
+    empty, out, forces = np.zeros(0), np.empty(12), np.empty((kernel.N_TERMS, 6))
+    nu_dot = np.empty(6)
+    for i in range(round(100 / h)):
+        status = kernel.rk4_step(
+            x,
+            i * h,
+            h,
+            zero6,
+            np.zeros(3),
+            empty,
+            empty,
+            empty,
+            empty,
+            empty,
+            0.0,
+            0.0,
+            empty,
+            np.zeros((0, 3)),
+            P,
+            Minv,
+            out,
+            forces,
+            nu_dot,
+            1.5,
+            -1e9,
+            1e9,
+            1e9,
+        )
+        assert status == kernel.OK  # stays clear of 90 deg pitch (it reaches 77 deg)
+        x = out.copy()
+    assert abs(energy(x) - e0) / e0 < 1e-6
+    assert np.abs(x[9:]).max() > 0.05  # still tumbling: the test exercised C(nu)
+    # the oracle conserves it too (shorter run: it is slow)
     model = PlantModel(
         M_RB=v.M_RB_matrix(),
         M_A=v.M_A_matrix(),
         D_L=np.zeros((6, 6)),
-        D_NL=z6,
+        D_NL=zero6,
         W=0.0,
         B=0.0,
         r_g=v.r_g,
         r_b=v.r_b,
         displaced_volume=0.0,
     )
-    x = np.concatenate([[0, 0, 50, 0.05, -0.05, 0.2], [0.5, -0.3, 0.2, 0.1, -0.05, 0.3]])
-    M = model.M
-
-    def energy(x: np.ndarray) -> float:
-        return 0.5 * float(x[6:] @ M @ x[6:])
-
-    e0, h = energy(x), 0.02
-    for i in range(int(100 / h)):
-        x, _ = rk4_step(model, x, i * h, h, z6, np.zeros(3))
-    assert abs(energy(x) - e0) / e0 < 1e-6
-    assert np.abs(x[9:]).max() > 0.05  # still tumbling: the test exercised C(nu)
+    y = x0.copy()
+    for i in range(round(10 / h)):
+        y, _ = rk4_step(model, y, i * h, h, zero6, np.zeros(3))
+    assert abs(energy(y) - e0) / e0 < 1e-7
 
 
 def test_convective_acceleration_is_velocity_dot_the_numerical_gradient() -> None:
