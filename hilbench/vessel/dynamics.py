@@ -55,7 +55,7 @@ class WaveComponents(Protocol):
 
 def M_RB_from_mass(m: float, r_g: Vec3, I_b: Mat3) -> Mat6:
     """Rigid-body inertia matrix from mass, CoG and inertia about the origin (thesis eq. 3.9;
-    Fossen 2011 eq. 3.44)."""
+    Fossen 2011 ch. 3, M_RB about the body origin CO)."""
     S = skew(np.asarray(r_g, dtype=float))
     return np.block([[m * np.eye(3), -m * S], [m * S, np.asarray(I_b, dtype=float)]])
 
@@ -74,7 +74,7 @@ def coriolis_from_inertia(M: Mat6, nu: Vec6) -> Mat6:
 
 def coriolis_rigid_body_newton_euler(m: float, r_g: Vec3, I_b: Mat3, nu: Vec6) -> Vec6:
     """C_RB(nu) nu written out from the Newton-Euler equations about the origin
-    (Fossen 2011 eq. 3.29-3.30): the check that eq. 3.6 has its signs right.
+    (Fossen 2011 ch. 3, about CO): the check that eq. 3.6 has its signs right.
 
     force:  m [omega x v + omega x (omega x r_g)]
     moment: omega x (I_b omega) + m r_g x (omega x v)
@@ -147,7 +147,7 @@ def restoring(eta: Vec6, W: float, B: float, r_g: Vec3, r_b: Vec3) -> Vec6:
 
 def restoring_from_forces(eta: Vec6, W: float, B: float, r_g: Vec3, r_b: Vec3) -> Vec6:
     """g(eta) = -[f_g + f_b; r_g x f_g + r_b x f_b] with the weight and buoyancy rotated into
-    BODY (Fossen 2011 eq. 4.5): the derivation behind eq. 4.6, kept as its check."""
+    BODY (Fossen 2011 ch. 4): the derivation behind eq. 4.6, kept as its check."""
     R = Rzyx(eta[3], eta[4], eta[5])
     f_g = R.T @ np.array([0.0, 0.0, W])
     f_b = -R.T @ np.array([0.0, 0.0, B])

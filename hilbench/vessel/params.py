@@ -164,7 +164,7 @@ class VesselParams(_Strict):
     inertia_about: Literal["origin", "cog"] = Field(
         "origin",
         description="origin: inertia is I_b about the body origin (eq. 3.9); cog: about the "
-        "CoG, moved to the origin by the parallel-axis theorem (Fossen 2011 eq. 3.37)",
+        "CoG, moved to the origin by the parallel-axis theorem I_b = I_g - m S(r_g)^2",
     )
     declared_inconsistent: bool = Field(
         False,
@@ -346,7 +346,7 @@ def _inertia_at_origin(
     I = np.array(inertia, dtype=float)
     if about == "cog":
         S = skew(np.asarray(cog, dtype=float))
-        I = I - mass * S @ S  # parallel-axis theorem, Fossen 2011 eq. 3.37
+        I = I - mass * S @ S  # parallel-axis theorem I_b = I_g - m S(r_g)^2
     return I
 
 
