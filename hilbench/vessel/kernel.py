@@ -62,7 +62,12 @@ P_UMB_C = 130  # a 1/2 rho d C_d
 P_UMB_R = 131  # 3, attachment
 P_UMB_W = 134  # cable_weight_factor * w_cable, N per metre of depth
 P_KCD = 135  # 36
-N_PARAMS = 171
+P_BOUNDS = 171  # 4: max |pitch|, min down, max |u, v, w|, max |p, q, r|
+N_PARAMS = 175
+
+# waves travel as one (5, n) array: rows amplitude, omega, k, direction, phase
+WAVE_ROWS = ("amplitude", "omega", "k", "direction", "phase")
+# a current profile travels as one (n, 4) array: depth, north, east, down
 
 UMB_NONE, UMB_MORISON, UMB_MOORING = 0.0, 1.0, 2.0
 
@@ -83,10 +88,13 @@ def pack_params(
     displaced_volume: float,
     damping: Damping,
     umbilical: Umbilical | None,
+    bounds: tuple[float, float, float, float] = (1.4835, -1e9, 1e9, 1e9),
     rho: float = RHO_SEAWATER,
 ) -> Vec:
-    """The flat parameter array the kernel reads."""
+    """The flat parameter array the kernel reads; bounds as P_BOUNDS (default: only the
+    85 deg pitch limit)."""
     P = np.zeros(N_PARAMS)
+    P[P_BOUNDS : P_BOUNDS + 4] = bounds
     P[P_MRB : P_MRB + 36] = np.asarray(M_RB, dtype=float).ravel()
     P[P_MA : P_MA + 36] = np.asarray(M_A, dtype=float).ravel()
     P[P_DL : P_DL + 36] = np.asarray(D_L, dtype=float).ravel()
@@ -123,43 +131,44 @@ def _sq(x: float) -> float:
 
 
 @numba.njit(cache=True)
-def _relative_square(pz: Vec, pv: Vec, z: float, R: Vec, nu: Vec) -> tuple[float, float]:
+def _relative_square(profile: Vec, z: float, R: Vec, nu: Vec) -> tuple[float, float]:
     """|u_r| u_r and |v_r| v_r (BODY) against the profile current at depth z (clamped
     linear interpolation, as numpy.interp)."""
-    n = pz.shape[0]
-    if z <= pz[0]:
-        vn, ve, vd = pv[0, 0], pv[0, 1], pv[0, 2]
-    elif z >= pz[n - 1]:
-        vn, ve, vd = pv[n - 1, 0], pv[n - 1, 1], pv[n - 1, 2]
+    n = profile.shape[0]
+    if z <= profile[0, 0]:
+        vn, ve, vd = profile[0, 1], profile[0, 2], profile[0, 3]
+    elif z >= profile[n - 1, 0]:
+        vn, ve, vd = profile[n - 1, 1], profile[n - 1, 2], profile[n - 1, 3]
     else:
         i = 1
-        while pz[i] < z:
+        while profile[i, 0] < z:
             i += 1
-        w = (z - pz[i - 1]) / (pz[i] - pz[i - 1])
-        vn = pv[i - 1, 0] + w * (pv[i, 0] - pv[i - 1, 0])
-        ve = pv[i - 1, 1] + w * (pv[i, 1] - pv[i - 1, 1])
-        vd = pv[i - 1, 2] + w * (pv[i, 2] - pv[i - 1, 2])
+        w = (z - profile[i - 1, 0]) / (profile[i, 0] - profile[i - 1, 0])
+        vn = profile[i - 1, 1] + w * (profile[i, 1] - profile[i - 1, 1])
+        ve = profile[i - 1, 2] + w * (profile[i, 2] - profile[i - 1, 2])
+        vd = profile[i - 1, 3] + w * (profile[i, 3] - profile[i - 1, 3])
     ur = nu[0] - (R[0] * vn + R[3] * ve + R[6] * vd)
     vr = nu[1] - (R[1] * vn + R[4] * ve + R[7] * vd)
     return _sq(ur), _sq(vr)
 
 
 @numba.njit(cache=True)
-def _profile_square_integral(pz: Vec, pv: Vec, h: float, R: Vec, nu: Vec) -> tuple[float, float]:
+def _profile_square_integral(profile: Vec, h: float, R: Vec, nu: Vec) -> tuple[float, float]:
     """Trapezoidal int_0^h |V_r| V_r dz over the nodes 0, the samples inside (0, h), h."""
     if h <= 0.0:
         return 0.0, 0.0
     ix = iy = 0.0
     z_prev = 0.0
-    fx_prev, fy_prev = _relative_square(pz, pv, 0.0, R, nu)
-    for j in range(pz.shape[0] + 1):
-        if j < pz.shape[0]:
-            z = pz[j]
+    fx_prev, fy_prev = _relative_square(profile, 0.0, R, nu)
+    n = profile.shape[0]
+    for j in range(n + 1):
+        if j < n:
+            z = profile[j, 0]
             if z <= 0.0 or z >= h:
                 continue
         else:
             z = h
-        fx, fy = _relative_square(pz, pv, z, R, nu)
+        fx, fy = _relative_square(profile, z, R, nu)
         ix += 0.5 * (fx_prev + fx) * (z - z_prev)
         iy += 0.5 * (fy_prev + fy) * (z - z_prev)
         z_prev, fx_prev, fy_prev = z, fx, fy
@@ -172,27 +181,24 @@ def derivative(
     t: float,
     tau: Vec,
     vc: Vec,
-    amp: Vec,
-    om: Vec,
-    kw: Vec,
-    beta: Vec,
-    phase: Vec,
+    waves: Vec,
     ship_n: float,
     ship_e: float,
-    pz: Vec,
-    pv: Vec,
+    profile: Vec,
     P: Vec,
     Minv: Vec,
     xdot: Vec,
     terms: Vec,
+    work: Vec,
 ) -> None:
-    """x_dot of eq. 3.17-3.18 into xdot (12,), the force terms into terms (N_TERMS, 6)."""
+    """x_dot of eq. 3.17-3.18 into xdot (12,), the force terms into terms (N_TERMS, 6);
+    work (>= 15) is scratch space."""
     phi, theta, psi = x[3], x[4], x[5]
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
     # R = Rzyx (eq. 3.3), row-major R[3 i + j]
-    R = np.empty(9)
+    R = work[6:15]
     R[0], R[1], R[2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
     R[3], R[4], R[5] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
     R[6], R[7], R[8] = -st, ct * sf, ct * cf
@@ -208,7 +214,8 @@ def derivative(
     # velocity gradient g_rc = d v_r / d x_c (x = north, east, down), for (v . grad) v
     g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
     depth = x[2] if x[2] > 0.0 else 0.0
-    for i in range(amp.shape[0]):
+    amp, om, kw, beta, phase = waves[0], waves[1], waves[2], waves[3], waves[4]
+    for i in range(waves.shape[1]):
         cb, sb = math.cos(beta[i]), math.sin(beta[i])
         th = om[i] * t - kw[i] * (x[0] * cb + x[1] * sb) + phase[i]
         e = amp[i] * math.exp(-kw[i] * depth)
@@ -244,7 +251,7 @@ def derivative(
     av = R[1] * wan + R[4] * wae + R[7] * wad
     aw = R[2] * wan + R[5] * wae + R[8] * wad
 
-    nur = np.empty(6)
+    nur = work[0:6]
     nur[0] = nu[0] - cu - wu
     nur[1] = nu[1] - cv - wv
     nur[2] = nu[2] - cw - ww
@@ -308,11 +315,11 @@ def derivative(
     model = P[P_UMB]
     if model == UMB_MORISON:
         h = depth
-        if pz.shape[0] == 0:
+        if profile.shape[0] == 0:
             ur, vr = nu[0] - cu, nu[1] - cv
             ix, iy = h * _sq(ur), h * _sq(vr)
         else:
-            ix, iy = _profile_square_integral(pz, pv, h, R, nu)
+            ix, iy = _profile_square_integral(profile, h, R, nu)
         c = P[P_UMB_C]
         fx, fy, fz = -c * ix, -c * iy, P[P_UMB_W] * h
         rx, ry, rz = P[P_UMB_R], P[P_UMB_R + 1], P[P_UMB_R + 2]
@@ -321,16 +328,21 @@ def derivative(
         terms[T_UMB, 4] = rz * fx - rx * fz
         terms[T_UMB, 5] = rx * fy - ry * fx
     elif model == UMB_MOORING:
-        e = np.empty(6)
-        e[0], e[1], e[2] = x[0] - ship_n, x[1] - ship_e, x[2]
-        for j in range(3, 6):
-            e[j] = (x[j] + math.pi) % (2.0 * math.pi) - math.pi
-        k = np.zeros(6)  # K_cd (eta - eta_cd), NED
+        e0, e1, e2 = x[0] - ship_n, x[1] - ship_e, x[2]
+        e3 = (x[3] + math.pi) % (2.0 * math.pi) - math.pi
+        e4 = (x[4] + math.pi) % (2.0 * math.pi) - math.pi
+        e5 = (x[5] + math.pi) % (2.0 * math.pi) - math.pi
+        k = work[0:6]  # nu_r is no longer needed: reuse its space for K_cd (eta - eta_cd)
         for i in range(6):
-            s = 0.0
-            for j in range(6):
-                s += P[P_KCD + 6 * i + j] * e[j]
-            k[i] = s
+            o = P_KCD + 6 * i
+            k[i] = (
+                P[o] * e0
+                + P[o + 1] * e1
+                + P[o + 2] * e2
+                + P[o + 3] * e3
+                + P[o + 4] * e4
+                + P[o + 5] * e5
+            )
         # -J^T k: R^T on the force, T^T on the moment (eq. 3.3)
         tt = st / ct
         for i in range(3):
@@ -364,7 +376,7 @@ def derivative(
             P[P_MA + 6 * i] * dcu + P[P_MA + 6 * i + 1] * dcv + P[P_MA + 6 * i + 2] * dcw
         )
 
-    total = np.empty(6)
+    total = work[0:6]
     for i in range(6):
         s = 0.0
         for term in range(1, T_ENV):
@@ -396,31 +408,22 @@ def rk4_step(
     h: float,
     tau: Vec,
     vc: Vec,
-    amp: Vec,
-    om: Vec,
-    kw: Vec,
-    beta: Vec,
-    phase: Vec,
+    waves: Vec,
     ship_n: float,
     ship_e: float,
-    pz: Vec,
-    pv: Vec,
+    profile: Vec,
     P: Vec,
     Minv: Vec,
     out: Vec,
-    breakdown: Vec,
+    forces: Vec,
     nu_dot: Vec,
-    max_pitch: float,
-    min_down: float,
-    max_speed: float,
-    max_rate: float,
 ) -> int:
-    """One RK4 step of eq. 3.17-3.18 into out; forces and nu_dot at the step start.
+    """One RK4 step of eq. 3.17-3.18 into out; forces[0] and nu_dot at the step start
+    (forces[1] is scratch).
 
     Returns OK, or where the step failed: BAD_STATE + i, BAD_TAU + i, BAD_CURRENT + i for a
     non-finite input entry i; i (0-11) for the first entry of the new state that is not
-    finite or out of bounds (|pitch| <= max_pitch, down >= min_down, |u, v, w| <=
-    max_speed, |p, q, r| <= max_rate).
+    finite or out of the bounds in P (|pitch|, down, |u, v, w|, |p, q, r|).
     """
     for i in range(12):
         if not math.isfinite(x[i]):
@@ -431,62 +434,19 @@ def rk4_step(
     for i in range(3):
         if not math.isfinite(vc[i]):
             return BAD_CURRENT + i
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    xs = np.empty(12)
-    scratch = np.empty((N_TERMS, 6))
-    derivative(
-        x, t, tau, vc, amp, om, kw, beta, phase, ship_n, ship_e, pz, pv, P, Minv, k1, breakdown
-    )
+    buf = np.empty(76)
+    k1, k2, k3, k4, xs, work = buf[0:12], buf[12:24], buf[24:36], buf[36:48], buf[48:60], buf[60:]
+    args = (tau, vc, waves, ship_n, ship_e, profile, P, Minv)
+    derivative(x, t, *args, k1, forces[0], work)
     for i in range(12):
         xs[i] = x[i] + 0.5 * h * k1[i]
-    derivative(
-        xs,
-        t + 0.5 * h,
-        tau,
-        vc,
-        amp,
-        om,
-        kw,
-        beta,
-        phase,
-        ship_n,
-        ship_e,
-        pz,
-        pv,
-        P,
-        Minv,
-        k2,
-        scratch,
-    )
+    derivative(xs, t + 0.5 * h, *args, k2, forces[1], work)
     for i in range(12):
         xs[i] = x[i] + 0.5 * h * k2[i]
-    derivative(
-        xs,
-        t + 0.5 * h,
-        tau,
-        vc,
-        amp,
-        om,
-        kw,
-        beta,
-        phase,
-        ship_n,
-        ship_e,
-        pz,
-        pv,
-        P,
-        Minv,
-        k3,
-        scratch,
-    )
+    derivative(xs, t + 0.5 * h, *args, k3, forces[1], work)
     for i in range(12):
         xs[i] = x[i] + h * k3[i]
-    derivative(
-        xs, t + h, tau, vc, amp, om, kw, beta, phase, ship_n, ship_e, pz, pv, P, Minv, k4, scratch
-    )
+    derivative(xs, t + h, *args, k4, forces[1], work)
     for i in range(12):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     for i in range(6):
@@ -494,14 +454,14 @@ def rk4_step(
     for i in range(12):
         if not math.isfinite(out[i]):
             return i
-    if abs(out[4]) > max_pitch:
+    if abs(out[4]) > P[P_BOUNDS]:
         return 4
-    if out[2] < min_down:
+    if out[2] < P[P_BOUNDS + 1]:
         return 2
     for i in range(6, 9):
-        if abs(out[i]) > max_speed:
+        if abs(out[i]) > P[P_BOUNDS + 2]:
             return i
     for i in range(9, 12):
-        if abs(out[i]) > max_rate:
+        if abs(out[i]) > P[P_BOUNDS + 3]:
             return i
     return OK

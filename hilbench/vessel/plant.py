@@ -64,7 +64,7 @@ class ForceBreakdown:
     """Read-only, dict-like view of the force terms (rows of a preallocated array)."""
 
     def __init__(self, array: Vec) -> None:
-        self._array = array
+        self._array = array  # a view into the plant's buffer, overwritten by each step
 
     @property
     def array(self) -> Vec:
@@ -134,7 +134,8 @@ class Plant:
         self.r_g: Vec3 = vessel.r_g
         self.r_b: Vec3 = vessel.r_b
         self.default_step: float = DEFAULT_STEP
-        self.surface_margin: float = vessel.dimensions.height  # m above the surface allowed
+        # m above the surface the vehicle may rise before PlantDiverged (fixed at construction)
+        self.surface_margin: float = vessel.dimensions.height
         self.model = self._oracle_model()
         self._params = kernel.pack_params(
             self.M_RB,
@@ -148,21 +149,25 @@ class Plant:
             self.B / (RHO_SEAWATER * G),
             vessel.damping,
             vessel.umbilical,
+            bounds=(MAX_PITCH, -self.surface_margin, MAX_SPEED, MAX_RATE),
         )
         self._Minv = np.linalg.inv(self.M)
-        self._breakdown = np.zeros((len(BREAKDOWN_TERMS), 6))
+        # forces[0]: the breakdown of the last step; forces[1]: the kernel's scratch
+        self._forces = np.zeros((2, len(BREAKDOWN_TERMS), 6))
+        self._breakdown = ForceBreakdown(self._forces[0])
         # BODY acceleration at the start of the last step (zeros before the first step);
         # written in place by the kernel
         self.nu_dot: Vec6 = np.zeros(6)
-        self._out = np.zeros(12)
-        self._no_waves = np.zeros(0)
-        self._no_profile_z = np.zeros(0)
-        self._no_profile_v = np.zeros((0, 3))
+        self._no_waves = np.zeros((len(kernel.WAVE_ROWS), 0))
+        self._no_profile = np.zeros((0, 4))
+        self._waves_source: tuple[Any, ...] = ()
+        self._waves_packed = self._no_waves
 
     @property
     def breakdown(self) -> ForceBreakdown:
-        """Force terms at the start of the last step (zeros before the first step)."""
-        return ForceBreakdown(self._breakdown)
+        """Force terms at the start of the last step (zeros before the first step); a view
+        that the next step overwrites (copy what you keep)."""
+        return self._breakdown
 
     @staticmethod
     def initial_state(eta0: Any, nu0: Any = None) -> Vec:
@@ -184,23 +189,20 @@ class Plant:
     ) -> Vec:
         """Advance x from t to t + h by RK4 (compiled kernel); returns the new state.
 
+        waves: components with arrays amplitude, omega, k, direction, phase (or None); they
+        are packed for the kernel again whenever the object's arrays are replaced (not when
+        an array is changed in place: wave components are constant over a run).
         current_profile (optional): depths (n,) and NED currents (n, 3) for the umbilical's
         drag integral; without it the current at the vehicle is taken over the whole cable.
-        Raises PlantDiverged when the new state is non-finite or out of bounds.
+        Raises PlantDiverged when an input or the new state is non-finite or out of bounds.
         """
-        if waves is None:
-            amp = om = k = beta = phase = self._no_waves
-        else:
-            amp = np.ascontiguousarray(waves.amplitude, dtype=np.float64)
-            om = np.ascontiguousarray(waves.omega, dtype=np.float64)
-            k = np.ascontiguousarray(waves.k, dtype=np.float64)
-            beta = np.ascontiguousarray(waves.direction, dtype=np.float64)
-            phase = np.ascontiguousarray(waves.phase, dtype=np.float64)
+        packed_waves = self._no_waves if waves is None else self._pack_waves(waves)
         if current_profile is None:
-            pz, pv = self._no_profile_z, self._no_profile_v
+            profile = self._no_profile
         else:
-            pz = np.ascontiguousarray(current_profile[0], dtype=np.float64)
-            pv = np.ascontiguousarray(current_profile[1], dtype=np.float64)
+            profile = np.column_stack(
+                [np.asarray(current_profile[0], dtype=np.float64), current_profile[1]]
+            ).astype(np.float64)
         out = np.empty(12)
         status = kernel.rk4_step(
             np.asarray(x, dtype=np.float64),
@@ -208,28 +210,30 @@ class Plant:
             float(h),
             np.asarray(tau, dtype=np.float64),
             np.asarray(current_ned, dtype=np.float64),
-            amp,
-            om,
-            k,
-            beta,
-            phase,
+            packed_waves,
             float(ship_ne[0]),
             float(ship_ne[1]),
-            pz,
-            pv,
+            profile,
             self._params,
             self._Minv,
             out,
-            self._breakdown,
+            self._forces,
             self.nu_dot,
-            MAX_PITCH,
-            -self.surface_margin,
-            MAX_SPEED,
-            MAX_RATE,
         )
         if status != kernel.OK:
             raise self._diverged(status, x, tau, current_ned, out, t, h)
         return out
+
+    def _pack_waves(self, waves: WaveComponents) -> Vec:
+        """The (5, n) array the kernel reads, rebuilt only when the component arrays change
+        (wave components are constant over a run; rebuilding costs more than the step)."""
+        source = tuple(getattr(waves, name) for name in kernel.WAVE_ROWS)
+        if len(source) != len(self._waves_source) or any(
+            a is not b for a, b in zip(source, self._waves_source, strict=True)
+        ):
+            self._waves_packed = np.ascontiguousarray(np.vstack(source), dtype=np.float64)
+            self._waves_source = source
+        return self._waves_packed
 
     def _diverged(
         self, status: int, x: Vec, tau: Vec6, current: Vec3, out: Vec, t: float, h: float

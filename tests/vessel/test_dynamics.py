@@ -161,8 +161,8 @@ def test_kinetic_energy_is_conserved_without_damping_restoring_or_forces() -> No
         return 0.5 * float(x[6:] @ M @ x[6:])
 
     e0, h = energy(x), 0.02
-    empty, out, forces = np.zeros(0), np.empty(12), np.empty((kernel.N_TERMS, 6))
-    nu_dot = np.empty(6)
+    out, forces, nu_dot = np.empty(12), np.empty((2, kernel.N_TERMS, 6)), np.empty(6)
+    no_waves, no_profile = np.zeros((5, 0)), np.zeros((0, 4))
     for i in range(round(100 / h)):
         status = kernel.rk4_step(
             x,
@@ -170,24 +170,15 @@ def test_kinetic_energy_is_conserved_without_damping_restoring_or_forces() -> No
             h,
             zero6,
             np.zeros(3),
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
+            no_waves,
             0.0,
             0.0,
-            empty,
-            np.zeros((0, 3)),
+            no_profile,
             P,
             Minv,
             out,
             forces,
             nu_dot,
-            1.5,
-            -1e9,
-            1e9,
-            1e9,
         )
         assert status == kernel.OK  # stays clear of 90 deg pitch (it reaches 77 deg)
         x = out.copy()
