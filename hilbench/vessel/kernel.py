@@ -465,3 +465,27 @@ def rk4_step(
         if abs(out[i]) > P[P_BOUNDS + 3]:
             return i
     return OK
+
+
+@numba.njit(cache=True)
+def evaluate(
+    x: Vec,
+    t: float,
+    tau: Vec,
+    vc: Vec,
+    waves: Vec,
+    ship_n: float,
+    ship_e: float,
+    profile: Vec,
+    P: Vec,
+    Minv: Vec,
+    forces: Vec,
+    nu_dot: Vec,
+) -> None:
+    """The force terms (into forces[0]) and nu_dot at state x, without stepping."""
+    buf = np.empty(28)
+    derivative(
+        x, t, tau, vc, waves, ship_n, ship_e, profile, P, Minv, buf[0:12], forces[0], buf[12:]
+    )
+    for i in range(6):
+        nu_dot[i] = buf[6 + i]

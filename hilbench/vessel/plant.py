@@ -197,12 +197,7 @@ class Plant:
         Raises PlantDiverged when an input or the new state is non-finite or out of bounds.
         """
         packed_waves = self._no_waves if waves is None else self._pack_waves(waves)
-        if current_profile is None:
-            profile = self._no_profile
-        else:
-            profile = np.column_stack(
-                [np.asarray(current_profile[0], dtype=np.float64), current_profile[1]]
-            ).astype(np.float64)
+        profile = self._profile_array(current_profile)
         out = np.empty(12)
         status = kernel.rk4_step(
             np.asarray(x, dtype=np.float64),
@@ -223,6 +218,39 @@ class Plant:
         if status != kernel.OK:
             raise self._diverged(status, x, tau, current_ned, out, t, h)
         return out
+
+    def evaluate(
+        self,
+        x: Vec,
+        t: float,
+        tau: Vec6,
+        current_ned: Vec3,
+        waves: WaveComponents | None = None,
+        ship_ne: tuple[float, float] = (0.0, 0.0),
+        current_profile: CurrentProfile | None = None,
+    ) -> None:
+        """Set breakdown and nu_dot for the state x at time t, without stepping (e.g. to log
+        the forces at the end of a step rather than at its start)."""
+        kernel.evaluate(
+            np.asarray(x, dtype=np.float64),
+            float(t),
+            np.asarray(tau, dtype=np.float64),
+            np.asarray(current_ned, dtype=np.float64),
+            self._no_waves if waves is None else self._pack_waves(waves),
+            float(ship_ne[0]),
+            float(ship_ne[1]),
+            self._profile_array(current_profile),
+            self._params,
+            self._Minv,
+            self._forces,
+            self.nu_dot,
+        )
+
+    def _profile_array(self, current_profile: CurrentProfile | None) -> Vec:
+        if current_profile is None:
+            return self._no_profile
+        depths = np.asarray(current_profile[0], dtype=np.float64).reshape(-1, 1)
+        return np.ascontiguousarray(np.hstack([depths, current_profile[1]]), dtype=np.float64)
 
     def _pack_waves(self, waves: WaveComponents) -> Vec:
         """The (5, n) array the kernel reads, rebuilt only when the component arrays change

@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from hilbench.vessel.dynamics import rk4_step
+from hilbench.vessel.dynamics import derivatives, rk4_step
 from hilbench.vessel.params import known_vessels, load_vessel
 from hilbench.vessel.plant import BREAKDOWN_TERMS, Plant
 from hilbench.vessel.uncertainty import UncertaintyFactors
@@ -74,3 +74,14 @@ def test_cases_exercise_every_term() -> None:
     )
     for term in BREAKDOWN_TERMS:
         assert np.abs(plant.breakdown[term]).max() > 1e-3, term
+
+
+def test_evaluate_gives_the_forces_and_acceleration_of_a_state_without_stepping() -> None:
+    plant = Plant(load_vessel("sf30k-berg"))
+    x = np.array([1.0, 2.0, 5.0, 0.1, -0.1, 0.5, 0.3, 0.2, -0.1, 0.05, 0.04, 0.2])
+    tau, current = np.full(6, 30.0), np.array([0.3, 0.1, 0.0])
+    plant.evaluate(x, 4.0, tau, current, WAVES, (1.0, 1.0), PROFILE)
+    x_dot, terms = derivatives(plant.model, x, 4.0, tau, current, WAVES, (1.0, 1.0), PROFILE)
+    np.testing.assert_allclose(plant.nu_dot, x_dot[6:], rtol=1e-10, atol=1e-12)
+    for term in BREAKDOWN_TERMS:
+        np.testing.assert_allclose(plant.breakdown[term], terms[term], rtol=1e-11, atol=1e-10)
