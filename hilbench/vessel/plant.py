@@ -127,6 +127,11 @@ class Plant:
         self.M_RB: Mat6 = p["M_RB"]
         self.M_A: Mat6 = p["M_A"]
         self.M: Mat6 = self.M_RB + self.M_A
+        if np.linalg.eigvalsh(0.5 * (self.M + self.M.T)).min() <= 0:
+            raise ValueError(
+                f"{vessel.name}: M_RB + M_A is not positive definite after the uncertainty "
+                "factors; narrow the spread"
+            )
         self.D_L: Mat6 = p["D_L"]
         self.D_NL: Vec6 = p["D_NL"]
         self.W: float = p["W"]

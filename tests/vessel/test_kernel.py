@@ -1,5 +1,6 @@
 """The compiled kernel equals the readable oracle, term by term, for every vessel and option."""
 
+import zlib
 from types import SimpleNamespace
 
 import numpy as np
@@ -47,7 +48,7 @@ def test_kernel_step_and_breakdown_equal_the_oracle(
     name: str, overrides: dict, waves: SimpleNamespace | None, profile: tuple | None
 ) -> None:
     rng = np.random.default_rng(
-        abs(hash((name, str(overrides), waves is None, profile is None))) % 2**32
+        zlib.crc32(repr((name, overrides, waves is None, profile is None)).encode())
     )
     plant = Plant(load_vessel(name, overrides), UncertaintyFactors.draw(rng))
     for depth in (3.0, 35.0):
