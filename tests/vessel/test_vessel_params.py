@@ -30,8 +30,8 @@ def diag6(*d: float) -> np.ndarray:
     return np.diag(np.array(d, dtype=float))
 
 
-def test_the_six_sets_are_shipped_and_name_their_propulsion_and_sensors() -> None:
-    assert tuple(known_vessels()) == SHIPPED
+def test_the_appendix_sets_are_shipped_and_name_their_propulsion_and_sensors() -> None:
+    assert set(SHIPPED) <= set(known_vessels())
     for name in SHIPPED:
         v = load_vessel(name)
         assert v.name == name
@@ -134,7 +134,12 @@ def test_sf30k_equals_a21_to_a25_with_the_cob_flipped_to_z_down() -> None:
     )
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+def test_every_fixture_in_the_folder_loads() -> None:
+    for name in known_vessels():
+        assert load_vessel(name).name == name
+
+
+@pytest.mark.parametrize("name", known_vessels())
 def test_every_shipped_vessel_is_statically_stable(name: str) -> None:
     # Linearise g(eta) (Fossen eq. 4.6) about the equilibrium attitude: the roll/pitch block
     # of the stiffness d g / d(phi, theta) must be positive definite.
@@ -198,7 +203,7 @@ def test_unit_errors_in_the_cog_are_caught() -> None:
 
 
 def test_unknown_vessel_lists_the_known_ones() -> None:
-    with pytest.raises(InputError, match="unknown vessel 'minerva'; known: minerva-fernandes-1"):
+    with pytest.raises(InputError, match=r"unknown vessel 'minerva'; known: .*minerva-fernandes-1"):
         load_vessel("minerva")
 
 
