@@ -259,3 +259,46 @@ def test_waves_move_the_vehicle_near_the_surface_and_not_at_60_m() -> None:
         moved[depth] = (last.max() - last.min()) / 2
     assert moved[3.0] > 0.5 * math.exp(-k * 3.0)  # of the order of the orbit radius, 0.62 m
     assert moved[60.0] < 1e-3  # e^{-k 60} = 6e-5
+
+
+def test_kirkeby_exponential_damping_sets_the_steady_surge_speed() -> None:
+    # A.5 in surge: T = 0.8 d_1 exp(-2 u^2) u + d_1 u^2 (u > 0), solved for u by bisection
+    rov = Plant(
+        load_vessel(
+            "minerva-kirkeby-master",
+            {
+                "umbilical": None,
+                "net_buoyancy": 0.0,
+                "damping": {"linear_model": "kirkeby_exponential"},
+            },
+        )
+    )
+    thrust, d1 = 40.0, rov.D_NL[0]
+
+    def residual(u: float) -> float:
+        return 0.8 * d1 * math.exp(-2 * u * u) * u + d1 * u * u - thrust
+
+    lo, hi = 0.0, 2.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if residual(mid) < 0 else (lo, mid)
+    x = run(rov, rov.initial_state([0, 0, 50, 0, 0, 0]), 200.0, np.array([thrust, 0, 0, 0, 0, 0]))
+    assert x[6] == pytest.approx(lo, abs=1e-4)
+    standard = (-rov.D_L[0, 0] + math.sqrt(rov.D_L[0, 0] ** 2 + 4 * d1 * thrust)) / (2 * d1)
+    assert abs(lo - standard) > 0.01  # the two models differ here: the test can tell them apart
+
+
+def test_mooring_umbilical_holds_the_vehicle_where_thrust_balances_K_cd() -> None:
+    # A.11 at level attitude pulls with -0.3 (N - N_ship) and -0.12 d; in equilibrium the
+    # surge thrust T_x = 0.3 (N - N_ship) and the heave thrust T_z = (B - W) + 0.12 d
+    vessel = load_vessel("minerva-kirkeby-project-corrected")
+    rov = Plant(vessel)
+    ship = (5.0, -2.0)
+    tau = np.array([3.0, 0.0, vessel.B - vessel.W + 0.12 * 40.0, 0, 0, 0])
+    x = rov.initial_state([ship[0], ship[1], 40.0, 0, 0, 0])
+    h = DEFAULT_STEP
+    for i in range(round(2500 / h)):
+        x = rov.step(x, i * h, h, tau, NO_CURRENT, None, ship)
+    assert x[0] == pytest.approx(ship[0] + 3.0 / 0.3, abs=0.02)
+    assert x[1] == pytest.approx(ship[1], abs=1e-6)
+    assert x[2] == pytest.approx(40.0, abs=0.02)
