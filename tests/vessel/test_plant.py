@@ -302,3 +302,17 @@ def test_mooring_umbilical_holds_the_vehicle_where_thrust_balances_K_cd() -> Non
     assert x[0] == pytest.approx(ship[0] + 3.0 / 0.3, abs=0.02)
     assert x[1] == pytest.approx(ship[1], abs=1e-6)
     assert x[2] == pytest.approx(40.0, abs=0.02)
+
+
+def test_sf30k_settles_at_the_trim_its_cob_offset_implies() -> None:
+    # g(eta) = 0 (Fossen eq. 4.6) with W = B and the CoG at the origin:
+    # tan(phi) = -y_b / -z_b, tan(theta) = x_b cos(phi) / -z_b (about 12 deg nose-up)
+    vessel = load_vessel("sf30k-berg", {"net_buoyancy": 0.0, "umbilical": None})
+    x_b, y_b, z_b = vessel.cob
+    phi = math.atan2(-y_b, -z_b)
+    theta = math.atan2(x_b * math.cos(phi), -z_b)
+    rov = Plant(vessel)
+    x = run(rov, rov.initial_state([0, 0, 50, 0, 0, 0]), 120.0, np.zeros(6))
+    assert x[3] == pytest.approx(phi, abs=1e-4)
+    assert x[4] == pytest.approx(theta, abs=1e-4)
+    assert math.degrees(theta) == pytest.approx(12.0, abs=0.05)  # as the fixture's notes say
