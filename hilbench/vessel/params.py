@@ -24,6 +24,7 @@ from pydantic import (
     field_validator,
     model_validator,
 )
+from pydantic_core import PydanticCustomError
 
 from hilbench.frames import RHO_SEAWATER, G, Mat3, Mat6, Vec3, Vec6, skew
 from hilbench.yamlload import InputError, Problem, read_yaml, validate
@@ -37,6 +38,11 @@ Row6 = tuple[float, float, float, float, float, float]
 Matrix6 = tuple[Row6, Row6, Row6, Row6, Row6, Row6]
 Row3 = tuple[float, float, float]
 Matrix3 = tuple[Row3, Row3, Row3]
+
+
+def _invalid(message: str) -> PydanticCustomError:
+    """A validation error whose text is exactly `message` (no "Value error, " prefix)."""
+    return PydanticCustomError("vessel_parameters", "{message}", {"message": message})
 
 
 class _Strict(BaseModel):
@@ -90,17 +96,17 @@ class Damping(_Strict):
         D = np.array(D_L, dtype=float)
         for i in range(6):
             if D[i, i] < 0:
-                raise ValueError(f"[{i}][{i}] = {D[i, i]:g}: must be >= 0 (damping dissipates)")
+                raise _invalid(f"[{i}][{i}] = {D[i, i]:g}: must be >= 0 (damping dissipates)")
         smallest = float(np.linalg.eigvalsh(0.5 * (D + D.T)).min())
         if smallest < -1e-9 * max(1.0, float(np.abs(D).max())):
-            raise ValueError(f"must be positive semi-definite; smallest eigenvalue {smallest:g}")
+            raise _invalid(f"must be positive semi-definite; smallest eigenvalue {smallest:g}")
         return D_L
 
     @field_validator("D_NL")
     @classmethod
     def _non_negative(cls, D_NL: Row6) -> Row6:
         if any(d < 0 for d in D_NL):
-            raise ValueError("coefficients must be >= 0 (damping dissipates energy)")
+            raise _invalid("coefficients must be >= 0 (damping dissipates energy)")
         return D_NL
 
 
@@ -134,7 +140,7 @@ class MooringUmbilical(_Strict):
     @classmethod
     def _restoring(cls, K_cd: Matrix6) -> Matrix6:
         if any(K_cd[i][i] < 0 for i in range(6)):
-            raise ValueError("diagonal entries must be >= 0 (a line pulls back)")
+            raise _invalid("diagonal entries must be >= 0 (a line pulls back)")
         return K_cd
 
 
@@ -250,7 +256,7 @@ class VesselParams(_Strict):
         if dims is not None:
             half = (dims.length / 2, dims.breadth / 2, dims.height / 2)
             if any(abs(c) > h for c, h in zip(r, half, strict=True)):
-                raise ValueError(
+                raise _invalid(
                     f"{list(r)} lies outside the vehicle's box +-{list(half)} m: "
                     "a unit error (cm for m)?"
                 )
@@ -263,14 +269,14 @@ class VesselParams(_Strict):
         if cog is None:
             return cob
         if cob[2] >= cog[2]:
-            raise ValueError(
+            raise _invalid(
                 f"z = {cob[2]} is not above the CoG (z = {cog[2]}; z down, NED): the vehicle "
                 "would be unstable in roll and pitch; if the source uses z up, flip the sign "
                 "and say so in notes"
             )
         mass, net = info.data.get("mass"), info.data.get("net_buoyancy")
         if mass is not None and net is not None and _metacentric_moment(mass, net, cog, cob) <= 0:
-            raise ValueError("z_g W - z_b B must be > 0 for roll/pitch stability (eq. 3.12)")
+            raise _invalid("z_g W - z_b B must be > 0 for roll/pitch stability (eq. 3.12)")
         return cob
 
     @field_validator("inertia")
@@ -295,7 +301,7 @@ class VesselParams(_Strict):
         )
         mismatch = _consistency_report(M, mass, cog, I_b)
         if mismatch and not info.data.get("declared_inconsistent", False):
-            raise ValueError(
+            raise _invalid(
                 "disagrees with mass/cog/inertia: "
                 + "; ".join(mismatch[:3])
                 + ". If the source prints it so, set declared_inconsistent: true and say why "
@@ -323,13 +329,13 @@ class VesselParams(_Strict):
             total = _M_RB_eq_3_9(info.data.get("mass", 0.0), np.array(info.data["cog"]), I_b) + M
         smallest = float(np.linalg.eigvalsh(0.5 * (total + total.T)).min())
         if smallest <= 0:
-            raise ValueError(f"M_RB + M_A must be positive definite; eigenvalue {smallest:g}")
+            raise _invalid(f"M_RB + M_A must be positive definite; eigenvalue {smallest:g}")
         return M_A
 
     @model_validator(mode="after")
     def _rigid_body_given(self) -> VesselParams:
         if self.M_RB is None and self.inertia is None:
-            raise ValueError("give either M_RB (6x6) or inertia (3x3) to build it (eq. 3.9)")
+            raise _invalid("give either M_RB (6x6) or inertia (3x3) to build it (eq. 3.9)")
         return self
 
 
@@ -379,14 +385,14 @@ def _check_symmetric_positive(M: npt.NDArray[np.float64], definite: bool) -> Non
     scale = max(1.0, float(np.abs(M).max()))
     if np.abs(M - M.T).max() > SYMMETRY_TOLERANCE * scale:
         i, j = np.unravel_index(int(np.argmax(np.abs(M - M.T))), M.shape)
-        raise ValueError(
+        raise _invalid(
             f"must be symmetric (eq. 3.4): [{i}][{j}] = {M[i, j]:g} but [{j}][{i}] = {M[j, i]:g}"
         )
     smallest = float(np.linalg.eigvalsh(0.5 * (M + M.T)).min())
     if definite and smallest <= 0:
-        raise ValueError(f"must be positive definite; smallest eigenvalue {smallest:g}")
+        raise _invalid(f"must be positive definite; smallest eigenvalue {smallest:g}")
     if not definite and smallest < -SYMMETRY_TOLERANCE * scale:
-        raise ValueError(f"must be positive semi-definite; smallest eigenvalue {smallest:g}")
+        raise _invalid(f"must be positive semi-definite; smallest eigenvalue {smallest:g}")
 
 
 def known_vessels() -> list[str]:

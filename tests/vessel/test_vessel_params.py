@@ -180,7 +180,7 @@ def test_errors_name_file_line_and_field(tmp_path: Path) -> None:
     assert f"{bad}:{i + 1}:7: mass: " in text_err
     # the matrix's position (its first row) and the offending entry
     d_l_line = next(k for k, line in enumerate(lines) if line.strip().startswith("D_L:")) + 2
-    assert f"{bad}:{d_l_line}:5: damping.D_L: Value error, [1][1] = -41: must be >= 0" in text_err
+    assert f"{bad}:{d_l_line}:5: damping.D_L: [1][1] = -41: must be >= 0" in text_err
 
 
 def test_asymmetric_mass_and_unknown_keys_are_refused() -> None:
