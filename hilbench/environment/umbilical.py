@@ -19,6 +19,8 @@ Two forms, both functions of the state (so they sit inside the derivative):
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import numpy.typing as npt
 
@@ -28,6 +30,17 @@ Vec = npt.NDArray[np.float64]
 
 # A current profile: depths z_j (m, increasing, >= 0) and the NED current at each, shape (n, 3)
 CurrentProfile = tuple[Vec, Vec]
+
+
+def sample_current_profile(
+    velocity_ned: Callable[[float], Vec3], depth: float, samples: int = 16
+) -> CurrentProfile:
+    """The current at `samples` depths from the surface to the vehicle, for the drag
+    integral (e.g. `sample_current_profile(current.velocity_ned, eta[2])`)."""
+    if samples < 2:
+        raise ValueError("a profile needs at least 2 samples")
+    z = np.linspace(0.0, max(float(depth), 0.0), samples)
+    return z, np.array([np.asarray(velocity_ned(float(zj)), dtype=float) for zj in z])
 
 
 def morison_drag_per_metre(

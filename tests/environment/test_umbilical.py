@@ -8,6 +8,7 @@ import pytest
 from hilbench.environment.umbilical import (
     integrated_square_velocity,
     morison_drag_per_metre,
+    sample_current_profile,
     umbilical_mooring,
     umbilical_morison,
 )
@@ -94,3 +95,13 @@ def test_mooring_force_turns_with_the_vehicle() -> None:
     eta = np.array([10.0, 0.0, 0.0, 0.0, 0.0, math.pi / 2])
     tau = umbilical_mooring(eta, K, (0.0, 0.0))
     np.testing.assert_allclose(tau[:3], [0.0, 3.0, 0.0], atol=1e-12)  # f_ned = [-3, 0, 0]
+
+
+def test_a_sampled_profile_integrates_a_depth_dependent_current() -> None:
+    # current 0.4 m/s at the surface falling linearly to 0 at 80 m; the vehicle still at 80 m:
+    # int_0^80 -(0.4 (1 - z/80))^2 dz = -0.16 * 80 / 3; 64 samples: trapezoid error ~ 1e-3
+    profile = sample_current_profile(lambda z: np.array([0.4 * (1 - z / 80), 0.0, 0.0]), 80.0, 64)
+    assert profile[0][0] == 0.0 and profile[0][-1] == 80.0 and profile[1].shape == (64, 3)
+    eta = np.array([0, 0, 80.0, 0, 0, 0])
+    I = integrated_square_velocity(eta, np.zeros(6), np.zeros(3), profile)
+    assert I[0] == pytest.approx(-0.16 * 80 / 3, rel=1e-3)
