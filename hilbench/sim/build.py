@@ -105,6 +105,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
         raise InputError([case.problem(("control_period",), str(exc))]) from None
     x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
     sim = Simulation(parts, timing, x0)
+    _check_events(case, thrusters, suite)
     sim.events = [_scheduled(case, i, sim) for i in range(len(case.events))]
     setup = {
         "vessel": {"fixture": case.vessel.fixture, "name": vessel.name},
@@ -248,6 +249,35 @@ def make_control_system(case: TestCase) -> tuple[ControlSystem | None, dict[str,
 
 
 # -- events -------------------------------------------------------------------------------
+def _check_events(case: TestCase, thrusters: ThrusterBank, suite: SensorSuite) -> None:
+    """Refuse, before the run, an event naming a thruster or sensor the vessel lacks."""
+    problems = []
+    for i, ev in enumerate(case.events):
+        try:
+            if ev.thruster_failure is not None:
+                f = ev.thruster_failure
+                thrusters.check_failure(f.thruster, f.mode, dict(f.params))
+            if (
+                ev.restore_thruster is not None
+                and ev.restore_thruster.thruster not in thrusters.ids
+            ):
+                known = ", ".join(thrusters.ids)
+                raise ValueError(
+                    f"unknown thruster {ev.restore_thruster.thruster!r}; known: {known}"
+                )
+            if ev.sensor_fault is not None:
+                f2 = ev.sensor_fault
+                suite.check_fault(f2.sensor, SensorFaultSpec(**f2.spec()))
+            for clear in (ev.clear_sensor_fault,):
+                if clear is not None and clear.sensor not in suite.names:
+                    known = ", ".join(suite.names)
+                    raise ValueError(f"unknown sensor {clear.sensor!r}; known sensors are {known}")
+        except (KeyError, ValueError) as exc:
+            problems.append(case.problem(("events", i, ev.action), str(exc).strip("'\"")))
+    if problems:
+        raise InputError(problems)
+
+
 def _scheduled(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:
     ev = case.events[index]
     if ev.when is not None:

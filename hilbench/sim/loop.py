@@ -309,8 +309,16 @@ class Simulation:
         tau = parts.thrusters.T @ thrust
         ship = parts.ship.state(self.t)
         try:
+            profile_ned = getattr(parts.current, "profile_ned", None)
             self.x = parts.plant.step(
-                self.x, self.t, h, tau, current_ned, parts.waves, (ship.north, ship.east)
+                self.x,
+                self.t,
+                h,
+                tau,
+                current_ned,
+                parts.waves,
+                (ship.north, ship.east),
+                current_profile=profile_ned() if profile_ned else None,
             )
         except Exception as exc:
             if type(exc).__name__ == "PlantDiverged" or isinstance(exc, FloatingPointError):
@@ -340,6 +348,10 @@ class Simulation:
             row[f"thruster.{tid}.failed"] = 1.0 if tid in failures else 0.0
         row["power.total"] = float(parts.supply.total_power)
         row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
+        for part in (parts.thrusters, parts.supply):
+            extra = getattr(part, "log_row", None)
+            if extra is not None:
+                row.update(extra())
         for key, value in self.setpoint.items():
             row[f"cmd.setpoint.{key}"] = value
         row["cmd.path.cross_track"], row["cmd.path.leg"] = self.path.cross_track(

@@ -30,6 +30,7 @@ class PlantPart(Protocol):
         current_ned: np.ndarray,
         waves: Any = None,
         ship_ne: tuple[float, float] = (0.0, 0.0),
+        current_profile: Any = None,
     ) -> np.ndarray: ...
 
     @property

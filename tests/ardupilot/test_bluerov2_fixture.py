@@ -93,12 +93,13 @@ def test_vessel_fixture_validates_and_its_weight_and_buoyancy_follow_m_and_v() -
 
 @pytest.mark.parametrize(
     ("pwm", "thrust"),
-    [(1900, 51.4), (1100, -39.9), (1700, 0.5 * 51.4), (1520, 0.0), (1500, 0.0)],
+    [(1900, 51.4), (1100, -39.9), (1700, 0.5**2 * 51.4), (1520, 0.0), (1500, 0.0)],
 )
 def test_ardusub_pwm_through_the_thruster_model_gives_the_t200_bollard_thrust(
     propulsion: PropulsionParams, pwm: int, thrust: float
 ) -> None:
-    # command (pwm - 1500) / 400; thrust = command * T_max outside the 1472..1528 us dead band
+    # command c = (pwm - 1500) / 400 is a shaft speed, thrust = c |c| T_max (docs/thrusters.md),
+    # zero inside the 1472..1528 us dead band
     fmap = FrameMap("vectored_6dof", tuple(t.id for t in propulsion.thrusters))
     bank = ThrusterBank(list(propulsion.thrusters), np.random.default_rng(0))
     commands = fmap.commands([pwm] + [1500] * 15)

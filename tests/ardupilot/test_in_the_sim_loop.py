@@ -82,18 +82,18 @@ def test_vertical_thrust_from_ardusub_pwm_sinks_the_heavy_at_its_terminal_veloci
 
     # Heave balance at steady state, level, no current (eq. 3.18 with g(eta) of eq. 3.12,
     # heave row -(W - B); thrust with inflow loss T = rho D^3 n (K_T D n - a w),
-    # n = sqrt(0.25) n_max):
+    # n = 0.25 n_max, the command being a shaft speed):
     #   D_L,33 w + d_NL,3 w^2 = 4 T(w) + (W - B) = 4 T(w) - net_buoyancy
     t200 = propulsion.thrusters[4]
     rho, D, K_T, a = 1025.0, t200.diameter, t200.K_T_forward, t200.inflow_slope
-    n = math.sqrt(0.25) * t200.max_speed
+    n = 0.25 * t200.max_speed
     thrust0 = 4 * rho * D**4 * K_T * n**2  # N, four bollard thrusts at command 0.25
     loss = 4 * rho * D**3 * n * a  # N s/m, inflow loss of the four
     d_l, d_nl = vessel.damping.D_L[2][2], vessel.damping.D_NL[2]
     b, c = d_l + loss, -(thrust0 - vessel.net_buoyancy)
     w_terminal = (-b + math.sqrt(b * b - 4 * d_nl * c)) / (2 * d_nl)
-    # 51.4 N - 2.3 N = 49.1 N: 190 w^2 + 49.2 w - 49.1 = 0, w = 0.395 m/s
-    assert w_terminal == pytest.approx(0.395, abs=2e-3)
+    # 4 x 51.4 N / 16 = 12.85 N less 2.3 N of net buoyancy drives the sink: w = 0.151 m/s
+    assert w_terminal == pytest.approx(0.151, abs=2e-3)
 
     log = result.log
     assert log["cmd.thruster.5"].iloc[-1] == pytest.approx(0.25)

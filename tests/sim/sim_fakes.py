@@ -28,7 +28,7 @@ class PointMass:
         self.nu_dot = np.zeros(6)
         self.breakdown: dict[str, np.ndarray] = {"thrust": np.zeros(6)}
 
-    def step(self, x, t, h, tau, current_ned, waves=None, ship_ne=(0.0, 0.0)):  # type: ignore[no-untyped-def]
+    def step(self, x, t, h, tau, current_ned, waves=None, ship_ne=(0.0, 0.0), current_profile=None):  # type: ignore[no-untyped-def]
         self.nu_dot = np.asarray(tau, dtype=float) / self.m
         self.breakdown = {"thrust": np.asarray(tau, dtype=float)}
         x = x.copy()
