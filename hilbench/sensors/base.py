@@ -6,7 +6,8 @@ sensor's own standard deviations), the true values it logs and a model-specific 
 `build(...)` turns the final values into a typed message. Everything else happens here, in
 this order, for every sample:
 
-    schedule      next_t += 1 / rate (exact on average, no drift); reduced_rate stretches it
+    schedule      next_t += 1 / rate (exact on average, no drift), or the model's longer
+                  sample_period(); reduced_rate stretches it
     dropout       no message
     noise         value = ideal + gain * noise   (gain: product of noise_scale/high_variance)
     wild_points   an outlier of `magnitude` in a random direction over the selected fields
@@ -35,6 +36,7 @@ from pydantic import (
     NonNegativeFloat,
     PlainSerializer,
     PositiveFloat,
+    field_validator,
 )
 
 from hilbench.sensors.faults import ActiveFault, SensorFaultSpec
@@ -76,6 +78,14 @@ class SensorConfigBase(BaseModel):
         description="always-on imperfections (e.g. the HiPAP's wild points), same kinds as faults",
     )
     source: str = Field("", description="where the numbers come from; 'assumed: why' if guessed")
+
+    @field_validator("behaviour")
+    @classmethod
+    def _always_on(cls, behaviour: list[SensorFaultSpec]) -> list[SensorFaultSpec]:
+        for spec in behaviour:
+            if spec.duration is not None:
+                raise ValueError("behaviour is always on: use episode, not duration")
+        return behaviour
 
 
 @dataclass(frozen=True)
@@ -157,6 +167,10 @@ class Sensor(ABC, Generic[C]):
         """The last message this sensor produced (delivered or still on its way)."""
         return self._last_message
 
+    def sample_period(self) -> float:
+        """s until the next sample; a model may lengthen it (the HiPAP's ping round trip)."""
+        return self.period
+
     # --- faults ------------------------------------------------------------------------
     def field_names(self) -> tuple[str, ...]:
         return tuple(f.name for f in self.FIELDS)
@@ -199,76 +213,70 @@ class Sensor(ABC, Generic[C]):
         out: list[Queued] = []
         t = truth.t
         while t + EPS_T >= self.next_t:
-            period = self.period
+            q = self._one(truth)
+            if q is not None:
+                out.append(q)
+            period = self.sample_period()  # after measuring: it may depend on this sample
             for f in self.faults:
                 if f.spec.kind == "reduced_rate":
                     period *= f.spec.factor or 1.0
             self.next_t += period
-            q = self._one(truth)
-            if q is not None:
-                out.append(q)
         return out
 
     def _one(self, truth: VehicleTruth) -> Queued | None:
         t = truth.t
-        faults = [f for f in self.faults if f.engage(t)]
+        faults = sorted((f for f in self.faults if f.engage(t)), key=_apply_order)
         if any(f.kind == "dropout" for f in faults):
             return None
         reading = self.measure(truth)
         if not reading.available:
             return None
+        values = self._noisy(reading, faults)
+        wild = False
+        whole_freeze: ActiveFault | None = None
+        for f in faults:
+            if f.kind == "wild_points":
+                self._wild_point(f, values)
+                wild = True
+            elif f.kind == "freeze" and f.spec.field is None:
+                whole_freeze = f
+            elif f.kind == "freeze":
+                self._freeze_fields(f, values)
+            else:
+                _offset_or_replace(f, values, t)
+        for f in self.faults:
+            if f.kind == "freeze" and not f.engaged:
+                f.held, f.held_message = None, None
+        self._quantise(values)
+        valid = not any(f.kind == "invalid_flag" for f in faults)
+        extra = sum(f.spec.extra or 0.0 for f in faults if f.kind == "latency")
+        t_arrival = max(  # per sensor FIFO: a serial line does not reorder
+            t + self.config.latency + reading.travel_time + extra, self._last_arrival
+        )
+        self._last_arrival = t_arrival
+        message = self.build(t, t_arrival, valid, values, reading)
+        if whole_freeze is not None:
+            message = self._freeze_message(whole_freeze, message, t, t_arrival, valid)
+            wild = False  # the repeated message, not this sample's outlier, is delivered
+        self._last_values = values
+        self._last_message = message
+        return Queued(t_arrival, message, reading.true, wild)
+
+    def _noisy(self, reading: Reading, faults: list[ActiveFault]) -> list[float]:
+        """ideal + gain * noise, gain the product of the engaged noise factors per field."""
         gain = [1.0] * len(self.FIELDS)
         for f in faults:
             if f.kind in ("noise_scale", "high_variance"):
                 for i in f.fields:
                     gain[i] *= f.spec.factor or 1.0
-        values = [x + g * n for x, g, n in zip(reading.ideal, gain, reading.noise, strict=True)]
-        wild = False
-        extra = 0.0
-        valid = True
-        whole_freeze: ActiveFault | None = None
-        for f in faults:
-            kind = f.kind
-            if kind == "wild_points":
-                self._wild_point(f, values)
-                wild = True
-            elif kind == "bias":
-                for i in f.fields:
-                    values[i] += f.si(f.spec.value)
-            elif kind == "drift":
-                for i in f.fields:
-                    values[i] += f.si(f.spec.rate) * (t - f.t_start)
-            elif kind == "stuck":
-                for i in f.fields:
-                    values[i] = f.si(f.spec.value)
-            elif kind == "random":
-                for i in f.fields:
-                    values[i] = f.rng.uniform(f.si(f.spec.low), f.si(f.spec.high))
-            elif kind == "latency":
-                extra += f.spec.extra or 0.0
-            elif kind == "invalid_flag":
-                valid = False
-            elif kind == "freeze":
-                if f.spec.field is None:
-                    whole_freeze = f
-                else:
-                    self._freeze_fields(f, values)
-        for f in self.faults:
-            if f.kind == "freeze" and not f.engaged:
-                f.held, f.held_message = None, None
-        if self.resolution > 0.0:
-            q = self.resolution
+        return [x + g * n for x, g, n in zip(reading.ideal, gain, reading.noise, strict=True)]
+
+    def _quantise(self, values: list[float]) -> None:
+        q = self.resolution
+        if q > 0.0:
             for i in self._quantised:
-                values[i] = round(values[i] / q) * q
-        t_arrival = t + self.config.latency + reading.travel_time + extra
-        t_arrival = max(t_arrival, self._last_arrival)  # a serial line does not reorder
-        self._last_arrival = t_arrival
-        message = self.build(t, t_arrival, valid, values, reading)
-        if whole_freeze is not None:
-            message = self._freeze_message(whole_freeze, message, t, t_arrival, valid)
-        self._last_values = values
-        self._last_message = message
-        return Queued(t_arrival, message, reading.true, wild)
+                if math.isfinite(values[i]):  # NaN marks "no value" (DVL without bottom lock)
+                    values[i] = round(values[i] / q) * q
 
     def _wild_point(self, f: ActiveFault, values: list[float]) -> None:
         """Add an outlier of length `magnitude` in a uniformly random direction."""
@@ -294,3 +302,25 @@ class Sensor(ABC, Generic[C]):
         held = f.held_message
         assert isinstance(held, Measurement)
         return dataclasses.replace(held, t=t, t_arrival=t_arrival, valid=held.valid and valid)
+
+
+_ORDER = {"wild_points": 0, "bias": 1, "drift": 2, "stuck": 3, "random": 4, "freeze": 5}
+
+
+def _apply_order(f: ActiveFault) -> int:
+    """Faults act in the documented order whatever the order they were injected in."""
+    return _ORDER.get(f.kind, -1)
+
+
+def _offset_or_replace(f: ActiveFault, values: list[float], t: float) -> None:
+    """bias, drift, stuck and random on the fault's fields (other kinds do not touch values)."""
+    kind = f.kind
+    for i in f.fields:
+        if kind == "bias":
+            values[i] += f.si(f.spec.value)
+        elif kind == "drift":
+            values[i] += f.si(f.spec.rate) * (t - f.t_start)
+        elif kind == "stuck":
+            values[i] = f.si(f.spec.value)
+        elif kind == "random":
+            values[i] = f.rng.uniform(f.si(f.spec.low), f.si(f.spec.high))
