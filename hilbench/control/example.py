@@ -71,7 +71,10 @@ class MinimalDP:
         tau = -KP * e_body - KD * self.rate
         f = np.clip(self.T_pinv @ tau, self.f_min, self.f_max)
         limit = np.where(f >= 0, self.f_max, -self.f_min)
-        # bollard thrust is linear in the command (docs/thrusters.md)
-        commands = {i: float(fi / li) for i, fi, li in zip(self.ids, f, limit, strict=True)}
+        # the command is a shaft-speed command, so bollard thrust is c|c| T_max (docs/thrusters.md)
+        commands = {
+            i: float(np.sign(fi) * math.sqrt(abs(fi) / li))
+            for i, fi, li in zip(self.ids, f, limit, strict=True)
+        }
         eta6 = np.array([*self.eta[:3], 0.0, 0.0, self.eta[3]])
         return ControlOutput(commands, ControlStatus(mode="dp", eta_hat=eta6))

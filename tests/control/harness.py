@@ -3,8 +3,9 @@
 Plant: Minerva, Kirkeby master model (thesis A.1.1: M_RB A.1, M_A A.2, D_NL A.3, D_L A.4,
 net buoyancy 5 N, r_G = [0, 0, 0.12], r_B = [0, 0, -0.15]), 6 DOF, thesis eq. 3.17-3.18 with
 an irrotational current, RK4 at 0.05 s. Thrusters: the Minerva layout of issue #3 (its thrust
-configuration matrix reproduced from positions and directions), bollard thrust = T_max c
-(docs/thrusters.md: n = sign(c) sqrt|c| n_max) behind a first-order lag. Sensors: HiPAP
+configuration matrix reproduced from positions and directions), bollard thrust = T_max c|c|
+(docs/thrusters.md: the command is a shaft-speed command, n = c n_max) behind a first-order
+lag. Sensors: HiPAP
 1 Hz (0.2 m, 1 s delay), DVL 5 Hz (mounted rotated -45 deg at [-0.79, 0, -0.10]), pressure
 5 Hz, IMU 10 Hz; noise from a seeded generator.
 """
@@ -426,7 +427,8 @@ def run(
                 0.0
                 if thruster_loss and tid in thruster_loss and t >= thruster_loss[tid]
                 else (info[tid].max_thrust_forward if c >= 0 else info[tid].max_thrust_reverse)
-                * max(-1.0, min(1.0, c))
+                * c
+                * abs(c)
                 for tid, c in ((th.id, cmd.get(th.id, 0.0)) for th in config.thrusters)
             ]
         )

@@ -82,7 +82,7 @@ def test_unknown_thruster_is_refused() -> None:
 
 
 def test_linear_command_law_inverts_thrust() -> None:
-    a = allocator()
+    a = ThrustAllocator(minerva_thrusters(), np.ones(5), np.ones(4), command_law="linear")
     f = np.array([35.0, -39.0, 0.0, 350.2, -300.0])
     c = a.command(f)
     assert c["1"] == pytest.approx(35.0 / 317.5) and c["2"] == pytest.approx(-39.0 / 218.8)
@@ -90,8 +90,8 @@ def test_linear_command_law_inverts_thrust() -> None:
     np.testing.assert_allclose(a.thrust_of_command(c), [35.0, -39.0, 0.0, 350.2, -218.8])
 
 
-def test_quadratic_command_law_for_speed_commanded_drives() -> None:
-    a = ThrustAllocator(minerva_thrusters(), np.ones(5), np.ones(4), command_law="quadratic")
+def test_quadratic_command_law_is_the_default() -> None:
+    a = allocator()
     c = a.command(np.array([35.0, -39.0, 0.0, 0.0, 0.0]))
     assert c["1"] == pytest.approx(math.sqrt(35.0 / 317.5))
     assert c["2"] == pytest.approx(-math.sqrt(39.0 / 218.8))

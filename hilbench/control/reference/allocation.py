@@ -70,7 +70,7 @@ class ThrustAllocator:
     thrusters: tuple[ThrusterInfo, ...]
     weights: np.ndarray
     priority: np.ndarray
-    command_law: str = "linear"
+    command_law: str = "quadratic"
     reallocate_on_failure: bool = True
     failed: set[str] = field(default_factory=set)
 
@@ -126,7 +126,7 @@ class ThrustAllocator:
         return Allocation(f, achieved, saturated)
 
     def command(self, thrust: np.ndarray) -> dict[str, float]:
-        """Normalised commands in [-1, 1]: c = f / f_max (linear) or sqrt(f / f_max) (quadratic)."""
+        """Normalised commands in [-1, 1]: c = sqrt(f / f_max) (quadratic) or f / f_max (linear)."""
         out: dict[str, float] = {}
         for i, tid in enumerate(self.ids):
             f = float(thrust[i])

@@ -147,10 +147,10 @@ class AllocationConfig(_Section):
         "heading and depth before horizontal position (an ROV that gives up its heading "
         "spins: yaw damping is small)",
     )
-    command_law: Literal["linear", "quadratic"] = Field(
-        default="linear",
-        description="bollard thrust ~ c (hilbench's thrusters: n = sign(c) sqrt|c| n_max, "
-        "docs/thrusters.md) or thrust ~ c|c| (a drive taking a speed command)",
+    command_law: Literal["quadratic", "linear"] = Field(
+        default="quadratic",
+        description="bollard thrust ~ c|c| (hilbench's thrusters: the command is a shaft-speed "
+        "command, n = c n_max, docs/thrusters.md) or thrust ~ c",
     )
     reallocate_on_failure: bool = Field(default=True, description="remove a failed thruster")
 
@@ -179,7 +179,7 @@ class AlarmConfig(_Section):
         default=150.0, description="N s of commanded thrust in the window before deciding"
     )
     failure_ratio: float = Field(
-        default=0.6, gt=0, lt=1, description="fraction of the commanded thrust found missing"
+        default=0.45, gt=0, lt=1, description="fraction of the commanded thrust found missing"
     )
 
 

@@ -5,11 +5,12 @@ A generalised-momentum residual (De Luca's disturbance observer, in the 4-DOF pl
 
     r = K_o [ M nu_hat - M nu_hat(0) - integral( tau_exp + g_w - D(nu_hat) nu_hat + r ) dt ]
 
-converges with time constant 1/K_o to the force the model does not explain. Its slow part
-(current, umbilical) is removed with a long low-pass; what remains after a thruster stops is
-a step of -T_i f_i. Over a forgetting window, one hypothesis per thruster (a single fault)
-fits the missing fraction alpha_i of that thruster's expected force phi_i = T_i f_i (lagged
-by the same 1/K_o) by least squares,
+converges with time constant 1/K_o to the force the model does not explain. tau_exp includes
+the observer's NED bias, slowed and rotated into BODY (a current's force turns with the
+vessel); what is left of the slow part is removed with a long low-pass. What remains after a
+thruster stops is a step of -T_i f_i. Over a forgetting window, one hypothesis per thruster
+(a single fault) fits the missing fraction alpha_i of that thruster's expected force
+phi_i = T_i f_i (lagged by the same 1/K_o) by least squares,
 
     min_alpha_i  sum_t | r_hp(t) + alpha_i phi_i(t) |_W^2,
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from hilbench.control.reference.allocation import ThrustAllocator
 from hilbench.control.reference.config import AlarmConfig
-from hilbench.control.reference.model import ControlPlant4
+from hilbench.control.reference.model import R4, ControlPlant4
 from hilbench.control.reference.observer import KalmanObserver
 
 K_OBSERVER = 1.0  # 1/s, residual bandwidth
@@ -60,6 +61,7 @@ class ThrusterMonitor:
     _rr: float = 0.0
     explained: float = 0.0
     shares: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    b_slow: np.ndarray | None = None  # NED, the environment's force as the detector assumes it
     _elapsed: float = 0.0
 
     def _size(self) -> None:
@@ -80,13 +82,32 @@ class ThrusterMonitor:
         self.r = K_OBSERVER * (p - self.p0 - self.integral)
 
     def update(
-        self, t: float, dt: float, commands: dict[str, float], observer: KalmanObserver
+        self,
+        t: float,
+        dt: float,
+        commands: dict[str, float],
+        observer: KalmanObserver,
+        manoeuvring: bool = False,
     ) -> None:
+        """One period. While manoeuvring (a path, a setpoint change under way) the nominal
+        model's errors at speed are as large as a thruster's share: no evidence is taken,
+        and the residual settles again afterwards."""
         self._size()
         if dt <= 0:
             return
+        if manoeuvring and self._elapsed >= SETTLE_TIME:
+            self.restart()
         thrust = self.allocator.thrust_of_command(commands)
-        self.residual(dt, self.allocator.T @ thrust, observer.nu4)
+        if self.b_slow is None:
+            self.b_slow = observer.bias
+        # the environment as the observer's NED bias, slowed so that a thruster's loss does
+        # not pass into it, and turned into BODY with the heading (a current's force turns
+        # with the vessel: in BODY it is not slow)
+        settling = self._elapsed < SETTLE_TIME
+        tc_b = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT
+        self.b_slow = self.b_slow + (1.0 - math.exp(-dt / tc_b)) * (observer.bias - self.b_slow)
+        environment = R4(float(observer.x[3])).T @ self.b_slow
+        self.residual(dt, self.allocator.T @ thrust + environment, observer.nu4)
         self._elapsed += dt
         settling = self._elapsed < SETTLE_TIME
         tc = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT

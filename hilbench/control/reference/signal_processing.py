@@ -75,8 +75,8 @@ def sensor_value(m: AnyMeasurement) -> tuple[float, ...]:
         return (m.depth,)
     if isinstance(m, ImuReading):
         return (m.heading, m.r)
-    if isinstance(m, DvlReading):
-        return (m.u_b, m.v_b, m.w_b)
+    if isinstance(m, DvlReading):  # bottom track, or water track without bottom lock
+        return (m.u_b, m.v_b, m.w_b) if m.bottom_lock else (m.u_w, m.v_w, m.w_w)
     raise TypeError(f"unknown measurement type {type(m).__name__}")
 
 

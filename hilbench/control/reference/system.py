@@ -170,9 +170,14 @@ class ReferenceDP:
         self.update_mode(inp.t)
         thrust_cmd = self.control(dt)
         commands = self.allocator.command(thrust_cmd)
-        self.monitor.update(inp.t, dt, commands, self.observer)
+        self.monitor.update(inp.t, dt, commands, self.observer, self.manoeuvring())
         self.update_alarms(inp.t, commands)
         return ControlOutput(commands, self.status())
+
+    def manoeuvring(self) -> bool:
+        """On a path, or the reference model still moving the setpoint."""
+        speed = float(np.linalg.norm(self.desired.eta_dot[:3]))
+        return self.mode.startswith("path") or speed > 0.05 or abs(self.desired.eta_dot[3]) > 0.02
 
     def period(self, t: float) -> float:
         """The control period: measured from the step times unless told to assume it."""
@@ -229,16 +234,22 @@ class ReferenceDP:
         self.reference.reset(eta)
 
     def expand_pattern(self, p: dict[str, Any]) -> list[tuple[float, float, float]]:
+        """A `path` command's pattern as waypoints (the bench usually sends them expanded)."""
+        if "points" in p:
+            return [(float(q[0]), float(q[1]), float(q[2])) for q in p["points"]]
         if p.get("pattern") != "lawnmower":
             raise ValueError(f"unknown path pattern {p.get('pattern')!r}; known: lawnmower")
         start = p.get("start", self.desired.eta[:3].tolist())
+        if p.get("depth") is not None:
+            start = [start[0], start[1], p["depth"]]
+        turn = {"right": "starboard", "left": "port"}.get(str(p.get("turn")), p.get("turn"))
         return lawnmower(
             (float(start[0]), float(start[1]), float(start[2])),
             float(p.get("heading", 0.0)),
-            float(p["leg_length"]),
+            float(p.get("leg_length", p.get("length", 0.0))),
             float(p["spacing"]),
             int(p["legs"]),
-            str(p.get("turn", "starboard")),
+            str(turn or "starboard"),
         )
 
     def start_path(self, points: Sequence[Sequence[float]], speed: Any) -> None:
