@@ -92,13 +92,23 @@ class PidController:
         return tau
 
     def step(
-        self, eta_hat: np.ndarray, nu_hat: np.ndarray, desired: Desired, dt: float
+        self,
+        eta_hat: np.ndarray,
+        nu_hat: np.ndarray,
+        desired: Desired,
+        dt: float,
+        integrate: bool = True,
     ) -> np.ndarray:
-        """tau (BODY surge, sway, heave, yaw) for this period."""
+        """tau (BODY surge, sway, heave, yaw) for this period.
+
+        `integrate=False` holds the integral (a DP setpoint change under way: the tracking
+        lag of a move is not a steady disturbance, and integrating it overshoots).
+        """
         psi = float(eta_hat[3])
         e = self.error(eta_hat, desired.eta)
         self.last_error = e
-        self.integrate(e, dt, psi)
+        if integrate:
+            self.integrate(e, dt, psi)
         nu_d = R4(psi).T @ desired.eta_dot
         tau_p = -self.gains.Kp * (R4(psi).T @ e)
         tau_d = -self.gains.Kd * (nu_hat - nu_d)

@@ -485,7 +485,10 @@ class ReferenceDP:
             self.observer.set_tau(self.observer.t, self.tau_cmd)
             return np.zeros(len(self.allocator.ids))
         self.desired = self.guidance(dt)
-        tau = self.controller.step(self.observer.eta4, self.observer.nu4, self.desired, dt)
+        moving_setpoint = self.mode.startswith("dp") and self.manoeuvring()
+        tau = self.controller.step(
+            self.observer.eta4, self.observer.nu4, self.desired, dt, not moving_setpoint
+        )
         if self.mode == "heading_depth_hold":
             tau[:2] = 0.0
         self.tau_cmd = tau
