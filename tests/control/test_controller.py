@@ -37,7 +37,7 @@ def test_pole_placement_gains() -> None:
     m_surge = 460.0 + 293.0  # M_RB + M_A (A.1, A.2)
     assert g.Kp[0] == pytest.approx(m_surge * 0.3**2)
     assert g.Kd[0] == pytest.approx(2 * 0.9 * 0.3 * m_surge - 29.0)
-    assert g.Ki[3] == pytest.approx((50.3 + 57.0) * 0.5**3 / 10.0)
+    assert g.Ki[3] == pytest.approx((50.3 + 57.0) * 0.8**3 / 10.0)
 
 
 def test_heading_error_is_taken_across_north() -> None:

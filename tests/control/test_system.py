@@ -95,10 +95,9 @@ def test_unknown_commands_and_modes_are_refused() -> None:
 
 def test_parameter_command_retunes_without_losing_state() -> None:
     cs = started()
-    kp_before = cs.controller.gains.Kp[3]
     cmd = OperatorCommand("parameter", {"name": "controller.bandwidth.3", "value": 1.0})
     cs.step(ControlInput(0.1, messages(0.1), (cmd,)))
-    assert cs.controller.gains.Kp[3] == pytest.approx(kp_before * 4.0)  # Kp = M w^2
+    assert cs.controller.gains.Kp[3] == pytest.approx((50.3 + 57.0) * 1.0**2)  # Kp = M w^2
     assert "position" in cs.known
 
 

@@ -111,7 +111,7 @@ class ControllerConfig(_Section):
     model unless given: Kp = M w^2, Kd = 2 zeta w M - D_L, Ki = Kp w / integral_ratio."""
 
     bandwidth: Vec4 = Field(
-        default=(0.3, 0.3, 0.3, 0.5), description="rad/s, closed-loop w per DOF"
+        default=(0.3, 0.3, 0.3, 0.8), description="rad/s, closed-loop w per DOF"
     )
     zeta: Vec4 = Field(default=(0.9, 0.9, 0.9, 0.9), description="closed-loop relative damping")
     integral_ratio: PositiveFloat = Field(
@@ -203,7 +203,7 @@ TUNINGS: dict[str, dict[str, Any]] = {
         "observer": {"q_force": (60.0, 60.0, 60.0, 20.0), "q_bias": (3.0, 3.0, 3.0, 1.0)},
         "guidance": {"omega": (0.2, 0.2, 0.2, 0.25)},
         "controller": {
-            "bandwidth": (0.25, 0.25, 0.25, 0.6),
+            "bandwidth": (0.25, 0.25, 0.25, 1.0),
             "integral_limit": (500.0, 500.0, 500.0, 200.0),
         },
         "alarms": {
