@@ -201,3 +201,13 @@ def test_sf30k_holds_after_losing_a_horizontal_thruster(thruster: str) -> None:
     assert math.degrees(np.abs(r.eta[settled, 5]).max()) < 5.0
     flagged = [k for k, v in r.alarms[-1].items() if v and k.startswith("thruster_failure")]
     assert flagged == [f"thruster_failure_{thruster}"]
+
+
+def test_heading_and_depth_change_while_holding_position() -> None:
+    turn = OperatorCommand("setpoint", {"heading": math.radians(90.0), "depth": DEPTH + 5.0})
+    r = run(ReferenceDP(), 90.0, commands=[(0.0, HOLD), (20.0, turn)])
+    late = r.t >= 70.0
+    assert math.degrees(np.abs(r.eta[late, 5] - math.pi / 2).max()) < 2.0
+    assert np.abs(r.eta[late, 2] - (DEPTH + 5.0)).max() < 0.2
+    assert horizontal(r, 20.0).max() < 0.5  # the turn does not walk it off station
+    assert math.degrees(np.abs(np.diff(r.eta[:, 5])).max()) < 1.0  # smooth: no jump
