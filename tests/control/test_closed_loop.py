@@ -211,3 +211,13 @@ def test_heading_and_depth_change_while_holding_position() -> None:
     assert np.abs(r.eta[late, 2] - (DEPTH + 5.0)).max() < 0.2
     assert horizontal(r, 20.0).max() < 0.5  # the turn does not walk it off station
     assert math.degrees(np.abs(np.diff(r.eta[:, 5])).max()) < 1.0  # smooth: no jump
+
+
+def test_a_gain_with_the_wrong_sign_fails_station_keeping() -> None:
+    """The criteria above can fail: a sign error in the surge gain (a qualification mutant)."""
+    m_surge, w = 460.0 + 293.0, 0.3
+    kp = [-m_surge * w**2, m_surge * w**2, 786.0 * w**2, 107.3 * 0.8**2]
+    cfg = minerva_config({"controller": {"Kp": kp}})
+    r = run(ReferenceDP(), 80.0, config=cfg, commands=[(0.0, HOLD)])
+    assert horizontal(r, 60.0).max() > 1.0
+    assert r.first_alarm("position_error") is not None

@@ -142,6 +142,13 @@ class SensorHealth:
         """The time from which a sensor that never spoke counts as lost."""
         self._t0 = t
 
+    def started_at(self, t: float) -> float:
+        return self._t0 if self._t0 is not None else t
+
+    def timeout_of(self, name: str) -> float:
+        """s without a valid message before the sensor counts as lost."""
+        return self._tracks[name].timeout
+
     def is_lost(self, name: str, t: float) -> bool:
         track = self._tracks.get(name)
         if track is None or not self.detect_timeout:

@@ -118,9 +118,7 @@ class ReferenceDP:
         if old_ref is not None:
             self.reference.x, self.reference.v, self.reference.a = old_ref.x, old_ref.v, old_ref.a
         old_pid = getattr(self, "controller", None)
-        self.controller = PidController(
-            self.plant, cfg.controller, pole_placement_gains(self.plant, cfg.controller)
-        )
+        self.controller = self.make_controller()
         if old_pid is not None:
             self.controller.z = old_pid.z
         failed = getattr(self, "allocator", None)
@@ -137,6 +135,11 @@ class ReferenceDP:
             self.allocator, self.plant, cfg.alarms
         )
         self.monitor.allocator, self.monitor.cfg = self.allocator, cfg.alarms
+
+    def make_controller(self) -> PidController:
+        """The PID with its gains (a subclass may return a mutated one)."""
+        c = self.cfg.controller
+        return PidController(self.plant, c, pole_placement_gains(self.plant, c))
 
     def alarm_names(self) -> list[str]:
         names = [
@@ -390,19 +393,17 @@ class ReferenceDP:
     # --- modes and alarms ------------------------------------------------------------------
 
     def position_reference_age(self, t: float) -> float:
+        """s since the last accepted HiPAP fix arrived (since the start if none was)."""
         if self.last_fix_accepted is None:
-            return math.inf if self.t_prev is None else t - self.health_start(t)
+            return math.inf if self.t_prev is None else t - self.health.started_at(t)
         return t - self.last_fix_accepted
-
-    def health_start(self, t: float) -> float:
-        return self.health._t0 if self.health._t0 is not None else t
 
     def hipap_names(self) -> list[str]:
         return [s.name for s in self.config.sensors if s.kind == "hipap"]
 
     def hipap_lost(self, t: float) -> bool:
         names = self.hipap_names()
-        timeout = max((self.health._tracks[n].timeout for n in names), default=3.0)
+        timeout = max((self.health.timeout_of(n) for n in names), default=3.0)
         usable = [
             n
             for n in names
