@@ -43,7 +43,8 @@ def format_float(value: float, decimals: int, what: str) -> str:
 
 
 def format_optional(value: float | None, decimals: int, what: str) -> str:
-    return "" if value is None else format_float(value, decimals, what)
+    """None or NaN ("no value") is an empty field, as NMEA's null field; infinity is an error."""
+    return "" if value is None or math.isnan(value) else format_float(value, decimals, what)
 
 
 def ascii_text(data: bytes, what: str) -> str:

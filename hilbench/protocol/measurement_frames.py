@@ -16,10 +16,13 @@ with an envelope line and then carries the values in the NMEA and thesis formats
   dvl       bottom lock 0|1  Navipac (u_b .. w_w, a1 .. a4 only), ROV string (alt only)
 
 A decoder demands exactly these lines; anything else is a ProtocolError naming the line.
+A value that is not a finite number (a DVL without bottom lock gives NaN velocities) travels
+as an empty field of the Navipac or ROV string and decodes as NaN.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any
 
@@ -128,16 +131,15 @@ def encode_measurement(m: AnyMeasurement) -> bytes:
     return (head + "".join(lines)).encode("ascii")
 
 
-def _need(value: float | int | None, what: str) -> float:
-    if value is None:
-        raise ProtocolError(f"frame: {what} is empty")
-    return float(value)
+def _need(value: float | None, what: str) -> float:
+    """An empty field of the thesis strings is "no value" (a DVL without bottom lock): NaN."""
+    return math.nan if value is None else float(value)
 
 
-def _only(s: NavipacString | RovString, wanted: set[str], what: str) -> None:
+def _only(s: NavipacString | RovString, allowed: set[str], what: str) -> None:
     filled = {k for k, v in vars(s).items() if v is not None}
-    if filled != wanted:
-        raise ProtocolError(f"frame: {what} fills {sorted(filled)}, expected {sorted(wanted)}")
+    if not filled <= allowed:
+        raise ProtocolError(f"frame: {what} fills {sorted(filled - allowed)}, which it must not")
 
 
 def decode_measurement(payload: bytes) -> AnyMeasurement:
@@ -230,7 +232,7 @@ def _decode_imu(base: dict[str, Any], body: list[str]) -> ImuReading:
     return ImuReading(
         **base,
         heading=heading,
-        n_turns=int(_need(rov.n_turns, "n_turns")),
+        n_turns=_count(rov.n_turns),
         phi_c=_need(rov.phi_C, "phi_C"),
         roll=_need(rov.roll, "roll"),
         pitch=_need(rov.pitch, "pitch"),
@@ -238,6 +240,12 @@ def _decode_imu(base: dict[str, Any], body: list[str]) -> ImuReading:
         q=_need(rov.q, "q"),
         r=_need(rov.r, "r"),
     )
+
+
+def _count(n_turns: int | None) -> int:
+    if n_turns is None:
+        raise ProtocolError("frame: imu ROV string has no n_turns")
+    return n_turns
 
 
 def _decode_dvl(base: dict[str, Any], lock: str, body: list[str]) -> DvlReading:

@@ -25,6 +25,7 @@ class RealTimePacer:
     period: float  # s
     clock: Callable[[], float] = time.monotonic
     sleep: Callable[[float], None] = time.sleep
+    spin: float = 0.0  # s before a deadline spent polling the clock instead of sleeping
     lateness: list[float] = field(default_factory=list)  # s, per iteration
     _t0: float | None = None
     _k: int = 0
@@ -43,9 +44,11 @@ class RealTimePacer:
         assert self._t0 is not None
         self._k += 1
         deadline = self._t0 + self._k * self.period
-        remaining = deadline - self.clock()
+        remaining = deadline - self.clock() - self.spin
         if remaining > 0:
-            self.sleep(remaining)
+            self.sleep(remaining)  # the OS wakes a sleeper late by its timer slack and load
+        while self.spin > 0 and self.clock() < deadline:
+            pass  # busy-wait the last `spin` seconds: costs CPU, buys punctuality
         late = max(0.0, self.clock() - deadline)
         self.lateness.append(late)
         return late
@@ -74,6 +77,7 @@ class TwoLoopPacer:
     communication_period: float = 0.010
     clock: Callable[[], float] = time.monotonic
     sleep: Callable[[float], None] = time.sleep
+    spin: float = 0.0
     simulation_lateness: list[float] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -81,7 +85,9 @@ class TwoLoopPacer:
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError("simulation_period must be a whole multiple of communication_period")
         self.every = round(ratio)
-        self.communication = RealTimePacer(self.communication_period, self.clock, self.sleep)
+        self.communication = RealTimePacer(
+            self.communication_period, self.clock, self.sleep, self.spin
+        )
 
     def wait(self) -> bool:
         """Wait for the next communication tick; True when the simulation loop is due too."""

@@ -166,8 +166,7 @@ class RemoteControlSystem:
         session = self._require()
         k = self._step
         self._step += 1
-        for m in inp.measurements:
-            session.send_frame(encode_measurement(m))
+        session.send_frames([encode_measurement(m) for m in inp.measurements])
         tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
         tick["commands"] = [command_to_json(c) for c in inp.commands]
         session.send_json(tick)

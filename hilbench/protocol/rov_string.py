@@ -53,7 +53,7 @@ def _degrees(value: float | None) -> float | None:
 
 def encode_rov_string(s: RovString) -> str:
     phi = _degrees(s.phi_C)
-    if phi is not None and not 0.0 <= phi <= 360.0:
+    if phi is not None and not math.isnan(phi) and not 0.0 <= phi <= 360.0:
         raise ProtocolError(f"ROV string phi_C: {phi} degrees outside [0, 360]")
     parts = [
         format_optional(s.d, 3, "ROV string d"),

@@ -40,6 +40,13 @@ class Session:
             raise LinkError("closed", "no data link attached")
         self.data.write(encode_frame(payload))
 
+    def send_frames(self, payloads: list[bytes]) -> None:
+        """Several frames in one write (one system call, usually one TCP segment)."""
+        if payloads:
+            if self.data is None:
+                raise LinkError("closed", "no data link attached")
+            self.data.write(b"".join(encode_frame(p) for p in payloads))
+
     def poll(self, deadline: float) -> tuple[list[dict[str, Any]], list[bytes]]:
         """Wait until either channel has bytes (or `deadline`), then decode what arrived.
 

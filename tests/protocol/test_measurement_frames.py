@@ -128,3 +128,15 @@ def test_imu_frame_fills_the_rov_string_tail():
 def test_rejects(payload: bytes, fragment: str):
     with pytest.raises(ProtocolError, match=fragment):
         decode_measurement(payload)
+
+
+def test_dvl_without_bottom_lock_sends_empty_fields_and_gets_nan_back():
+    nan = math.nan
+    reading = DvlReading(
+        "dvl", 3.0, 3.2, True, False, nan, nan, nan, 0.2, 0.1, -0.01, (nan, nan, nan, nan), nan
+    )
+    payload = encode_measurement(reading)
+    assert b"!init;;;;;;;0.2000;0.1000;-0.0100;;;;;;;\r\n,,,,,,,,\r\n" in payload
+    back = decode_measurement(payload)
+    assert isinstance(back, DvlReading)
+    assert math.isnan(back.u_b) and math.isnan(back.altitude) and back.u_w == 0.2

@@ -125,7 +125,7 @@ def test_control_main_runs_a_separate_process():
     cmd = [
         sys.executable,
         "-m",
-        "hilbench.protocol.serve",
+        "hilbench.protocol",
         "--connect",
         "{host}:{port}",
         "--system",
@@ -155,7 +155,7 @@ def test_control_main_reports_an_absent_bench():
         [
             sys.executable,
             "-m",
-            "hilbench.protocol.serve",
+            "hilbench.protocol",
             "--connect",
             "127.0.0.1:1",
             "--system",
