@@ -1,4 +1,4 @@
-"""`python -m hilbench.protocol --connect HOST:PORT --system module:Class` (as `hilbench control`)."""
+"""`python -m hilbench.protocol --connect HOST:PORT --system module:Class`: `hilbench control`."""
 
 import sys
 

@@ -27,7 +27,6 @@ from hilbench.frames import Rzyx, wrap_2pi
 from hilbench.runner.record import AlarmRecord, EventRecord
 from hilbench.sensors.truth import VehicleTruth
 from hilbench.sim.events import ScheduledEvent
-from hilbench.sim.path import PathMonitor
 from hilbench.sim.parts import (
     CurrentPart,
     PlantPart,
@@ -37,6 +36,7 @@ from hilbench.sim.parts import (
     SupplyPart,
     ThrustersPart,
 )
+from hilbench.sim.path import PathMonitor
 from hilbench.sim.recorder import Recorder
 
 ETA_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
