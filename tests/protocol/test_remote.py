@@ -170,3 +170,25 @@ def test_control_main_reports_an_absent_bench():
     )
     assert result.returncode == 1
     assert "cannot connect" in result.stderr
+
+
+def test_realtime_pacing_does_not_wait_and_takes_the_newest_telegram():
+    from hilbench.protocol.pacing import RealTimePacer
+
+    cfg = LinkConfig(kind="tcp", pacing="realtime", connect_timeout=5)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    thread = _serve_in_thread(link, ProportionalController())
+    link.reset(control_config())
+    pacer = RealTimePacer(0.02)
+    outs = []
+    for inp in _inputs(30):
+        pacer.wait()
+        outs.append(link.step(inp))
+    link.close()
+    thread.join(timeout=5)
+    # the first step cannot have its answer yet: the plant holds zero
+    assert all(v == 0.0 for v in outs[0].thruster_commands.values())
+    assert link.signals()["telegrams"] >= 20  # later answers arrive within a 20 ms period
+    assert link.signals()["timeouts"] == 0  # real time never waits for a step
+    assert outs[-1].thruster_commands["1"] != 0.0
+    assert len(pacer.lateness) == 30
