@@ -71,12 +71,17 @@ class LinkConfig(_Strict):
     udp_targets: list[str] = Field(
         default_factory=list, description="HOST:PORT receivers of the raw NMEA streams"
     )
-    serial_device: str | None = Field(None, description="bench side serial port, kind serial")
+    serial_device: str | None = Field(
+        None,
+        description="bench side serial port, kind serial; 'pty' makes a pseudo-terminal pair "
+        "and gives its other end to control_command as '{serial}' (HIL without hardware)",
+    )
     baud: PositiveInt = Field(115200, description="serial line speed, 8N1")
     control_command: list[str] | None = Field(
         None,
-        description="argv the bench starts as the control system, '{host}' and '{port}' "
-        "replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, m:C]",
+        description="argv the bench starts as the control system, '{host}', '{port}' and "
+        "'{serial}' replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, "
+        "m:C, --serial, '{serial}']",
     )
     watchdog_timeout: PositiveFloat = Field(
         1.0, description="s simulated without a valid telegram before the thrusters stop"

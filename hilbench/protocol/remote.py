@@ -22,6 +22,7 @@ stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkE
 from __future__ import annotations
 
 import contextlib
+import os
 import subprocess
 import time
 from typing import Any
@@ -50,9 +51,15 @@ class RemoteControlSystem:
         self._server = listen(config.host, config.port)
         self._data_server = listen(config.host, config.data_port) if config.kind == "tcp" else None
         self._serial: Stream | None = None
+        self._pty_master: int | None = None  # the control system's end of a bench-made pty
         if config.kind == "serial":
             assert config.serial_device is not None  # LinkConfig checks this
-            self._serial = SerialStream(config.serial_device, config.baud)
+            device = config.serial_device
+            if device == "pty":  # HIL without hardware: a pseudo-terminal pair
+                self._pty_master, slave = os.openpty()
+                device = os.ttyname(slave)
+                os.close(slave)  # pyserial opens it again by name
+            self._serial = SerialStream(device, config.baud)
         self._session: Session | None = None
         self._process: subprocess.Popen[bytes] | None = None
         self._config: ControlConfig | None = None
@@ -66,15 +73,27 @@ class RemoteControlSystem:
             self._spawn(config.control_command)
 
     @property
+    def pty_master(self) -> int | None:
+        """With serial_device 'pty': the file descriptor of the control system's end."""
+        return self._pty_master
+
+    @property
     def address(self) -> tuple[str, int]:
         """Where the control system connects its operator channel (port 0 resolved)."""
         host, port = self._server.getsockname()[:2]
         return str(host), int(port)
 
     def _spawn(self, command: list[str]) -> None:
+        """Start the control system; '{host}', '{port}' and '{serial}' (a serial argument for
+        `hilbench control`: `--serial fd:N` for a bench-made pty) are filled in."""
         host, port = self.address
-        argv = [a.replace("{host}", host).replace("{port}", str(port)) for a in command]
-        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL)
+        serial = f"fd:{self._pty_master}" if self._pty_master is not None else ""
+        argv = [
+            a.replace("{host}", host).replace("{port}", str(port)).replace("{serial}", serial)
+            for a in command
+        ]
+        fds = (self._pty_master,) if self._pty_master is not None else ()
+        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL, pass_fds=fds)
 
     # --- connection ---------------------------------------------------------------------
 
@@ -243,6 +262,9 @@ class RemoteControlSystem:
             self._session = None
         if self._serial is not None:
             self._serial.close()
+        if self._pty_master is not None:
+            with contextlib.suppress(OSError):
+                os.close(self._pty_master)
         self._server.close()
         if self._data_server is not None:
             self._data_server.close()

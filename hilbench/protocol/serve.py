@@ -30,7 +30,14 @@ from hilbench.protocol.operator import (
     status_to_json,
 )
 from hilbench.protocol.session import Session
-from hilbench.protocol.streams import SerialStream, SocketStream, Stream, connect, parse_address
+from hilbench.protocol.streams import (
+    FdStream,
+    SerialStream,
+    SocketStream,
+    Stream,
+    connect,
+    parse_address,
+)
 from hilbench.protocol.telegram import telegram_from_commands
 from hilbench.sensors.messages import AnyMeasurement
 
@@ -215,7 +222,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hilbench control", description=__doc__.split("\n")[0])
     p.add_argument("--connect", required=True, metavar="HOST:PORT", help="bench operator port")
     p.add_argument("--system", required=True, metavar="MODULE:CLASS", help="ControlSystem class")
-    p.add_argument("--serial", metavar="DEVICE", help="serial data link (the bench's kind serial)")
+    p.add_argument(
+        "--serial", metavar="DEVICE", help="serial data link (kind serial): a device, or fd:N"
+    )
     p.add_argument("--baud", type=int, default=115200)
     p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S")
     return p
@@ -229,12 +238,19 @@ def control_main(argv: list[str]) -> int:
     except (ValueError, ImportError) as exc:
         print(f"hilbench control: {exc}", file=sys.stderr)
         return 2
+    serial_device, stream = args.serial, None
+    if serial_device and serial_device.startswith("fd:"):  # an inherited pty end
+        if not serial_device[3:].isdigit():
+            print("hilbench control: --serial fd:N needs a descriptor number", file=sys.stderr)
+            return 2
+        stream, serial_device = FdStream(int(serial_device[3:]), "serial (fd)"), None
     return serve_control_system(
         system,
         host,
         port,
-        serial_device=args.serial,
+        serial_device=serial_device,
         baud=args.baud,
+        data_stream=stream,
         connect_timeout=args.connect_timeout,
     )
 

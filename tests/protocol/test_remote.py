@@ -121,7 +121,7 @@ def test_crashing_control_system_is_a_link_error():
     link.close()
 
 
-def test_control_main_runs_a_separate_process():
+def test_control_main_runs_a_separate_process(monkeypatch):
     cmd = [
         sys.executable,
         "-m",
@@ -132,14 +132,11 @@ def test_control_main_runs_a_separate_process():
         "protocol_test_controller:ProportionalController",
     ]
     env_path = os.pathsep.join([str(HERE), str(HERE.parents[1])])
-    os.environ["PYTHONPATH"] = env_path + os.pathsep + os.environ.get("PYTHONPATH", "")
-    try:
-        cfg = LinkConfig(kind="tcp", control_command=cmd, connect_timeout=20)
-        link = make_link(cfg, None, np.random.default_rng(1))
-        remote = _run(link, 10)
-        link.close()
-    finally:
-        os.environ["PYTHONPATH"] = os.environ["PYTHONPATH"][len(env_path) + 1 :]
+    monkeypatch.setenv("PYTHONPATH", env_path + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cfg = LinkConfig(kind="tcp", control_command=cmd, connect_timeout=20)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    remote = _run(link, 10)
+    link.close()
     local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
     _assert_same_outputs(local, remote)
 
@@ -192,3 +189,25 @@ def test_realtime_pacing_does_not_wait_and_takes_the_newest_telegram():
     assert link.signals()["timeouts"] == 0  # real time never waits for a step
     assert outs[-1].thruster_commands["1"] != 0.0
     assert len(pacer.lateness) == 30
+
+
+def test_serial_hil_without_hardware_a_separate_process_on_a_bench_made_pty(monkeypatch):
+    cmd = [
+        sys.executable,
+        "-m",
+        "hilbench.protocol",
+        "--connect",
+        "{host}:{port}",
+        "--system",
+        "protocol_test_controller:ProportionalController",
+        "--serial",
+        "{serial}",
+    ]
+    env_path = os.pathsep.join([str(HERE), str(HERE.parents[1])])
+    monkeypatch.setenv("PYTHONPATH", env_path + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cfg = LinkConfig(kind="serial", serial_device="pty", control_command=cmd, connect_timeout=20)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    remote = _run(link, 10)
+    link.close()
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
+    _assert_same_outputs(local, remote)
