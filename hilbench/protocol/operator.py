@@ -39,7 +39,11 @@ def _get(d: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str)
 
 
 def number(d: dict[str, Any], key: str, where: str) -> float:
-    value = float(_get(d, key, (int, float), where))
+    raw = _get(d, key, (int, float), where)
+    try:
+        value = float(raw)
+    except OverflowError:
+        raise ProtocolError(f"{where}.{key}: number too large") from None
     if not math.isfinite(value):
         raise ProtocolError(f"{where}.{key}: not a finite number")
     return value
@@ -57,7 +61,7 @@ def array(d: dict[str, Any], key: str, shape: tuple[int, ...], where: str) -> np
     raw = _get(d, key, list, where)
     try:
         value = np.array(raw, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ProtocolError(f"{where}.{key}: not an array of numbers") from None
     if value.shape != shape or not np.all(np.isfinite(value)):
         raise ProtocolError(f"{where}.{key}: expected finite numbers of shape {shape}")
@@ -189,5 +193,5 @@ def status_from_json(d: dict[str, Any]) -> ControlStatus:
         eta_hat=array(d, "eta_hat", (6,), w),
         nu_hat=array(d, "nu_hat", (6,), w),
         alarms=dict(alarms),
-        signals={k: float(v) for k, v in signals.items()},
+        signals={k: number(signals, k, "status.signals") for k in signals},
     )

@@ -65,6 +65,7 @@ class RemoteControlSystem:
         self._config: ControlConfig | None = None
         self._ids: list[str] = []
         self._step = 0
+        self._bad_run = 0
         self._last_valid_wall = time.monotonic()
         self._status = ControlStatus()
         self._held: ControlOutput | None = None
@@ -210,7 +211,7 @@ class RemoteControlSystem:
     ) -> dict[str, float] | None:
         """Read telegrams and status until tick k's have both arrived or `deadline`."""
         commands: dict[str, float] | None = None
-        have_status, received, bad_run = False, 0, 0
+        have_status, received = False, 0
         while True:
             messages, frames = session.poll(deadline)
             received += len(messages) + len(frames)
@@ -226,13 +227,13 @@ class RemoteControlSystem:
                     got = commands_from_telegram(telegram, self._ids)
                 except ProtocolError as exc:
                     self.counters["bad_telegrams"] += 1
-                    bad_run += 1
-                    if bad_run >= self.cfg.max_bad_telegrams:
+                    self._bad_run += 1  # counted across steps: "in a row" of telegrams
+                    if self._bad_run >= self.cfg.max_bad_telegrams:
                         raise LinkError(
-                            "garbage", f"{bad_run} malformed telegrams in a row, last: {exc}"
+                            "garbage", f"{self._bad_run} malformed telegrams in a row, last: {exc}"
                         ) from None
                     continue
-                bad_run = 0
+                self._bad_run = 0
                 if lockstep and telegram.sequence != k % 65536:
                     self.counters["stale_telegrams"] += 1
                     continue

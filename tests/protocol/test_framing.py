@@ -78,3 +78,21 @@ def test_line_without_newline_is_bounded():
     decoder.feed(b"x" * 999)
     with pytest.raises(ProtocolError, match="no newline"):
         decoder.feed(b"xx")
+
+
+def test_operator_numbers_too_large_for_a_float():
+    from hilbench.protocol.operator import array, number
+
+    with pytest.raises(ProtocolError, match="too large"):
+        number({"t": 10**400}, "t", "tick")
+    with pytest.raises(ProtocolError, match="array of numbers"):
+        array({"a": [10**400, 0, 0]}, "a", (3,), "x")
+
+
+def test_status_signal_too_large():
+    from hilbench.protocol.operator import status_from_json
+
+    status = {"mode": "dp", "eta_hat": [0] * 6, "nu_hat": [0] * 6, "alarms": {}}
+    with pytest.raises(ProtocolError, match="too large"):
+        status_from_json({**status, "signals": {"x": 10**400}})
+    assert status_from_json({**status, "signals": {"x": 2}}).signals == {"x": 2.0}

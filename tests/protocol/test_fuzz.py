@@ -76,3 +76,40 @@ def test_corrupted_measurement_frame(index, value):
     good = bytearray(encode_measurement(DepthReading("pressure", 1.0, 1.0, True, 2e5, 9.9)))
     good[index % len(good)] ^= value
     _survives(decode_measurement, bytes(good))
+
+
+JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=8),
+    lambda children: (
+        st.lists(children, max_size=6) | st.dictionaries(st.text(max_size=8), children, max_size=6)
+    ),
+    max_leaves=30,
+)
+KEYS = [
+    "vessel",
+    "thrusters",
+    "sensors",
+    "control_period",
+    "origin_latitude",
+    "origin_longitude",
+    "parameters",
+    "mode",
+    "eta_hat",
+    "nu_hat",
+    "alarms",
+    "signals",
+    "kind",
+    "payload",
+    "M_RB",
+    "name",
+]
+
+
+@FAST
+@given(d=st.dictionaries(st.sampled_from(KEYS), JSON, max_size=12))
+def test_operator_messages_from_arbitrary_json(d):
+    from hilbench.protocol.operator import command_from_json, config_from_json, status_from_json
+
+    for decode in (config_from_json, status_from_json, lambda x: command_from_json(x, "c")):
+        with contextlib.suppress(ProtocolError):
+            decode(d)

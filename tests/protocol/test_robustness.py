@@ -49,7 +49,8 @@ def _handshake(address: tuple[str, int]) -> tuple[socket.socket, socket.socket]:
 
 
 def _fake_peer(behaviour: Behaviour, **cfg) -> None:
-    config = LinkConfig(kind="tcp", connect_timeout=2, step_timeout=0.1, silent_timeout=0.3, **cfg)
+    settings = {"connect_timeout": 2, "step_timeout": 0.1, "silent_timeout": 0.3, **cfg}
+    config = LinkConfig(kind="tcp", **settings)
     link = make_link(config, None, np.random.default_rng(0))
 
     def run() -> None:
@@ -177,3 +178,14 @@ def test_malformed_status():
         _until_closed(op)
 
     _expect("garbage", "malformed status", behaviour)
+
+
+def test_one_bad_telegram_per_step_is_garbage_after_eight_in_a_row():
+    def behaviour(op: socket.socket, data: socket.socket) -> None:
+        while True:
+            _read_line(op)  # each tick gets one telegram with a broken CRC
+            bad = bytearray(encode_telegram(Telegram(0, (0.1,))))
+            bad[-1] ^= 0xFF
+            data.sendall(encode_frame(bytes(bad)))
+
+    _expect("garbage", "8 malformed telegrams in a row", behaviour, silent_timeout=30)
