@@ -83,6 +83,12 @@ class LinkConfig(_Strict):
         "'{serial}' replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, "
         "m:C, --serial, '{serial}']",
     )
+    utc_epoch: float = Field(
+        0.0,
+        ge=0,
+        description="s since 1970-01-01T00:00:00Z at simulated t = 0 (the sensor suite's "
+        "utc_epoch): the NMEA sentences carry this date and time plus utc_seconds",
+    )
     watchdog_timeout: PositiveFloat = Field(
         1.0, description="s simulated without a valid telegram before the thrusters stop"
     )

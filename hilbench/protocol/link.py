@@ -273,7 +273,7 @@ def make_link(config: LinkConfig, cs: ControlSystem | None, rng: np.random.Gener
     """The link `config.kind` names; `cs` is required for inprocess and ignored otherwise
     (a remote control system is the process at the far end: config.control_command or one
     started by the caller, which connects to `link.peer.address`)."""
-    udp = NmeaUdpSender(config.udp_targets) if config.udp_targets else None
+    udp = NmeaUdpSender(config.udp_targets, config.utc_epoch) if config.udp_targets else None
     if config.kind == "inprocess":
         if cs is None:
             raise ValueError("link kind inprocess needs a control system object")

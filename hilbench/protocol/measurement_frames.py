@@ -22,6 +22,7 @@ as an empty field of the Navipac or ROV string and decodes as NaN.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from typing import Any
@@ -96,8 +97,14 @@ def _hipap(m: HipapFix) -> list[str]:
     ]
 
 
-def encode_measurement(m: AnyMeasurement) -> bytes:
-    """The frame payload for one measurement (see the module docstring for the layout)."""
+def encode_measurement(m: AnyMeasurement, utc_epoch: float = 0.0) -> bytes:
+    """The frame payload for one measurement (see the module docstring for the layout).
+
+    `utc_epoch` (s since 1970-01-01T00:00:00Z) is the scenario's UTC at its time zero: the
+    sentences carry real dates and times, utc_epoch + utc_seconds.
+    """
+    if isinstance(m, GpsFix | HipapFix):
+        m = dataclasses.replace(m, utc_seconds=m.utc_seconds + utc_epoch)
     if isinstance(m, GpsFix):
         head, lines = _envelope("gps", m, None), _gps(m)
     elif isinstance(m, HipapFix):
@@ -142,7 +149,15 @@ def _only(s: NavipacString | RovString, allowed: set[str], what: str) -> None:
         raise ProtocolError(f"frame: {what} fills {sorted(filled - allowed)}, which it must not")
 
 
-def decode_measurement(payload: bytes) -> AnyMeasurement:
+def decode_measurement(payload: bytes, utc_epoch: float = 0.0) -> AnyMeasurement:
+    """The measurement back; utc_seconds relative to `utc_epoch` as encode_measurement's."""
+    m = _decode(payload)
+    if isinstance(m, GpsFix | HipapFix):
+        m = dataclasses.replace(m, utc_seconds=m.utc_seconds - utc_epoch)
+    return m
+
+
+def _decode(payload: bytes) -> AnyMeasurement:
     text = ascii_text(payload, "frame")
     if not text.endswith("\r\n"):
         raise ProtocolError("frame: does not end with CR LF")

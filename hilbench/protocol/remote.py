@@ -161,7 +161,8 @@ class RemoteControlSystem:
         session = self._require()
         self._config, self._ids = config, [t.id for t in config.thrusters]
         self._step, self._held = 0, None
-        session.send_json({"type": "reset", "config": config_to_json(config)})
+        reset = {"type": "reset", "config": config_to_json(config), "utc_epoch": self.cfg.utc_epoch}
+        session.send_json(reset)
         deadline = time.monotonic() + self.cfg.connect_timeout
         while time.monotonic() < deadline:
             messages, frames = session.poll(deadline)
@@ -186,7 +187,8 @@ class RemoteControlSystem:
         session = self._require()
         k = self._step
         self._step += 1
-        session.send_frames([encode_measurement(m) for m in inp.measurements])
+        epoch = self.cfg.utc_epoch
+        session.send_frames([encode_measurement(m, epoch) for m in inp.measurements])
         tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
         tick["commands"] = [command_to_json(c) for c in inp.commands]
         session.send_json(tick)

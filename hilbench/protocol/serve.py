@@ -128,6 +128,7 @@ class _Server:
     def __init__(self, cs: ControlSystem, idle_timeout: float, log: TextIO) -> None:
         self.cs, self.idle_timeout, self.log = cs, idle_timeout, log
         self.ids: list[str] | None = None
+        self.utc_epoch = 0.0
         self.received: list[AnyMeasurement | None] = []  # None: a frame that did not decode
 
     def run(self, session: Session) -> None:
@@ -155,7 +156,7 @@ class _Server:
     def _take(self, frames: list[bytes]) -> None:
         for frame in frames:
             try:
-                self.received.append(decode_measurement(frame))
+                self.received.append(decode_measurement(frame, self.utc_epoch))
             except ProtocolError as exc:
                 print(f"hilbench control: measurement frame dropped: {exc}", file=self.log)
                 self.received.append(None)
@@ -166,6 +167,10 @@ class _Server:
         except ProtocolError as exc:
             session.send_json({"type": "error", "message": str(exc)})
             raise LinkError("garbage", str(exc)) from None
+        epoch = message.get("utc_epoch", 0.0)
+        if not isinstance(epoch, int | float) or isinstance(epoch, bool) or not epoch >= 0:
+            raise LinkError("garbage", "reset.utc_epoch must be a non-negative number")
+        self.utc_epoch = float(epoch)
         self.ids = [t.id for t in config.thrusters]
         self.cs.reset(config)
         session.send_json({"type": "ready"})

@@ -15,18 +15,20 @@ from hilbench.protocol.streams import parse_address
 from hilbench.sensors.messages import AnyMeasurement, GpsFix, HipapFix
 
 
-def nmea_sentences(m: AnyMeasurement) -> list[str]:
-    """The sentences a real GPS/gyro or HiPAP would put out for this message ([] if none)."""
+def nmea_sentences(m: AnyMeasurement, utc_epoch: float = 0.0) -> list[str]:
+    """The sentences a real GPS/gyro or HiPAP would put out for this message ([] if none);
+    times are utc_epoch + utc_seconds (s since 1970-01-01T00:00:00Z)."""
     if isinstance(m, GpsFix):
-        tod = m.utc_seconds % 86400.0
+        utc = utc_epoch + m.utc_seconds
+        tod = utc % 86400.0
         return [
             encode_gga(Gga(tod, m.latitude, m.longitude, m.fix_quality, m.satellites, m.hdop)),
-            encode_rmc(Rmc(m.utc_seconds, m.valid and m.fix_quality > 0, m.latitude, m.longitude)),
-            encode_zda(m.utc_seconds),
+            encode_rmc(Rmc(utc, m.valid and m.fix_quality > 0, m.latitude, m.longitude)),
+            encode_zda(utc),
             encode_hdt(m.heading),
         ]
     if isinstance(m, HipapFix):
-        tod = m.utc_seconds % 86400.0
+        tod = (utc_epoch + m.utc_seconds) % 86400.0
         fix = Psimssb(
             tod,
             m.transponder,
@@ -45,13 +47,14 @@ def nmea_sentences(m: AnyMeasurement) -> list[str]:
 
 
 class NmeaUdpSender:
-    def __init__(self, targets: Sequence[str]) -> None:
+    def __init__(self, targets: Sequence[str], utc_epoch: float = 0.0) -> None:
         self.targets = [parse_address(t) for t in targets]
+        self.utc_epoch = utc_epoch
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sent = 0
 
     def send(self, m: AnyMeasurement) -> None:
-        for sentence in nmea_sentences(m):
+        for sentence in nmea_sentences(m, self.utc_epoch):
             data = sentence.encode("ascii")
             for target in self.targets:
                 try:

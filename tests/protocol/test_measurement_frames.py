@@ -140,3 +140,14 @@ def test_dvl_without_bottom_lock_sends_empty_fields_and_gets_nan_back():
     back = decode_measurement(payload)
     assert isinstance(back, DvlReading)
     assert math.isnan(back.u_b) and math.isnan(back.altitude) and back.u_w == 0.2
+
+
+def test_the_scenario_epoch_gives_real_dates_and_comes_off_again():
+    epoch = 1397210400.0  # 2014-04-11T10:00:00Z, the sensor suite's default utc_epoch
+    fix = HipapFix("hipap", 5.0, 5.4, True, "B01", 1, 2, 3, 4, 100, 5, 6, 0.3, 3600.25)
+    payload = encode_measurement(fix, epoch)
+    assert b"$PSIMSSB,110000.250,B01," in payload  # 10:00 + 3600.25 s
+    assert b"$GPZDA,110000.250,11,04,2014,00,00*" in payload
+    back = decode_measurement(payload, epoch)
+    assert isinstance(back, HipapFix)
+    assert back.utc_seconds == pytest.approx(3600.25, abs=1e-6)
