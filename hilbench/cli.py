@@ -29,7 +29,7 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_USAGE
     out = Path(args.out) if args.out else default_run_dir()
     pytest_args = [*args.paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
-    pytest_args += ["-p", "hilbench.runner.plugin", "--rootdir", str(Path.cwd())]
+    pytest_args += ["--rootdir", str(Path.cwd())]
     pytest_args += ["-o", "addopts=", "-o", "testpaths=", "-q"]
     for flag, value in (("-k", args.k), ("-m", args.m), ("--junitxml", args.junitxml)):
         if value:
@@ -81,7 +81,7 @@ def _cmd_list(args: argparse.Namespace, extra: list[str]) -> int:
     try:
         for path in args.paths:
             for case in load_testcases(Path(path)):
-                rows.append((case.id, case.category, ",".join(case.tags), ",".join(case.fmea)))
+                rows.append((str(case.id), case.category, ",".join(case.tags), ",".join(case.fmea)))
     except InputError as exc:
         print(exc, file=sys.stderr)
         return EXIT_USAGE
@@ -146,19 +146,30 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("-o", "--output", help="write to this file")
     schema.set_defaults(func=_cmd_schema)
 
-    for name, module, func, text in (
-        ("report", "hilbench.report", "report_main", "regenerate a run's HTML report"),
-        ("compare", "hilbench.report", "compare_main", "compare two runs"),
-        ("control", "hilbench.protocol", "control_main", "serve a control system over a link"),
-        ("qualify", "hilbench.qualify", "qualify_main", "score the test program on mutants"),
+    for name, text in (
+        ("report", "regenerate a run's HTML report (hilbench report --help)"),
+        ("compare", "compare two runs, or a run with a sea trial"),
+        ("control", "serve a control system over a SIL/HIL link"),
+        ("qualify", "score the test program on faulty control systems (mutants)"),
     ):
-        p = sub.add_parser(name, help=text, add_help=False)
-        p.add_argument("rest", nargs=argparse.REMAINDER)
-        p.set_defaults(func=_delegate(module, func))
+        sub.add_parser(name, help=text, add_help=False)
     return parser
 
 
+DELEGATED = {
+    "report": ("hilbench.report", "report_main"),
+    "compare": ("hilbench.report", "compare_main"),
+    "control": ("hilbench.protocol", "control_main"),
+    "qualify": ("hilbench.qualify", "qualify_main"),
+}
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in DELEGATED:  # the room parses its own arguments
+        module, func = DELEGATED[argv[0]]
+        args = argparse.Namespace(command=argv[0], rest=argv[1:])
+        return _delegate(module, func)(args, [])
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     if args.command is None:
