@@ -62,6 +62,11 @@ class LinkConfig(_Strict):
     kind: Literal["inprocess", "tcp", "serial"] = Field(
         "inprocess", description="inprocess: direct calls; tcp: SIL; serial: HIL (pyserial)"
     )
+    wire_formats: bool = Field(
+        False,
+        description="inprocess only: pass every message through the wire formats, so the "
+        "control system gets exactly the numbers a remote one would",
+    )
     pacing: Literal["lockstep", "realtime"] = Field(
         "lockstep", description="lockstep: a step waits for its telegram; realtime: wall clock"
     )
@@ -106,6 +111,8 @@ class LinkConfig(_Strict):
 
     @model_validator(mode="after")
     def _consistent(self) -> LinkConfig:
+        if self.wire_formats and self.kind != "inprocess":
+            raise ValueError("wire_formats applies to link kind inprocess (the wire has them)")
         if self.kind == "serial" and not self.serial_device:
             raise ValueError("link kind serial needs 'serial_device'")
         for target in self.udp_targets:

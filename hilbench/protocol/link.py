@@ -37,6 +37,7 @@ from hilbench.protocol.telegram import (
     telegram_from_commands,
 )
 from hilbench.protocol.udp import NmeaUdpSender
+from hilbench.protocol.wire_peer import WireFormatPeer
 from hilbench.sensors.messages import AnyMeasurement
 
 COUNTS = (
@@ -280,5 +281,6 @@ def make_link(config: LinkConfig, cs: ControlSystem | None, rng: np.random.Gener
     if config.kind == "inprocess":
         if cs is None:
             raise ValueError("link kind inprocess needs a control system object")
-        return Link(InProcessPeer(cs), config, rng, udp)
+        peer = WireFormatPeer(cs, config.utc_epoch) if config.wire_formats else InProcessPeer(cs)
+        return Link(peer, config, rng, udp)
     return Link(RemoteControlSystem(config), config, rng, udp)
