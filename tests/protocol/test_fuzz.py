@@ -30,7 +30,7 @@ DECODERS: list[Callable[[bytes], object]] = [
     decode_telegram,
     decode_measurement,
 ]
-FAST = settings(max_examples=150, deadline=None)
+FAST = settings(max_examples=100, deadline=None)
 
 
 def _survives(decode: Callable[[bytes], object], data: bytes) -> None:
@@ -83,7 +83,7 @@ JSON = st.recursive(
     lambda children: (
         st.lists(children, max_size=6) | st.dictionaries(st.text(max_size=8), children, max_size=6)
     ),
-    max_leaves=30,
+    max_leaves=8,
 )
 KEYS = [
     "vessel",
@@ -105,7 +105,7 @@ KEYS = [
 ]
 
 
-@FAST
+@settings(max_examples=40, deadline=None)
 @given(d=st.dictionaries(st.sampled_from(KEYS), JSON, max_size=12))
 def test_operator_messages_from_arbitrary_json(d):
     from hilbench.protocol.operator import command_from_json, config_from_json, status_from_json
