@@ -10,8 +10,8 @@ The Link adds what a real link does to the messages (the faults of LinkFaultSpec
 the generator it is given) and the plant's watchdog: when no valid telegram has arrived for
 `watchdog_timeout` simulated seconds (counted from the first step when none has arrived
 yet), every thruster is commanded to zero until one does. Before the first telegram the
-plant holds zero as well, without the watchdog counting as tripped. `signals()` gives the values the
-loop logs as `link.*` (link.watchdog is 1.0 while tripped).
+plant holds zero as well, without the watchdog counting as tripped. `log_row()` gives the
+values the loop logs as `link.*` (link.watchdog is 1.0 while tripped).
 """
 
 from __future__ import annotations

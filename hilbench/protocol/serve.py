@@ -42,6 +42,7 @@ from hilbench.protocol.telegram import telegram_from_commands
 from hilbench.sensors.messages import AnyMeasurement
 
 FRAME_WAIT = 2.0  # s wall-clock a tick waits for the measurement frames it announces
+MAX_PENDING = 4096  # measurement frames or operator messages held before a tick takes them
 
 
 class _BenchGoneError(Exception):
@@ -141,6 +142,8 @@ class _Server:
                     raise LinkError("silent", f"no word from the bench for {self.idle_timeout} s")
                 self._take(frames)
                 queue += messages
+                if len(queue) > MAX_PENDING:
+                    raise LinkError("flood", f"more than {MAX_PENDING} operator messages queued")
                 continue
             message = queue.pop(0)
             kind = message["type"]
@@ -154,6 +157,8 @@ class _Server:
                 raise LinkError("garbage", f"unexpected message type {kind[:40]!r}")
 
     def _take(self, frames: list[bytes]) -> None:
+        if len(self.received) + len(frames) > MAX_PENDING:
+            raise LinkError("flood", f"more than {MAX_PENDING} measurement frames without a tick")
         for frame in frames:
             try:
                 self.received.append(decode_measurement(frame, self.utc_epoch))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import socket
 import threading
@@ -189,3 +190,43 @@ def test_one_bad_telegram_per_step_is_garbage_after_eight_in_a_row():
             data.sendall(encode_frame(bytes(bad)))
 
     _expect("garbage", "8 malformed telegrams in a row", behaviour, silent_timeout=30)
+
+
+def test_control_system_side_refuses_a_flooding_bench():
+    import io
+
+    from protocol_test_controller import ProportionalController
+
+    from hilbench.protocol.framing import encode_line
+    from hilbench.protocol.measurement_frames import encode_measurement
+    from hilbench.protocol.operator import config_to_json
+    from hilbench.protocol.serve import serve_control_system
+
+    op_server, data_server = (
+        socket.create_server(("127.0.0.1", 0)),
+        socket.create_server(("127.0.0.1", 0)),
+    )
+    log = io.StringIO()
+    result: dict[str, int] = {}
+
+    def cs() -> None:
+        port = op_server.getsockname()[1]
+        result["rc"] = serve_control_system(ProportionalController(), "127.0.0.1", port, log=log)
+
+    thread = threading.Thread(target=cs, daemon=True)
+    thread.start()
+    op, _ = op_server.accept()
+    assert _read_line(op)["type"] == "hello"
+    link = {"type": "link", "kind": "tcp", "host": "127.0.0.1", "resume": False}
+    op.sendall(encode_line({**link, "port": data_server.getsockname()[1]}))
+    data, _ = data_server.accept()
+    op.sendall(encode_line({"type": "reset", "config": config_to_json(control_config())}))
+    assert _read_line(op)["type"] == "ready"
+    frame = encode_frame(encode_measurement(measurements_at(0)[0]))
+    with contextlib.suppress(OSError):  # the control system may hang up mid-flood, as it should
+        data.sendall(frame * 5000)
+    thread.join(timeout=10)
+    assert result["rc"] == 1
+    assert "link flood: more than 4096 measurement frames" in log.getvalue()
+    for s in (op, data, op_server, data_server):
+        s.close()
