@@ -145,6 +145,19 @@ def restoring(eta: Vec6, W: float, B: float, r_g: Vec3, r_b: Vec3) -> Vec6:
     )
 
 
+def submerged_fraction(depth: float, height: float) -> float:
+    """Fraction of the hull below the surface, the hull a box of the given height centred on
+    the origin at the given depth (1 when fully submerged; height 0: always 1).
+
+    The thesis's plant is always submerged; this lets a positively buoyant vehicle float
+    at the surface (after a power loss, say) instead of rising out of the water. The CoB
+    stays where it is and the surface is flat (waves do not change the fraction).
+    """
+    if height <= 0.0:
+        return 1.0
+    return min(1.0, max(0.0, (depth + 0.5 * height) / height))
+
+
 def restoring_from_forces(eta: Vec6, W: float, B: float, r_g: Vec3, r_b: Vec3) -> Vec6:
     """g(eta) = -[f_g + f_b; r_g x f_g + r_b x f_b] with the weight and buoyancy rotated into
     BODY (Fossen 2011 ch. 4): the derivation behind eq. 4.6, kept as its check."""
@@ -257,6 +270,7 @@ class PlantModel:
     r_b: Vec3
     displaced_volume: float
     kirkeby: tuple[float, float, float, float, float] | None = None  # A.5 constants, or None
+    height: float = 0.0  # m, hull height for submerged_fraction; 0: always fully submerged
     umbilical: UmbilicalForce | None = None
 
     @property
@@ -302,7 +316,9 @@ def force_terms(
         "damping_nonlinear": -damping_nonlinear(model.D_NL, nu_r),
         "coriolis_rigid_body": -coriolis_from_inertia(model.M_RB, nu) @ nu,
         "coriolis_added_mass": -coriolis_from_inertia(model.M_A, nu_r) @ nu_r,
-        "restoring": -restoring(eta, model.W, model.B, model.r_g, model.r_b),
+        "restoring": -restoring(
+            eta, model.W, model.B * submerged_fraction(eta[2], model.height), model.r_g, model.r_b
+        ),
         "umbilical": tau_umbilical,
         "waves": tau_wave,
         "current_inertia": model.M_A @ current_body_derivative(nu, nu_c + nu_w),

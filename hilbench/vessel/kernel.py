@@ -63,7 +63,8 @@ P_UMB_R = 131  # 3, attachment
 P_UMB_W = 134  # cable_weight_factor * w_cable, N per metre of depth
 P_KCD = 135  # 36
 P_BOUNDS = 171  # 4: max |pitch|, min down, max |u, v, w|, max |p, q, r|
-N_PARAMS = 175
+P_HEIGHT = 175  # m, hull height for the submerged fraction at the surface; 0 = always submerged
+N_PARAMS = 176
 
 # waves travel as one (5, n) array: rows amplitude, omega, k, direction, phase
 WAVE_ROWS = ("amplitude", "omega", "k", "direction", "phase")
@@ -89,12 +90,14 @@ def pack_params(
     damping: Damping,
     umbilical: Umbilical | None,
     bounds: tuple[float, float, float, float] = (1.4835, -1e9, 1e9, 1e9),
+    height: float = 0.0,
     rho: float = RHO_SEAWATER,
 ) -> Vec:
     """The flat parameter array the kernel reads; bounds as P_BOUNDS (default: only the
     85 deg pitch limit)."""
     P = np.zeros(N_PARAMS)
     P[P_BOUNDS : P_BOUNDS + 4] = bounds
+    P[P_HEIGHT] = height
     P[P_MRB : P_MRB + 36] = np.asarray(M_RB, dtype=float).ravel()
     P[P_MA : P_MA + 36] = np.asarray(M_A, dtype=float).ravel()
     P[P_DL : P_DL + 36] = np.asarray(D_L, dtype=float).ravel()
@@ -300,6 +303,9 @@ def derivative(
 
     # restoring -g(eta), CoG and CoB anywhere (Fossen 2011 eq. 4.6)
     W, B = P[P_W], P[P_B]
+    H = P[P_HEIGHT]
+    if H > 0.0:  # at the surface the buoyancy is that of the submerged part (dynamics.py)
+        B *= min(1.0, max(0.0, (x[2] + 0.5 * H) / H))
     xg, yg, zg = P[P_RG], P[P_RG + 1], P[P_RG + 2]
     xb, yb, zb = P[P_RB], P[P_RB + 1], P[P_RB + 2]
     terms[T_G, 0] = -((W - B) * st)

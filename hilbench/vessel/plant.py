@@ -155,6 +155,7 @@ class Plant:
             vessel.damping,
             vessel.umbilical,
             bounds=(MAX_PITCH, -self.surface_margin, MAX_SPEED, MAX_RATE),
+            height=vessel.dimensions.height,
         )
         self._Minv = np.linalg.inv(self.M)
         # forces[0]: the breakdown of the last step; forces[1]: the kernel's scratch
@@ -351,4 +352,5 @@ class Plant:
                 else None
             ),
             umbilical=umbilical,
+            height=self.vessel.dimensions.height,
         )

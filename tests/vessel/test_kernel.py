@@ -51,7 +51,7 @@ def test_kernel_step_and_breakdown_equal_the_oracle(
         zlib.crc32(repr((name, overrides, waves is None, profile is None)).encode())
     )
     plant = Plant(load_vessel(name, overrides), UncertaintyFactors.draw(rng))
-    for depth in (3.0, 35.0):
+    for depth in (0.2, 3.0, 35.0):  # 0.2 m: the hull pierces the surface
         x = random_state(rng, depth)
         tau = rng.uniform(-200, 200, 6)
         current = np.array([0.4, -0.3, 0.02])

@@ -316,3 +316,14 @@ def test_sf30k_settles_at_the_trim_its_cob_offset_implies() -> None:
     assert x[3] == pytest.approx(phi, abs=1e-4)
     assert x[4] == pytest.approx(theta, abs=1e-4)
     assert math.degrees(theta) == pytest.approx(12.0, abs=0.05)  # as the fixture's notes say
+
+
+def test_a_positively_buoyant_vehicle_without_thrust_floats_at_the_surface() -> None:
+    # B s = W with s = (d + H/2) / H the submerged fraction of the hull height H:
+    # it floats with its origin at d = H (W / B - 1/2), not flying out of the water
+    v = load_vessel("minerva-kirkeby-project-corrected", {"umbilical": None})  # B - W = 50 N
+    rov = Plant(v)
+    H = v.dimensions.height
+    x = run(rov, rov.initial_state([0, 0, 10.0, 0, 0, 0]), 400.0, np.zeros(6))
+    assert x[2] == pytest.approx(H * (v.W / v.B - 0.5), abs=1e-3)
+    assert abs(x[8]) < 1e-4
