@@ -27,7 +27,6 @@ from hilbench.frames import Rzyx, wrap_2pi
 from hilbench.runner.record import AlarmRecord, EventRecord
 from hilbench.sensors.truth import VehicleTruth
 from hilbench.sim.events import ScheduledEvent
-from hilbench.sim.path import PathMonitor
 from hilbench.sim.parts import (
     CurrentPart,
     PlantPart,
@@ -37,6 +36,7 @@ from hilbench.sim.parts import (
     SupplyPart,
     ThrustersPart,
 )
+from hilbench.sim.path import PathMonitor
 from hilbench.sim.recorder import Recorder
 
 ETA_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
@@ -172,16 +172,36 @@ class Simulation:
                 self._plant_step(h)
         except SimulationError as exc:
             error = exc
+        finally:
+            close = getattr(parts.control, "close", None)
+            if callable(close):
+                close()
         log = self.recorder.frame()
         return SimResult(
             log=log,
-            events=self.event_log,
+            events=self._with_sensor_fault_events(),
             alarms=self._alarm_records(),
             end_time=self.t,
             ended_by=ended_by,
             wall_time=time.perf_counter() - wall0,
             error=error,
         )
+
+    def _with_sensor_fault_events(self) -> list[EventRecord]:
+        """The event log plus each sensor fault's start and end (a fault with a `duration`
+        ends by itself, inside the sensor room), in time order."""
+        faults = getattr(self.parts.sensors, "fault_events", [])
+        extra = [
+            EventRecord(
+                name=f"{f.sensor}.{f.kind}.{f.action}",
+                kind=f"sensor_fault_{f.action}",
+                t=f.t,
+                detail=f"{f.kind} on {f.sensor} ({f.handle}) {f.action}",
+            )
+            for f in faults
+            if f.action == "end"
+        ]
+        return sorted(self.event_log + extra, key=lambda e: e.t)
 
     def _reset_control(self) -> None:
         try:
@@ -234,6 +254,8 @@ class Simulation:
             raise
         except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
             name = type(exc).__name__
+            if name == "LinkError":
+                raise SimulationError("link", str(exc), self.t) from exc
             raise SimulationError(
                 "control", f"control system raised {name}: {exc}", self.t
             ) from exc

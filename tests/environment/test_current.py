@@ -3,6 +3,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilbench.environment.current import CurrentConfig, CurrentModel
 from hilbench.yamlload import InputError, load_model
@@ -117,11 +119,70 @@ def test_same_seed_same_current_bit_for_bit() -> None:
 def test_bad_current_config_is_positioned(tmp_path: Path) -> None:
     f = tmp_path / "c.yaml"
     f.write_text("speed:\n  mean: 0.5\n  mu: -1\n  sigma: 0.1\n  min: 0\n")
-    with pytest.raises(InputError, match=r"c.yaml:3:7: speed.GaussMarkov.mu|c.yaml:3:7: speed"):
+    with pytest.raises(InputError, match=r"c.yaml:3:7: speed.mu: Input should be greater"):
+        load_model(CurrentConfig, f)
+    line = "speed: {mean: 0.3, mu: 0.1, sigma: 0.1, min: 0, maxx: 1}"
+    f.write_text(line + "\n")
+    column = line.index("maxx") + 1
+    with pytest.raises(InputError, match=rf"c.yaml:1:{column}: speed.maxx: unknown key"):
         load_model(CurrentConfig, f)
     f.write_text("speed: -0.2\n")
-    with pytest.raises(InputError, match="speed must be >= 0"):
+    with pytest.raises(InputError, match=r"c.yaml:1:8: speed: .*speed must be >= 0"):
+        load_model(CurrentConfig, f)
+    f.write_text("speed: fast\n")
+    with pytest.raises(InputError, match=r"expected a number .* or a Gauss-Markov process"):
         load_model(CurrentConfig, f)
     f.write_text("speed: {mean: 0.5, mu: 0.1, sigma: 0.1}\n")
     with pytest.raises(InputError, match="min >= 0"):
         load_model(CurrentConfig, f)
+    f.write_text("direction: {mean: 0, mu: 0, sigma: 1, min: -10}\n")
+    with pytest.raises(InputError, match=r"random walk .* needs both min and max"):
+        load_model(CurrentConfig, f)
+
+
+def test_json_schema_documents_number_or_process() -> None:
+    schema = CurrentConfig.model_json_schema()
+    speed = schema["properties"]["speed"]
+    assert speed["anyOf"][0] == {"type": "number"}
+    assert "GaussMarkov" in speed["anyOf"][1]["$ref"]
+
+
+def test_profile_for_the_umbilical_matches_velocity_at_every_depth() -> None:
+    cfg = CurrentConfig.model_validate(
+        {
+            "speed": {"mean": 0.5, "mu": 0.1, "sigma": 0.05, "min": 0, "max": 1},
+            "direction": 60,
+            "profile": {"kind": "speed", "points": [[0, 0.5], [40, 0.4], [200, 0.1]]},
+        }
+    )
+    m = CurrentModel(cfg, np.random.default_rng(2))
+    for _ in range(50):
+        m.step(1.0)
+    profile = m.profile_ned()
+    assert profile is not None
+    depths, v = profile
+    for depth in (0.0, 10.0, 40.0, 123.0, 200.0, 350.0):
+        # the plant interpolates the points linearly and holds the ends
+        expected = [np.interp(depth, depths, v[:, j]) for j in range(3)]
+        np.testing.assert_allclose(m.velocity_ned(depth), expected, atol=1e-12)
+    # at 40 m the measured 0.4 m/s scaled by U(t) / U_mean, toward 60 deg
+    north = m.speed * (0.4 / 0.5) * math.cos(math.radians(60))
+    assert m.velocity_ned(40.0)[0] == pytest.approx(north, rel=1e-12)
+    assert CurrentModel(CurrentConfig(speed=0.3), np.random.default_rng(0)).profile_ned() is None
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    mu=st.floats(0.0, 2.0),
+    sigma=st.floats(0.0, 1.0),
+    lo=st.floats(0.0, 0.5),
+    width=st.floats(0.0, 1.0),
+    h=st.floats(0.01, 5.0),
+)
+def test_saturation_holds_for_any_process(
+    mu: float, sigma: float, lo: float, width: float, h: float
+) -> None:
+    hi = lo + width
+    cfg = gm_speed(mu, sigma, mean=lo + 0.5 * width, min=lo, max=hi)
+    x = sample(cfg, h, 200)
+    assert np.all(x >= lo) and np.all(x <= hi)

@@ -33,7 +33,7 @@ def test_overrides_merge_and_remove() -> None:
     assert next(s for s in c.sensors if s.name == "hipap").rate == 0.5
     with pytest.raises(InputError, match="unknown sensor 'sonar'"):
         load_sensor_suite("minerva", {"sensors": {"sonar": {"rate": 1.0}}})
-    with pytest.raises(InputError, match=r"with overrides.*rate"):
+    with pytest.raises(InputError, match=r"with overrides\): overrides\.sensors\.hipap\.rate:"):
         load_sensor_suite("minerva", {"sensors": {"hipap": {"rate": -1.0}}})
 
 
@@ -64,4 +64,24 @@ def test_unknown_key_and_duplicate_name(tmp_path: Path) -> None:
         "sensors:\n  - {kind: gps, name: a, rate: 1}\n  - {kind: imu, name: a, rate: 1}\n"
     )
     with pytest.raises(InputError, match="sensor name 'a' used twice"):
+        load_sensor_suite(bad)
+
+
+def test_dump_speaks_degrees_again_so_a_dump_validates_to_the_same_config() -> None:
+    from hilbench.sensors.config import SensorSuiteConfig
+
+    config = load_sensor_suite("minerva")
+    dumped = config.model_dump(mode="json")
+    assert dumped["sensors"][4]["orientation"] == [0.0, 0.0, 45.0]
+    assert dumped["origin"]["latitude"] == pytest.approx(63.46)
+    assert SensorSuiteConfig.model_validate(dumped) == config
+
+
+def test_behaviour_is_always_on(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "sensors:\n  - kind: hipap\n    name: hipap\n    rate: 1\n"
+        "    behaviour:\n      - {kind: freeze, duration: 3}\n"
+    )
+    with pytest.raises(InputError, match=r"bad.yaml:6:7: sensors\[0\].behaviour: .*not duration"):
         load_sensor_suite(bad)
