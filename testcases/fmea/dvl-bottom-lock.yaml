@@ -1,0 +1,19 @@
+extends: _minerva-dp.yaml
+id: fmea-dvl-bottom-lock
+title: DVL without bottom lock (seabed beyond its range)
+fmea: [FMEA-DVL-BOTTOMLOCK]
+tags: [fmea, minerva, dvl]
+purpose: >
+  150 m above a 250 m seabed the DVL (range 90 m) has water track only: its bottom-track
+  velocities must not be fused, and station keeping rests on the HiPAP.
+environment:
+  current: {model: constant, speed: 0.1, direction: 45}
+  seabed: {depth: 250}
+duration: 120 s
+criteria:
+  - name: position error below 1 m
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
+    after: dp_on + 30 s
+  - name: the DVL reports no bottom lock
+    expect: always(sensor.dvl.valid < 1)
+    after: dp_on + 5 s

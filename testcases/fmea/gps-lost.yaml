@@ -1,0 +1,22 @@
+extends: _minerva-dp.yaml
+id: fmea-gps-lost
+title: Ship GPS lost
+fmea: [FMEA-GPS-LOST]
+tags: [fmea, minerva, gps, position_reference]
+purpose: >
+  With the ship stationary, losing its GPS leaves the HiPAP fixes referenced to the last ship
+  position: the DP system raises the sensor alarm and keeps station.
+duration: 120 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: gps_dropout
+    at: 30 s
+    sensor_fault: {sensor: gps, kind: dropout}
+criteria:
+  - name: GPS alarm within 5 s
+    expect: raised(cs.alarm.sensor_lost_gps, within=5 s, after=gps_dropout)
+  - name: position error below 1 m
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
+    after: gps_dropout

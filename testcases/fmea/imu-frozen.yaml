@@ -1,0 +1,20 @@
+extends: _minerva-dp.yaml
+id: fmea-imu-frozen
+title: Compass heading frozen
+fmea: [FMEA-IMU-FROZEN]
+tags: [fmea, minerva, imu]
+duration: 120 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: imu_freeze
+    at: 30 s
+    sensor_fault: {sensor: imu, kind: freeze}
+criteria:
+  - name: frozen alarm within 10 s
+    expect: raised(cs.alarm.sensor_frozen_imu, within=10 s, after=imu_freeze)
+  - name: heading error below 10 deg over 60 s
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 10 deg
+    unit: deg
+    during: [imu_freeze, imu_freeze + 60 s]

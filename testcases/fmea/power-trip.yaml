@@ -1,0 +1,25 @@
+extends: _minerva-dp.yaml
+id: fmea-power-trip
+title: Surface supply trips for 30 s, then is restored
+fmea: [FMEA-POWER-TRIP]
+tags: [fmea, minerva, power]
+duration: 180 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: trip
+    at: 40 s
+    power: trip
+  - name: restore
+    at: 70 s
+    power: restore
+criteria:
+  - name: no thrust while tripped
+    expect: always(abs(thruster.4.thrust) + abs(thruster.5.thrust) < 1)
+    during: [trip + 2 s, restore]
+  - name: thruster failures detected within 10 s
+    expect: raised(cs.alarm.thruster_failure_4, within=10 s, after=trip)
+  - name: position recovered within 2 m in 60 s
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
+    after: restore + 60 s
