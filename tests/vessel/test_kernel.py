@@ -1,11 +1,12 @@
 """The compiled kernel equals the readable oracle, term by term, for every vessel and option."""
 
+import zlib
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from hilbench.vessel.dynamics import rk4_step
+from hilbench.vessel.dynamics import derivatives, rk4_step
 from hilbench.vessel.params import known_vessels, load_vessel
 from hilbench.vessel.plant import BREAKDOWN_TERMS, Plant
 from hilbench.vessel.uncertainty import UncertaintyFactors
@@ -47,10 +48,10 @@ def test_kernel_step_and_breakdown_equal_the_oracle(
     name: str, overrides: dict, waves: SimpleNamespace | None, profile: tuple | None
 ) -> None:
     rng = np.random.default_rng(
-        abs(hash((name, str(overrides), waves is None, profile is None))) % 2**32
+        zlib.crc32(repr((name, overrides, waves is None, profile is None)).encode())
     )
     plant = Plant(load_vessel(name, overrides), UncertaintyFactors.draw(rng))
-    for depth in (3.0, 35.0):
+    for depth in (0.2, 3.0, 35.0):  # 0.2 m: the hull pierces the surface
         x = random_state(rng, depth)
         tau = rng.uniform(-200, 200, 6)
         current = np.array([0.4, -0.3, 0.02])
@@ -74,3 +75,14 @@ def test_cases_exercise_every_term() -> None:
     )
     for term in BREAKDOWN_TERMS:
         assert np.abs(plant.breakdown[term]).max() > 1e-3, term
+
+
+def test_evaluate_gives_the_forces_and_acceleration_of_a_state_without_stepping() -> None:
+    plant = Plant(load_vessel("sf30k-berg"))
+    x = np.array([1.0, 2.0, 5.0, 0.1, -0.1, 0.5, 0.3, 0.2, -0.1, 0.05, 0.04, 0.2])
+    tau, current = np.full(6, 30.0), np.array([0.3, 0.1, 0.0])
+    plant.evaluate(x, 4.0, tau, current, WAVES, (1.0, 1.0), PROFILE)
+    x_dot, terms = derivatives(plant.model, x, 4.0, tau, current, WAVES, (1.0, 1.0), PROFILE)
+    np.testing.assert_allclose(plant.nu_dot, x_dot[6:], rtol=1e-10, atol=1e-12)
+    for term in BREAKDOWN_TERMS:
+        np.testing.assert_allclose(plant.breakdown[term], terms[term], rtol=1e-11, atol=1e-10)
