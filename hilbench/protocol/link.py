@@ -191,8 +191,22 @@ class Link:
         ready = self._pop(self._inbound, t)
         measurements: tuple[AnyMeasurement, ...] = tuple(ready)  # type: ignore[arg-type]
         out = self.peer.exchange(dataclasses.replace(inp, measurements=measurements))
-        if out is None:
-            return
+        if out is not None:
+            self._receive(out, t)
+
+    def poll(self, t: float) -> ControlOutput:
+        """The communication loop between two steps (real time): take a telegram that has
+        arrived since, so the plant gets it at the 0.010 s tick rather than the next step."""
+        poll = getattr(self.peer, "poll", None)
+        if poll is not None and not self._dropped:
+            out = poll()
+            if out is not None:
+                self._receive(out, t)
+        self._deliver_outputs(t)
+        return self._apply_watchdog(t)
+
+    def _receive(self, out: ControlOutput, t: float) -> None:
+        """An answer of the control system, through the faults that act on the way back."""
         self._status = out.status  # status comes on the operator channel, not in the telegram
         if self._now("silent", t):
             self.counts["discarded"] += 1

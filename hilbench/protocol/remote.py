@@ -208,6 +208,15 @@ class RemoteControlSystem:
         self._last_valid_wall = time.monotonic()
         return ControlOutput(thruster_commands=commands, status=self._status)
 
+    def poll(self) -> ControlOutput | None:
+        """Real time: the newest telegram that arrived since the last call, without waiting."""
+        session = self._require()
+        commands = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
+        if commands is None:
+            return None
+        self._last_valid_wall = time.monotonic()
+        return ControlOutput(thruster_commands=commands, status=self._status)
+
     def _collect(
         self, session: Session, k: int, deadline: float, lockstep: bool
     ) -> dict[str, float] | None:

@@ -211,3 +211,28 @@ def test_serial_hil_without_hardware_a_separate_process_on_a_bench_made_pty(monk
     link.close()
     local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
     _assert_same_outputs(local, remote)
+
+
+def test_realtime_two_loops_the_communication_loop_picks_up_telegrams_between_steps():
+    from hilbench.protocol.pacing import TwoLoopPacer
+
+    cfg = LinkConfig(kind="tcp", pacing="realtime", connect_timeout=5)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    thread = _serve_in_thread(link, ProportionalController())
+    link.reset(control_config())
+    pacer = TwoLoopPacer(simulation_period=0.05, communication_period=0.01)
+    inputs, k, picked_up = _inputs(10), 0, 0
+    while k < len(inputs):
+        due = pacer.wait()
+        if due:
+            link.step(inputs[k])
+            k += 1
+        else:
+            before = link.counts["received"]
+            link.poll(inputs[k - 1].t if k else 0.0)
+            picked_up += link.counts["received"] - before
+    link.close()
+    thread.join(timeout=5)
+    # each answer comes back within a 10 ms communication tick, not at the next 50 ms step
+    assert picked_up >= 7
+    assert len(pacer.communication.lateness) == 50 and len(pacer.simulation_lateness) == 10
