@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 import time
@@ -214,10 +215,13 @@ _SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")
 
 
 def load_system(spec: str) -> ControlSystem:
-    """'package.module:ClassName' -> an instance (importlib, never eval)."""
+    """'package.module:ClassName' -> an instance (importlib, never eval); the current folder
+    is searched first, as `python -m` does."""
     if not _SYSTEM.fullmatch(spec):
         raise ValueError(f"--system must be module:Class, got {spec!r}")
     module_name, class_name = spec.split(":")
+    if os.getcwd() not in sys.path:  # as `python -m`: the user's own module in this folder
+        sys.path.insert(0, os.getcwd())
     module = importlib.import_module(module_name)
     cls = getattr(module, class_name, None)
     if not isinstance(cls, type):

@@ -236,3 +236,16 @@ def test_realtime_two_loops_the_communication_loop_picks_up_telegrams_between_st
     # each answer comes back within a 10 ms communication tick, not at the next 50 ms step
     assert picked_up >= 3  # (most of them on an idle machine; 2 cores shared here)
     assert len(pacer.communication.lateness) == 50 and len(pacer.simulation_lateness) == 10
+
+
+def test_load_system_finds_a_module_in_the_current_folder(tmp_path, monkeypatch):
+    from hilbench.protocol.serve import load_system
+
+    (tmp_path / "my_cs_module.py").write_text(
+        "class Mine:\n    def reset(self, config): pass\n    def step(self, inp): return None\n"
+    )
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "path", [p for p in sys.path if p not in ("", str(tmp_path))])
+    assert type(load_system("my_cs_module:Mine")).__name__ == "Mine"
+    with pytest.raises(ValueError, match="has no class"):
+        load_system("my_cs_module:Other")
