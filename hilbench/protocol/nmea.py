@@ -87,6 +87,12 @@ def sentence_address(data: str | bytes) -> str:
     return head
 
 
+def _nan_if_empty(text: str, what: str) -> float:
+    """A null field (NMEA 0183: the value is not available) as NaN."""
+    value = parse_optional_float(text, what)
+    return math.nan if value is None else value
+
+
 # --- time and position fields --------------------------------------------------------------
 
 
@@ -128,7 +134,10 @@ def utc_from_date(year: int, month: int, day: int, seconds_of_day: float, what: 
 
 
 def format_angle(value_rad: float, degree_digits: int, hemispheres: str, what: str) -> list[str]:
-    """Latitude (2 degree digits, 'NS') or longitude (3, 'EW') as [ddmm.mmmmmm, hemisphere]."""
+    """Latitude (2 degree digits, 'NS') or longitude (3, 'EW') as [ddmm.mmmmmm, hemisphere];
+    NaN (no fix) as two empty fields, as receivers send it."""
+    if math.isnan(value_rad):
+        return ["", ""]
     limit = 90.0 if degree_digits == 2 else 180.0
     degrees = math.degrees(value_rad)
     if not math.isfinite(degrees) or abs(degrees) > limit:
@@ -140,7 +149,9 @@ def format_angle(value_rad: float, degree_digits: int, hemispheres: str, what: s
 
 
 def parse_angle(text: str, hemi: str, degree_digits: int, hemispheres: str, what: str) -> float:
-    """ddmm.mmmm + hemisphere back to radians."""
+    """ddmm.mmmm + hemisphere back to radians; two empty fields are NaN."""
+    if text == "" and hemi == "":
+        return math.nan
     if not re.fullmatch(rf"\d{{{degree_digits}}}\d{{2}}\.\d{{1,8}}", text):
         raise ProtocolError(f"{what}: expected {'d' * degree_digits}mm.mmmm, got {text[:20]!r}")
     whole, minutes = int(text[:degree_digits]), float(text[degree_digits:])
@@ -182,7 +193,7 @@ def encode_gga(g: Gga) -> str:
             *format_angle(g.longitude, 3, "EW", "$GPGGA longitude"),
             str(g.fix_quality),
             f"{g.satellites:02d}",
-            format_float(g.hdop, 2, "$GPGGA hdop"),
+            format_optional(g.hdop, 2, "$GPGGA hdop"),
             format_float(g.altitude, 2, "$GPGGA altitude"),
             "M",
             format_float(g.geoid_separation, 2, "$GPGGA geoid separation"),
@@ -209,7 +220,7 @@ def decode_gga(data: str | bytes) -> Gga:
         longitude=parse_angle(f[3], f[4], 3, "EW", "$GPGGA longitude"),
         fix_quality=quality,
         satellites=satellites,
-        hdop=parse_float(f[7], "$GPGGA hdop"),
+        hdop=_nan_if_empty(f[7], "$GPGGA hdop"),
         altitude=parse_float(f[8], "$GPGGA altitude"),
         geoid_separation=parse_float(f[10], "$GPGGA geoid separation"),
     )
@@ -285,9 +296,9 @@ def decode_zda(data: str | bytes) -> float:
 
 
 def encode_hdt(heading_rad: float) -> str:
-    """$HEHDT,x.xxx,T: true heading in degrees [0, 360)."""
+    """$HEHDT,x.xxx,T: true heading in degrees [0, 360); NaN as an empty field."""
     degrees = math.degrees(heading_rad) % 360.0
-    text = format_float(degrees, 3, "$HEHDT heading")
+    text = format_optional(degrees, 3, "$HEHDT heading")
     return build_sentence(["HEHDT", "0.000" if text == "360.000" else text, "T"])
 
 
@@ -296,7 +307,7 @@ def decode_hdt(data: str | bytes) -> float:
     f = split_sentence(data, "HEHDT", 2)
     if f[1] != "T":
         raise ProtocolError(f"$HEHDT: reference must be 'T' (true), got {f[1]!r}")
-    degrees = parse_float(f[0], "$HEHDT heading")
-    if not 0.0 <= degrees < 360.0:
+    degrees = _nan_if_empty(f[0], "$HEHDT heading")
+    if not 0.0 <= degrees < 360.0 and not math.isnan(degrees):
         raise ProtocolError(f"$HEHDT heading: {degrees} outside [0, 360)")
     return math.radians(degrees)

@@ -8,11 +8,12 @@ N = N/E; Tritech: X or Easting, Y or Northing):
   Orient H (vessel heading up):  X = starboard (HipapFix.y_ship), Y = forward (x_ship)
   Orient N (north up):           X = east (east_rel),             Y = north (north_rel)
 Depth is positive down. Check this against the Kongsberg manual of your own APOS version.
-Numbers: metres with 3 decimals.
+Numbers: metres with 3 decimals; a NaN coordinate is an empty field and decodes as NaN.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -20,7 +21,6 @@ from hilbench.protocol.errors import ProtocolError
 from hilbench.protocol.fields import (
     format_float,
     format_optional,
-    parse_float,
     parse_optional_float,
 )
 from hilbench.protocol.nmea import build_sentence, format_time, parse_time, split_sentence
@@ -45,6 +45,12 @@ class Psimssb:
     additional_info: str = "N"
     additional_1: float | None = None
     additional_2: float | None = None
+
+
+def _nan_if_empty(text: str, what: str) -> float:
+    """An empty coordinate (no fix) as NaN."""
+    value = parse_optional_float(text, what)
+    return math.nan if value is None else value
 
 
 def _check_codes(s: Psimssb) -> None:
@@ -78,9 +84,9 @@ def encode_psimssb(s: Psimssb) -> str:
             s.coordinate_system,
             s.orientation,
             s.filter,
-            format_float(s.x, 3, "$PSIMSSB X"),
-            format_float(s.y, 3, "$PSIMSSB Y"),
-            format_float(s.depth, 3, "$PSIMSSB depth"),
+            format_optional(s.x, 3, "$PSIMSSB X"),
+            format_optional(s.y, 3, "$PSIMSSB Y"),
+            format_optional(s.depth, 3, "$PSIMSSB depth"),
             format_optional(s.expected_accuracy, 3, "$PSIMSSB expected accuracy"),
             s.additional_info,
             *add,
@@ -100,9 +106,9 @@ def decode_psimssb(data: str | bytes) -> Psimssb:
         coordinate_system=f[4],
         orientation=f[5],
         filter=f[6],
-        x=parse_float(f[7], "$PSIMSSB X"),
-        y=parse_float(f[8], "$PSIMSSB Y"),
-        depth=parse_float(f[9], "$PSIMSSB depth"),
+        x=_nan_if_empty(f[7], "$PSIMSSB X"),
+        y=_nan_if_empty(f[8], "$PSIMSSB Y"),
+        depth=_nan_if_empty(f[9], "$PSIMSSB depth"),
         expected_accuracy=parse_optional_float(f[10], "$PSIMSSB expected accuracy"),
         additional_info=f[11],
         additional_1=parse_optional_float(f[12], "$PSIMSSB first additional value"),

@@ -151,3 +151,18 @@ def test_the_scenario_epoch_gives_real_dates_and_comes_off_again():
     back = decode_measurement(payload, epoch)
     assert isinstance(back, HipapFix)
     assert back.utc_seconds == pytest.approx(3600.25, abs=1e-6)
+
+
+def test_nan_values_travel_as_null_fields_in_the_nmea_sentences_too():
+    nan = math.nan
+    gps = GpsFix("gps", 1.0, 1.1, False, nan, nan, nan, nan, nan, 0, 0, nan, UTC)
+    payload = encode_measurement(gps)
+    assert b"$GPGGA,083015.250,,,,,0,00,,0.00,M,0.00,M,,*" in payload
+    assert b"$HEHDT,,T*" in payload
+    back = decode_measurement(payload)
+    assert isinstance(back, GpsFix)
+    assert all(math.isnan(v) for v in (back.latitude, back.longitude, back.heading, back.hdop))
+    fix = HipapFix("hipap", 1.0, 1.4, False, "B01", nan, nan, nan, nan, nan, nan, nan, nan, UTC)
+    back_fix = decode_measurement(encode_measurement(fix))
+    assert isinstance(back_fix, HipapFix)
+    assert all(math.isnan(v) for v in (back_fix.x_ship, back_fix.north_rel, back_fix.depth))
