@@ -148,9 +148,9 @@ class AllocationConfig(_Section):
         "spins: yaw damping is small)",
     )
     command_law: Literal["linear", "quadratic"] = Field(
-        default="linear",
-        description="bollard thrust ~ c (hilbench's thrusters: n = sign(c) sqrt|c| n_max, "
-        "docs/thrusters.md) or thrust ~ c|c| (a drive taking a speed command)",
+        default="quadratic",
+        description="thrust ~ c|c| (a drive taking a shaft-speed command, as hilbench's "
+        "thrusters do: n = c n_max, docs/thrusters.md, and Njord's, thesis 4.4) or thrust ~ c",
     )
     reallocate_on_failure: bool = Field(default=True, description="remove a failed thruster")
 
