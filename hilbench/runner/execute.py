@@ -65,14 +65,16 @@ def wall_clock_limit(seconds: float) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def simulate(case: Any, run_dir: Path, seed: int | None, timeout: float) -> Outcome:
+def simulate(
+    case: Any, run_dir: Path, seed: int | None, timeout: float, mutant: str | None = None
+) -> Outcome:
     from hilbench.sim.build import BuildSkipped, build_simulation
 
     seed = case.seed if seed is None else seed
     wall0 = time.perf_counter()
     try:
         with wall_clock_limit(timeout):
-            built = build_simulation(case, seed)
+            built = build_simulation(case, seed, mutant)
             result = built.simulation.run()
     except BuildSkipped as exc:
         return Outcome("skipped", str(exc), seed=seed)

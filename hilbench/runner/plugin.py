@@ -37,6 +37,11 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--hilbench-timeout", type=float, default=600.0, help="wall-clock limit per test item, s"
     )
     group.addoption("--hilbench-no-report", action="store_true", help="do not write index.html")
+    group.addoption(
+        "--hilbench-mutant",
+        default=None,
+        help="run the reference system's cases against this mutant (hilbench qualify)",
+    )
     group.addoption("--hilbench-report-fmea", default=None, help="FMEA worksheet for the report")
 
 
@@ -140,6 +145,7 @@ class TestCaseItem(pytest.Item):
             run_dir=config.stash[_out_key],
             seed=config.getoption("--hilbench-seed"),
             timeout=config.getoption("--hilbench-timeout"),
+            mutant=config.getoption("--hilbench-mutant"),
         )
         if self.outcome.status in ("error", "skipped"):
             self._finish(execute.judge(self.case, self.outcome))

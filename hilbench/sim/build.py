@@ -59,7 +59,9 @@ class Built:
     setup: dict[str, Any]
 
 
-def build_simulation(case: TestCase, seed: int) -> Built:
+def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Built:
+    """Everything of one test item, ready to run. `mutant`: a hilbench.qualify mutant id
+    that replaces the reference system (cases with another control system are unchanged)."""
     seeds = np.random.SeedSequence(seed).spawn(7)
     rng = [np.random.default_rng(s) for s in seeds]
     vessel = load_vessel(case.vessel.fixture, case.vessel.overrides or None)
@@ -73,8 +75,8 @@ def build_simulation(case: TestCase, seed: int) -> Built:
     waves = make_waves(env, rng[3])
     sensor_fixture = case.sensors.fixture or vessel.sensors
     suite = SensorSuite(load_sensor_suite(sensor_fixture, case.sensors.overrides or None), rng[4])
-    control, identity = make_control_system(case)
-    link = make_link(link_config(case), control, rng[5])
+    control, identity = make_control_system(case, mutant)
+    link = make_link(link_config(case, mutant), control, rng[5])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
     config = ControlConfig(
@@ -188,7 +190,15 @@ def seabed_config(env: Environment) -> SeabedConfig:
 REFERENCE_CLASS = "hilbench.control.reference:ReferenceDP"
 
 
-def link_config(case: TestCase) -> LinkConfig:
+def _mutant_class_path(mutant: str | None) -> str | None:
+    if mutant is None:
+        return None
+    from hilbench.qualify.mutants import mutant_by_id
+
+    return mutant_by_id(mutant).class_path
+
+
+def link_config(case: TestCase, mutant: str | None = None) -> LinkConfig:
     """The test case's `link:`; a remote control system is started as its own process."""
     link, c = case.link, case.control
     options: dict[str, Any] = dict(link.options)
@@ -196,7 +206,7 @@ def link_config(case: TestCase) -> LinkConfig:
         if c.command is not None:
             options["control_command"] = list(c.command)
         else:
-            system = c.module or REFERENCE_CLASS
+            system = c.module or _mutant_class_path(mutant) or REFERENCE_CLASS
             connect = ["--connect", "{host}:{port}", "--system", system]
             options["control_command"] = [sys.executable, "-m", "hilbench.cli", "control", *connect]
     try:
@@ -205,7 +215,9 @@ def link_config(case: TestCase) -> LinkConfig:
         raise InputError([case.problem(("link", "options"), str(exc))]) from None
 
 
-def make_control_system(case: TestCase) -> tuple[ControlSystem | None, dict[str, Any]]:
+def make_control_system(
+    case: TestCase, mutant: str | None = None
+) -> tuple[ControlSystem | None, dict[str, Any]]:
     """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
     if case.link.kind != "inprocess":
@@ -213,6 +225,12 @@ def make_control_system(case: TestCase) -> tuple[ControlSystem | None, dict[str,
         kind = "reference" if c.reference is not None else "module" if c.module else "command"
         params = dict(c.reference) if c.reference is not None else dict(c.parameters)
         return None, {"name": name, "kind": kind, "link": case.link.kind, "parameters": params}
+    if c.reference is not None and mutant is not None:
+        from hilbench.qualify.mutants import mutant_by_id
+
+        m = mutant_by_id(mutant)
+        name = f"hilbench reference DP, mutant {m.id}"
+        return m.build(), {"name": name, "kind": "mutant", "parameters": dict(c.reference)}
     if c.reference is not None:
         from hilbench.control.reference import ReferenceDP
 

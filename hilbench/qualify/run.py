@@ -1,0 +1,117 @@
+"""`hilbench qualify PATH...`: run the test program against every mutant and score it.
+
+1. the unmodified reference system runs the program; anything short of all-pass aborts
+   (a test that fails the known-good system cannot tell a bug from itself);
+2. each mutant runs the program (`--fast`: stop at its first failing item);
+3. the mutant-by-test matrix, the score, the mutants no test catches (gaps in the
+   program) and the tests that catch nothing (weak tests) are printed and written to
+   `<out>/qualify.json` and `<out>/qualify.html`; the last line is
+   `qualify_score <caught>/<total>`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from hilbench.qualify.mutants import MUTANTS, Mutant, mutant_by_id
+from hilbench.qualify.table import Qualification, write_html
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hilbench qualify", description=__doc__.split("\n")[0])
+    p.add_argument("paths", nargs="+", metavar="PATH")
+    p.add_argument("--mutants", help="comma-separated mutant ids (default: all)")
+    p.add_argument("--list", action="store_true", help="list the mutants and exit")
+    p.add_argument("-k", help="only test items matching this pytest -k expression")
+    p.add_argument("-m", help="only test items with these tags (pytest -m expression)")
+    p.add_argument("-n", help="parallel workers (pytest-xdist)")
+    p.add_argument("--fast", action="store_true", help="stop each mutant at its first catch")
+    p.add_argument("--out", default="reports/qualify", help="folder for runs and the summary")
+    p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit per item, s")
+    return p
+
+
+def _run_program(
+    paths: list[str], out: Path, args: argparse.Namespace, mutant: str | None, stop_first: bool
+) -> dict[str, str]:
+    """Item id -> status for one pass over the program (pytest in this process)."""
+    import pytest
+
+    argv = [
+        *paths,
+        "--hilbench-collect-all",
+        "--hilbench-out",
+        str(out),
+        "--hilbench-no-report",
+        "--hilbench-timeout",
+        str(args.timeout),
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "-o",
+        "addopts=",
+        "-o",
+        "testpaths=",
+    ]
+    for flag, value in (("-k", args.k), ("-m", args.m), ("-n", args.n)):
+        if value:
+            argv += [flag, str(value)]
+    if mutant is not None:
+        argv += ["--hilbench-mutant", mutant]
+    if stop_first:
+        argv.append("-x")
+    pytest.main(argv)
+    record = out / "record.json"
+    if not record.is_file():
+        return {}
+    items = json.loads(record.read_text(encoding="utf-8"))["items"]
+    return {item["id"]: item["status"] for item in items}
+
+
+def _selected(spec: str | None) -> list[Mutant]:
+    if not spec:
+        return list(MUTANTS)
+    return [mutant_by_id(s.strip()) for s in spec.split(",") if s.strip()]
+
+
+def qualify_main(argv: list[str]) -> int:
+    args = _parser().parse_args(argv)
+    if args.list:
+        for m in MUTANTS:
+            print(f"{m.id:32s} {m.description}")
+        return EXIT_OK
+    try:
+        mutants = _selected(args.mutants)
+    except KeyError as exc:
+        print(f"hilbench qualify: {exc.args[0]}", file=sys.stderr)
+        return EXIT_USAGE
+    out = Path(args.out)
+    print("hilbench qualify: the unmodified reference system first")
+    baseline = _run_program(args.paths, out / "baseline", args, None, stop_first=False)
+    if not baseline:
+        print("hilbench qualify: no test items ran", file=sys.stderr)
+        return EXIT_USAGE
+    bad = sorted(i for i, s in baseline.items() if s != "passed")
+    if bad:
+        print(
+            f"hilbench qualify: aborted: the reference system does not pass {len(bad)} "
+            f"item(s): {', '.join(bad)}; fix the program or the reference first",
+            file=sys.stderr,
+        )
+        return EXIT_USAGE
+    q = Qualification(items=sorted(baseline))
+    for m in mutants:
+        print(f"hilbench qualify: mutant {m.id}: {m.description}")
+        statuses = _run_program(args.paths, out / m.id, args, m.id, stop_first=args.fast)
+        q.add(m.id, m.description, statuses)
+    for line in q.lines():
+        print(line)
+    (out / "qualify.json").write_text(json.dumps(q.to_dict(), indent=2), encoding="utf-8")
+    write_html(q, out / "qualify.html")
+    print(f"qualify_score {q.caught}/{q.total}")
+    return EXIT_OK if q.caught == q.total else EXIT_FAILED
