@@ -200,7 +200,15 @@ class RecordCollector:
         run_dir = self.config.stash[_out_key]
         results.write_run_record(run_dir, list(self.records.values()))
         if not self.config.getoption("--hilbench-no-report"):
-            results.write_report_quietly(run_dir, self.config.getoption("--hilbench-report-fmea"))
+            results.write_report_quietly(run_dir, self._worksheet())
+
+    def _worksheet(self) -> str | None:
+        """--hilbench-report-fmea, else the project's fixtures/fmea/ when there is one."""
+        given = self.config.getoption("--hilbench-report-fmea")
+        if given:
+            return str(given)
+        default = self.config.rootpath / "fixtures" / "fmea"
+        return str(default) if default.is_dir() else None
 
     def pytest_terminal_summary(self, terminalreporter: Any) -> None:
         if not self.records:

@@ -1,0 +1,29 @@
+id: current-directions
+title: Station keeping in 0.3 m/s current from ${direction} deg, Minerva
+category: performance
+tags: [minerva, current, station_keeping]
+requirements: [REQ-DP-CURRENT]
+purpose: >
+  The same 0.3 m/s current from eight directions: the vehicle's capability is not the same
+  in surge and sway, and a DP system tuned in one direction may not hold in another.
+matrix:
+  direction: [0, 45, 90, 135, 180, 225, 270, 315]
+vessel: minerva-kirkeby-master
+environment:
+  current: {model: constant, speed: 0.3, direction: "${direction}"}
+  seabed: {depth: 150}
+initial: {north: 0, east: 0, depth: 100, heading: 0}
+duration: 150 s
+seed: 2
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+criteria:
+  - name: horizontal position error RMS after settling
+    expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
+    after: dp_on + 60 s
+  - name: heading error RMS
+    expect: rms(wrap(truth.yaw - cmd.setpoint.heading)) < 5 deg
+    unit: deg
+    after: dp_on + 60 s

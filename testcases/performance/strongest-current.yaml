@@ -1,0 +1,33 @@
+id: strongest-current
+title: Strongest current Minerva holds, current toward ${direction} deg
+category: performance
+tags: [minerva, current, capability]
+purpose: >
+  A capability plot in one test per direction: the current grows by 0.1 m/s every 40 s from
+  0.3 m/s; the measured value is the strongest current under which the vehicle was still
+  within 2 m of its setpoint. The limit states what the tuned system must at least hold.
+matrix:
+  direction: [0, 90]
+vessel: minerva-kirkeby-master
+environment:
+  current: {model: constant, speed: 0.3, direction: "${direction}"}
+  seabed: {depth: 150}
+initial: {north: 0, east: 0, depth: 100, heading: 0}
+duration: 240 s
+seed: 6
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - {name: c04, at: 40 s, environment: {current: {model: constant, speed: 0.4, direction: "${direction}"}}}
+  - {name: c05, at: 80 s, environment: {current: {model: constant, speed: 0.5, direction: "${direction}"}}}
+  - {name: c06, at: 120 s, environment: {current: {model: constant, speed: 0.6, direction: "${direction}"}}}
+  - {name: c07, at: 160 s, environment: {current: {model: constant, speed: 0.7, direction: "${direction}"}}}
+  - {name: c08, at: 200 s, environment: {current: {model: constant, speed: 0.8, direction: "${direction}"}}}
+  - name: lost
+    when: hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east) > 2 m
+    end: position lost
+criteria:
+  - name: strongest current held (within 2 m)
+    expect: max(env.current.speed) >= 0.5
+    description: the run ends when the vehicle is 2 m off; the last current seen is its limit
