@@ -4,6 +4,11 @@
 category: failure
 tags: [fmea, minerva]
 vessel: minerva-kirkeby-master
+sensors:
+  # The HiPAP's background misbehaviour (wild points, high variance, short freezes: thesis
+  # 4.5.2, 5.4) is switched off here so that each case injects exactly one failure mode.
+  overrides:
+    hipap: {behaviour: []}
 environment:
   current: {model: constant, speed: 0.1, direction: 45}
   seabed: {depth: 150}

@@ -15,5 +15,5 @@ criteria:
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: dp_on + 30 s
   - name: the DVL reports no bottom lock
-    expect: always(sensor.dvl.valid < 1)
+    expect: always(sensor.dvl.bottom_lock < 1)
     after: dp_on + 5 s

@@ -10,7 +10,7 @@ events:
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: stuck
     at: 30 s
-    thruster_failure: {thruster: "4", mode: stuck, params: {fraction: 0.3}}
+    thruster_failure: {thruster: "4", mode: stuck, params: {speed_fraction: 0.3}}
 criteria:
   - name: failure alarm within 15 s
     expect: raised(cs.alarm.thruster_failure_4, within=15 s, after=stuck)
