@@ -37,6 +37,11 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--hilbench-timeout", type=float, default=600.0, help="wall-clock limit per test item, s"
     )
     group.addoption("--hilbench-no-report", action="store_true", help="do not write index.html")
+    group.addoption(
+        "--hilbench-mutant",
+        default=None,
+        help="run the reference system's cases against this mutant (hilbench qualify)",
+    )
     group.addoption("--hilbench-report-fmea", default=None, help="FMEA worksheet for the report")
 
 
@@ -140,6 +145,7 @@ class TestCaseItem(pytest.Item):
             run_dir=config.stash[_out_key],
             seed=config.getoption("--hilbench-seed"),
             timeout=config.getoption("--hilbench-timeout"),
+            mutant=config.getoption("--hilbench-mutant"),
         )
         if self.outcome.status in ("error", "skipped"):
             self._finish(execute.judge(self.case, self.outcome))
@@ -194,7 +200,15 @@ class RecordCollector:
         run_dir = self.config.stash[_out_key]
         results.write_run_record(run_dir, list(self.records.values()))
         if not self.config.getoption("--hilbench-no-report"):
-            results.write_report_quietly(run_dir, self.config.getoption("--hilbench-report-fmea"))
+            results.write_report_quietly(run_dir, self._worksheet())
+
+    def _worksheet(self) -> str | None:
+        """--hilbench-report-fmea, else the project's fixtures/fmea/ when there is one."""
+        given = self.config.getoption("--hilbench-report-fmea")
+        if given:
+            return str(given)
+        default = self.config.rootpath / "fixtures" / "fmea"
+        return str(default) if default.is_dir() else None
 
     def pytest_terminal_summary(self, terminalreporter: Any) -> None:
         if not self.records:
