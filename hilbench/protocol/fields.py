@@ -13,6 +13,7 @@ from hilbench.protocol.errors import ProtocolError
 
 _DECIMAL = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)")
 _INTEGER = re.compile(r"[+-]?\d+")
+_CONTROL = re.compile(r"[\x00-\x09\x0b\x0c\x0e-\x1f\x7f]")  # all but CR and LF
 MAX_FIELD_CHARS = 32  # no honest number on these links is longer
 
 
@@ -53,7 +54,9 @@ def ascii_text(data: bytes, what: str) -> str:
         text = data.decode("ascii")
     except UnicodeDecodeError as exc:
         raise ProtocolError(f"{what}: non-ASCII byte at offset {exc.start}") from None
-    for i, ch in enumerate(text):
-        if (ord(ch) < 0x20 and ch not in "\r\n") or ord(ch) == 0x7F:
-            raise ProtocolError(f"{what}: control character 0x{ord(ch):02x} at offset {i}")
+    bad = _CONTROL.search(text)
+    if bad:
+        raise ProtocolError(
+            f"{what}: control character 0x{ord(bad.group()):02x} at offset {bad.start()}"
+        )
     return text
