@@ -209,6 +209,8 @@ def link_config(case: TestCase, mutant: str | None = None) -> LinkConfig:
         else:
             system = c.module or _mutant_class_path(mutant) or REFERENCE_CLASS
             connect = ["--connect", "{host}:{port}", "--system", system]
+            if link.kind == "serial":
+                connect += ["--serial", "{serial}"]
             options["control_command"] = [sys.executable, "-m", "hilbench.cli", "control", *connect]
     try:
         return LinkConfig(kind=link.kind, pacing=link.pacing, **options)

@@ -4,8 +4,10 @@ category: integration
 tags: [sil, tcp, station_keeping]
 requirements: [REQ-SIL-EQUIV]
 purpose: >
-  The reference DP system holds a fixed setpoint in still water on the default sensor pack
-  (HiPAP, ship GPS, pressure gauge, IMU, DVL), as in the thesis's SIL run (section 5.2).
+  The reference DP system runs as its own process (hilbench control) and reaches the bench
+  over TCP in lockstep: Navipac and ROV strings in, 28-byte thruster telegrams out, operator
+  commands and status as JSON lines (thesis 4.4.2, appendix B.2.1). It must hold station as
+  it does in process.
 preconditions:
   - Minerva, Kirkeby master parameter set (appendix A.1.1)
   - no current, no waves; the ship stationary above the setpoint
