@@ -11,6 +11,7 @@ every control period on the latest values with Expression.evaluate_row.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
@@ -24,6 +25,7 @@ from hilbench.scenario.base import (
     Strict,
 )
 from hilbench.scenario.environment import EnvironmentChange
+from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import ConditionText
 
 # The kinds below mirror hilbench.sensors.faults, hilbench.vessel.thruster_failures and the
@@ -252,7 +254,7 @@ class Event(Strict):
     restore_thruster: RestoreThruster | None = None
     link_fault: LinkFault | None = None
     clear_link_fault: ClearLinkFault | None = Field(
-        None, description="{} or {kind: ...}: clear link faults"
+        None, description="{} (all) or {kind: ...}: clear link faults"
     )
     power: Literal["trip", "restore"] | None = Field(None, description="the surface supply")
     end: bool | str | None = Field(None, description="true, or the reason: end the test here")
@@ -260,19 +262,22 @@ class Event(Strict):
     @model_validator(mode="before")
     @classmethod
     def _one_trigger_one_action(cls, data: Any) -> Any:
+        # a key written as null counts as absent (so that a model_dump validates again)
         if not isinstance(data, dict):
             return data
-        triggers = [k for k in ("at", "when") if k in data]
+        given = {k for k, v in data.items() if v is not None}
+        triggers = [k for k in ("at", "when") if k in given]
         if len(triggers) != 1:
             raise ValueError(
                 "give exactly one trigger, at: <seconds> or when: <condition>"
                 + (" (found both)" if triggers else "")
             )
-        if "at" in data:
-            wrong = [k for k in ("edge", "once") if k in data]
+        if "at" in given:
+            defaults = {"edge": "rising", "once": True}
+            wrong = [k for k, d in defaults.items() if k in given and data[k] != d]
             if wrong:
                 raise ValueError(f"{', '.join(wrong)} only go with when:")
-        actions = [k for k in ACTIONS if k in data]
+        actions = [k for k in ACTIONS if k in given]
         if len(actions) != 1:
             found = ", ".join(actions) if actions else "none"
             raise ValueError(f"give exactly one action ({', '.join(ACTIONS)}); found {found}")
@@ -283,7 +288,18 @@ class Event(Strict):
     @property
     def action(self) -> str:
         """Which action this event takes (one of ACTIONS)."""
-        return next(k for k in ACTIONS if k in self.model_fields_set)
+        return next(k for k in ACTIONS if getattr(self, k) is not None)
+
+    def condition(self) -> Callable[[Mapping[str, Any], float], bool] | None:
+        """The `when:` condition as a callable (latest values, t) -> bool; None for `at:`."""
+        if self.when is None:
+            return None
+        expr = parse_expression(self.when)
+
+        def holds(values: Mapping[str, Any], t: float) -> bool:
+            return bool(expr.evaluate_row(values, t))
+
+        return holds
 
     @property
     def action_spec(self) -> Any:
@@ -291,6 +307,4 @@ class Event(Strict):
         value = getattr(self, self.action)
         if self.action == "end":
             return "end of test" if value is True else str(value)
-        if self.action == "clear_link_fault" and value is None:
-            return ClearLinkFault()
         return value

@@ -22,7 +22,7 @@ from hilbench.scenario.setup import (
 from hilbench.scenario.sources import Doc
 from hilbench.yamlload import Loc, Mark, Problem
 
-TEST_ID = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
+TEST_ID = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*(\[[^\[\]]*\])?$"  # the [...] of a matrix item
 TAG = r"^[A-Za-z_][A-Za-z0-9_]*$"
 MatrixValue = str | int | float | bool
 

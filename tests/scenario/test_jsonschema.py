@@ -11,6 +11,7 @@ DATA = Path(__file__).parent / "data"
 jsonschema = pytest.importorskip("jsonschema")  # optional: the schema itself needs no package
 
 
+@pytest.fixture(scope="module")
 def validator() -> "jsonschema.protocols.Validator":
     schema = schema_module.testcase_json_schema()
     cls = jsonschema.validators.validator_for(schema)
@@ -19,13 +20,13 @@ def validator() -> "jsonschema.protocols.Validator":
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in DATA.glob("*.yaml")))
-def test_example_files_are_valid(name: str) -> None:
-    errors = list(validator().iter_errors(read_yaml(DATA / name).data))
+def test_example_files_are_valid(name: str, validator: "jsonschema.protocols.Validator") -> None:
+    errors = list(validator.iter_errors(read_yaml(DATA / name).data))
     assert errors == []
 
 
-def test_mistakes_are_invalid() -> None:
-    v = validator()
+def test_mistakes_are_invalid(validator: "jsonschema.protocols.Validator") -> None:
+    v = validator
     good = {"vessel": "minerva", "duration": 10}
     assert v.is_valid(good)
     assert not v.is_valid({"vessel": "minerva"})  # no duration, no extends
