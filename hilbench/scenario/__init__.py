@@ -5,7 +5,7 @@ results = evaluate_criteria(case, log, events)     # list[CriterionResult]
 cond = parse_expression(case.events[0].when)       # cond.evaluate_row(values, t)
 """
 
-from hilbench.scenario.checks import validate_signals
+from hilbench.scenario.checks import validate_references, validate_signals
 from hilbench.scenario.criteria import Criterion
 from hilbench.scenario.events import Event
 from hilbench.scenario.expression import Expression, ExpressionError, parse_expression
@@ -27,5 +27,6 @@ __all__ = [
     "parse_expression",
     "testcase_json_schema",
     "validate_paths",
+    "validate_references",
     "validate_signals",
 ]

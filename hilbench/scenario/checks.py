@@ -13,7 +13,6 @@ from collections.abc import Iterable
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import TIME_REF_WORDS, time_ref_events
 from hilbench.scenario.functions import walk_names
-from hilbench.scenario.syntax import Call, Compare, Node
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.verdict import limit_of
 from hilbench.yamlload import Loc, Problem
@@ -123,4 +122,41 @@ def validate_signals(case: TestCase, known: set[str]) -> list[Problem]:
     return out
 
 
-__all__ = ["Call", "Compare", "Node", "check_case", "validate_signals"]
+__all__ = ["check_case", "validate_references", "validate_signals"]
+
+
+def validate_references(
+    case: TestCase,
+    *,
+    vessels: Iterable[str] | None = None,
+    sensor_suites: Iterable[str] | None = None,
+    sensors: Iterable[str] | None = None,
+    thrusters: Iterable[str] | None = None,
+) -> list[Problem]:
+    """Problems for fixture, sensor and thruster names the bench does not know.
+
+    Each list is optional (None: not checked); the simulator passes the names its fixtures
+    define, so that `hilbench validate` reports e.g. an unknown thruster at its line.
+    """
+    out: list[Problem] = []
+
+    def check(loc: Loc, name: str | None, known: Iterable[str] | None, what: str) -> None:
+        if name is None or known is None:
+            return
+        names = sorted(set(known))
+        if name not in names:
+            listed = ", ".join(names) if names else "none"
+            message = f"unknown {what} {name!r}; known {what}s are {listed}"
+            out.append(case.problem(loc, message + _suggest(name, names)))
+
+    check(("vessel", "fixture"), case.vessel.fixture, vessels, "vessel")
+    check(("sensors", "fixture"), case.sensors.fixture, sensor_suites, "sensor suite")
+    for name in case.sensors.overrides:
+        check(("sensors", "overrides", name), name, sensors, "sensor")
+    for i, ev in enumerate(case.events):
+        spec = ev.action_spec
+        if ev.action in ("sensor_fault", "clear_sensor_fault"):
+            check(("events", i, ev.action, "sensor"), spec.sensor, sensors, "sensor")
+        elif ev.action in ("thruster_failure", "restore_thruster"):
+            check(("events", i, ev.action, "thruster"), spec.thruster, thrusters, "thruster")
+    return out

@@ -128,3 +128,26 @@ def test_signals_are_checked_when_known(tmp_path: Path) -> None:
     ]
     assert validate_signals(case, {"truth.down"}) != []
     assert validate_signals(case, {"truth.down", "sensr.hipap.valid"}) == []
+
+
+def test_fixture_sensor_and_thruster_names_are_checked_when_known(tmp_path: Path) -> None:
+    from hilbench.scenario.checks import validate_references
+
+    text = GOOD.replace("vessel: minerva", "vessel: minera").replace(
+        "power: trip}", "thruster_failure: {thruster: '6', mode: loss}}"
+    )
+    (tmp_path / "r.yaml").write_text(text)
+    [case] = load_testcases(tmp_path / "r.yaml")
+    found = [
+        str(p).replace(str(tmp_path) + "/", "")
+        for p in validate_references(
+            case, vessels={"minerva", "sf30k"}, thrusters={"1", "2", "3", "4", "5"}
+        )
+    ]
+    assert found == [
+        "r.yaml:1:9: vessel.fixture: unknown vessel 'minera'; known vessels are minerva, sf30k;"
+        " did you mean minerva?",
+        "r.yaml:4:56: events[0].thruster_failure.thruster: unknown thruster '6'; known "
+        "thrusters are 1, 2, 3, 4, 5",
+    ]
+    assert validate_references(case) == []
