@@ -99,8 +99,14 @@ class WindowContext:
 
 
 def evaluate(node: Node, ctx: Context) -> Value:
+    """The value of the tree; any failure is an ExpressionError (never another exception)."""
     with np.errstate(all="ignore"):
-        return _eval(node, ctx)
+        try:
+            return _eval(node, ctx)
+        except (TypeError, ValueError, ArithmeticError) as exc:
+            if isinstance(exc, ExpressionError):
+                raise
+            raise ExpressionError(f"cannot evaluate: {exc}", node.pos) from None
 
 
 def _eval(node: Node, ctx: Context) -> Value:

@@ -22,6 +22,7 @@ from hilbench.scenario.base import (
     Meters,
     MetersPerSecond,
     NonNegativeSeconds,
+    PositiveSeconds,
     Strict,
 )
 from hilbench.scenario.environment import EnvironmentChange
@@ -179,13 +180,15 @@ class SensorFault(Strict):
     value: float | None = Field(None, description="bias offset / stuck value, field unit")
     rate: float | None = Field(None, description="drift, field unit per s")
     factor: float | None = Field(None, gt=0, description="noise or rate factor")
-    mean_interval: float | None = Field(None, gt=0, description="s, mean time between episodes")
-    episode: float | None = Field(None, ge=0, description="s, episode length (0: one sample)")
+    mean_interval: PositiveSeconds | None = Field(None, description="s, mean time between episodes")
+    episode: NonNegativeSeconds | None = Field(
+        None, description="s, episode length (0: one sample)"
+    )
     magnitude: float | None = Field(None, ge=0, description="wild-point size, field unit")
     low: float | None = Field(None, description="random: lower bound, field unit")
     high: float | None = Field(None, description="random: upper bound, field unit")
-    extra: float | None = Field(None, ge=0, description="s, added latency")
-    duration: float | None = Field(None, gt=0, description="s until the fault clears itself")
+    extra: NonNegativeSeconds | None = Field(None, description="s, added latency")
+    duration: PositiveSeconds | None = Field(None, description="s until the fault clears itself")
 
     @model_validator(mode="after")
     def _parameters_fit_kind(self) -> SensorFault:

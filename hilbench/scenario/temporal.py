@@ -106,7 +106,15 @@ def _always(cond: Node, ctx: WindowContext) -> Outcome:
         out.measured, out.limit, out.sense = worst, float(evaluate(limit_side, ctx)), op
     if not passed:
         out.detail = f"first violated at t = {first:.3f} s"
+        if sides is not None and math.isnan(float(_at(sides[0], ctx, int(np.argmin(ok))))):
+            out.detail += " (undefined there)"
     return out
+
+
+def _at(node: Node, ctx: WindowContext, i: int) -> float:
+    """The value of node at sample i of the window."""
+    x = np.broadcast_to(np.asarray(evaluate(node, ctx), dtype=float), ctx.t.shape)
+    return float(x[i])
 
 
 def _eventually(cond: Node, ctx: WindowContext) -> Outcome:

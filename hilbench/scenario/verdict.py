@@ -201,6 +201,8 @@ def evaluate_criterion(
         return CriterionResult(**base, verdict="fail", detail=exc.message)
     except ExpressionError as exc:
         return CriterionResult(**base, verdict="error", detail=exc.message)
+    except (TypeError, ValueError, ArithmeticError) as exc:  # a log of unexpected shape
+        return CriterionResult(**base, verdict="error", detail=f"cannot evaluate: {exc}")
     return _result(crit, outcome, base)
 
 

@@ -95,3 +95,21 @@ def test_evaluate_log_accepts_event_records() -> None:
     events = [EventRecord(name="ev", kind="fault", t=3.5), EventRecord(name="ev", kind="x", t=9)]
     e = parse_expression("raised(a, within=1 s, after=ev)")
     assert e.evaluate_log(frame, events) is True  # the first occurrence counts
+
+
+def test_undefined_samples_violate_always() -> None:
+    x = T.copy()
+    x[:10] = np.nan  # e.g. a setpoint not given before t = 1 s
+    o = outcome("always(x < 20)", log(x=x))
+    assert not o.passed and o.first_violation == 0.0 and o.measured == pytest.approx(10.0)
+    assert o.detail == "first violated at t = 0.000 s (undefined there)"
+
+
+def test_text_misuse_is_an_expression_error_not_a_crash() -> None:
+    from hilbench.scenario.expression import ExpressionError
+
+    frame = log(mode=np.array(["dp"] * len(T), dtype=object))
+    with pytest.raises(ExpressionError, match="text signal"):
+        outcome("max(mode) < 1", frame)
+    with pytest.raises(ExpressionError, match="cannot evaluate"):
+        parse_expression("mode < 1").evaluate_row({"mode": "dp"}, 0.0)
