@@ -75,8 +75,10 @@ class WindowContext:
         if "t" not in log.columns:
             raise ExpressionError("the log has no column 't'")
         t_all = log["t"].to_numpy(dtype=float)
-        lo = t_all[0] if t0 is None and len(t_all) else (t0 if t0 is not None else 0.0)
-        hi = t_all[-1] if t1 is None and len(t_all) else (t1 if t1 is not None else 0.0)
+        if len(t_all) == 0:
+            raise ExpressionError("the log has no rows")
+        lo = float(t_all[0]) if t0 is None else t0  # default: from the first sample
+        hi = float(t_all[-1]) if t1 is None else t1  # to the last
         mask = (t_all >= lo - TIME_EPS) & (t_all <= hi + TIME_EPS)
         return cls(log, mask, t_all[mask], float(lo), float(hi), events)
 

@@ -14,42 +14,25 @@ from typing import Any
 from pydantic import ValidationError
 
 from hilbench.scenario.checks import check_case
+from hilbench.scenario.errors import problems_from_validation
 from hilbench.scenario.matrix import item_suffix, matrix_combinations, substitute
 from hilbench.scenario.merge import resolve_extends
-from hilbench.scenario.sources import Doc, data_loc
+from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
 from hilbench.yamlload import InputError, Problem
 
 
 def is_testcase_file(path: Path) -> bool:
-    return path.suffix == ".yaml" and not path.name.startswith("_")
+    """*.yaml or *.yml, and not a base (a name starting with `_`)."""
+    return path.suffix in (".yaml", ".yml") and not path.name.startswith("_")
 
 
 def testcase_files(path: str | Path) -> list[Path]:
-    """The test-case files at path: the file itself, or *.yaml below a directory, sorted."""
+    """The test-case files at path: the file itself, or those below a directory, sorted."""
     p = Path(path)
     if p.is_dir():
-        return sorted(f for f in p.rglob("*.yaml") if f.is_file() and is_testcase_file(f))
+        return sorted(f for f in p.rglob("*") if f.is_file() and is_testcase_file(f))
     return [p]
-
-
-def problems_from_validation(exc: ValidationError, doc: Doc) -> list[Problem]:
-    problems = []
-    for err in exc.errors(include_url=False):
-        loc = data_loc(doc.data, tuple(err["loc"]))
-        message = str(err["msg"])
-        if message.startswith("Value error, "):
-            message = message[len("Value error, ") :]
-        ctx = err.get("ctx") or {}
-        if err["type"] == "extra_forbidden":
-            problems.append(doc.problem(loc, "unknown key", key=True))
-        elif err["type"] == "missing":
-            problems.append(doc.problem(loc, "required field missing"))
-        elif err["type"] == "expression":
-            problems.append(doc.problem(loc, message, offset=ctx.get("offset")))
-        else:
-            problems.append(doc.problem(loc, message))
-    return problems
 
 
 def _items(path: Path) -> tuple[list[TestCase], list[Problem]]:
@@ -61,7 +44,8 @@ def _items(path: Path) -> tuple[list[TestCase], list[Problem]]:
     combos, problems = matrix_combinations(doc)
     if problems:
         return [], problems
-    base_id = doc.data.get("id") if isinstance(doc.data.get("id"), str) else path.stem
+    given = doc.data.get("id")
+    base_id = given if isinstance(given, str) and given else path.stem
     items: list[TestCase] = []
     per_item: list[list[Problem]] = []
     used_anywhere: set[str] = set()
@@ -143,7 +127,6 @@ def _duplicate_ids(cases: list[TestCase]) -> list[Problem]:
     first: dict[str, TestCase] = {}
     out = []
     for case in cases:
-        assert case.id is not None
         if case.id in first:
             file, mark = first[case.id].where(("id",))
             where = f"{file}:{mark.line}" if mark else file

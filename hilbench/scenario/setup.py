@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BeforeValidator, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, Field, field_validator, model_validator
 
 from hilbench.scenario.base import (
     Degrees,
@@ -23,7 +23,11 @@ UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", 
 
 def _fixture_shorthand(value: Any) -> Any:
     """`vessel: minerva` means `vessel: {fixture: minerva}`."""
-    return {"fixture": value} if isinstance(value, str) else value
+    if isinstance(value, str):
+        return {"fixture": value}
+    if not isinstance(value, dict | BaseModel):
+        raise ValueError("expected a fixture name, or {fixture: name, overrides: {...}}")
+    return value
 
 
 class VesselSetup(Strict):

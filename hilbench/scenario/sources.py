@@ -62,13 +62,16 @@ def _child(node: Any, part: int | str) -> tuple[bool, Any]:
     return False, None
 
 
-def data_loc(data: Any, loc: Loc) -> Loc:
-    """loc without the parts that do not index the data (pydantic's union member tags)."""
+def data_loc(data: Any, loc: Loc, keep_last: bool = False) -> Loc:
+    """loc without the parts that do not index the data (pydantic's union member tags).
+
+    keep_last: keep a last part that is absent from the data (the name of a missing field).
+    """
     out: list[int | str] = []
     node = data
     for i, part in enumerate(loc):
         found, child = _child(node, part)
-        if not found and i < len(loc) - 1:
+        if not found and not (keep_last and i == len(loc) - 1):
             continue  # a tag like 'constant' or 'float'
         node = child
         out.append(part)

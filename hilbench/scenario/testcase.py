@@ -22,7 +22,8 @@ from hilbench.scenario.setup import (
 from hilbench.scenario.sources import Doc
 from hilbench.yamlload import Loc, Mark, Problem
 
-TEST_ID = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*(\[[^\[\]]*\])?$"  # the [...] of a matrix item
+# empty: not given (the loader sets the file name); [...]: the parameters of a matrix item
+TEST_ID = r"^([A-Za-z0-9][A-Za-z0-9_.\-]*(\[[^\[\]]*\])?)?$"
 TAG = r"^[A-Za-z_][A-Za-z0-9_]*$"
 MatrixValue = str | int | float | bool
 
@@ -32,8 +33,8 @@ class TestCase(Strict):
 
     __test__ = False  # not a pytest class
 
-    id: str | None = Field(
-        None, pattern=TEST_ID, description="unique id; default: the file name without .yaml"
+    id: str = Field(
+        "", pattern=TEST_ID, description="unique id; default: the file name without .yaml"
     )
     title: str = Field("", description="one line for the report")
     category: Literal["functional", "failure", "performance", "integration"] = Field(

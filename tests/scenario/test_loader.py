@@ -63,6 +63,13 @@ def test_a_good_case_loads(tmp_path: Path) -> None:
         (("duration: 60", "duration: 60\nenvironment: {current: {model: tidal}}"), "case.yaml:3:"),
         # an event with two actions
         (("power: trip}", "power: trip, end: true}"), "case.yaml:4:5: events[0]: give exactly one"),
+        # a value that fits no member of a union: one problem, not one per member
+        (
+            ("< 1 m\n", "< 1 m\n    marginal: [1]\n"),
+            "case.yaml:8:15: criteria[0].marginal: expected a number or text",
+        ),
+        # a fixture is a name or a mapping
+        (("vessel: minerva", "vessel: [minerva]"), "case.yaml:1:9: vessel: expected a fixture"),
         # the YAML itself
         (("duration: 60", "duration: [60"), "case.yaml:3:"),
     ],
