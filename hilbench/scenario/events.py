@@ -23,6 +23,7 @@ from hilbench.scenario.base import (
     MetersPerSecond,
     NonNegativeSeconds,
     PositiveSeconds,
+    Seconds,
     Strict,
 )
 from hilbench.scenario.environment import EnvironmentChange
@@ -64,7 +65,18 @@ SensorFaultKind = Literal[
 ThrusterFailureMode = Literal[
     "loss", "stuck", "reduced", "reversed", "slow", "oscillating", "noisy", "ignores_commands"
 ]
-LinkFaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+THRUSTER_FAILURE_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    # mode: (required, optional); fractions of n_max, frequency in Hz, times in s
+    "loss": ((), ()),
+    "stuck": ((), ("speed_fraction",)),
+    "reduced": (("fraction",), ()),
+    "reversed": ((), ()),
+    "slow": (("factor",), ()),
+    "oscillating": (("amplitude", "frequency"), ()),
+    "noisy": (("amplitude",), ("correlation_time",)),
+    "ignores_commands": ((), ()),
+}
+LinkFaultKind = Literal["latency", "jitter", "loss", "corrupt", "drop", "silent"]
 ACTIONS = (
     "command",
     "environment",
@@ -192,15 +204,9 @@ class SensorFault(Strict):
 
     @model_validator(mode="after")
     def _parameters_fit_kind(self) -> SensorFault:
-        required, optional = SENSOR_FAULT_PARAMETERS[self.kind]
-        given = {k for k in self.model_fields_set if getattr(self, k) is not None}
-        missing = [p for p in required if p not in given]
-        if missing:
-            raise ValueError(f"{self.kind} needs {', '.join(missing)}")
-        allowed = {"sensor", "kind", "field", "duration", *required, *optional}
-        stray = sorted(given - allowed)
-        if stray:
-            raise ValueError(f"{', '.join(stray)} does not apply to {self.kind}")
+        common = {"sensor", "kind", "field", "duration"}
+        given = {k for k in self.model_fields_set - common if getattr(self, k) is not None}
+        _check_parameters(self.kind, given, SENSOR_FAULT_PARAMETERS)
         return self
 
     def spec(self) -> dict[str, Any]:
@@ -216,7 +222,16 @@ class ClearSensorFault(Strict):
 class ThrusterFailure(Strict):
     thruster: str = Field(min_length=1, description="thruster id as in the vessel fixture")
     mode: ThrusterFailureMode = Field(description="failure mode (see hilbench.vessel)")
-    params: Params = Field(default_factory=dict, description="the mode's named parameters")
+    params: Params = Field(
+        default_factory=dict,
+        description="stuck: speed_fraction; reduced: fraction; slow: factor; oscillating: "
+        "amplitude, frequency (Hz); noisy: amplitude, correlation_time (s)",
+    )
+
+    @model_validator(mode="after")
+    def _parameters_fit_mode(self) -> ThrusterFailure:
+        _check_parameters(self.mode, set(self.params), THRUSTER_FAILURE_PARAMETERS)
+        return self
 
 
 class RestoreThruster(Strict):
@@ -224,8 +239,52 @@ class RestoreThruster(Strict):
 
 
 class LinkFault(Strict):
-    kind: LinkFaultKind = Field(description="what goes wrong on the link")
-    params: Params = Field(default_factory=dict, description="named parameters (s, fraction)")
+    """A fault on the link to the control system (see hilbench.protocol)."""
+
+    kind: LinkFaultKind = Field(
+        description="latency: every message delayed; jitter: plus a random [0, jitter) each; "
+        "loss: messages dropped with a probability; corrupt: a byte flipped with a "
+        "probability; drop: connection closed until the fault clears; silent: the control "
+        "system's telegrams discarded"
+    )
+    latency: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s")
+    jitter: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s")
+    probability: float | None = Field(None, gt=0, le=1, description="for loss and corrupt")
+    duration: PositiveSeconds | None = Field(None, description="s until it clears itself")
+
+    @model_validator(mode="after")
+    def _parameters_fit_kind(self) -> LinkFault:
+        given = {k for k in ("latency", "jitter", "probability") if getattr(self, k) is not None}
+        _check_parameters(self.kind, given, LINK_FAULT_PARAMETERS)
+        return self
+
+    @property
+    def params(self) -> dict[str, float]:
+        """The kind's parameters that were given (latency, jitter, probability)."""
+        names = ("latency", "jitter", "probability")
+        return {k: getattr(self, k) for k in names if getattr(self, k) is not None}
+
+
+LINK_FAULT_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "latency": (("latency",), ()),
+    "jitter": (("jitter",), ()),
+    "loss": (("probability",), ()),
+    "corrupt": (("probability",), ()),
+    "drop": ((), ()),
+    "silent": ((), ()),
+}
+
+
+def _check_parameters(
+    kind: str, given: set[str], table: dict[str, tuple[tuple[str, ...], tuple[str, ...]]]
+) -> None:
+    required, optional = table[kind]
+    missing = [p for p in required if p not in given]
+    if missing:
+        raise ValueError(f"{kind} needs {', '.join(missing)}")
+    stray = sorted(given - set(required) - set(optional))
+    if stray:
+        raise ValueError(f"{', '.join(stray)} does not apply to {kind}")
 
 
 class ClearLinkFault(Strict):

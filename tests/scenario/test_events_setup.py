@@ -107,3 +107,24 @@ def test_dump_validates_again_to_the_same_case() -> None:
         dumped = case.model_dump(mode="json")
         again = TestCase.model_validate(dumped)
         assert again.model_dump(mode="json") == dumped
+
+
+def test_thruster_failure_parameters_fit_the_mode() -> None:
+    e = event(
+        at=1, thruster_failure={"thruster": "1", "mode": "reduced", "params": {"fraction": 0.5}}
+    )
+    assert e.action_spec.params == {"fraction": 0.5}
+    with pytest.raises(ValidationError, match="oscillating needs amplitude, frequency"):
+        event(at=1, thruster_failure={"thruster": "1", "mode": "oscillating"})
+    with pytest.raises(ValidationError, match="fraction does not apply to loss"):
+        event(at=1, thruster_failure={"thruster": "1", "mode": "loss", "params": {"fraction": 1}})
+
+
+def test_link_fault_parameters_fit_the_kind() -> None:
+    e = event(at=1, link_fault={"kind": "latency", "latency": "200 ms", "duration": 10})
+    assert e.action_spec.params == {"latency": pytest.approx(0.2)}
+    with pytest.raises(ValidationError, match="loss needs probability"):
+        event(at=1, link_fault={"kind": "loss"})
+    with pytest.raises(ValidationError, match="jitter does not apply to drop"):
+        event(at=1, link_fault={"kind": "drop", "jitter": 0.1})
+    assert event(at=1, clear_link_fault={}).action_spec.kind is None
