@@ -102,8 +102,8 @@ class Ship(Strict):
 class Environment(Strict):
     current: Current | None = Field(None, description="none: still water")
     waves: Waves | None = Field(None, description="none: calm")
-    seabed: Seabed = Field(default_factory=Seabed)
-    ship: Ship = Field(default_factory=Ship)
+    seabed: Seabed = Field(default_factory=Seabed, description="depth and slope")
+    ship: Ship = Field(default_factory=Ship, description="the surface vessel")
 
 
 class EnvironmentChange(Strict):

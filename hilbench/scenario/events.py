@@ -154,9 +154,9 @@ class Command(Strict):
     """Operator commands to the control system; several may go together (mode + setpoint)."""
 
     mode: Literal["dp", "idle", "path", "manual"] | None = Field(None, description="DP mode")
-    setpoint: Setpoint | None = None
-    waypoints: Waypoints | None = None
-    path: PathPattern | None = None
+    setpoint: Setpoint | None = Field(None, description="north, east, depth (m), heading (deg)")
+    waypoints: Waypoints | None = Field(None, description="a track to follow")
+    path: PathPattern | None = Field(None, description="a survey pattern to follow")
 
     @model_validator(mode="after")
     def _something(self) -> Command:
@@ -308,13 +308,13 @@ class Event(Strict):
         "rising", description="when: fire as the condition becomes true (or false)"
     )
     once: bool = Field(True, description="when: fire only the first time")
-    command: Command | None = None
-    environment: EnvironmentChange | None = None
-    sensor_fault: SensorFault | None = None
-    clear_sensor_fault: ClearSensorFault | None = None
-    thruster_failure: ThrusterFailure | None = None
-    restore_thruster: RestoreThruster | None = None
-    link_fault: LinkFault | None = None
+    command: Command | None = Field(None, description="operator commands")
+    environment: EnvironmentChange | None = Field(None, description="new current and/or waves")
+    sensor_fault: SensorFault | None = Field(None, description="inject a sensor fault")
+    clear_sensor_fault: ClearSensorFault | None = Field(None, description="end sensor faults")
+    thruster_failure: ThrusterFailure | None = Field(None, description="fail a thruster")
+    restore_thruster: RestoreThruster | None = Field(None, description="end its failure")
+    link_fault: LinkFault | None = Field(None, description="fault the link")
     clear_link_fault: ClearLinkFault | None = Field(
         None, description="{} (all) or {kind: ...}: clear link faults"
     )

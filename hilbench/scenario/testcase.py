@@ -59,14 +59,22 @@ class TestCase(Strict):
         default_factory=SensorSetup,
         description="sensor suite fixture name or {fixture, overrides}; default: the vessel's",
     )
-    uncertainty: Uncertainty = Field(default_factory=Uncertainty)
-    environment: Environment = Field(default_factory=Environment)
-    link: LinkSetup = Field(default_factory=LinkSetup)
+    uncertainty: Uncertainty = Field(
+        default_factory=Uncertainty, description="seeded errors on the plant model; off by default"
+    )
+    environment: Environment = Field(
+        default_factory=Environment, description="current, waves, seabed, ship"
+    )
+    link: LinkSetup = Field(
+        default_factory=LinkSetup, description="how the control system is reached and paced"
+    )
     control: ControlSetup = Field(
         default_factory=lambda: ControlSetup(reference={}),
         description="the control system under test; default: the reference one",
     )
-    initial: InitialState = Field(default_factory=InitialState)
+    initial: InitialState = Field(
+        default_factory=InitialState, description="vehicle state at t = 0 (m, deg, m/s, deg/s)"
+    )
     duration: PositiveSeconds = Field(description="s of simulated time")
     seed: int = Field(0, ge=0, description="seeds every random generator of the run")
     step: PositiveSeconds | None = Field(None, description="s, plant step; default: the bench's")

@@ -43,3 +43,15 @@ def test_descriptions_carry_units() -> None:
     current = schema["$defs"]["ConstantCurrent"]["properties"]
     assert current["direction"]["description"].startswith("deg")
     assert schema["properties"]["duration"]["description"].startswith("s ")
+
+
+def test_every_key_is_described() -> None:
+    schema = schema_module.testcase_json_schema()
+    models = {"TestCase": schema, **schema["$defs"]}
+    undescribed = [
+        f"{name}.{key}"
+        for name, model in models.items()
+        for key, prop in model.get("properties", {}).items()
+        if not prop.get("description")
+    ]
+    assert undescribed == []
