@@ -4,7 +4,7 @@ e = parse_expression("rms(hypot(truth.north - cmd.setpoint.north, "
                      "truth.east - cmd.setpoint.east)) < 0.3 m")
 e.signals()                   -> {"truth.north", "cmd.setpoint.north", ...}
 e.evaluate_log(log, events)   -> True / False (or a number, or one value per sample)
-parse_expression("truth.depth > 50 m").evaluate_row({"truth.depth": 51.0}, t=3.0) -> True
+parse_expression("truth.down > 50 m").evaluate_row({"truth.down": 51.0}, t=3.0) -> True
 """
 
 from __future__ import annotations

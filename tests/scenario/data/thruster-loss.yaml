@@ -15,7 +15,7 @@ events:
     at: 60 s
     thruster_failure: {thruster: "${thruster}", mode: loss}
   - name: hipap_freeze
-    when: truth.depth > 120 m
+    when: truth.down > 120 m
     delay: 5 s
     sensor_fault: {sensor: hipap, kind: freeze, duration: 30}
 criteria:
