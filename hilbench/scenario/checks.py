@@ -91,7 +91,8 @@ def _marginal(case: TestCase, i: int) -> list[Problem]:
             case.problem(
                 loc,
                 "a marginal band needs a criterion that measures a value against a limit "
-                "(x < limit, always(x < limit), settles, holds_for, raised with within=)",
+                "(x < limit, always(x < limit), settles, holds_for, "
+                "eventually or raised with within=)",
             )
         ]
     sense, limit = found

@@ -78,7 +78,13 @@ REDUCTIONS: dict[str, Function] = {
 }
 TEMPORAL: dict[str, Function] = {
     "always": _f("always", "temporal", Param("condition"), summary="true at every sample"),
-    "eventually": _f("eventually", "temporal", Param("condition"), summary="true at some sample"),
+    "eventually": _f(
+        "eventually",
+        "temporal",
+        Param("condition"),
+        Param("within", "constant", optional=True),
+        summary="true at some sample (no later than the given time from the window start)",
+    ),
     "holds_for": _f(
         "holds_for",
         "temporal",

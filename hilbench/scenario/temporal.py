@@ -4,7 +4,8 @@ Over the samples t_0..t_n of a criterion's window (nominal start T0):
 
 - always(c): c holds at every sample. First violation: the first sample where it does not.
   When c is `x < limit` (or <=, >, >=) the measured value is the worst x in the window.
-- eventually(c): c holds at some sample; measured: the time of the first such sample.
+- eventually(c, within=T): c holds at some sample (no later than T0 + T); measured: the time
+  from T0 to the first such sample.
 - holds_for(c, D): c holds at every sample of some stretch t_i..t_j with t_j - t_i >= D;
   measured: the longest such stretch.
 - settles(x, band, within=T): |x| <= band from some sample on to the end of the window,
@@ -51,7 +52,8 @@ def temporal_outcome(call: Call, ctx: WindowContext) -> Outcome:
     if fn.name == "always":
         return _always(args["condition"], ctx)
     if fn.name == "eventually":
-        return _eventually(args["condition"], ctx)
+        within = _constant(args["within"], ctx) if "within" in args else None
+        return _eventually(args["condition"], within, ctx)
     if fn.name == "holds_for":
         return _holds_for(args["condition"], _constant(args["duration"], ctx), ctx)
     if fn.name == "settles":
@@ -117,12 +119,21 @@ def _at(node: Node, ctx: WindowContext, i: int) -> float:
     return float(x[i])
 
 
-def _eventually(cond: Node, ctx: WindowContext) -> Outcome:
+def _eventually(cond: Node, within: float | None, ctx: WindowContext) -> Outcome:
     ok = _condition(cond, ctx)
-    if ok.any():
-        when = float(ctx.t[np.argmax(ok)])
-        return Outcome(True, measured=when, detail=f"true at t = {when:.3f} s", in_seconds=True)
-    return Outcome(False, first_violation=ctx.t1, detail="never true in the window")
+    sense = None if within is None else "<="
+    deadline = ctx.t1 if within is None else min(ctx.t0 + within, ctx.t1)
+    if not ok.any():
+        return Outcome(
+            False, None, within, sense, deadline, "never true in the window", in_seconds=True
+        )
+    when = float(ctx.t[np.argmax(ok)])
+    delay = when - ctx.t0
+    passed = within is None or delay <= within + TIME_EPS
+    out = Outcome(passed, delay, within, sense, None, f"true at t = {when:.3f} s", True)
+    if not passed:
+        out.first_violation = deadline
+    return out
 
 
 def _holds_for(cond: Node, duration: float, ctx: WindowContext) -> Outcome:

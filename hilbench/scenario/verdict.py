@@ -62,7 +62,7 @@ def limit_of(node: Node) -> tuple[str, float | None] | None:
     if node.func in LIMITED_TEMPORAL:
         sense, key = LIMITED_TEMPORAL[node.func]
         return sense, _constant(args[key])
-    if node.func == "raised" and "within" in args:
+    if node.func in ("raised", "eventually") and "within" in args:
         return "<=", _constant(args["within"])
     return None
 

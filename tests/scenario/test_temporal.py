@@ -34,12 +34,20 @@ def test_always_reports_the_worst_value_and_the_first_violation() -> None:
     assert o.passed and o.measured == pytest.approx(2.5) and o.sense == ">"
 
 
-def test_eventually_measures_when() -> None:
+def test_eventually_measures_the_time_from_the_window_start() -> None:
     frame = log(x=T.copy())
     o = outcome("eventually(x > 4.95)", frame)
     assert o.passed and o.measured == pytest.approx(5.0)
+    o = outcome("eventually(x > 4.95)", frame, t0=2.0)
+    assert o.passed and o.measured == pytest.approx(3.0)
     o = outcome("eventually(x > 11)", frame)
     assert not o.passed and o.first_violation == pytest.approx(10.0)
+    # within T of the window start: true at 5.0, 3.0 s after t0 = 2
+    o = outcome("eventually(x > 4.95, within=3 s)", frame, t0=2.0)
+    assert o.passed and o.limit == 3.0 and o.sense == "<="
+    o = outcome("eventually(x > 4.95, within=2.5 s)", frame, t0=2.0)
+    assert not o.passed and o.measured == pytest.approx(3.0)
+    assert o.first_violation == pytest.approx(4.5)
 
 
 def test_holds_for_measures_the_longest_stretch() -> None:
