@@ -10,6 +10,7 @@ comparison with NaN is false (IEEE 754), so `always(x < 1)` fails where x is und
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -87,7 +88,9 @@ class WindowContext:
             return self.t
         if name not in self._cache:
             if name not in self.log.columns:
-                raise ExpressionError(f"unknown signal {name!r}: not a column of the log", pos)
+                close = difflib.get_close_matches(name, [str(c) for c in self.log.columns], 3)
+                hint = f"; did you mean {', '.join(close)}?" if close else ""
+                raise ExpressionError(f"unknown signal {name!r}: not in the log{hint}", pos)
             column = self.log[name].to_numpy()[self.mask]
             if column.dtype.kind in "biuf":
                 column = column.astype(float)

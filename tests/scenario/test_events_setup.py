@@ -1,5 +1,6 @@
 """Events and setup: the models' rules, SI payloads, and a dump that validates again."""
 
+import json
 import math
 from pathlib import Path
 
@@ -103,8 +104,10 @@ def test_uncertainty_spread_brackets_one() -> None:
 
 
 def test_dump_validates_again_to_the_same_case() -> None:
-    for case in load_testcases(DATA):
-        dumped = case.model_dump(mode="json")
+    cases = load_testcases(DATA)
+    assert "every-key" in [c.id for c in cases]
+    for case in cases:
+        dumped = json.loads(json.dumps(case.model_dump(mode="json")))
         again = TestCase.model_validate(dumped)
         assert again.model_dump(mode="json") == dumped
 

@@ -79,8 +79,10 @@ def test_alarm_criterion_in_seconds(frame: pd.DataFrame) -> None:
 def test_a_missing_event_fails_and_an_unknown_signal_is_an_error(frame: pd.DataFrame) -> None:
     r = judge(frame, expect="max(ramp) < 100", after="other")
     assert r.verdict == "fail" and "event 'other' did not happen" in r.detail
-    r = judge(frame, expect="max(nope) < 100")
-    assert r.verdict == "error" and "unknown signal 'nope'" in r.detail
+    r = judge(frame, expect="max(rampp) < 100")
+    assert r.verdict == "error" and r.detail == (
+        "unknown signal 'rampp': not in the log; did you mean ramp?"
+    )
     r = judge(frame, expect="max(ramp) < 100", during=[30, 40])
     assert r.verdict == "error" and "no samples" in r.detail
 
