@@ -66,7 +66,7 @@ THRUSTER_FAILURE_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] 
     "noisy": (("amplitude",), ("correlation_time",)),
     "ignores_commands": ((), ()),
 }
-LinkFaultKind = Literal["latency", "jitter", "loss", "corrupt", "drop", "silent"]
+LinkFaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
 Params = dict[str, float | int | bool | str]
 
 
@@ -217,38 +217,39 @@ class RestoreThruster(Strict):
 
 
 class LinkFault(Strict):
-    """A fault on the link to the control system (see hilbench.protocol)."""
+    """A fault on the link to the control system (as hilbench.protocol names them)."""
 
     kind: LinkFaultKind = Field(
-        description="latency: every message delayed; jitter: plus a random [0, jitter) each; "
-        "loss: messages dropped with a probability; corrupt: a byte flipped with a "
-        "probability; drop: connection closed until the fault clears; silent: the control "
-        "system's telegrams discarded"
+        description="latency: every message delayed by `extra`; jitter: each delayed by a "
+        "further |N(0, std)|; packet_loss: each dropped with `probability`; corrupt: a byte "
+        "flipped with `probability` (the checksum rejects it); disconnect: connection closed "
+        "until the fault clears; silent: the control system's telegrams never arrive"
     )
-    latency: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s")
-    jitter: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s")
-    probability: float | None = Field(None, gt=0, le=1, description="for loss and corrupt")
+    extra: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s, latency")
+    std: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(
+        None, description="s, jitter standard deviation"
+    )
+    probability: float | None = Field(None, gt=0, le=1, description="packet_loss, corrupt")
     duration: PositiveSeconds | None = Field(None, description="s until it clears itself")
 
     @model_validator(mode="after")
     def _parameters_fit_kind(self) -> LinkFault:
-        given = {k for k in ("latency", "jitter", "probability") if getattr(self, k) is not None}
-        _check_parameters(self.kind, given, LINK_FAULT_PARAMETERS)
+        _check_parameters(self.kind, set(self.params), LINK_FAULT_PARAMETERS)
         return self
 
     @property
     def params(self) -> dict[str, float]:
-        """The kind's parameters that were given (latency, jitter, probability)."""
-        names = ("latency", "jitter", "probability")
+        """The kind's parameters that were given (extra, std, probability)."""
+        names = ("extra", "std", "probability")
         return {k: getattr(self, k) for k in names if getattr(self, k) is not None}
 
 
 LINK_FAULT_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "latency": (("latency",), ()),
-    "jitter": (("jitter",), ()),
-    "loss": (("probability",), ()),
+    "latency": (("extra",), ()),
+    "jitter": (("std",), ()),
+    "packet_loss": (("probability",), ()),
     "corrupt": (("probability",), ()),
-    "drop": ((), ()),
+    "disconnect": ((), ()),
     "silent": ((), ()),
 }
 

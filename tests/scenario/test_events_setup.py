@@ -124,10 +124,10 @@ def test_thruster_failure_parameters_fit_the_mode() -> None:
 
 
 def test_link_fault_parameters_fit_the_kind() -> None:
-    e = event(at=1, link_fault={"kind": "latency", "latency": "200 ms", "duration": 10})
-    assert e.action_spec.params == {"latency": pytest.approx(0.2)}
-    with pytest.raises(ValidationError, match="loss needs probability"):
-        event(at=1, link_fault={"kind": "loss"})
-    with pytest.raises(ValidationError, match="jitter does not apply to drop"):
-        event(at=1, link_fault={"kind": "drop", "jitter": 0.1})
+    e = event(at=1, link_fault={"kind": "latency", "extra": "200 ms", "duration": 10})
+    assert e.action_spec.params == {"extra": pytest.approx(0.2)}
+    with pytest.raises(ValidationError, match="packet_loss needs probability"):
+        event(at=1, link_fault={"kind": "packet_loss"})
+    with pytest.raises(ValidationError, match="std does not apply to disconnect"):
+        event(at=1, link_fault={"kind": "disconnect", "std": 0.1})
     assert event(at=1, clear_link_fault={}).action_spec.kind is None

@@ -1,6 +1,7 @@
 """Properties of the parser: any text gives an expression or an ExpressionError, never another
 exception; printed arithmetic trees parse back to the value computed directly."""
 
+import contextlib
 import math
 
 import pytest
@@ -19,19 +20,15 @@ def test_any_text_parses_or_is_an_expression_error(text: str) -> None:
         expr = parse_expression(text)
     except ExpressionError:
         return
-    try:
+    with contextlib.suppress(ExpressionError):
         expr.evaluate_row({}, 0.0)
-    except ExpressionError:
-        pass
 
 
 @settings(max_examples=100, deadline=None)
 @given(st.text(max_size=60))
 def test_any_unicode_parses_or_is_an_expression_error(text: str) -> None:
-    try:
+    with contextlib.suppress(ExpressionError):
         parse_expression(text)
-    except ExpressionError:
-        pass
 
 
 numbers = st.integers(min_value=0, max_value=50).map(float)
@@ -61,8 +58,10 @@ def value_of(tree: object) -> float:
     if op == "*":
         return x * y
     if y == 0:
-        return math.nan if x == 0 or math.isnan(x) else math.copysign(math.inf, x) * (
-            math.copysign(1.0, y)
+        return (
+            math.nan
+            if x == 0 or math.isnan(x)
+            else math.copysign(math.inf, x) * (math.copysign(1.0, y))
         )
     return x / y
 
