@@ -14,14 +14,16 @@ import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
-import pandas as pd
 
 from hilbench.scenario.functions import bind, resolve
 from hilbench.scenario.syntax import Binary, Bool, Call, Compare, Name, Node, Num, Str, Unary
 from hilbench.scenario.tokens import ExpressionError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 Value = Any  # float | bool | str | numpy.ndarray
 TIME_EPS = 1e-6  # s: samples and event times closer than this are simultaneous

@@ -12,16 +12,18 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hilbench.runner.record import EventRecord
 from hilbench.scenario import functions
 from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate
 from hilbench.scenario.syntax import Node, parse
 from hilbench.scenario.tokens import ExpressionError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def event_times(events: Sequence[EventRecord] | Mapping[str, float]) -> dict[str, float]:

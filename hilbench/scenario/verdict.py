@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from hilbench.runner.record import CriterionResult, EventRecord, Verdict
 from hilbench.scenario.criteria import Criterion
@@ -34,6 +34,9 @@ from hilbench.scenario.temporal import Outcome, limit_sides, temporal_outcome
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.tokens import ExpressionError
 from hilbench.scenario.units import UNITS
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 LIMITED_TEMPORAL = {"settles": ("<=", "within"), "holds_for": (">=", "duration")}
 

@@ -19,9 +19,15 @@ def validator() -> "jsonschema.protocols.Validator":
     return cls(schema)
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in DATA.glob("*.yaml")))
-def test_example_files_are_valid(name: str, validator: "jsonschema.protocols.Validator") -> None:
-    errors = list(validator.iter_errors(read_yaml(DATA / name).data))
+SHIPPED = Path(__file__).parents[2] / "testcases"
+FILES = sorted(DATA.glob("*.yaml")) + sorted(SHIPPED.rglob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
+def test_example_and_shipped_files_are_valid(
+    path: Path, validator: "jsonschema.protocols.Validator"
+) -> None:
+    errors = [e.message for e in validator.iter_errors(read_yaml(path).data)]
     assert errors == []
 
 
