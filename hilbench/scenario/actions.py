@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, WithJsonSchema, field_validator, model_validator
 
 from hilbench.scenario.base import (
     Degrees,
@@ -16,9 +16,9 @@ from hilbench.scenario.base import (
     MetersPerSecond,
     NonNegativeSeconds,
     PositiveSeconds,
-    Seconds,
     Strict,
 )
+from hilbench.scenario.units import convert
 
 # The kinds below mirror hilbench.sensors.faults, hilbench.vessel.thruster_failures and the
 # link faults of hilbench.protocol; they are repeated here so that a mistake is reported with
@@ -67,6 +67,10 @@ THRUSTER_FAILURE_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] 
     "ignores_commands": ((), ()),
 }
 LinkFaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+_NUMBERS_OR_QUANTITIES = {
+    "type": "object",
+    "additionalProperties": {"anyOf": [{"type": "number"}, {"type": "string"}]},
+}
 Params = dict[str, float | int | bool | str]
 
 
@@ -225,23 +229,34 @@ class LinkFault(Strict):
         "flipped with `probability` (the checksum rejects it); disconnect: connection closed "
         "until the fault clears; silent: the control system's telegrams never arrive"
     )
-    extra: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(None, description="s, latency")
-    std: Annotated[Seconds, Field(gt=0, le=60)] | None = Field(
-        None, description="s, jitter standard deviation"
+    params: Annotated[dict[str, float], WithJsonSchema(_NUMBERS_OR_QUANTITIES)] = Field(
+        default_factory=dict,
+        description="latency: extra (s); jitter: std (s); packet_loss, corrupt: probability",
     )
-    probability: float | None = Field(None, gt=0, le=1, description="packet_loss, corrupt")
     duration: PositiveSeconds | None = Field(None, description="s until it clears itself")
+
+    @field_validator("params", mode="before")
+    @classmethod
+    def _units(cls, v: Any) -> Any:
+        """Times may carry a unit ('200 ms'); a probability is in (0, 1]."""
+        if not isinstance(v, dict):
+            return v
+        out = dict(v)
+        for key in ("extra", "std"):
+            if key in out:
+                out[key] = convert(out[key], "s")
+                if not 0 < out[key] <= 60:
+                    raise ValueError(f"{key} is a time in (0, 60] s")
+        p = out.get("probability")
+        number = isinstance(p, int | float) and not isinstance(p, bool)
+        if p is not None and not (number and 0 < p <= 1):
+            raise ValueError("probability is a number in (0, 1]")
+        return out
 
     @model_validator(mode="after")
     def _parameters_fit_kind(self) -> LinkFault:
         _check_parameters(self.kind, set(self.params), LINK_FAULT_PARAMETERS)
         return self
-
-    @property
-    def params(self) -> dict[str, float]:
-        """The kind's parameters that were given (extra, std, probability)."""
-        names = ("extra", "std", "probability")
-        return {k: getattr(self, k) for k in names if getattr(self, k) is not None}
 
 
 LINK_FAULT_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {

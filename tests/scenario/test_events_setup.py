@@ -124,10 +124,12 @@ def test_thruster_failure_parameters_fit_the_mode() -> None:
 
 
 def test_link_fault_parameters_fit_the_kind() -> None:
-    e = event(at=1, link_fault={"kind": "latency", "extra": "200 ms", "duration": 10})
+    e = event(at=1, link_fault={"kind": "latency", "params": {"extra": "200 ms"}, "duration": 10})
     assert e.action_spec.params == {"extra": pytest.approx(0.2)}
     with pytest.raises(ValidationError, match="packet_loss needs probability"):
         event(at=1, link_fault={"kind": "packet_loss"})
     with pytest.raises(ValidationError, match="std does not apply to disconnect"):
-        event(at=1, link_fault={"kind": "disconnect", "std": 0.1})
+        event(at=1, link_fault={"kind": "disconnect", "params": {"std": 0.1}})
+    with pytest.raises(ValidationError, match=r"probability is a number in \(0, 1\]"):
+        event(at=1, link_fault={"kind": "corrupt", "params": {"probability": 2}})
     assert event(at=1, clear_link_fault={}).action_spec.kind is None
