@@ -128,3 +128,9 @@ def parse_si(text: str) -> float:
         raise UnitError(f"expected a number with an optional unit, like '0.25 m'; got {text!r}")
     number = float(m.group(1))
     return number if m.group(2) is None else number * unit(m.group(2)).factor
+
+
+def quantity_unit(text: str) -> str | None:
+    """The unit written in '0.25 m' ('m'), or None for a bare number."""
+    m = _QUANTITY.match(text)
+    return None if m is None else m.group(2)

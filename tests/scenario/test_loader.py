@@ -158,3 +158,32 @@ def test_fixture_sensor_and_thruster_names_are_checked_when_known(tmp_path: Path
         "thrusters are 1, 2, 3, 4, 5",
     ]
     assert validate_references(case) == []
+
+
+@pytest.mark.parametrize(
+    ("criterion", "expected"),
+    [
+        (
+            "{name: a, expect: 'raised(cs.alarm.x, within=5 s, after=fault)', unit: deg}",
+            "case.yaml:8:76: criteria[1].unit: this criterion measures a time; 'deg' is not a "
+            "unit of time",
+        ),
+        (
+            "{name: a, expect: 'raised(cs.alarm.x, within=5 s, after=fault)', marginal: 2 m}",
+            "case.yaml:8:80: criteria[1].marginal: 'm' is not a unit of time",
+        ),
+        (
+            "{name: a, expect: 'max(truth.yaw) < 5 deg', unit: deg, marginal: 6}",
+            "case.yaml:8:70: criteria[1].marginal: the marginal band starts on the passing side:"
+            " below 5 deg",
+        ),
+        (
+            "{name: a, expect: 'max(truth.yaw) < 5 deg', unit: deg, marginal: 4 m}",
+            "case.yaml:8:70: criteria[1].marginal: 'm' is not a unit of angle",
+        ),
+    ],
+)
+def test_units_of_criteria_fit_what_they_measure(
+    tmp_path: Path, criterion: str, expected: str
+) -> None:
+    assert problems(tmp_path, GOOD + f"  - {criterion}\n") == [expected]
