@@ -233,7 +233,6 @@ class LinkFault(Strict):
         default_factory=dict,
         description="latency: extra (s); jitter: std (s); packet_loss, corrupt: probability",
     )
-    duration: PositiveSeconds | None = Field(None, description="s until it clears itself")
 
     @field_validator("params", mode="before")
     @classmethod

@@ -124,7 +124,7 @@ def test_thruster_failure_parameters_fit_the_mode() -> None:
 
 
 def test_link_fault_parameters_fit_the_kind() -> None:
-    e = event(at=1, link_fault={"kind": "latency", "params": {"extra": "200 ms"}, "duration": 10})
+    e = event(at=1, link_fault={"kind": "latency", "params": {"extra": "200 ms"}})
     assert e.action_spec.params == {"extra": pytest.approx(0.2)}
     with pytest.raises(ValidationError, match="packet_loss needs probability"):
         event(at=1, link_fault={"kind": "packet_loss"})

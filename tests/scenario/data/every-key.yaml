@@ -38,7 +38,7 @@ events:
   - {name: loss, at: 60, thruster_failure: {thruster: "1", mode: stuck,
                                             params: {speed_fraction: 0.3}}}
   - {at: 90, restore_thruster: {thruster: "1"}}
-  - {at: 100, link_fault: {kind: jitter, params: {std: 50 ms}, duration: 5}}
+  - {at: 100, link_fault: {kind: jitter, params: {std: 50 ms}}}
   - {at: 110, clear_link_fault: {}}
   - {name: trip, when: "power.total > 10 kW", delay: 1 s, edge: rising, once: true, power: trip}
   - {when: power.tripped < 0.5, edge: falling, once: false, power: restore}
