@@ -67,8 +67,6 @@ def _event_refs(case: TestCase, i: int, events: set[str]) -> list[Problem]:
         for name in sorted(time_ref_events(ref) - events):
             offset = ref.find(name) if isinstance(ref, str) else None
             out.append(case.problem(loc, _unknown_event(name, events), offset))
-    if crit.within is not None and time_ref_events(crit.within):
-        out.append(case.problem(("criteria", i, "within"), "within: is a duration, like 30 s"))
     expr = parse_expression(crit.expect)
     for node, is_event in walk_names(expr.node):
         if is_event and node.name not in events:

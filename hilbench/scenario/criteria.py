@@ -15,7 +15,7 @@ from typing import Annotated
 
 from pydantic import Field, field_validator, model_validator
 
-from hilbench.scenario.base import Strict
+from hilbench.scenario.base import PositiveSeconds, Strict
 from hilbench.scenario.fields import CriterionText, TimeRef
 from hilbench.scenario.units import UNITS, parse_si, unit
 
@@ -38,7 +38,9 @@ class Criterion(Strict):
     )
     after: TimeRef | None = Field(None, description="window start: 'event_name + 10 s'")
     until: TimeRef | None = Field(None, description="window end, with after:")
-    within: TimeRef | None = Field(None, description="window length from after:, e.g. '30 s'")
+    within: PositiveSeconds | None = Field(
+        None, description="s, window length from after:, e.g. '30 s'"
+    )
     description: str = Field("", description="free text for the report")
 
     @field_validator("unit")
@@ -63,6 +65,9 @@ class Criterion(Strict):
             raise ValueError("until: and within: go with after:")
         if self.until is not None and self.within is not None:
             raise ValueError("give until: or within:, not both")
+        d = self.during
+        if d is not None and isinstance(d[0], float) and isinstance(d[1], float) and d[1] < d[0]:
+            raise ValueError("during: [start, end] ends before it starts")
         return self
 
     def marginal_si(self) -> float | None:

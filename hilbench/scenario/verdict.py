@@ -179,7 +179,7 @@ def window_of(
         return start, end
     t0 = _time(crit.after, times)
     if crit.within is not None:
-        return t0, min(t0 + _time(crit.within, times), end)
+        return t0, min(t0 + crit.within, end)
     if crit.until is not None:
         return t0, _time(crit.until, times)
     return t0, end

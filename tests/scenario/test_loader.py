@@ -187,3 +187,14 @@ def test_units_of_criteria_fit_what_they_measure(
     tmp_path: Path, criterion: str, expected: str
 ) -> None:
     assert problems(tmp_path, GOOD + f"  - {criterion}\n") == [expected]
+
+
+def test_window_lengths_and_orders_are_checked_at_load(tmp_path: Path) -> None:
+    text = GOOD.replace("< 1 m\n", "< 1 m\n    after: fault\n    within: -5 s\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:9:13: criteria[0].within: Input should be greater than 0"
+    ]
+    text = GOOD.replace("< 1 m\n", "< 1 m\n    during: [60, 10]\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:6:5: criteria[0]: during: [start, end] ends before it starts"
+    ]
