@@ -1,8 +1,10 @@
 """`extends:`: a test case written as changes to a base test case.
 
 Mappings merge key by key (recursively); everything else, lists included, is replaced by
-the extending file's value. The base's `id` is not inherited. Bases may extend further
-bases; a cycle is an error.
+the extending file's value. A mapping that chooses another alternative replaces the base's
+whole: a current or waves with another `model:`, a `control:` naming reference, module or
+command. `vessel: name` counts as `vessel: {fixture: name}` (so a child may add overrides).
+The base's `id` is not inherited. Bases may extend further bases; a cycle is an error.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from hilbench.scenario.sources import Doc
 from hilbench.yamlload import InputError, Loc, Problem, read_yaml
 
 NOT_INHERITED = ("id", "extends")
+SHORTHANDS = ("vessel", "sensors")  # `vessel: minerva` is `vessel: {fixture: minerva}`
+CONTROL_KINDS = ("reference", "module", "command")
 
 
 def read_doc(path: Path) -> Doc:
@@ -22,7 +26,18 @@ def read_doc(path: Path) -> Doc:
         doc.data = {}
     if not isinstance(doc.data, dict):
         raise InputError([doc.problem((), "a test case is a mapping of keys (key: value)")])
+    for key in SHORTHANDS:
+        if isinstance(doc.data.get(key), str):
+            doc.data[key] = {"fixture": doc.data[key]}
+            doc.marks[(key, "fixture")] = doc.marks[(key,)]
     return doc
+
+
+def _replaces(b: dict[str, Any], c: dict[str, Any], loc: Loc) -> bool:
+    """Whether the child's mapping chooses another alternative than the base's."""
+    if "model" in b and "model" in c and b["model"] != c["model"]:
+        return True
+    return loc == ("control",) and any(k in c for k in CONTROL_KINDS)
 
 
 def resolve_extends(path: Path, chain: tuple[Path, ...] = ()) -> Doc:
@@ -54,7 +69,7 @@ def merge(base: Doc, child: Doc) -> Doc:
 
 def _merge(base: Doc, child: Doc, loc: Loc, out: Doc) -> Any:
     b, c = _at(base.data, loc), _at(child.data, loc)
-    if not (isinstance(b, dict) and isinstance(c, dict)):
+    if not (isinstance(b, dict) and isinstance(c, dict)) or _replaces(b, c, loc):
         return _copy(child, loc, out)
     _copy_marks(child, loc, out)
     merged: dict[str, Any] = {}

@@ -130,3 +130,20 @@ def _write(path: Path, text: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
     return path
+
+
+def test_extends_replaces_a_block_that_chooses_another_alternative(tmp_path: Path) -> None:
+    found(
+        tmp_path,
+        {
+            "_base.yaml": "vessel: minerva\nduration: 10\ncontrol: {reference: {gain: 1}}\n"
+            "environment: {current: {model: gauss_markov, speed: 0.2, mu: 0.1}}\n",
+            "child.yaml": "extends: _base.yaml\nvessel: {overrides: {mass: 2}}\n"
+            "control: {module: 'my.dp:DP'}\n"
+            "environment: {current: {model: constant, speed: 0.5}}\n",
+        },
+    )
+    [c] = load_testcases(tmp_path / "child.yaml")
+    assert (c.vessel.fixture, c.vessel.overrides) == ("minerva", {"mass": 2})
+    assert c.control.kind == "module" and c.control.reference is None
+    assert c.environment.current is not None and c.environment.current.model == "constant"
