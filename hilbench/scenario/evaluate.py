@@ -5,7 +5,9 @@ window. Arithmetic and comparisons work sample by sample; reductions turn a sign
 number; temporal forms turn a condition into a verdict (`Outcome`, in `temporal.py`).
 
 Undefined samples (NaN, e.g. a setpoint not yet given) are skipped by reductions; a
-comparison with NaN is false (IEEE 754), so `always(x < 1)` fails where x is undefined.
+comparison with NaN is false (IEEE 754), so `always(x < 1)` fails where x is undefined; as a
+condition (an alarm column in `and`, `or`, `not`, a temporal form or a trigger) an undefined
+sample is false.
 """
 
 from __future__ import annotations
@@ -126,7 +128,7 @@ def _eval(node: Node, ctx: Context) -> Value:
     if isinstance(node, Unary):
         v = _eval(node.operand, ctx)
         if node.op == "not":
-            return np.logical_not(v)
+            return np.logical_not(truth(v))
         return -v if node.op == "-" else v
     if isinstance(node, Binary):
         return _binary(node, ctx)
@@ -137,13 +139,21 @@ def _eval(node: Node, ctx: Context) -> Value:
     raise ExpressionError(f"cannot evaluate {type(node).__name__}", node.pos)
 
 
+def truth(v: Value) -> Value:
+    """A value as a condition: non-zero is true; an undefined (NaN) sample is false."""
+    if isinstance(v, bool | np.bool_) or (isinstance(v, np.ndarray) and v.dtype == bool):
+        return v
+    x = _number(v)
+    return np.logical_and(x != 0, ~np.isnan(x))
+
+
 def _binary(node: Binary, ctx: Context) -> Value:
     a = _eval(node.left, ctx)
     b = _eval(node.right, ctx)
     if node.op == "and":
-        return np.logical_and(a, b)
+        return np.logical_and(truth(a), truth(b))
     if node.op == "or":
-        return np.logical_or(a, b)
+        return np.logical_or(truth(a), truth(b))
     a, b = _number(a), _number(b)
     if node.op == "+":
         return a + b

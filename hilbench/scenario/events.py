@@ -109,12 +109,7 @@ class Event(Strict):
         """The `when:` condition as a callable (latest values, t) -> bool; None for `at:`."""
         if self.when is None:
             return None
-        expr = parse_expression(self.when)
-
-        def holds(values: Mapping[str, Any], t: float) -> bool:
-            return bool(expr.evaluate_row(values, t))
-
-        return holds
+        return parse_expression(self.when).holds_row
 
     @property
     def action_spec(self) -> Any:

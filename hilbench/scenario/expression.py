@@ -18,7 +18,7 @@ import numpy as np
 
 from hilbench.runner.record import EventRecord
 from hilbench.scenario import functions
-from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate
+from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate, truth
 from hilbench.scenario.syntax import Node, parse
 from hilbench.scenario.tokens import ExpressionError
 
@@ -72,6 +72,10 @@ class Expression:
     def evaluate_row(self, values: Mapping[str, Any], t: float) -> float | bool | str:
         """The value on the latest values (for `when:` triggers); `t` is the time in s."""
         return _plain(evaluate(self.node, RowContext(values, t)))  # type: ignore[no-any-return]
+
+    def holds_row(self, values: Mapping[str, Any], t: float) -> bool:
+        """The value as a condition (non-zero is true, undefined is false), for triggers."""
+        return bool(truth(evaluate(self.node, RowContext(values, t))))
 
     def evaluate_log(
         self,

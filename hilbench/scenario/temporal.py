@@ -27,6 +27,7 @@ from hilbench.scenario.evaluate import (
     compare,
     evaluate,
     settling_time,
+    truth,
 )
 from hilbench.scenario.functions import bind, resolve, signals
 from hilbench.scenario.syntax import Call, Compare, Name, Node
@@ -77,7 +78,7 @@ def _event_name(node: Node) -> str:
 
 
 def _condition(node: Node, ctx: WindowContext) -> np.ndarray:
-    value = evaluate(node, ctx)
+    value = truth(evaluate(node, ctx))
     return np.broadcast_to(np.asarray(value, dtype=bool), ctx.t.shape)
 
 

@@ -26,6 +26,7 @@ from hilbench.scenario.evaluate import (
     WindowContext,
     compare,
     evaluate,
+    truth,
 )
 from hilbench.scenario.expression import event_times, parse_expression
 from hilbench.scenario.functions import bind, resolve, signals, window_functions
@@ -101,7 +102,7 @@ def judge(node: Node, ctx: WindowContext) -> Outcome:
     value = evaluate(node, ctx)
     if isinstance(value, np.ndarray):
         return temporal_outcome(Call(node.pos, "always", (node,), ()), ctx)
-    return Outcome(bool(value))
+    return Outcome(bool(truth(value)))
 
 
 def _word(passed: bool) -> str:

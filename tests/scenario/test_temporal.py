@@ -121,3 +121,15 @@ def test_text_misuse_is_an_expression_error_not_a_crash() -> None:
         outcome("max(mode) < 1", frame)
     with pytest.raises(ExpressionError, match="cannot evaluate"):
         parse_expression("mode < 1").evaluate_row({"mode": "dp"}, 0.0)
+
+
+def test_undefined_alarm_samples_are_false_as_conditions() -> None:
+    a = np.where(T < 2.0 - 1e-9, np.nan, 0.0)  # not reported before 2 s, then inactive
+    a[T >= 5.0 - 1e-9] = 1.0  # raised at 5 s
+    frame = log(a=a)
+    o = outcome("raised(a, within=1 s, after=ev)", frame, {"ev": 4.5})
+    assert o.passed and o.measured == pytest.approx(0.5)
+    assert outcome("eventually(a and t < 3)", frame).passed is False
+    e = parse_expression("cs.alarm.x")
+    assert e.holds_row({"cs.alarm.x": float("nan")}, 0.0) is False
+    assert e.holds_row({"cs.alarm.x": 1.0}, 0.0) is True
