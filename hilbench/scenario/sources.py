@@ -93,18 +93,48 @@ def _lines_of(file: str, mtime_ns: int) -> tuple[str, ...]:
         return ()
 
 
-def mark_in_text(file: str, mark: Mark, offset: int, message: str) -> tuple[Mark, str]:
-    """The mark `offset` characters into the single-line scalar starting at `mark`.
+def _segments(lines: tuple[str, ...], mark: Mark) -> list[tuple[int, int, str]]:
+    """(line, column, text) of each line of the scalar starting at mark, in reading order.
 
-    Quoted scalars start one character later; block and multi-line scalars keep the mark
-    of the scalar and say the character instead.
+    YAML folds the lines of a multi-line plain, quoted or `>` scalar with one space, and
+    keeps `|` scalars' newlines: either way one character joins two segments. Block
+    scalars start on the line after their indicator, at the block's indentation.
+    """
+    first = lines[mark.line - 1]
+    start = mark.column - 1
+    if first[start : start + 1] in ("|", ">"):
+        body = lines[mark.line :]
+        if not body or not body[0].strip():
+            return []
+        indent = len(body[0]) - len(body[0].lstrip())
+        out = []
+        for i, line in enumerate(body):
+            if line.strip() and len(line) - len(line.lstrip()) < indent:
+                break
+            out.append((mark.line + 1 + i, indent, line[indent:]))
+        return out
+    if first[start : start + 1] in ("'", '"'):
+        start += 1
+    out = [(mark.line, start, first[start:])]
+    for i, line in enumerate(lines[mark.line :]):
+        if not line.startswith(" ") or ":" in line.split("#")[0].split("'")[0]:
+            break  # the next key: the scalar ended on the lines before
+        stripped = line.lstrip()
+        out.append((mark.line + 1 + i, len(line) - len(stripped), stripped))
+    return out
+
+
+def mark_in_text(file: str, mark: Mark, offset: int, message: str) -> tuple[Mark, str]:
+    """The mark `offset` characters into the text of the scalar that starts at `mark`.
+
+    Exact for plain, quoted and block scalars without escape sequences; when the file cannot
+    be read back the mark of the scalar is kept and the character is named instead.
     """
     lines = _lines(file)
     if 0 < mark.line <= len(lines):
-        line = lines[mark.line - 1]
-        start = mark.column - 1
-        quoted = start < len(line) and line[start] in "'\""
-        col = start + (1 if quoted else 0) + offset
-        if start < len(line) and line[start] not in "|>" and col <= len(line):
-            return Mark(mark.line, col + 1), message
+        remaining = offset
+        for line, column, text in _segments(lines, mark):
+            if remaining <= len(text):
+                return Mark(line, column + remaining + 1), message
+            remaining -= len(text) + 1
     return mark, f"{message} (character {offset + 1} of the text)"

@@ -198,3 +198,20 @@ def test_window_lengths_and_orders_are_checked_at_load(tmp_path: Path) -> None:
     assert problems(tmp_path, text) == [
         "case.yaml:6:5: criteria[0]: during: [start, end] ends before it starts"
     ]
+
+
+@pytest.mark.parametrize(
+    ("expect", "where"),
+    [
+        # folded block: the second '<' is on its second line, at index 17
+        ("expect: >-\n      max(abs(truth.down\n        - 100)) << 1 m\n", "9:18"),
+        # literal block
+        ("expect: |\n      max(abs(truth.down - 100))\n      << 1 m\n", "9:8"),
+        # a plain scalar over two lines
+        ("expect: max(abs(truth.down - 100))\n      << 1 m\n", "8:8"),
+    ],
+)
+def test_multiline_expressions_are_positioned(tmp_path: Path, expect: str, where: str) -> None:
+    text = GOOD.replace("expect: max(abs(truth.down - 100)) < 1 m\n", expect)
+    [p] = problems(tmp_path, text)
+    assert p.startswith(f"case.yaml:{where}: criteria[0].expect: expected a number"), p
