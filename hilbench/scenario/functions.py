@@ -116,6 +116,11 @@ def resolve(call: Call) -> Function:
     """The function a call names (min/max: a reduction with one argument, else pointwise)."""
     name, n = call.func, len(call.args) + len(call.kwargs)
     if name in ("min", "max"):
+        if n == 0:
+            raise ExpressionError(
+                f"{name}() takes one signal (over the window) or two or more (elementwise)",
+                call.pos,
+            )
         return REDUCTIONS[name] if n == 1 else POINTWISE[name]
     for table in (POINTWISE, REDUCTIONS, TEMPORAL):
         if name in table:

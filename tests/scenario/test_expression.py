@@ -78,7 +78,7 @@ def test_events_are_not_signals() -> None:
         ("1 2", 2, "unexpected '2'"),
         ("x # y", 2, "unexpected character '#'"),
         ("foo(1)", 0, "unknown function 'foo'"),
-        ("max()", 0, "at least 2"),
+        ("max()", 0, "one signal"),
         ("hypot(x)", 0, "at least 2"),
         ("rms(x, y, z)", 7, "takes 1 argument"),
         ("holds_for(x > 1, x)", 17, "must be a constant"),
