@@ -33,8 +33,15 @@ def check_case(case: TestCase) -> list[Problem]:
     for i, ev in enumerate(case.events):
         if ev.name in TIME_REF_WORDS or ev.name == "t":
             problems.append(case.problem(("events", i, "name"), f"{ev.name!r} is a reserved word"))
-    for i in range(len(case.criteria)):
+        if ev.at is not None and ev.at + ev.delay > case.duration:
+            message = f"at {ev.at + ev.delay:g} s, after the end of the test ({case.duration:g} s)"
+            problems.append(case.problem(("events", i, "at"), message))
+    for i, crit in enumerate(case.criteria):
         problems += _event_refs(case, i, events)
+        start = crit.during[0] if crit.during is not None else None
+        if isinstance(start, float) and start > case.duration:
+            message = f"the window starts after the end of the test ({case.duration:g} s)"
+            problems.append(case.problem(("criteria", i, "during", 0), message))
         unit_problems = _units(case, i)
         problems += unit_problems
         if not any(p.path.endswith(".marginal") for p in unit_problems):

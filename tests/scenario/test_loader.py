@@ -215,3 +215,11 @@ def test_multiline_expressions_are_positioned(tmp_path: Path, expect: str, where
     text = GOOD.replace("expect: max(abs(truth.down - 100)) < 1 m\n", expect)
     [p] = problems(tmp_path, text)
     assert p.startswith(f"case.yaml:{where}: criteria[0].expect: expected a number"), p
+
+
+def test_times_past_the_end_of_the_test_are_refused(tmp_path: Path) -> None:
+    text = GOOD.replace("at: 10", "at: 70").replace("< 1 m\n", "< 1 m\n    during: [61, 80]\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:4:23: events[0].at: at 70 s, after the end of the test (60 s)",
+        "case.yaml:8:14: criteria[0].during[0]: the window starts after the end of the test (60 s)",
+    ]
