@@ -6,7 +6,8 @@
 
 Where things are:
     testcase.py    TestCase, the root of the schema; setup.py, environment.py, events.py,
-                   actions.py, criteria.py its parts; base.py and units.py the quantities
+                   actions.py, criteria.py its parts; base.py and units.py the quantities,
+                   fields.py the fields that hold expressions and times
     loader.py      files -> items: merge.py (extends), matrix.py, sources.py (positions),
                    errors.py (pydantic errors), checks.py (across fields, names)
     tokens.py, syntax.py, functions.py   the criteria language: tokens, grammar, functions
