@@ -19,6 +19,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 MAX_YAML_BYTES = 2_000_000
+MAX_YAML_VALUES = 200_000  # aliases can make a small file expand to billions of values
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -95,9 +96,15 @@ _UniqueKeyLoader.add_constructor(
 )
 
 
+class _TooLargeError(Exception):
+    pass
+
+
 def _collect_marks(
     node: yaml.Node, loc: Loc, marks: dict[Loc, Mark], key_marks: dict[Loc, Mark]
 ) -> None:
+    if len(marks) >= MAX_YAML_VALUES:
+        raise _TooLargeError
     marks[loc] = Mark(node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, yaml.MappingNode):
         for key_node, value_node in node.value:
@@ -127,7 +134,11 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
     marks: dict[Loc, Mark] = {}
     key_marks: dict[Loc, Mark] = {}
     if node is not None:
-        _collect_marks(node, (), marks, key_marks)
+        try:
+            _collect_marks(node, (), marks, key_marks)
+        except _TooLargeError:
+            message = f"more than {MAX_YAML_VALUES} values (are aliases expanding?)"
+            raise InputError([Problem(file, None, "", message)]) from None
     return LoadedYaml(file, data, marks, key_marks)
 
 

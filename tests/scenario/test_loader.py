@@ -223,3 +223,12 @@ def test_times_past_the_end_of_the_test_are_refused(tmp_path: Path) -> None:
         "case.yaml:4:23: events[0].at: at 70 s, after the end of the test (60 s)",
         "case.yaml:8:14: criteria[0].during[0]: the window starts after the end of the test (60 s)",
     ]
+
+
+def test_an_alias_bomb_is_refused_quickly(tmp_path: Path) -> None:
+    # 9 levels of 10 aliases: 10^9 values from a 700-byte file
+    lines = ['a0: &a0 ["x","x","x","x","x","x","x","x","x","x"]']
+    for i in range(1, 9):
+        lines.append(f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 10) + "]")
+    found = problems(tmp_path, "\n".join(lines) + "\nvessel: minerva\nduration: 1\n")
+    assert found == ["case.yaml: more than 200000 values (are aliases expanding?)"]
