@@ -131,6 +131,8 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
         raise InputError([Problem(file, where, "", f"YAML syntax: {exc.problem}")]) from None
     except yaml.YAMLError as exc:
         raise InputError([Problem(file, None, "", f"YAML syntax: {exc}")]) from None
+    except RecursionError:  # PyYAML composes recursively
+        raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
     marks: dict[Loc, Mark] = {}
     key_marks: dict[Loc, Mark] = {}
     if node is not None:
@@ -139,6 +141,8 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
         except _TooLargeError:
             message = f"more than {MAX_YAML_VALUES} values (are aliases expanding?)"
             raise InputError([Problem(file, None, "", message)]) from None
+        except RecursionError:
+            raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
     return LoadedYaml(file, data, marks, key_marks)
 
 

@@ -232,3 +232,8 @@ def test_an_alias_bomb_is_refused_quickly(tmp_path: Path) -> None:
         lines.append(f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 10) + "]")
     found = problems(tmp_path, "\n".join(lines) + "\nvessel: minerva\nduration: 1\n")
     assert found == ["case.yaml: more than 200000 values (are aliases expanding?)"]
+
+
+def test_deep_nesting_is_refused_not_a_traceback(tmp_path: Path) -> None:
+    text = "a: " + "[" * 3000 + "]" * 3000 + "\nvessel: minerva\nduration: 1\n"
+    assert problems(tmp_path, text) == ["case.yaml: YAML nested too deeply"]
