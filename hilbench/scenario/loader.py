@@ -112,7 +112,10 @@ def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
             problems.append(Problem(str(p), None, "", "no such file or directory"))
             continue
         for f in testcase_files(p):
-            items, found = _items(f)
+            try:
+                items, found = _items(f)
+            except RecursionError:  # a walk over data nested deeper than the stack allows
+                items, found = [], [Problem(str(f), None, "", "nested too deeply")]
             cases += items
             problems += sorted(found, key=_position)
     problems += _duplicate_ids(cases)
