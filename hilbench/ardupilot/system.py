@@ -5,8 +5,8 @@ so unlike an in-process control system it is given the plant's kinematics (that 
 ArduPilot's JSON SITL interface is); what stays behind the wall is everything else: the
 DVL reaches it only as VISION_POSITION_DELTA, the operator only over MAVLink.
 
-    sut = ArduSubInTheLoop(config)               # binds the JSON port, opens MAVLink
-    frame = sut.start()                          # first servo packet: commands, dt
+    sut = ArduSubInTheLoop(config)               # binds the JSON port
+    frame = sut.start()                          # SITL up, MAVLink connected, first frame
     while running:
         truth = plant.step(frame.thruster_commands, frame.dt)
         frame = sut.exchange(truth, measurements, commands)
@@ -25,18 +25,21 @@ Operator commands (hilbench.control.contract.OperatorCommand) understood here:
 
 from __future__ import annotations
 
-import subprocess
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+
+import numpy as np
 
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
 from hilbench.ardupilot.fdm import fdm_from_truth
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, Frame
-from hilbench.ardupilot.mavlink_link import MavlinkLink
+from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
+from hilbench.ardupilot.sitl import SitlProcess
 from hilbench.control.contract import ControlStatus, OperatorCommand
+from hilbench.frames import Rzyx, Vec6
 from hilbench.sensors.messages import AnyMeasurement, DvlReading, ImuReading
 from hilbench.sensors.truth import VehicleTruth
 
@@ -53,9 +56,12 @@ class ArduSubConfig:
     json_bind: tuple[str, int] = ("127.0.0.1", 9002)  # 9002 + 10 * SITL instance
     json_timeout: float = 5.0  # s of wall time without a servo packet before failing
     mavlink_url: str | None = "tcp:127.0.0.1:5760"  # ArduSub SERIAL0; None: no GCS link
+    startup_timeout: float = 60.0  # s of wall time for the SITL's first servo packet (boot)
+    heartbeat_timeout: float = 10.0  # s of SIMULATED time for ArduSub's first HEARTBEAT
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
+    rangefinder: bool = False  # send rng_1 (downward range) for ArduSub's SITL rangefinder
     parameters: Mapping[str, float] = field(default_factory=dict)  # PARAM_SET at start
     ekf_origin: tuple[float, float] | None = None  # rad (lat, lon): SET_GPS_GLOBAL_ORIGIN
     # at start, for runs without GPS (the DVL alone gives the EKF no origin)
@@ -66,33 +72,6 @@ class ArduSubConfig:
         n = len(SUB_FRAMES[self.frame]) if self.frame in SUB_FRAMES else 0
         ids = self.thrusters or tuple(str(i) for i in range(1, n + 1))
         return FrameMap(self.frame, ids)
-
-
-def sitl_command(
-    binary: str | Path,
-    home: tuple[float, float, float],
-    *,
-    instance: int = 0,
-    speedup: float = 10.0,
-    defaults: Sequence[str | Path] = (),
-) -> tuple[str, ...]:
-    """The ArduSub SITL command line for the JSON physics, home at the surface.
-
-    home: (latitude deg, longitude deg, heading deg); the altitude is always 0, because
-    ArduSub recalibrates its depth sensor whenever it reads a positive altitude.
-    """
-    lat, lon, heading = home
-    cmd = [
-        str(binary),
-        "--model", "JSON:127.0.0.1",
-        "--home", f"{lat:.7f},{lon:.7f},0,{heading:g}",
-        "--speedup", f"{speedup:g}",
-        "-I", str(instance),
-        "-w",  # wipe stored parameters: every run starts from the same defaults
-    ]  # fmt: skip
-    if defaults:
-        cmd += ["--defaults", ",".join(str(d) for d in defaults)]
-    return tuple(cmd)
 
 
 @dataclass(frozen=True)
@@ -119,42 +98,32 @@ class ArduSubInTheLoop:
     ) -> None:
         self.config = config
         self.frame_map = config.frame_map()
-        self._process: subprocess.Popen[bytes] | None = None
-        self._log: IO[bytes] | None = None
+        self.sitl: SitlProcess | None = None  # the child the bench started, if any
         self.physics = physics or ArduPilotJsonPhysics(config.json_bind, config.json_timeout)
         self.link = link
         self.dvl = dvl
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
+        self.configured = False  # streams requested, parameters and EKF origin set
+        self._physics_closed = False
 
-    def start(self, mavlink_timeout: float = 60.0) -> ArduSubFrame:
-        """Start the SITL if configured, wait for the first frame, open MAVLink and the DVL.
+    def start(self) -> ArduSubFrame:
+        """Start the SITL if configured, connect MAVLink and the DVL, wait for the first frame.
 
-        mavlink_timeout: s of wall time to wait for ArduSub's first HEARTBEAT (0: do not
-        wait); then the cs.* streams are requested and `config.parameters` are set.
+        The order matters: ArduPilot's SITL waits for a connection on SERIAL0 before it runs,
+        and in lockstep it only runs while its frames are answered, so nothing here waits
+        for a HEARTBEAT. The streams the cs.* signals come from are requested, and
+        `config.parameters` and `config.ekf_origin` set, once the first HEARTBEAT arrives
+        during exchange() (see `configured`).
         """
-        if self.config.sitl_command and self._process is None:
-            self._log = open(self.config.sitl_log, "wb") if self.config.sitl_log else None  # noqa: SIM115
-            self._process = subprocess.Popen(
-                list(self.config.sitl_command),
-                stdin=subprocess.DEVNULL,
-                stdout=self._log or subprocess.DEVNULL,
-                stderr=subprocess.STDOUT,
-            )
-        frame = self.physics.receive()
+        if self.config.sitl_command and self.sitl is None:
+            self.sitl = SitlProcess(self.config.sitl_command, self.config.sitl_log)
+        retries = max(1, round(self.config.startup_timeout))  # TCP connects, 1 s apart
         if self.link is None and self.config.mavlink_url:
-            self.link = MavlinkLink(self.config.mavlink_url)
+            self.link = MavlinkLink(self.config.mavlink_url, connect_retries=retries)
         if self.dvl is None and self.config.dvl_url:
             encoder = DvlDeltaEncoder(self.config.dvl_mounting_rpy, self.config.dvl_rate)
-            self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder)
-        if self.link is not None:
-            if mavlink_timeout > 0:
-                self.link.wait_heartbeat(mavlink_timeout)
-            self.link.request_streams()
-            for name, value in self.config.parameters.items():
-                self.link.set_parameter(name, value)
-            if self.config.ekf_origin is not None:
-                self.link.set_ekf_origin(*self.config.ekf_origin, 0.0)
-        return self._frame(frame)
+            self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder, connect_retries=retries)
+        return self._frame(self.physics.receive(timeout=self.config.startup_timeout))
 
     def exchange(
         self,
@@ -172,8 +141,27 @@ class ArduSubInTheLoop:
                 self.dvl.send(m, self._rates)
         if self.link is not None:
             self.link.tick(truth.t)
-        self.physics.reply(fdm_from_truth(truth))
+            self._configure_when_ready(truth.t)
+        self.physics.reply(fdm_from_truth(truth, self.config.rangefinder))
         return self._frame(self.physics.receive())
+
+    def _configure_when_ready(self, t: float) -> None:
+        link = self.link
+        if link is None or self.configured:
+            return
+        if "mode_number" not in link.signals:
+            if t > self.config.heartbeat_timeout:
+                raise MavlinkTimeoutError(
+                    f"no HEARTBEAT from ArduSub in {self.config.heartbeat_timeout:g} s of "
+                    f"simulated time on {self.config.mavlink_url}"
+                )
+            return
+        link.request_streams()
+        for name, value in self.config.parameters.items():
+            link.set_parameter(name, value)
+        if self.config.ekf_origin is not None:
+            link.set_ekf_origin(*self.config.ekf_origin, 0.0)
+        self.configured = True
 
     def command(self, cmd: OperatorCommand) -> None:
         """Carry out one operator command (see the module docstring for the kinds)."""
@@ -217,52 +205,59 @@ class ArduSubInTheLoop:
             )
 
     def status(self) -> ControlStatus:
-        """What ArduSub reported, as the bench logs it under cs.*."""
+        """What ArduSub reported (the sim loop logs it as cs.mode, cs.estimate.*,
+        cs.alarm.* and cs.signal.<name>)."""
         signals: dict[str, float] = {}
         mode = "unknown"
-        if self.link is not None:
-            for k, v in self.link.signals.items():
-                if isinstance(v, str):
-                    mode = v if k == "cs.mode" else mode
-                else:
-                    signals[k] = v
+        reported = self.link.signals if self.link is not None else {}
+        for k, v in reported.items():
+            if isinstance(v, str):
+                mode = v if k == "mode" else mode
+            else:
+                signals[k] = v
         s = self.physics.stats
-        signals.update(
-            {
-                "cs.ardupilot.frames": float(s.frames),
-                "cs.ardupilot.duplicates": float(s.duplicates),
-                "cs.ardupilot.restarts": float(s.restarts),
-                "cs.ardupilot.lost": float(s.lost),
-                "cs.ardupilot.malformed": float(s.malformed),
-            }
-        )
+        signals["ardupilot.frames"] = float(s.frames)
+        signals["ardupilot.duplicates"] = float(s.duplicates)
+        signals["ardupilot.restarts"] = float(s.restarts)
+        signals["ardupilot.lost"] = float(s.lost)
+        signals["ardupilot.malformed"] = float(s.malformed)
         if self.dvl is not None:
-            signals["cs.dvl.sent"] = float(self.dvl.encoder.sent)
-            signals["cs.dvl.skipped"] = float(self.dvl.encoder.skipped)
+            signals["dvl.sent"] = float(self.dvl.encoder.sent)
+            signals["dvl.skipped"] = float(self.dvl.encoder.skipped)
         alarms: dict[str, bool] = {}
-        if "cs.ekf_flags" in signals:
-            flags = int(signals["cs.ekf_flags"])
+        if "ekf_flags" in signals:
+            flags = int(signals["ekf_flags"])
             alarms["ekf_attitude_lost"] = not flags & EKF_ATTITUDE
             alarms["ekf_velocity_lost"] = not flags & EKF_VELOCITY_HORIZ
             alarms["ekf_position_lost"] = not flags & (EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS)
-        return ControlStatus(mode=mode, alarms=alarms, signals=signals)
+        eta_hat, nu_hat = estimate_from_signals(signals)
+        return ControlStatus(
+            mode=mode, eta_hat=eta_hat, nu_hat=nu_hat, alarms=alarms, signals=signals
+        )
 
     def close(self, timeout: float = 5.0) -> None:
-        """Close the links and end the SITL child (terminate, then kill after timeout)."""
-        for closer in (self.dvl, self.link, self.physics):
-            if closer is not None:
-                closer.close()
-        if self._process is not None:
-            self._process.terminate()
-            try:
-                self._process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self._process.kill()
-                self._process.wait(timeout)
-            self._process = None
-        if self._log is not None:
-            self._log.close()
-            self._log = None
+        """Close the links and end the SITL child (terminate, then kill after timeout).
+
+        Safe to call more than once, and after a failed start().
+        """
+        if self.dvl is not None:
+            self.dvl.close()
+            self.dvl = None
+        if self.link is not None:
+            self.link.close()
+            self.link = None
+        if not self._physics_closed:
+            self.physics.close()
+            self._physics_closed = True
+        if self.sitl is not None:
+            self.sitl.stop(timeout)
+            self.sitl = None
+
+    def __enter__(self) -> ArduSubInTheLoop:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def _frame(self, frame: Frame) -> ArduSubFrame:
         return ArduSubFrame(
@@ -272,3 +267,24 @@ class ArduSubInTheLoop:
             restarted=frame.restarted,
             lost=frame.lost,
         )
+
+
+def estimate_from_signals(signals: Mapping[str, float]) -> tuple[Vec6, Vec6]:
+    """ArduSub's own estimate as eta_hat, nu_hat (NaN until reported).
+
+    eta_hat from LOCAL_POSITION_NED and ATTITUDE; nu_hat = [R^T v_ned; p, q, r].
+    """
+    nan = math.nan
+
+    def get(key: str) -> float:
+        return float(signals.get(key, nan))
+
+    roll, pitch, yaw = get("attitude.roll"), get("attitude.pitch"), get("attitude.yaw")
+    eta_hat = np.array(
+        [get("estimate.north"), get("estimate.east"), get("estimate.depth"), roll, pitch, yaw]
+    )
+    v_ned = np.array([get("estimate.vn"), get("estimate.ve"), get("estimate.vd")])
+    angles_known = all(math.isfinite(a) for a in (roll, pitch, yaw))
+    v_body = Rzyx(roll, pitch, yaw).T @ v_ned if angles_known else np.full(3, nan)
+    rates = [get("attitude.p"), get("attitude.q"), get("attitude.r")]
+    return eta_hat, np.concatenate([v_body, rates])

@@ -179,13 +179,29 @@ class Simulation:
         log = self.recorder.frame()
         return SimResult(
             log=log,
-            events=self.event_log,
+            events=self._with_sensor_fault_events(),
             alarms=self._alarm_records(),
             end_time=self.t,
             ended_by=ended_by,
             wall_time=time.perf_counter() - wall0,
             error=error,
         )
+
+    def _with_sensor_fault_events(self) -> list[EventRecord]:
+        """The event log plus each sensor fault's start and end (a fault with a `duration`
+        ends by itself, inside the sensor room), in time order."""
+        faults = getattr(self.parts.sensors, "fault_events", [])
+        extra = [
+            EventRecord(
+                name=f"{f.sensor}.{f.kind}.{f.action}",
+                kind=f"sensor_fault_{f.action}",
+                t=f.t,
+                detail=f"{f.kind} on {f.sensor} ({f.handle}) {f.action}",
+            )
+            for f in faults
+            if f.action == "end"
+        ]
+        return sorted(self.event_log + extra, key=lambda e: e.t)
 
     def _reset_control(self) -> None:
         try:
@@ -293,8 +309,16 @@ class Simulation:
         tau = parts.thrusters.T @ thrust
         ship = parts.ship.state(self.t)
         try:
+            profile_ned = getattr(parts.current, "profile_ned", None)
             self.x = parts.plant.step(
-                self.x, self.t, h, tau, current_ned, parts.waves, (ship.north, ship.east)
+                self.x,
+                self.t,
+                h,
+                tau,
+                current_ned,
+                parts.waves,
+                (ship.north, ship.east),
+                current_profile=profile_ned() if profile_ned else None,
             )
         except Exception as exc:
             if type(exc).__name__ == "PlantDiverged" or isinstance(exc, FloatingPointError):
@@ -324,6 +348,10 @@ class Simulation:
             row[f"thruster.{tid}.failed"] = 1.0 if tid in failures else 0.0
         row["power.total"] = float(parts.supply.total_power)
         row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
+        for part in (parts.thrusters, parts.supply):
+            extra = getattr(part, "log_row", None)
+            if extra is not None:
+                row.update(extra())
         for key, value in self.setpoint.items():
             row[f"cmd.setpoint.{key}"] = value
         row["cmd.path.cross_track"], row["cmd.path.leg"] = self.path.cross_track(
