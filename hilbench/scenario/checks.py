@@ -12,8 +12,7 @@ from collections.abc import Iterable
 
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import TIME_REF_WORDS, time_ref_events
-from hilbench.scenario.functions import walk_names
-from hilbench.scenario.syntax import Call, Node
+from hilbench.scenario.functions import measures_time, walk_names
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.units import UNITS, quantity_unit
 from hilbench.scenario.verdict import limit_of
@@ -112,31 +111,25 @@ def _marginal(case: TestCase, i: int) -> list[Problem]:
     inside = marginal < limit if sense in ("<", "<=") else marginal > limit
     if not inside:
         side = "below" if sense in ("<", "<=") else "above"
-        unit = "s" if _measures_time(node) else crit.unit
+        unit = crit.report_unit()
         shown = f"{limit / UNITS[unit].factor:g} {unit}" if unit else f"{limit:g}"
         message = f"the marginal band starts on the passing side: {side} {shown}"
         return [case.problem(loc, message)]
     return []
 
 
-TIME_FORMS = frozenset({"settles", "holds_for", "raised", "eventually"})
-
-
-def _measures_time(node: Node) -> bool:
-    return isinstance(node, Call) and node.func in TIME_FORMS
-
-
 def _units(case: TestCase, i: int) -> list[Problem]:
     """A criterion measuring a time reports in a time unit; a marginal's unit fits."""
     crit = case.criteria[i]
     out: list[Problem] = []
-    time = _measures_time(parse_expression(crit.expect).node)
+    time = measures_time(parse_expression(crit.expect).node)
     if time and crit.unit is not None and UNITS[crit.unit].dimension != "time":
         message = f"this criterion measures a time; {crit.unit!r} is not a unit of time"
         out.append(case.problem(("criteria", i, "unit"), message))
     if isinstance(crit.marginal, str):
         given = quantity_unit(crit.marginal)
-        wanted = "time" if time else (UNITS[crit.unit].dimension if crit.unit else None)
+        unit = crit.report_unit()
+        wanted = "time" if time else (UNITS[unit].dimension if unit else None)
         if given is not None and wanted is not None and UNITS[given].dimension != wanted:
             message = f"{given!r} is not a unit of {wanted}"
             out.append(case.problem(("criteria", i, "marginal"), message))

@@ -16,11 +16,14 @@ from typing import Annotated
 from pydantic import Field, field_validator, model_validator
 
 from hilbench.scenario.base import PositiveSeconds, Strict
+from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import CriterionText, TimeRef
+from hilbench.scenario.functions import measures_time, written_unit
 from hilbench.scenario.units import UNITS, parse_si, unit
 
 MarginalValue = Annotated[
-    float | str, Field(description="number (in `unit`, else SI) or text with a unit: '0.25 m'")
+    float | str,
+    Field(description="number in the report unit (see `unit`) or text with a unit: '0.25 m'"),
 ]
 
 
@@ -31,7 +34,9 @@ class Criterion(Strict):
         None, description="start of the marginal band, on the passing side of the limit"
     )
     unit: str | None = Field(
-        None, description="unit to report measured value and limit in (e.g. deg, cm)"
+        None,
+        description="unit to report measured value and limit in (e.g. deg, cm); default: "
+        "s for a time, else the unit written on the limit, else SI",
     )
     during: tuple[TimeRef, TimeRef] | None = Field(
         None, description="window [start, end]: seconds or 'event + 10 s', 'end - 60 s'"
@@ -70,10 +75,19 @@ class Criterion(Strict):
             raise ValueError("during: [start, end] ends before it starts")
         return self
 
+    def report_unit(self) -> str | None:
+        """The unit values are reported in: `unit:`; else s for a criterion measuring a time;
+        else the unit written on the limit (`< 0.3 m`: m); else None (SI)."""
+        if self.unit is not None:
+            return self.unit
+        node = parse_expression(self.expect).node
+        return "s" if measures_time(node) else written_unit(node)
+
     def marginal_si(self) -> float | None:
-        """The marginal band's start in SI (a bare number is in `unit` if given)."""
+        """The marginal band's start in SI (a bare number is in the report unit)."""
         if self.marginal is None:
             return None
         if isinstance(self.marginal, str):
             return parse_si(self.marginal)
-        return self.marginal * (UNITS[self.unit].factor if self.unit else 1.0)
+        unit = self.report_unit()
+        return self.marginal * (UNITS[unit].factor if unit else 1.0)

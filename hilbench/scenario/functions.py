@@ -258,3 +258,36 @@ def check(node: Node) -> None:
         return
     for child in children(node):
         check(child)
+
+
+FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
+TIME_FORMS = frozenset({"settles", "holds_for", "raised", "eventually"})
+
+
+def limit_sides(node: Compare) -> tuple[Node, Node, str] | None:
+    """(measured side, limit side, op as `measured op limit`) when one side is constant."""
+    if node.op in ("==", "!="):
+        return None
+    if not signals(node.right) or signals(node.left):
+        return node.left, node.right, node.op
+    return node.right, node.left, FLIP[node.op]
+
+
+def measures_time(node: Node) -> bool:
+    """Whether the criterion's value is a time (settling time, delay, duration)."""
+    return isinstance(node, Call) and node.func in TIME_FORMS
+
+
+def written_unit(node: Node) -> str | None:
+    """The unit written on the limit: `rms(e) < 0.3 m` -> "m"; `always(abs(x) < 5 deg)` -> "deg"."""
+    if isinstance(node, Call) and node.func == "always" and node.args:
+        node = node.args[0]
+    if not isinstance(node, Compare):
+        return None
+    sides = limit_sides(node)
+    if sides is None:
+        return None
+    limit = sides[1]
+    if isinstance(limit, Unary) and limit.op in ("-", "+"):
+        limit = limit.operand
+    return limit.unit if isinstance(limit, Num) else None

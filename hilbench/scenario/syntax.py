@@ -38,6 +38,7 @@ class Node:
 class Num(Node):
     value: float  # SI
     text: str
+    unit: str | None = None  # as written: `0.3 m` -> "m"
 
 
 @dataclass(frozen=True)
@@ -198,7 +199,7 @@ class _Parser:
         tok = self.take()
         if tok.kind == "number":
             assert isinstance(tok.value, float)
-            return Num(tok.pos, tok.value, tok.text)
+            return Num(tok.pos, tok.value, tok.text, tok.unit)
         if tok.kind == "string":
             assert isinstance(tok.value, str)
             return Str(tok.pos, tok.value)

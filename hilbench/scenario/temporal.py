@@ -29,11 +29,9 @@ from hilbench.scenario.evaluate import (
     settling_time,
     truth,
 )
-from hilbench.scenario.functions import bind, resolve, signals
+from hilbench.scenario.functions import FLIP, bind, limit_sides, resolve, signals
 from hilbench.scenario.syntax import Call, Compare, Name, Node
 from hilbench.scenario.tokens import ExpressionError
-
-FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 
 
 @dataclass
@@ -80,15 +78,6 @@ def _event_name(node: Node) -> str:
 def _condition(node: Node, ctx: WindowContext) -> np.ndarray:
     value = truth(evaluate(node, ctx))
     return np.broadcast_to(np.asarray(value, dtype=bool), ctx.t.shape)
-
-
-def limit_sides(node: Compare) -> tuple[Node, Node, str] | None:
-    """(measured side, limit side, op as `measured op limit`) when one side is constant."""
-    if node.op in ("==", "!="):
-        return None
-    if not signals(node.right) or signals(node.left):
-        return node.left, node.right, node.op
-    return node.right, node.left, FLIP[node.op]
 
 
 def _always(cond: Node, ctx: WindowContext) -> Outcome:

@@ -29,9 +29,9 @@ from hilbench.scenario.evaluate import (
     truth,
 )
 from hilbench.scenario.expression import event_times, parse_expression
-from hilbench.scenario.functions import bind, resolve, signals, window_functions
+from hilbench.scenario.functions import bind, limit_sides, resolve, signals, window_functions
 from hilbench.scenario.syntax import Binary, Call, Compare, Node, Str, Unary
-from hilbench.scenario.temporal import Outcome, limit_sides, temporal_outcome
+from hilbench.scenario.temporal import Outcome, temporal_outcome
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.tokens import ExpressionError
 from hilbench.scenario.units import UNITS
@@ -216,7 +216,7 @@ def _result(crit: Criterion, outcome: Outcome, base: dict[str, str]) -> Criterio
     measured, sense = outcome.measured, outcome.sense
     if outcome.passed and marginal is not None and measured is not None and sense:
         verdict = "pass" if compare(sense, measured, marginal) else "marginal"
-    unit = crit.unit or ""
+    unit = crit.report_unit() or ""
     if outcome.in_seconds and (not unit or UNITS[unit].dimension != "time"):
         unit = "s"
     factor = UNITS[unit].factor if unit else 1.0

@@ -20,7 +20,10 @@ def validator() -> "jsonschema.protocols.Validator":
 
 
 SHIPPED = Path(__file__).parents[2] / "testcases"
-FILES = sorted(DATA.glob("*.yaml")) + sorted(SHIPPED.rglob("*.yaml"))
+# shipped bases (_*.yaml) may lack required keys that the files extending them add
+FILES = sorted(DATA.glob("*.yaml")) + sorted(
+    p for p in SHIPPED.rglob("*.yaml") if not p.name.startswith("_")
+)
 
 
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])

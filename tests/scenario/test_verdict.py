@@ -108,3 +108,14 @@ def test_event_records_from_the_run() -> None:
     frame = pd.DataFrame({"t": [0.0, 1.0, 2.0, 3.0], "x": [0.0, 1.0, 2.0, 3.0]})
     [r] = evaluate_criteria(case, frame, [EventRecord(name="go", kind="end", t=1.0)])
     assert r.verdict == "pass" and r.measured == 2.0 and r.expression == "min(x) >= 2"
+
+
+def test_the_unit_written_on_the_limit_is_the_report_unit(frame: pd.DataFrame) -> None:
+    # heading_error is 3 deg (in rad in the log); the limit is written in deg
+    r = judge(frame, expect="always(abs(heading_error) < 5 deg)", marginal=2)
+    assert r.unit == "deg" and r.measured == pytest.approx(3.0) and r.limit == pytest.approx(5)
+    assert r.marginal == pytest.approx(2.0) and r.verdict == "marginal"  # 2 means 2 deg
+    r = judge(frame, expect="max(ramp) < 2500 cm")
+    assert r.unit == "cm" and r.measured == pytest.approx(2000.0)
+    r = judge(frame, expect="max(ramp) < 25")  # no unit anywhere: SI, unnamed
+    assert r.unit == "" and r.measured == pytest.approx(20.0)
