@@ -24,12 +24,11 @@ import numpy as np
 from hilbench.scenario.evaluate import (
     TIME_EPS,
     WindowContext,
-    compare,
     evaluate,
     settling_time,
     truth,
 )
-from hilbench.scenario.functions import FLIP, bind, limit_sides, resolve, signals
+from hilbench.scenario.functions import bind, limit_sides, resolve, signals
 from hilbench.scenario.syntax import Call, Compare, Name, Node
 from hilbench.scenario.tokens import ExpressionError
 
@@ -192,4 +191,4 @@ def _raised(alarm: Node, within: float | None, te: float, ctx: WindowContext) ->
     return out
 
 
-__all__ = ["FLIP", "Outcome", "compare", "limit_sides", "longest_run", "temporal_outcome"]
+__all__ = ["Outcome", "longest_run", "temporal_outcome"]
