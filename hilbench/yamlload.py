@@ -123,8 +123,13 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
     if len(text.encode("utf-8", errors="replace")) > MAX_YAML_BYTES:
         raise InputError([Problem(file, None, "", f"file larger than {MAX_YAML_BYTES} bytes")])
     try:
-        node = yaml.compose(text, Loader=_UniqueKeyLoader)  # type: ignore[arg-type]
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader subclass: no python tags
+        # one parse: the node graph gives the marks, the same graph the data
+        loader = _UniqueKeyLoader(text)  # a SafeLoader subclass: no python tags
+        try:
+            node = loader.get_single_node()
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         where = Mark(mark.line + 1, mark.column + 1) if mark else None

@@ -16,14 +16,20 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from hilbench.scenario.actions import (
+    LINK_FAULT_PARAMETERS,
+    SENSOR_FAULT_PARAMETERS,
+    THRUSTER_FAILURE_PARAMETERS,
     ClearLinkFault,
     ClearSensorFault,
     Command,
     LinkFault,
+    LinkFaultKind,
     PathPattern,
     RestoreThruster,
     SensorFault,
+    SensorFaultKind,
     ThrusterFailure,
+    ThrusterFailureMode,
 )
 from hilbench.scenario.base import Identifier, NonNegativeSeconds, Strict
 from hilbench.scenario.environment import EnvironmentChange
@@ -120,4 +126,15 @@ class Event(Strict):
         return value
 
 
-__all__ = ["ACTIONS", "Event", "PathPattern"]
+# the kinds and parameter tables, also importable from here (the rooms they mirror test them)
+__all__ = [
+    "ACTIONS",
+    "LINK_FAULT_PARAMETERS",
+    "SENSOR_FAULT_PARAMETERS",
+    "THRUSTER_FAILURE_PARAMETERS",
+    "Event",
+    "LinkFaultKind",
+    "PathPattern",
+    "SensorFaultKind",
+    "ThrusterFailureMode",
+]
