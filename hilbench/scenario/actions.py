@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, WithJsonSchema, field_validator, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, model_validator
 
 from hilbench.scenario.base import (
     Degrees,
@@ -67,6 +67,19 @@ THRUSTER_FAILURE_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] 
     "ignores_commands": ((), ()),
 }
 LinkFaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+
+
+def _id_text(value: Any) -> Any:
+    """Thruster ids are text; `thruster: 1` (a YAML integer) means "1"."""
+    return str(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
+ThrusterId = Annotated[
+    str,
+    BeforeValidator(_id_text),
+    Field(min_length=1),
+    WithJsonSchema({"anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]}),
+]
 _NUMBERS_OR_QUANTITIES = {
     "type": "object",
     "additionalProperties": {"anyOf": [{"type": "number"}, {"type": "string"}]},
@@ -202,7 +215,7 @@ class ClearSensorFault(Strict):
 
 
 class ThrusterFailure(Strict):
-    thruster: str = Field(min_length=1, description="thruster id as in the vessel fixture")
+    thruster: ThrusterId = Field(description="thruster id as in the vessel fixture (1 or '1')")
     mode: ThrusterFailureMode = Field(description="failure mode (see hilbench.vessel)")
     params: Params = Field(
         default_factory=dict,
@@ -217,7 +230,7 @@ class ThrusterFailure(Strict):
 
 
 class RestoreThruster(Strict):
-    thruster: str = Field(min_length=1, description="thruster id as in the vessel fixture")
+    thruster: ThrusterId = Field(description="thruster id as in the vessel fixture (1 or '1')")
 
 
 class LinkFault(Strict):

@@ -133,3 +133,9 @@ def test_link_fault_parameters_fit_the_kind() -> None:
     with pytest.raises(ValidationError, match=r"probability is a number in \(0, 1\]"):
         event(at=1, link_fault={"kind": "corrupt", "params": {"probability": 2}})
     assert event(at=1, clear_link_fault={}).action_spec.kind is None
+
+
+def test_a_thruster_id_may_be_written_as_a_number() -> None:
+    assert event(at=1, restore_thruster={"thruster": 3}).action_spec.thruster == "3"
+    with pytest.raises(ValidationError):
+        event(at=1, restore_thruster={"thruster": True})
