@@ -19,6 +19,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 MAX_YAML_BYTES = 2_000_000
+MAX_YAML_VALUES = 200_000  # aliases can make a small file expand to billions of values
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -95,9 +96,15 @@ _UniqueKeyLoader.add_constructor(
 )
 
 
+class _TooLargeError(Exception):
+    pass
+
+
 def _collect_marks(
     node: yaml.Node, loc: Loc, marks: dict[Loc, Mark], key_marks: dict[Loc, Mark]
 ) -> None:
+    if len(marks) >= MAX_YAML_VALUES:
+        raise _TooLargeError
     marks[loc] = Mark(node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, yaml.MappingNode):
         for key_node, value_node in node.value:
@@ -116,18 +123,31 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
     if len(text.encode("utf-8", errors="replace")) > MAX_YAML_BYTES:
         raise InputError([Problem(file, None, "", f"file larger than {MAX_YAML_BYTES} bytes")])
     try:
-        node = yaml.compose(text, Loader=_UniqueKeyLoader)  # type: ignore[arg-type]
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader subclass: no python tags
+        # one parse: the node graph gives the marks, the same graph the data
+        loader = _UniqueKeyLoader(text)  # a SafeLoader subclass: no python tags
+        try:
+            node = loader.get_single_node()
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         where = Mark(mark.line + 1, mark.column + 1) if mark else None
         raise InputError([Problem(file, where, "", f"YAML syntax: {exc.problem}")]) from None
     except yaml.YAMLError as exc:
         raise InputError([Problem(file, None, "", f"YAML syntax: {exc}")]) from None
+    except RecursionError:  # PyYAML composes recursively
+        raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
     marks: dict[Loc, Mark] = {}
     key_marks: dict[Loc, Mark] = {}
     if node is not None:
-        _collect_marks(node, (), marks, key_marks)
+        try:
+            _collect_marks(node, (), marks, key_marks)
+        except _TooLargeError:
+            message = f"more than {MAX_YAML_VALUES} values (are aliases expanding?)"
+            raise InputError([Problem(file, None, "", message)]) from None
+        except RecursionError:
+            raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
     return LoadedYaml(file, data, marks, key_marks)
 
 

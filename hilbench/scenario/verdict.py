@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from hilbench.runner.record import CriterionResult, EventRecord, Verdict
 from hilbench.scenario.criteria import Criterion
@@ -26,14 +26,18 @@ from hilbench.scenario.evaluate import (
     WindowContext,
     compare,
     evaluate,
+    truth,
 )
 from hilbench.scenario.expression import event_times, parse_expression
-from hilbench.scenario.functions import bind, resolve, signals, window_functions
+from hilbench.scenario.functions import bind, limit_sides, resolve, signals, window_functions
 from hilbench.scenario.syntax import Binary, Call, Compare, Node, Str, Unary
-from hilbench.scenario.temporal import Outcome, limit_sides, temporal_outcome
+from hilbench.scenario.temporal import Outcome, temporal_outcome
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.tokens import ExpressionError
 from hilbench.scenario.units import UNITS
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 LIMITED_TEMPORAL = {"settles": ("<=", "within"), "holds_for": (">=", "duration")}
 
@@ -62,7 +66,7 @@ def limit_of(node: Node) -> tuple[str, float | None] | None:
     if node.func in LIMITED_TEMPORAL:
         sense, key = LIMITED_TEMPORAL[node.func]
         return sense, _constant(args[key])
-    if node.func == "raised" and "within" in args:
+    if node.func in ("raised", "eventually") and "within" in args:
         return "<=", _constant(args["within"])
     return None
 
@@ -98,7 +102,7 @@ def judge(node: Node, ctx: WindowContext) -> Outcome:
     value = evaluate(node, ctx)
     if isinstance(value, np.ndarray):
         return temporal_outcome(Call(node.pos, "always", (node,), ()), ctx)
-    return Outcome(bool(value))
+    return Outcome(bool(truth(value)))
 
 
 def _word(passed: bool) -> str:
@@ -176,7 +180,7 @@ def window_of(
         return start, end
     t0 = _time(crit.after, times)
     if crit.within is not None:
-        return t0, min(t0 + _time(crit.within, times), end)
+        return t0, min(t0 + crit.within, end)
     if crit.until is not None:
         return t0, _time(crit.until, times)
     return t0, end
@@ -201,6 +205,8 @@ def evaluate_criterion(
         return CriterionResult(**base, verdict="fail", detail=exc.message)
     except ExpressionError as exc:
         return CriterionResult(**base, verdict="error", detail=exc.message)
+    except (TypeError, ValueError, ArithmeticError) as exc:  # a log of unexpected shape
+        return CriterionResult(**base, verdict="error", detail=f"cannot evaluate: {exc}")
     return _result(crit, outcome, base)
 
 
@@ -210,7 +216,7 @@ def _result(crit: Criterion, outcome: Outcome, base: dict[str, str]) -> Criterio
     measured, sense = outcome.measured, outcome.sense
     if outcome.passed and marginal is not None and measured is not None and sense:
         verdict = "pass" if compare(sense, measured, marginal) else "marginal"
-    unit = crit.unit or ""
+    unit = crit.report_unit() or ""
     if outcome.in_seconds and (not unit or UNITS[unit].dimension != "time"):
         unit = "s"
     factor = UNITS[unit].factor if unit else 1.0

@@ -11,6 +11,7 @@ DATA = Path(__file__).parent / "data"
 jsonschema = pytest.importorskip("jsonschema")  # optional: the schema itself needs no package
 
 
+@pytest.fixture(scope="module")
 def validator() -> "jsonschema.protocols.Validator":
     schema = schema_module.testcase_json_schema()
     cls = jsonschema.validators.validator_for(schema)
@@ -18,14 +19,23 @@ def validator() -> "jsonschema.protocols.Validator":
     return cls(schema)
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in DATA.glob("*.yaml")))
-def test_example_files_are_valid(name: str) -> None:
-    errors = list(validator().iter_errors(read_yaml(DATA / name).data))
+SHIPPED = Path(__file__).parents[2] / "testcases"
+# shipped bases (_*.yaml) may lack required keys that the files extending them add
+FILES = sorted(DATA.glob("*.yaml")) + sorted(
+    p for p in SHIPPED.rglob("*.yaml") if not p.name.startswith("_")
+)
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
+def test_example_and_shipped_files_are_valid(
+    path: Path, validator: "jsonschema.protocols.Validator"
+) -> None:
+    errors = [e.message for e in validator.iter_errors(read_yaml(path).data)]
     assert errors == []
 
 
-def test_mistakes_are_invalid() -> None:
-    v = validator()
+def test_mistakes_are_invalid(validator: "jsonschema.protocols.Validator") -> None:
+    v = validator
     good = {"vessel": "minerva", "duration": 10}
     assert v.is_valid(good)
     assert not v.is_valid({"vessel": "minerva"})  # no duration, no extends
@@ -42,3 +52,15 @@ def test_descriptions_carry_units() -> None:
     current = schema["$defs"]["ConstantCurrent"]["properties"]
     assert current["direction"]["description"].startswith("deg")
     assert schema["properties"]["duration"]["description"].startswith("s ")
+
+
+def test_every_key_is_described() -> None:
+    schema = schema_module.testcase_json_schema()
+    models = {"TestCase": schema, **schema["$defs"]}
+    undescribed = [
+        f"{name}.{key}"
+        for name, model in models.items()
+        for key, prop in model.get("properties", {}).items()
+        if not prop.get("description")
+    ]
+    assert undescribed == []

@@ -63,6 +63,13 @@ def test_a_good_case_loads(tmp_path: Path) -> None:
         (("duration: 60", "duration: 60\nenvironment: {current: {model: tidal}}"), "case.yaml:3:"),
         # an event with two actions
         (("power: trip}", "power: trip, end: true}"), "case.yaml:4:5: events[0]: give exactly one"),
+        # a value that fits no member of a union: one problem, not one per member
+        (
+            ("< 1 m\n", "< 1 m\n    marginal: [1]\n"),
+            "case.yaml:8:15: criteria[0].marginal: expected a number or text",
+        ),
+        # a fixture is a name or a mapping
+        (("vessel: minerva", "vessel: [minerva]"), "case.yaml:1:9: vessel: expected a fixture"),
         # the YAML itself
         (("duration: 60", "duration: [60"), "case.yaml:3:"),
     ],
@@ -128,3 +135,105 @@ def test_signals_are_checked_when_known(tmp_path: Path) -> None:
     ]
     assert validate_signals(case, {"truth.down"}) != []
     assert validate_signals(case, {"truth.down", "sensr.hipap.valid"}) == []
+
+
+def test_fixture_sensor_and_thruster_names_are_checked_when_known(tmp_path: Path) -> None:
+    from hilbench.scenario.checks import validate_references
+
+    text = GOOD.replace("vessel: minerva", "vessel: minera").replace(
+        "power: trip}", "thruster_failure: {thruster: '6', mode: loss}}"
+    )
+    (tmp_path / "r.yaml").write_text(text)
+    [case] = load_testcases(tmp_path / "r.yaml")
+    found = [
+        str(p).replace(str(tmp_path) + "/", "")
+        for p in validate_references(
+            case, vessels={"minerva", "sf30k"}, thrusters={"1", "2", "3", "4", "5"}
+        )
+    ]
+    assert found == [
+        "r.yaml:1:9: vessel.fixture: unknown vessel 'minera'; known vessels are minerva, sf30k;"
+        " did you mean minerva?",
+        "r.yaml:4:56: events[0].thruster_failure.thruster: unknown thruster '6'; known "
+        "thrusters are 1, 2, 3, 4, 5",
+    ]
+    assert validate_references(case) == []
+
+
+@pytest.mark.parametrize(
+    ("criterion", "expected"),
+    [
+        (
+            "{name: a, expect: 'raised(cs.alarm.x, within=5 s, after=fault)', unit: deg}",
+            "case.yaml:8:76: criteria[1].unit: this criterion measures a time; 'deg' is not a "
+            "unit of time",
+        ),
+        (
+            "{name: a, expect: 'raised(cs.alarm.x, within=5 s, after=fault)', marginal: 2 m}",
+            "case.yaml:8:80: criteria[1].marginal: 'm' is not a unit of time",
+        ),
+        (
+            "{name: a, expect: 'max(truth.yaw) < 5 deg', unit: deg, marginal: 6}",
+            "case.yaml:8:70: criteria[1].marginal: the marginal band starts on the passing side:"
+            " below 5 deg",
+        ),
+        (
+            "{name: a, expect: 'max(truth.yaw) < 5 deg', unit: deg, marginal: 4 m}",
+            "case.yaml:8:70: criteria[1].marginal: 'm' is not a unit of angle",
+        ),
+    ],
+)
+def test_units_of_criteria_fit_what_they_measure(
+    tmp_path: Path, criterion: str, expected: str
+) -> None:
+    assert problems(tmp_path, GOOD + f"  - {criterion}\n") == [expected]
+
+
+def test_window_lengths_and_orders_are_checked_at_load(tmp_path: Path) -> None:
+    text = GOOD.replace("< 1 m\n", "< 1 m\n    after: fault\n    within: -5 s\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:9:13: criteria[0].within: Input should be greater than 0"
+    ]
+    text = GOOD.replace("< 1 m\n", "< 1 m\n    during: [60, 10]\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:6:5: criteria[0]: during: [start, end] ends before it starts"
+    ]
+
+
+@pytest.mark.parametrize(
+    ("expect", "where"),
+    [
+        # folded block: the second '<' is on its second line, at index 17
+        ("expect: >-\n      max(abs(truth.down\n        - 100)) << 1 m\n", "9:18"),
+        # literal block
+        ("expect: |\n      max(abs(truth.down - 100))\n      << 1 m\n", "9:8"),
+        # a plain scalar over two lines
+        ("expect: max(abs(truth.down - 100))\n      << 1 m\n", "8:8"),
+    ],
+)
+def test_multiline_expressions_are_positioned(tmp_path: Path, expect: str, where: str) -> None:
+    text = GOOD.replace("expect: max(abs(truth.down - 100)) < 1 m\n", expect)
+    [p] = problems(tmp_path, text)
+    assert p.startswith(f"case.yaml:{where}: criteria[0].expect: expected a number"), p
+
+
+def test_times_past_the_end_of_the_test_are_refused(tmp_path: Path) -> None:
+    text = GOOD.replace("at: 10", "at: 70").replace("< 1 m\n", "< 1 m\n    during: [61, 80]\n")
+    assert problems(tmp_path, text) == [
+        "case.yaml:4:23: events[0].at: at 70 s, after the end of the test (60 s)",
+        "case.yaml:8:14: criteria[0].during[0]: the window starts after the end of the test (60 s)",
+    ]
+
+
+def test_an_alias_bomb_is_refused_quickly(tmp_path: Path) -> None:
+    # 9 levels of 10 aliases: 10^9 values from a 700-byte file
+    lines = ['a0: &a0 ["x","x","x","x","x","x","x","x","x","x"]']
+    for i in range(1, 9):
+        lines.append(f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 10) + "]")
+    found = problems(tmp_path, "\n".join(lines) + "\nvessel: minerva\nduration: 1\n")
+    assert found == ["case.yaml: more than 200000 values (are aliases expanding?)"]
+
+
+def test_deep_nesting_is_refused_not_a_traceback(tmp_path: Path) -> None:
+    text = "a: " + "[" * 3000 + "]" * 3000 + "\nvessel: minerva\nduration: 1\n"
+    assert problems(tmp_path, text) == ["case.yaml: YAML nested too deeply"]

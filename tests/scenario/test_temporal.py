@@ -34,12 +34,20 @@ def test_always_reports_the_worst_value_and_the_first_violation() -> None:
     assert o.passed and o.measured == pytest.approx(2.5) and o.sense == ">"
 
 
-def test_eventually_measures_when() -> None:
+def test_eventually_measures_the_time_from_the_window_start() -> None:
     frame = log(x=T.copy())
     o = outcome("eventually(x > 4.95)", frame)
     assert o.passed and o.measured == pytest.approx(5.0)
+    o = outcome("eventually(x > 4.95)", frame, t0=2.0)
+    assert o.passed and o.measured == pytest.approx(3.0)
     o = outcome("eventually(x > 11)", frame)
     assert not o.passed and o.first_violation == pytest.approx(10.0)
+    # within T of the window start: true at 5.0, 3.0 s after t0 = 2
+    o = outcome("eventually(x > 4.95, within=3 s)", frame, t0=2.0)
+    assert o.passed and o.limit == 3.0 and o.sense == "<="
+    o = outcome("eventually(x > 4.95, within=2.5 s)", frame, t0=2.0)
+    assert not o.passed and o.measured == pytest.approx(3.0)
+    assert o.first_violation == pytest.approx(4.5)
 
 
 def test_holds_for_measures_the_longest_stretch() -> None:
@@ -95,3 +103,33 @@ def test_evaluate_log_accepts_event_records() -> None:
     events = [EventRecord(name="ev", kind="fault", t=3.5), EventRecord(name="ev", kind="x", t=9)]
     e = parse_expression("raised(a, within=1 s, after=ev)")
     assert e.evaluate_log(frame, events) is True  # the first occurrence counts
+
+
+def test_undefined_samples_violate_always() -> None:
+    x = T.copy()
+    x[:10] = np.nan  # e.g. a setpoint not given before t = 1 s
+    o = outcome("always(x < 20)", log(x=x))
+    assert not o.passed and o.first_violation == 0.0 and o.measured == pytest.approx(10.0)
+    assert o.detail == "first violated at t = 0.000 s (undefined there)"
+
+
+def test_text_misuse_is_an_expression_error_not_a_crash() -> None:
+    from hilbench.scenario.expression import ExpressionError
+
+    frame = log(mode=np.array(["dp"] * len(T), dtype=object))
+    with pytest.raises(ExpressionError, match="text signal"):
+        outcome("max(mode) < 1", frame)
+    with pytest.raises(ExpressionError, match="cannot evaluate"):
+        parse_expression("mode < 1").evaluate_row({"mode": "dp"}, 0.0)
+
+
+def test_undefined_alarm_samples_are_false_as_conditions() -> None:
+    a = np.where(T < 2.0 - 1e-9, np.nan, 0.0)  # not reported before 2 s, then inactive
+    a[T >= 5.0 - 1e-9] = 1.0  # raised at 5 s
+    frame = log(a=a)
+    o = outcome("raised(a, within=1 s, after=ev)", frame, {"ev": 4.5})
+    assert o.passed and o.measured == pytest.approx(0.5)
+    assert outcome("eventually(a and t < 3)", frame).passed is False
+    e = parse_expression("cs.alarm.x")
+    assert e.holds_row({"cs.alarm.x": float("nan")}, 0.0) is False
+    assert e.holds_row({"cs.alarm.x": 1.0}, 0.0) is True
