@@ -304,7 +304,7 @@ def _scheduled(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:
     if ev.when is not None:
         expr = parse_expression(ev.when)
         trigger = Trigger(
-            when=lambda values, t: bool(expr.evaluate_row(values, t)),
+            when=lambda values, t: expr.holds_row(values, t),  # undefined (NaN) is false
             delay=ev.delay,
             edge=ev.edge,
             once=ev.once,
