@@ -60,7 +60,31 @@ def _validation_problems(paths: list[str]) -> list[str]:
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
         return [f"{p}: no such file or directory" for p in missing]
-    return [str(p) for p in validate_paths([Path(p) for p in paths])]
+    problems = [str(p) for p in validate_paths([Path(p) for p in paths])]
+    return problems or _setup_problems(paths)
+
+
+def _setup_problems(paths: list[str]) -> list[str]:
+    """Build (without running) every item, so unknown fixtures, thrusters and sensors are
+    found before anything runs."""
+    from hilbench.scenario import load_testcases
+    from hilbench.sim.build import BuildSkipped, build_simulation
+    from hilbench.yamlload import InputError
+
+    problems: list[str] = []
+    for path in paths:
+        for case in load_testcases(Path(path)):
+            try:
+                built = build_simulation(case, case.seed)
+            except InputError as exc:
+                problems += [str(p) for p in exc.problems]
+                continue
+            except BuildSkipped:
+                continue
+            close = getattr(built.simulation.parts.control, "close", None)
+            if callable(close):
+                close()
+    return problems
 
 
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
