@@ -337,7 +337,7 @@ def overlay_figures(
     """Ours and theirs on one time axis per signal, over the span both logs cover."""
     if overlap[0] >= overlap[1]:
         return [Skipped("Overlay", "the two logs cover no common time span")]
-    fig, axes = plots.new_figure(len(overlays))
+    fig, axes = plots.Figures().stack(len(overlays))
     for ax, (s, x_ext) in zip(axes, overlays, strict=True):
         y_ours, y_ext = ours[s.signal], x_ext
         if s.angle:

@@ -13,13 +13,14 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
 from hilbench.report import plots, signals
-from hilbench.report.plots import Figureish, FloatArray, Skipped
-from hilbench.report.rundir import ItemLog
+from hilbench.report.plots import Figureish, Figures, FloatArray, Skipped
+from hilbench.report.rundir import ItemLog, open_log
 from hilbench.runner.record import EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
@@ -67,7 +68,7 @@ def _named_sensors(ev: EventRecord, sensors: Sequence[str]) -> list[str]:
     return [s for s in sensors if s.lower() in words]
 
 
-def item_figures(log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
+def item_figures(figs: Figures, log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
     """The item's figures in report order, read from its log in one pass."""
     events = sorted(item.events, key=lambda e: e.t)
     cols = log.columns
@@ -86,22 +87,23 @@ def item_figures(log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
     frame = _as_arrays(log, wanted)
     out: list[Figureish] = [
         plots.dof_figure(
+            figs,
             frame,
             signals.DOF_POSE,
             plots.POSE_LABELS,
             events,
             "Position and heading: desired, measured, estimated, true",
         ),
-        plots.track_figure(frame, "Track in the north-east plane"),
+        plots.track_figure(figs, frame, "Track in the north-east plane"),
     ]
     if not full:
         return out
     out += [
         plots.dof_figure(
-            frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
+            figs, frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
         ),
-        plots.thrust_figure(frame, events, "Thrust per thruster: commanded and actual"),
-        plots.force_figure(frame, events, "Force breakdown"),
+        plots.thrust_figure(figs, frame, events, "Thrust per thruster: commanded and actual"),
+        plots.force_figure(figs, frame, events, "Force breakdown"),
     ]
     for w in windows:
         until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
@@ -111,12 +113,36 @@ def item_figures(log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
         window = _padded(w, frame["t"])
         out.append(
             plots.sensor_fault_figure(
-                frame, quantities, valid if valid in frame else None, window, events, title
+                figs, frame, quantities, valid if valid in frame else None, window, events, title
             )
         )
     if not windows and any(e.kind in FAULT_KINDS for e in events):
         out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
     return out
+
+
+Drawn = tuple[list[Figureish], str, bool]  # figures, a note on the log, full set drawn
+
+
+def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Drawn:
+    """The item's figures, or a note saying why there are none."""
+    opened = open_log(run_dir, item)
+    if isinstance(opened, str):
+        return [], opened, full
+    try:
+        return item_figures(figs, opened, item, full), "", full
+    except (OSError, ValueError, KeyError) as exc:  # a log that opens but holds bad data
+        return [], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full
+
+
+def draw_items(run_dir: Path, items: Sequence[ItemRecord], fulls: Sequence[bool]) -> list[Drawn]:
+    """Every item's figures, in item order.
+
+    Serial on purpose: worker processes would need a main-module guard in every caller
+    (spawn) or risk pyarrow's thread pools (fork), for a gain only on idle multi-core hosts.
+    """
+    figs = Figures(reuse=True)
+    return [draw_item(figs, run_dir, it, f) for it, f in zip(items, fulls, strict=True)]
 
 
 def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:

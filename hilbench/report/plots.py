@@ -14,7 +14,7 @@ from __future__ import annotations
 import base64
 import io
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +24,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
+from PIL import Image
 
 from hilbench.report import signals
 from hilbench.runner.record import EventRecord
@@ -34,10 +35,11 @@ MAX_POINTS = 1000  # per line, about two per pixel column; the envelope keeps mi
 WIDTH_IN = 7.0
 ROW_IN = 1.45
 DPI = 72
+PALETTE_COLOURS = 64
 
 STYLE: dict[str, dict[str, object]] = {
     "desired": {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "desired"},
-    "raw": {"color": "#9a9a9a", "linewidth": 0.6, "label": "measured (raw)"},
+    "raw": {"color": "#8a8a8a", "linewidth": 0.7, "label": "measured (raw)"},
     "filtered": {"color": "#2ca02c", "linewidth": 0.8, "label": "measured (processed)"},
     "estimated": {"color": "#1f77b4", "linewidth": 1.0, "label": "estimated"},
     "truth": {"color": "#d62728", "linewidth": 0.9, "label": "true"},
@@ -125,27 +127,95 @@ def circular_mean_deg(y_rad: FloatArray) -> float:
 
 
 def to_png(fig: Figure) -> str:
-    FigureCanvasAgg(fig)
+    """The figure as base64 PNG with a 64-colour palette.
+
+    A palette PNG is a quarter of the size of a true-colour one and no slower to write, so
+    a report with hundreds of figures stays a few megabytes. Octree quantisation is
+    deterministic: the same figure gives the same bytes.
+    """
+    canvas = FigureCanvasAgg(fig)
+    fig.set_dpi(DPI)
+    canvas.draw()
+    image = Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB")
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, pil_kwargs={"compress_level": 2})
+    image.quantize(PALETTE_COLOURS, method=Image.Quantize.FASTOCTREE).save(buf, format="png")
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def new_figure(rows: int, height_in: float | None = None) -> tuple[Figure, list[Axes]]:
-    """Stacked axes sharing the time axis, with fixed margins.
+class Figures:
+    """Where a plot gets its figure: a fresh one, or one kept from the previous item.
 
-    Fixed margins rather than a layout engine: constrained layout costs a second full draw
-    per figure, half the report's time.
+    Creating axes and their ticks is about half the cost of a figure, so a report keeps
+    one figure per shape (`reuse=True`) and replaces only what is drawn in it. A reused
+    figure renders to the same PNG bytes as a fresh one (tests/report/test_plots.py).
     """
-    height = height_in or max(1.8, ROW_IN * rows + 0.6)
+
+    def __init__(self, reuse: bool = False) -> None:
+        self.reuse = reuse
+        self._kept: dict[tuple[object, ...], tuple[Figure, list[Axes]]] = {}
+
+    def stack(self, rows: int, height_in: float | None = None) -> tuple[Figure, list[Axes]]:
+        """Stacked axes sharing the time axis, with fixed margins.
+
+        Fixed margins rather than a layout engine: constrained layout costs a second full
+        draw per figure.
+        """
+        height = height_in or max(1.8, ROW_IN * rows + 0.6)
+        return self._get(("stack", rows, height), lambda: _new_stack(rows, height))
+
+    def square(self) -> tuple[Figure, Axes]:
+        fig, axes = self._get(("square",), _new_square)
+        return fig, axes[0]
+
+    def _get(
+        self, key: tuple[object, ...], make: Callable[[], tuple[Figure, list[Axes]]]
+    ) -> tuple[Figure, list[Axes]]:
+        if not self.reuse:
+            return make()
+        if key in self._kept:
+            fig, axes = self._kept[key]
+            _clear(fig, axes)
+        else:
+            fig, axes = self._kept[key] = make()
+        return fig, axes
+
+
+def _new_stack(rows: int, height: float) -> tuple[Figure, list[Axes]]:
     fig = Figure(figsize=(WIDTH_IN, height))
     fig.subplots_adjust(
         left=0.1, right=0.93, top=1 - 0.42 / height, bottom=0.42 / height, hspace=0.12
     )
-    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    axes = list(fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
     for ax in axes:
         _style_axes(ax)
-    return fig, list(axes)
+    return fig, axes
+
+
+def _new_square() -> tuple[Figure, list[Axes]]:
+    fig = Figure(figsize=(4.2, 4.0))
+    fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
+    ax = fig.subplots()
+    _style_axes(ax)
+    return fig, [ax]
+
+
+def _clear(fig: Figure, axes: list[Axes]) -> None:
+    """Back to the state of a new figure: no data, labels, legends, twins or fixed limits."""
+    for extra in [a for a in fig.axes if a not in axes]:
+        fig.delaxes(extra)
+    for legend in list(fig.legends):
+        legend.remove()
+    for ax in axes:
+        for artist in [*ax.lines, *ax.collections, *ax.texts, *ax.patches]:
+            artist.remove()
+        if ax.legend_ is not None:
+            ax.legend_.remove()
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+        ax.set_aspect("auto")
+        ax.yaxis.set_inverted(False)
+        ax.relim()
+        ax.set_autoscale_on(True)
 
 
 def _style_axes(ax: Axes) -> None:
@@ -192,6 +262,7 @@ def _column(frame: dict[str, FloatArray], name: str) -> FloatArray:
 
 
 def dof_figure(
+    figs: Figures,
     frame: dict[str, FloatArray],
     dofs: Sequence[str],
     labels: dict[str, str],
@@ -204,7 +275,7 @@ def dof_figure(
     rows = [(q, r) for q, r in rows if r]
     if not rows:
         return Skipped(title, "no desired, measured, estimated or true signal in the log")
-    fig, axes = new_figure(len(rows))
+    fig, axes = figs.stack(len(rows))
     t = frame["t"]
     for ax, (q, found) in zip(axes, rows, strict=True):
         angle = q in signals.ANGLES
@@ -239,17 +310,14 @@ def figure_legend(fig: Figure, ncol: int) -> None:
     )
 
 
-def track_figure(frame: dict[str, FloatArray], title: str) -> Figureish:
+def track_figure(figs: Figures, frame: dict[str, FloatArray], title: str) -> Figureish:
     """The track in the north-east plane (east right, north up) with the desired path."""
     cols = list(frame)
     north, east = signals.roles(cols, "north"), signals.roles(cols, "east")
     common = [r for r in ROLE_ORDER if r in north and r in east]
     if not common:
         return Skipped(title, "no north/east pair of signals in the log")
-    fig = Figure(figsize=(4.2, 4.0))
-    fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
-    ax = fig.subplots()
-    _style_axes(ax)
+    fig, ax = figs.square()
     t = frame["t"]
     for role in common:
         _, e = decimate(t, _column(frame, east[role]))
@@ -263,7 +331,7 @@ def track_figure(frame: dict[str, FloatArray], title: str) -> Figureish:
 
 
 def thrust_figure(
-    frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
+    figs: Figures, frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
 ) -> Figureish:
     """Commanded and actual thrust, one row per thruster.
 
@@ -273,7 +341,7 @@ def thrust_figure(
     found = signals.thrusters(frame)
     if not found:
         return Skipped(title, "no cmd.thruster.<id> or thruster.<id>.thrust column in the log")
-    fig, axes = new_figure(len(found), height_in=max(1.8, 1.05 * len(found) + 0.5))
+    fig, axes = figs.stack(len(found), height_in=max(1.8, 1.05 * len(found) + 0.5))
     t = frame["t"]
     for ax, (tid, cols) in zip(axes, found.items(), strict=True):
         actual = cols.get("actual")
@@ -305,13 +373,13 @@ def _same_scale(a: FloatArray, b: FloatArray) -> bool:
 
 
 def force_figure(
-    frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
+    figs: Figures, frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
 ) -> Figureish:
     """The force breakdown (thesis figures 5.25-5.28): per axis, one line per term."""
     by_axis = signals.forces(frame)
     if not by_axis:
         return Skipped(title, "no force.<term>.<axis> column in the log")
-    fig, axes = new_figure(len(by_axis), height_in=max(1.8, 1.2 * len(by_axis) + 0.5))
+    fig, axes = figs.stack(len(by_axis), height_in=max(1.8, 1.2 * len(by_axis) + 0.5))
     t = frame["t"]
     for ax, (axis, terms) in zip(axes, by_axis.items(), strict=True):
         for term, col in terms.items():
@@ -324,6 +392,7 @@ def force_figure(
 
 
 def sensor_fault_figure(
+    figs: Figures,
     frame: dict[str, FloatArray],
     quantities: dict[str, str | None],
     valid_column: str | None,
@@ -342,7 +411,7 @@ def sensor_fault_figure(
     if not inside.any():
         return Skipped(title, "the log holds no samples in the fault window")
     tw = t[inside]
-    fig, axes = new_figure(len(quantities))
+    fig, axes = figs.stack(len(quantities))
     for ax, (col, true_col) in zip(axes, quantities.items(), strict=True):
         angle = signals.is_angle(col)
         y = frame[col][inside]

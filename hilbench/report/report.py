@@ -17,9 +17,9 @@ from typing import Any
 
 from hilbench import __version__
 from hilbench.report import views
-from hilbench.report.itemplots import item_figures, needs_full_set
+from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
 from hilbench.report.plots import Figureish
-from hilbench.report.rundir import load_record, open_log
+from hilbench.report.rundir import load_record
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -92,7 +92,10 @@ def write_report(
 
 
 def report_context(
-    run_dir: Path, record: RunRecord, sheet: Worksheet | None, full_plots: bool | None
+    run_dir: Path,
+    record: RunRecord,
+    sheet: Worksheet | None,
+    full_plots: bool | None,
 ) -> dict[str, Any]:
     anchors = views.Anchors()
     items = record.items
@@ -101,15 +104,11 @@ def report_context(
     fmea_rows = fmea_coverage(items, sheet)
     req_rows = requirement_coverage(items, sheet)
     all_full = len(items) <= FULL_PLOTS_UP_TO if full_plots is None else full_plots
+    fulls = [all_full or needs_full_set(it) for it in items]
+    drawn = draw_items(run_dir, items, fulls)
     item_views = [
-        item_view(
-            run_dir,
-            it,
-            anchors,
-            [f for f in log if f.item_id == it.id],
-            all_full or needs_full_set(it),
-        )
-        for it in items
+        item_view(it, anchors, [f for f in log if f.item_id == it.id], d)
+        for it, d in zip(items, drawn, strict=True)
     ]
     return {
         "record": record,
@@ -142,22 +141,12 @@ def _coverage_view(row: Coverage, anchors: views.Anchors, kind: str) -> dict[str
 
 
 def item_view(
-    run_dir: Path,
     it: ItemRecord,
     anchors: views.Anchors,
     its_findings: list[Finding],
-    full: bool,
+    drawn: Drawn,
 ) -> ItemView:
-    opened = open_log(run_dir, it)
-    figures: list[Figureish] = []
-    note = ""
-    if isinstance(opened, str):
-        note = opened
-    else:
-        try:
-            figures = item_figures(opened, it, full)
-        except (OSError, ValueError) as exc:  # a log that parses but holds bad data
-            note = f"figures not drawn: {type(exc).__name__}: {views.short(str(exc))}"
+    figures, note, full = drawn
     worst = worst_criterion(it)
     return ItemView(
         item=it,

@@ -1,0 +1,102 @@
+"""Figures: decimation keeps extremes, headings wrap sensibly, reused figures match fresh."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from report_synthetic import events, synthetic_log
+
+from hilbench.report import plots, signals
+from hilbench.report.itemplots import fault_windows
+from hilbench.runner.record import EventRecord
+
+
+def test_decimation_bounds_the_points_and_keeps_a_single_wild_point() -> None:
+    t = np.arange(100_000, dtype=float)
+    y = np.zeros_like(t)
+    y[54_321] = 7.0  # one wild point among 100 000 samples
+    y[77_777] = -3.0
+    td, yd = plots.decimate(t, y, max_points=1000)
+    assert len(td) <= 1000
+    assert yd.max() == 7.0 and td[yd.argmax()] == 54_321.0
+    assert yd.min() == -3.0 and td[yd.argmin()] == 77_777.0
+    assert np.all(np.diff(td) > 0)
+
+
+def test_decimation_leaves_short_series_alone_and_survives_nan_buckets() -> None:
+    t = np.arange(10.0)
+    assert plots.decimate(t, t, max_points=100)[0] is t
+    y = np.full(5000, np.nan)
+    y[:10] = 1.0
+    td, yd = plots.decimate(np.arange(5000.0), y, max_points=100)
+    assert len(td) <= 100 and np.nanmax(yd) == 1.0
+
+
+def test_heading_is_wrapped_around_its_mean_without_jumps() -> None:
+    # a heading oscillating around north: 359 deg and 1 deg are neighbours, not 358 apart
+    yaw = np.radians(np.array([359.0, 0.5, 1.0, 358.0, 2.0])) % (2 * math.pi)
+    centre = plots.circular_mean_deg(yaw)
+    w = plots.wrap_degrees(yaw, centre)
+    assert not np.isnan(w).any()
+    assert np.ptp(w) == pytest.approx(4.0)
+
+
+def test_heading_band_breaks_the_line_where_it_really_wraps() -> None:
+    yaw = np.radians(np.array([170.0, 179.0, 181.0, 190.0]))
+    w = plots.wrap_degrees(yaw, centre_deg=0.0)  # band -180..180: 181 deg wraps to -179
+    assert np.isnan(w[2]) and w[1] == pytest.approx(179.0)
+
+
+def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
+    a = {c: v.to_numpy(float) for c, v in synthetic_log(seed=1, duration=60).items()}
+    b = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=90).items()}
+    ev = events()
+    fresh = plots.Figures()
+    kept = plots.Figures(reuse=True)
+
+    def pngs(figs: plots.Figures, frame: dict[str, np.ndarray]) -> list[str]:
+        out = [
+            plots.dof_figure(figs, frame, signals.DOF_POSE, plots.POSE_LABELS, ev, "p"),
+            plots.track_figure(figs, frame, "t"),
+            plots.thrust_figure(figs, frame, ev, "th"),
+        ]
+        return [f.png_base64 for f in out if isinstance(f, plots.Plot)]
+
+    pngs(kept, a)  # draw another item first: its lines, limits and legends must not linger
+    assert pngs(kept, b) == pngs(fresh, b)
+
+
+def test_fault_windows_pair_each_fault_with_the_clear_naming_its_sensor() -> None:
+    evs = [
+        EventRecord(name="freeze hipap", kind="fault", t=10.0),
+        EventRecord(name="dvl lost", kind="fault", t=12.0, detail="sensor dvl"),
+        EventRecord(name="restore", kind="clear", t=20.0, detail="dvl"),
+        EventRecord(name="restore", kind="clear", t=30.0, detail="hipap"),
+    ]
+    windows = fault_windows(evs, ["dvl", "hipap", "imu"])
+    assert [(w.sensor, w.start, w.end) for w in windows] == [
+        ("hipap", 10.0, 30.0),
+        ("dvl", 12.0, 20.0),
+    ]
+    (w,) = fault_windows(evs[:1], ["hipap"])
+    assert math.isinf(w.end)
+
+
+def test_signal_roles_prefer_documented_names_and_accept_synonyms() -> None:
+    cols = ["t", "truth.north", "cs.eta_hat.north", "cs.desired.north", "sensor.hipap.north"]
+    assert signals.roles(cols, "north") == {
+        "desired": "cs.desired.north",
+        "estimated": "cs.eta_hat.north",
+        "raw": "sensor.hipap.north",
+        "truth": "truth.north",
+    }
+    assert signals.thrusters(["cmd.thruster.10", "cmd.thruster.2", "thruster.2.thrust"]) == {
+        "2": {"commanded": "cmd.thruster.2", "actual": "thruster.2.thrust"},
+        "10": {"commanded": "cmd.thruster.10"},
+    }
+    assert signals.forces(["force.umbilical.y", "force.damping_linear.x"]) == {
+        "x": {"damping_linear": "force.damping_linear.x"},
+        "y": {"umbilical": "force.umbilical.y"},
+    }
