@@ -41,9 +41,11 @@ def fifty_items() -> list:  # type: ignore[type-arg]
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = write_run(Path(tmp), fifty_items(), duration=DURATION_S)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         write_report(run_dir)
         print(f"report_seconds {time.perf_counter() - start:.2f}")
+        # on a shared machine the CPU time says more than the wall time
+        print(f"report_cpu_seconds {time.process_time() - cpu:.2f}")
 
 
 if __name__ == "__main__":
