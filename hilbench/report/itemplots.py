@@ -21,7 +21,7 @@ from pandas.api.types import is_bool_dtype, is_numeric_dtype
 from hilbench.report import plots, signals
 from hilbench.report.plots import Figureish, Figures, FloatArray, Skipped
 from hilbench.report.rundir import ItemLog, open_log
-from hilbench.runner.record import EventRecord, ItemRecord
+from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
 FAULT_KINDS = ("fault",)
@@ -68,12 +68,24 @@ def _named_sensors(ev: EventRecord, sensors: Sequence[str]) -> list[str]:
     return [s for s in sensors if s.lower() in words]
 
 
-def item_figures(figs: Figures, log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
-    """The item's figures in report order, read from its log in one pass."""
+@dataclass(frozen=True)
+class Drawn:
+    """What the log of one item gave the report."""
+
+    figures: list[Figureish]
+    note: str  # why there are no figures, if there are none
+    full: bool  # the full figure set was drawn
+    log_alarms: list[AlarmRecord]  # alarms in the log that the record does not list
+
+
+def item_figures(
+    figs: Figures, log: ItemLog, item: ItemRecord, full: bool
+) -> tuple[list[Figureish], list[AlarmRecord]]:
+    """The item's figures in report order and its unrecorded alarms, in one pass over the log."""
     events = sorted(item.events, key=lambda e: e.t)
     cols = log.columns
-    pose_cols = _role_columns(cols, signals.DOF_POSE)
-    wanted = list(pose_cols)
+    alarm_cols = signals.alarms(cols)
+    wanted = [*_role_columns(cols, signals.DOF_POSE), *alarm_cols.values()]
     windows: list[FaultWindow] = []
     if full:
         wanted += _role_columns(cols, signals.DOF_VELOCITY)
@@ -85,6 +97,13 @@ def item_figures(figs: Figures, log: ItemLog, item: ItemRecord, full: bool) -> l
             wanted += [c for pair in q.items() for c in pair if c]
             wanted.append(f"sensor.{w.sensor}.valid")
     frame = _as_arrays(log, wanted)
+    recorded = {a.name for a in item.alarms}
+    from_log = [
+        alarm_from_log(name, frame["t"], frame[col])
+        for name, col in alarm_cols.items()
+        if name not in recorded and col in frame
+    ]
+    unrecorded = [a for a in from_log if a.raised is not None]
     out: list[Figureish] = [
         plots.dof_figure(
             figs,
@@ -97,13 +116,14 @@ def item_figures(figs: Figures, log: ItemLog, item: ItemRecord, full: bool) -> l
         plots.track_figure(figs, frame, "Track in the north-east plane"),
     ]
     if not full:
-        return out
+        return out, unrecorded
     out += [
         plots.dof_figure(
             figs, frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
         ),
         plots.thrust_figure(figs, frame, events, "Thrust per thruster: commanded and actual"),
         plots.force_figure(figs, frame, events, "Force breakdown"),
+        plots.alarm_figure(figs, frame, alarm_cols, events, "Alarms active"),
     ]
     for w in windows:
         until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
@@ -118,21 +138,34 @@ def item_figures(figs: Figures, log: ItemLog, item: ItemRecord, full: bool) -> l
         )
     if not windows and any(e.kind in FAULT_KINDS for e in events):
         out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
-    return out
+    return out, unrecorded
 
 
-Drawn = tuple[list[Figureish], str, bool]  # figures, a note on the log, full set drawn
+def alarm_from_log(name: str, t: FloatArray, active: FloatArray) -> AlarmRecord:
+    """First raise and the first clear after it, from a cs.alarm.<name> column."""
+    on = np.nan_to_num(active) != 0
+    if not on.any():
+        return AlarmRecord(name=name, raised=None, cleared=None, expected=None)
+    k = int(np.argmax(on))
+    off = np.flatnonzero(~on[k:])
+    return AlarmRecord(
+        name=name,
+        raised=float(t[k]),
+        cleared=float(t[k + off[0]]) if off.size else None,
+        expected=None,
+    )
 
 
 def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Drawn:
     """The item's figures, or a note saying why there are none."""
     opened = open_log(run_dir, item)
     if isinstance(opened, str):
-        return [], opened, full
+        return Drawn([], opened, full, [])
     try:
-        return item_figures(figs, opened, item, full), "", full
+        figures, alarms = item_figures(figs, opened, item, full)
     except (OSError, ValueError, KeyError) as exc:  # a log that opens but holds bad data
-        return [], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full
+        return Drawn([], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full, [])
+    return Drawn(figures, "", full, alarms)
 
 
 def draw_items(run_dir: Path, items: Sequence[ItemRecord], fulls: Sequence[bool]) -> list[Drawn]:

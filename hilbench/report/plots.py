@@ -22,7 +22,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, ScalarFormatter
 from numpy.typing import NDArray
 from PIL import Image
 
@@ -214,14 +214,18 @@ def _clear(fig: Figure, axes: list[Axes]) -> None:
         ax.set_ylabel("")
         ax.set_aspect("auto")
         ax.yaxis.set_inverted(False)
+        _style_axes(ax)
         ax.relim()
         ax.set_autoscale_on(True)
 
 
 def _style_axes(ax: Axes) -> None:
     # Few ticks: every tick is several artists, and they dominate the drawing time.
+    # Locators and formatters are set explicitly, so that a reused axes forgets fixed ticks.
     ax.xaxis.set_major_locator(MaxNLocator(nbins=7))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=4))
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_major_formatter(ScalarFormatter())
     ax.tick_params(labelsize=7)
     ax.grid(True, linewidth=0.3, alpha=0.6)
 
@@ -388,6 +392,42 @@ def force_figure(
     axes[-1].set_xlabel("t [s]", fontsize=7)
     mark_events(axes, events)
     figure_legend(fig, ncol=4)
+    return Plot(title, to_png(fig))
+
+
+def active_intervals(t: FloatArray, active: FloatArray) -> list[tuple[float, float]]:
+    """(start, duration) of each stretch where the signal is nonzero; open ends run to t[-1]."""
+    on = np.nan_to_num(active) != 0
+    if not on.any():
+        return []
+    edges = np.diff(np.concatenate([[False], on, [False]]).astype(np.int8))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    ends = np.where(stops < len(t), t[np.minimum(stops, len(t) - 1)], t[-1])
+    return [(float(t[a]), float(e - t[a])) for a, e in zip(starts, ends, strict=True)]
+
+
+def alarm_figure(
+    figs: Figures,
+    frame: dict[str, FloatArray],
+    alarm_columns: dict[str, str],
+    events: Sequence[EventRecord],
+    title: str,
+) -> Figureish:
+    """When each alarm of the log (cs.alarm.<name>) was active, one bar per alarm."""
+    present = {n: c for n, c in alarm_columns.items() if c in frame}
+    if not present:
+        return Skipped(title, "no cs.alarm.<name> column in the log")
+    fig, (ax,) = figs.stack(1, height_in=0.9 + 0.28 * len(present))
+    t = frame["t"]
+    for row, col in enumerate(present.values()):
+        bars = active_intervals(t, frame[col])
+        ax.broken_barh(bars, (row - 0.35, 0.7), color="#d62728", alpha=0.8)
+    names = [n if len(n) <= 18 else n[:17] + "…" for n in present]
+    ax.set_yticks(range(len(present)), names, fontsize=6)
+    ax.set_ylim(-0.6, len(present) - 0.4)
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    ax.set_xlabel("t [s]", fontsize=7)
+    mark_events([ax], events)
     return Plot(title, to_png(fig))
 
 

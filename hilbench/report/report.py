@@ -146,7 +146,7 @@ def item_view(
     its_findings: list[Finding],
     drawn: Drawn,
 ) -> ItemView:
-    figures, note, full = drawn
+
     worst = worst_criterion(it)
     return ItemView(
         item=it,
@@ -155,15 +155,16 @@ def item_view(
         setup=views.setup_sections(it.setup),
         timeline=views.timeline(it),
         criteria=[views.criterion_row(c) for c in it.criteria],
-        alarms=[views.alarm_row(a) for a in it.alarms],
+        alarms=[views.alarm_row(a) for a in it.alarms]
+        + [views.alarm_row(a, from_log=True) for a in drawn.log_alarms],
         findings=its_findings,
-        figures=figures,
-        log_note=note,
+        figures=drawn.figures,
+        log_note=drawn.note,
         fmea_links=[(f, anchors("fmea", f)) for f in dict.fromkeys(it.fmea)],
         requirement_links=[(r, anchors("req", r)) for r in dict.fromkeys(it.requirements)],
         sim_time=views.duration(it.sim_time),
         wall_time=views.duration(it.wall_time),
-        plots_limited=not full,
+        plots_limited=not drawn.full,
     )
 
 

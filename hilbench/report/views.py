@@ -78,7 +78,13 @@ def _scalar_text(value: Any) -> str:
 def setup_sections(setup: dict[str, Any]) -> list[tuple[str, list[tuple[str, str]]]]:
     """The item's setup, one section per top-level key, the usual ones first."""
     keys = [k for k in SETUP_ORDER if k in setup] + [k for k in setup if k not in SETUP_ORDER]
-    return [(k.replace("_", " "), flatten(setup[k])) for k in keys]
+    sections = []
+    for k in keys:
+        value = setup[k]
+        nested = isinstance(value, dict | list) and value
+        rows = flatten(value) if nested else [(k.replace("_", " "), short(_scalar_text(value)))]
+        sections.append((k.replace("_", " "), rows))
+    return sections
 
 
 @dataclass(frozen=True)
@@ -145,9 +151,12 @@ class AlarmRow:
     ok: bool
 
 
-def alarm_row(a: AlarmRecord) -> AlarmRow:
+def alarm_row(a: AlarmRecord, from_log: bool = False) -> AlarmRow:
+    """Assessment of one alarm; from_log: found in the log's cs.alarm.* columns only."""
     raised = a.raised is not None
-    if a.expected is None:
+    if from_log:
+        assessment, ok = ("in the log, not asserted" if raised else "never active"), True
+    elif a.expected is None:
         assessment, ok = ("raised, not asserted" if raised else "not raised, not asserted"), True
     elif a.expected and raised:
         assessment, ok = "raised as expected", True

@@ -9,7 +9,7 @@ import pytest
 from report_synthetic import events, synthetic_log
 
 from hilbench.report import plots, signals
-from hilbench.report.itemplots import fault_windows
+from hilbench.report.itemplots import alarm_from_log, fault_windows
 from hilbench.runner.record import EventRecord
 
 
@@ -61,6 +61,8 @@ def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
             plots.dof_figure(figs, frame, signals.DOF_POSE, plots.POSE_LABELS, ev, "p"),
             plots.track_figure(figs, frame, "t"),
             plots.thrust_figure(figs, frame, ev, "th"),
+            plots.alarm_figure(figs, frame, signals.alarms(frame), ev, "al"),
+            plots.dof_figure(figs, frame, ["north"], plots.POSE_LABELS, ev, "one row"),
         ]
         return [f.png_base64 for f in out if isinstance(f, plots.Plot)]
 
@@ -100,3 +102,12 @@ def test_signal_roles_prefer_documented_names_and_accept_synonyms() -> None:
         "x": {"damping_linear": "force.damping_linear.x"},
         "y": {"umbilical": "force.umbilical.y"},
     }
+
+
+def test_alarm_raise_and_clear_times_come_from_the_log_column() -> None:
+    t = np.arange(0.0, 10.0, 0.5)
+    active = ((t >= 2.0) & (t < 4.5) | (t >= 8.0)).astype(float)
+    a = alarm_from_log("hipap_lost", t, active)
+    assert (a.raised, a.cleared) == (2.0, 4.5)
+    assert plots.active_intervals(t, active) == [(2.0, 2.5), (8.0, 1.5)]
+    assert alarm_from_log("quiet", t, np.zeros_like(t)).raised is None

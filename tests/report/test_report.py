@@ -138,7 +138,8 @@ def test_plots_are_drawn_for_items_with_logs_and_skipped_with_a_note_otherwise(
     html = write_report(run).read_text(encoding="utf-8")
     assert "Thrust per thruster: commanded and actual: not drawn" in html
     assert "Force breakdown: not drawn" in html
-    assert html.count("data:image/png;base64,") == 4  # pose, track, velocities, hipap fault
+    # pose, track, velocities, alarms, hipap fault
+    assert html.count("data:image/png;base64,") == 5
 
 
 def test_strings_from_a_test_case_are_escaped(tmp_path: Path) -> None:
@@ -220,3 +221,12 @@ def test_log_path_outside_the_run_directory_is_not_read(tmp_path: Path) -> None:
     (run / "record.json").write_text(json.dumps(record))
     html = write_report(run).read_text(encoding="utf-8")
     assert "points outside the run directory" in html
+
+
+def test_alarms_in_the_log_but_not_in_the_record_are_listed(tmp_path: Path) -> None:
+    it = item("quiet-record", "passed", [criterion("e", 0.1, 1.0, "pass")], alarms=[])
+    run = write_run(tmp_path, [it])
+    html = write_report(run).read_text(encoding="utf-8")
+    # the synthetic log raises cs.alarm.hipap_frozen from 63 s to 81 s
+    row = html.split("<code>hipap_frozen</code>", 1)[1].split("</tr>", 1)[0]
+    assert "63.0 s" in row and "81.0 s" in row and "in the log, not asserted" in row
