@@ -83,24 +83,33 @@ class Skipped:
 Figureish = Plot | Skipped
 
 
+def envelope_indices(series: Sequence[FloatArray], max_points: int) -> NDArray[np.intp]:
+    """Sample indices, in order, keeping each bucket's min and max of every series.
+
+    The same indices serve all series, so points of several series stay paired (a track's
+    north with its east), and a lone wild point in any of them survives the reduction.
+    """
+    n = len(series[0])
+    if n <= max_points:
+        return np.arange(n)
+    buckets = max(1, max_points // (2 * len(series)))
+    b = math.ceil(n / buckets)
+    base = np.arange(buckets) * b
+    picked = []
+    for y in series:
+        yp = np.concatenate([y, np.full(buckets * b - n, np.nan)]).reshape(buckets, b)
+        nan = np.isnan(yp)
+        picked.append(base + np.where(nan, np.inf, yp).argmin(axis=1))
+        picked.append(base + np.where(nan, -np.inf, yp).argmax(axis=1))
+    return np.unique(np.minimum(np.concatenate(picked), n - 1))
+
+
 def decimate(
     t: FloatArray, y: FloatArray, max_points: int = MAX_POINTS
 ) -> tuple[FloatArray, FloatArray]:
-    """At most max_points samples: the min and the max of each bucket, in time order."""
-    n = len(t)
-    if n <= max_points:
-        return t, y
-    buckets = max(1, max_points // 2)
-    b = math.ceil(n / buckets)
-    pad = buckets * b - n
-    yp = np.concatenate([y, np.full(pad, np.nan)]).reshape(buckets, b)
-    nan = np.isnan(yp)
-    lo = np.where(nan, np.inf, yp).argmin(axis=1)
-    hi = np.where(nan, -np.inf, yp).argmax(axis=1)
-    base = np.arange(buckets) * b
-    idx = np.sort(np.concatenate([base + np.minimum(lo, hi), base + np.maximum(lo, hi)]))
-    idx = np.unique(np.minimum(idx, n - 1))
-    return t[idx], y[idx]
+    """At most about max_points samples: the min and the max of each bucket, in time order."""
+    keep = envelope_indices([y], max_points)
+    return t[keep], y[keep]
 
 
 def wrap_degrees(y_rad: FloatArray, centre_deg: float) -> FloatArray:
@@ -322,11 +331,10 @@ def track_figure(figs: Figures, frame: dict[str, FloatArray], title: str) -> Fig
     if not common:
         return Skipped(title, "no north/east pair of signals in the log")
     fig, ax = figs.square()
-    t = frame["t"]
     for role in common:
-        _, e = decimate(t, _column(frame, east[role]))
-        _, n = decimate(t, _column(frame, north[role]))
-        ax.plot(e, n, **STYLE[role])  # type: ignore[arg-type]
+        e, n = _column(frame, east[role]), _column(frame, north[role])
+        keep = envelope_indices([e, n], MAX_POINTS)  # the same samples of both: points paired
+        ax.plot(e[keep], n[keep], **STYLE[role])  # type: ignore[arg-type]
     ax.set_xlabel("east [m]", fontsize=7)
     ax.set_ylabel("north [m]", fontsize=7)
     ax.set_aspect("equal", adjustable="datalim")

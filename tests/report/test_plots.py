@@ -25,9 +25,21 @@ def test_decimation_bounds_the_points_and_keeps_a_single_wild_point() -> None:
     assert np.all(np.diff(td) > 0)
 
 
+def test_track_decimation_keeps_north_and_east_paired_and_their_wild_points() -> None:
+    k = np.arange(50_000, dtype=float)
+    north, east = np.sin(k / 5000.0), np.cos(k / 5000.0)
+    north[12_345] += 9.0  # a wild point in north only
+    keep = plots.envelope_indices([east, north], max_points=1000)
+    assert len(keep) <= 1000 and np.all(np.diff(keep) > 0)
+    assert 12_345 in keep
+    # paired: every kept point lies on the circle except the wild one
+    radius = np.hypot(north[keep], east[keep])
+    assert np.sum(np.abs(radius - 1.0) > 1e-12) == 1
+
+
 def test_decimation_leaves_short_series_alone_and_survives_nan_buckets() -> None:
     t = np.arange(10.0)
-    assert plots.decimate(t, t, max_points=100)[0] is t
+    assert np.array_equal(plots.decimate(t, t, max_points=100)[0], t)
     y = np.full(5000, np.nan)
     y[:10] = 1.0
     td, yd = plots.decimate(np.arange(5000.0), y, max_points=100)
