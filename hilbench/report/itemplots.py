@@ -92,11 +92,19 @@ def item_figures(
         wanted += [c for d in signals.thrusters(cols).values() for c in d.values()]
         wanted += [c for d in signals.forces(cols).values() for c in d.values()]
         windows = fault_windows(events, signals.sensor_names(cols))
-        for w in windows:
-            q = signals.sensor_quantities(cols, w.sensor)
-            wanted += [c for pair in q.items() for c in pair if c]
-            wanted.append(f"sensor.{w.sensor}.valid")
+        suspects = {w.sensor for w in windows}
+        suspects |= {s for s in signals.sensor_names(cols) if f"sensor.{s}.fault" in cols}
+        for sensor in sorted(suspects):
+            q = signals.sensor_quantities(cols, sensor)
+            wanted += [c for pair in q.items() for c in pair]
+            wanted += [f"sensor.{sensor}.valid", f"sensor.{sensor}.fault"]
     frame = _as_arrays(log, wanted)
+    if full:
+        named = {w.sensor for w in windows}
+        for col in sorted(c for c in frame if c.startswith("sensor.") and c.endswith(".fault")):
+            sensor = col.split(".")[1]
+            if sensor not in named:
+                windows += windows_from_flag(sensor, frame["t"], frame[col])
     recorded = {a.name for a in item.alarms}
     from_log = [
         alarm_from_log(name, frame["t"], frame[col])
@@ -123,22 +131,48 @@ def item_figures(
         ),
         plots.thrust_figure(figs, frame, events, "Thrust per thruster: commanded and actual"),
         plots.force_figure(figs, frame, events, "Force breakdown"),
-        plots.alarm_figure(figs, frame, alarm_cols, events, "Alarms active"),
+        plots.alarm_figure(figs, frame, _ever_active(frame, alarm_cols), events, "Alarms active"),
     ]
     for w in windows:
         until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
         title = f"Sensor {w.sensor} around its fault ({w.start:g} s to {until})"
         quantities = signals.sensor_quantities(frame, w.sensor)
-        valid = f"sensor.{w.sensor}.valid"
+        valid, fault = f"sensor.{w.sensor}.valid", f"sensor.{w.sensor}.fault"
         window = _padded(w, frame["t"])
         out.append(
             plots.sensor_fault_figure(
-                figs, frame, quantities, valid if valid in frame else None, window, events, title
+                figs,
+                frame,
+                quantities,
+                valid if valid in frame else None,
+                fault if fault in frame else None,
+                window,
+                events,
+                title,
             )
         )
     if not windows and any(e.kind in FAULT_KINDS for e in events):
         out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
     return out, unrecorded
+
+
+MAX_FLAG_WINDOWS = 3  # per sensor, from its fault column
+
+
+def windows_from_flag(sensor: str, t: FloatArray, flag: FloatArray) -> list[FaultWindow]:
+    """Fault windows of a sensor from its `sensor.<s>.fault` column (nonzero while injected),
+    for faults that no event names; stretches closer than twice the padding are merged."""
+    merged: list[list[float]] = []
+    for start, length in plots.active_intervals(t, flag):
+        if merged and start - merged[-1][1] <= 2 * FAULT_PAD_S:
+            merged[-1][1] = start + length
+        else:
+            merged.append([start, start + length])
+    return [FaultWindow(sensor, a, b) for a, b in merged[:MAX_FLAG_WINDOWS]]
+
+
+def _ever_active(frame: dict[str, FloatArray], alarm_cols: dict[str, str]) -> dict[str, str]:
+    return {n: c for n, c in alarm_cols.items() if c in frame and np.nan_to_num(frame[c]).any()}
 
 
 def alarm_from_log(name: str, t: FloatArray, active: FloatArray) -> AlarmRecord:

@@ -38,13 +38,16 @@ DPI = 72
 PALETTE_COLOURS = 64
 
 STYLE: dict[str, dict[str, object]] = {
-    "desired": {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "desired"},
+    "setpoint": {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "setpoint"},
+    "desired": {"color": "#7f7f7f", "linestyle": "-.", "linewidth": 1.0, "label": "desired"},
     "raw": {"color": "#8a8a8a", "linewidth": 0.7, "label": "measured (raw)"},
     "filtered": {"color": "#2ca02c", "linewidth": 0.8, "label": "measured (processed)"},
     "estimated": {"color": "#1f77b4", "linewidth": 1.0, "label": "estimated"},
     "truth": {"color": "#d62728", "linewidth": 0.9, "label": "true"},
 }
-ROLE_ORDER = ("raw", "filtered", "truth", "estimated", "desired")
+ROLE_ORDER = ("raw", "filtered", "truth", "estimated", "desired", "setpoint")
+
+FORCE_TERMS_SHOWN_ELSEWHERE = frozenset({"thrust"})
 
 POSE_LABELS = {
     "north": "north [m]",
@@ -163,14 +166,16 @@ class Figures:
         self.reuse = reuse
         self._kept: dict[tuple[object, ...], tuple[Figure, list[Axes]]] = {}
 
-    def stack(self, rows: int, height_in: float | None = None) -> tuple[Figure, list[Axes]]:
+    def stack(
+        self, rows: int, height_in: float | None = None, left: float = 0.1
+    ) -> tuple[Figure, list[Axes]]:
         """Stacked axes sharing the time axis, with fixed margins.
 
         Fixed margins rather than a layout engine: constrained layout costs a second full
         draw per figure.
         """
         height = height_in or max(1.8, ROW_IN * rows + 0.6)
-        return self._get(("stack", rows, height), lambda: _new_stack(rows, height))
+        return self._get(("stack", rows, height, left), lambda: _new_stack(rows, height, left))
 
     def square(self) -> tuple[Figure, Axes]:
         fig, axes = self._get(("square",), _new_square)
@@ -189,10 +194,10 @@ class Figures:
         return fig, axes
 
 
-def _new_stack(rows: int, height: float) -> tuple[Figure, list[Axes]]:
+def _new_stack(rows: int, height: float, left: float) -> tuple[Figure, list[Axes]]:
     fig = Figure(figsize=(WIDTH_IN, height))
     fig.subplots_adjust(
-        left=0.1, right=0.93, top=1 - 0.42 / height, bottom=0.42 / height, hspace=0.12
+        left=left, right=0.93, top=1 - 0.42 / height, bottom=0.42 / height, hspace=0.12
     )
     axes = list(fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
     for ax in axes:
@@ -223,6 +228,8 @@ def _clear(fig: Figure, axes: list[Axes]) -> None:
         ax.set_ylabel("")
         ax.set_aspect("auto")
         ax.yaxis.set_inverted(False)
+        ax.set_zorder(0)
+        ax.patch.set_visible(True)
         _style_axes(ax)
         ax.relim()
         ax.set_autoscale_on(True)
@@ -367,8 +374,14 @@ def thrust_figure(
                 target = ax.twinx()
                 target.tick_params(labelsize=6)
                 target.set_ylabel("command", fontsize=6)
+                ax.set_zorder(target.get_zorder() + 1)  # the actual thrust on top
+                ax.patch.set_visible(False)
             target.plot(
-                *decimate(t, y), color="black", linestyle="--", linewidth=0.8, label="commanded"
+                *decimate(t, y),
+                color="#555555",
+                linestyle="--",
+                linewidth=0.6,
+                label="commanded",
             )
         ax.set_ylabel(f"thruster {tid}\n[N]" if actual else f"thruster {tid}", fontsize=7)
     axes[-1].set_xlabel("t [s]", fontsize=7)
@@ -384,13 +397,32 @@ def _same_scale(a: FloatArray, b: FloatArray) -> bool:
     return 0.2 <= pa / pb <= 5.0
 
 
+def force_terms(frame: dict[str, FloatArray]) -> dict[str, dict[str, str]]:
+    """Axis -> {term: column} of the breakdown: no thrust, nothing zero throughout."""
+    out: dict[str, dict[str, str]] = {}
+    for axis, terms in signals.forces(frame).items():
+        kept = {
+            term: col
+            for term, col in terms.items()
+            if term not in FORCE_TERMS_SHOWN_ELSEWHERE and np.nan_to_num(frame[col]).any()
+        }
+        if kept:
+            out[axis] = kept
+    return out
+
+
 def force_figure(
     figs: Figures, frame: dict[str, FloatArray], events: Sequence[EventRecord], title: str
 ) -> Figureish:
-    """The force breakdown (thesis figures 5.25-5.28): per axis, one line per term."""
-    by_axis = signals.forces(frame)
+    """The force breakdown (thesis figures 5.25-5.28): per axis, one line per term.
+
+    The thrust term is left out (the thrust figure shows it per thruster; beside the
+    hydrodynamic terms it hides them), as are terms and axes that are zero throughout
+    (waves in calm water, heave of a slack umbilical).
+    """
+    by_axis = force_terms(frame)
     if not by_axis:
-        return Skipped(title, "no force.<term>.<axis> column in the log")
+        return Skipped(title, "no nonzero force.<term>.<axis> column in the log")
     fig, axes = figs.stack(len(by_axis), height_in=max(1.8, 1.2 * len(by_axis) + 0.5))
     t = frame["t"]
     for ax, (axis, terms) in zip(axes, by_axis.items(), strict=True):
@@ -421,16 +453,16 @@ def alarm_figure(
     events: Sequence[EventRecord],
     title: str,
 ) -> Figureish:
-    """When each alarm of the log (cs.alarm.<name>) was active, one bar per alarm."""
+    """When each alarm (cs.alarm.<name> columns) was active, one bar per alarm."""
     present = {n: c for n, c in alarm_columns.items() if c in frame}
     if not present:
-        return Skipped(title, "no cs.alarm.<name> column in the log")
-    fig, (ax,) = figs.stack(1, height_in=0.9 + 0.28 * len(present))
+        return Skipped(title, "no alarm was active")
+    fig, (ax,) = figs.stack(1, height_in=0.9 + 0.28 * len(present), left=0.24)
     t = frame["t"]
     for row, col in enumerate(present.values()):
         bars = active_intervals(t, frame[col])
         ax.broken_barh(bars, (row - 0.35, 0.7), color="#d62728", alpha=0.8)
-    names = [n if len(n) <= 18 else n[:17] + "…" for n in present]
+    names = [n if len(n) <= 28 else n[:27] + "…" for n in present]
     ax.set_yticks(range(len(present)), names, fontsize=6)
     ax.set_ylim(-0.6, len(present) - 0.4)
     ax.set_xlim(float(t[0]), float(t[-1]))
@@ -439,18 +471,49 @@ def alarm_figure(
     return Plot(title, to_png(fig))
 
 
+def _shade(
+    ax: Axes,
+    t: FloatArray,
+    frame: dict[str, FloatArray],
+    column: str | None,
+    inside: NDArray[np.bool_],
+    label: str,
+    colour: str,
+    invert: bool,
+) -> None:
+    """Shade the time axis where a status column is nonzero (or zero, with invert)."""
+    if column is None or column not in frame:
+        return
+    x = np.nan_to_num(frame[column][inside])
+    on = (x == 0) if invert else (x != 0)
+    if on.any():
+        ax.fill_between(
+            t,
+            0,
+            1,
+            where=on,
+            transform=ax.get_xaxis_transform(),
+            color=colour,
+            alpha=0.35,
+            linewidth=0,
+            label=label,
+        )
+
+
 def sensor_fault_figure(
     figs: Figures,
     frame: dict[str, FloatArray],
-    quantities: dict[str, str | None],
+    quantities: dict[str, str],
     valid_column: str | None,
+    fault_column: str | None,
     window: tuple[float, float],
     events: Sequence[EventRecord],
     title: str,
 ) -> Figureish:
     """A faulted sensor's delivered values against the truth, around the fault window.
 
-    Where the sensor's own validity flag is down, the background is shaded.
+    The background is shaded where the fault is injected and where the sensor's own
+    validity flag is down.
     """
     if not quantities:
         return Skipped(title, "the sensor has no delivered-value column in the log")
@@ -463,27 +526,15 @@ def sensor_fault_figure(
     for ax, (col, true_col) in zip(axes, quantities.items(), strict=True):
         angle = signals.is_angle(col)
         y = frame[col][inside]
-        yt = frame[true_col][inside] if true_col else None
+        yt = frame[true_col][inside]
         if angle:
-            centre = circular_mean_deg(yt if yt is not None else y)
+            centre = circular_mean_deg(yt)
             y = wrap_degrees(y, centre)
-            yt = None if yt is None else wrap_degrees(yt, centre)
-        if yt is not None:
-            ax.plot(*decimate(tw, yt), **STYLE["truth"])  # type: ignore[arg-type]
+            yt = wrap_degrees(yt, centre)
+        ax.plot(*decimate(tw, yt), **STYLE["truth"])  # type: ignore[arg-type]
         ax.plot(*decimate(tw, y), color="#ff7f0e", linewidth=0.8, label="delivered")
-        invalid = frame[valid_column][inside] == 0 if valid_column else None
-        if invalid is not None and invalid.any():
-            ax.fill_between(
-                tw,
-                0,
-                1,
-                where=invalid,
-                transform=ax.get_xaxis_transform(),
-                color="#ffbb78",
-                alpha=0.35,
-                linewidth=0,
-                label="flagged invalid",
-            )
+        _shade(ax, tw, frame, fault_column, inside, "fault injected", "#c5b0d5", invert=False)
+        _shade(ax, tw, frame, valid_column, inside, "flagged invalid", "#ffbb78", invert=True)
         unit = " [deg]" if angle else ""
         ax.set_ylabel(col.split(".", 1)[1] + unit, fontsize=7)
     axes[-1].set_xlabel("t [s]", fontsize=7)

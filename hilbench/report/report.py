@@ -37,7 +37,7 @@ from hilbench.report.verdicts import (
     sense_of,
     worst_criterion,
 )
-from hilbench.runner.record import ItemRecord, RunRecord
+from hilbench.runner.record import AlarmRecord, ItemRecord, RunRecord
 from hilbench.yamlload import InputError
 
 FULL_PLOTS_UP_TO = 20  # runs with more items draw the full figure set only where needed
@@ -52,6 +52,7 @@ class ItemView:
     timeline: list[views.TimelineRow]
     criteria: list[views.CriterionRow]
     alarms: list[views.AlarmRow]
+    quiet_alarms: list[str]
     findings: list[Finding]
     figures: list[Figureish]
     log_note: str
@@ -155,8 +156,9 @@ def item_view(
         setup=views.setup_sections(it.setup),
         timeline=views.timeline(it),
         criteria=[views.criterion_row(c) for c in it.criteria],
-        alarms=[views.alarm_row(a) for a in it.alarms]
+        alarms=[views.alarm_row(a) for a in it.alarms if _noteworthy(a)]
         + [views.alarm_row(a, from_log=True) for a in drawn.log_alarms],
+        quiet_alarms=[a.name for a in it.alarms if not _noteworthy(a)],
         findings=its_findings,
         figures=drawn.figures,
         log_note=drawn.note,
@@ -166,6 +168,11 @@ def item_view(
         wall_time=views.duration(it.wall_time),
         plots_limited=not drawn.full,
     )
+
+
+def _noteworthy(a: AlarmRecord) -> bool:
+    """Raised, or asserted either way; the rest is listed by name only."""
+    return a.raised is not None or a.expected is not None
 
 
 def _worst_text(c: Any) -> str:

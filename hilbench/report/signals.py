@@ -6,19 +6,23 @@ while those rooms settle, so every role below lists its candidates in order of p
 A plot looks each role up with `find`; a role with no column is simply left out of the plot,
 and a plot with nothing to draw is skipped with a note in the report.
 
-Roles for a degree of freedom `q` in north, east, down, yaw, u, v, w, r:
+Roles for a degree of freedom `q` in north, east, down, yaw, u, v, w, r, where `q` may also
+be spelled by its alias (down: depth; yaw: heading, psi):
 
-    truth      truth.<q>
-    desired    cs.setpoint.<q>, cs.desired.<q>, cs.reference.<q>, cs.eta_d.<q>, cs.nu_d.<q>
+    setpoint   cmd.setpoint.<q>  (the operator's command)
+    desired    cs.signal.desired.<q>, cs.setpoint.<q>, cs.desired.<q>, cs.reference.<q>,
+               cs.eta_d.<q>, cs.nu_d.<q>  (the control system's reference)
     estimated  cs.estimate.<q>, cs.eta_hat.<q>, cs.nu_hat.<q>
     filtered   cs.measured.<q>  (the control system's signal-processed measurement)
     raw        the sensor's delivered value (table RAW_SENSOR below)
+    truth      truth.<q>
 
 Thrusters: `cmd.thruster.<id>` (commanded) and `thruster.<id>.thrust` (actual, N).
 Forces: `force.<term>.<axis>` with axis in x, y, z, k, m, n (N, N m).
 Alarms: `cs.alarm.<name>` (nonzero while active).
-A sensor's delivered value `sensor.<s>.<q>` may have `sensor.<s>.<q>_true` (the true value
-at the sensor) and `sensor.<s>.valid` beside it.
+A sensor's delivered value `sensor.<s>.<q>` is compared with `sensor.<s>.<q>_true` (the true
+value at the sensor) or else `truth.<q>`; `sensor.<s>.valid` (0 when the sensor flags its
+value invalid) and `sensor.<s>.fault` (nonzero while a fault is injected) mark the time axis.
 """
 
 from __future__ import annotations
@@ -30,7 +34,17 @@ DOF_POSE = ("north", "east", "down", "yaw")
 DOF_VELOCITY = ("u", "v", "w", "r")
 FORCE_AXES = ("x", "y", "z", "k", "m", "n")
 
-DESIRED_PREFIXES = ("cs.setpoint.", "cs.desired.", "cs.reference.", "cs.eta_d.", "cs.nu_d.")
+ALIASES: dict[str, tuple[str, ...]] = {"down": ("depth",), "yaw": ("heading", "psi")}
+
+SETPOINT_PREFIXES = ("cmd.setpoint.",)
+DESIRED_PREFIXES = (
+    "cs.signal.desired.",
+    "cs.setpoint.",
+    "cs.desired.",
+    "cs.reference.",
+    "cs.eta_d.",
+    "cs.nu_d.",
+)
 ESTIMATE_PREFIXES = ("cs.estimate.", "cs.eta_hat.", "cs.nu_hat.")
 FILTERED_PREFIXES = ("cs.measured.",)
 
@@ -64,12 +78,18 @@ def find(columns: Iterable[str], candidates: Sequence[str]) -> str | None:
 def roles(columns: Iterable[str], q: str) -> dict[str, str]:
     """Role name -> column for one degree of freedom; roles without a column are absent."""
     cols = list(columns)
+    names = (q, *ALIASES.get(q, ()))
+
+    def first(prefixes: Sequence[str]) -> str | None:
+        return find(cols, [p + n for p in prefixes for n in names])
+
     found = {
-        "desired": find(cols, [p + q for p in DESIRED_PREFIXES]),
-        "estimated": find(cols, [p + q for p in ESTIMATE_PREFIXES]),
-        "filtered": find(cols, [p + q for p in FILTERED_PREFIXES]),
+        "setpoint": first(SETPOINT_PREFIXES),
+        "desired": first(DESIRED_PREFIXES),
+        "estimated": first(ESTIMATE_PREFIXES),
+        "filtered": first(FILTERED_PREFIXES),
         "raw": find(cols, RAW_SENSOR.get(q, ())),
-        "truth": find(cols, ["truth." + q]),
+        "truth": first(("truth.",)),
     }
     return {role: col for role, col in found.items() if col is not None}
 
@@ -99,13 +119,11 @@ def alarms(columns: Iterable[str]) -> dict[str, str]:
     return {m.group(1): c for c in columns if (m := _ALARM.match(c))}
 
 
-def sensor_quantities(columns: Iterable[str], sensor: str) -> dict[str, str | None]:
-    """Delivered quantity -> its true-value column (or None), for one sensor.
-
-    `sensor.<s>.valid` and the `_true` columns themselves are not quantities.
-    """
+def sensor_quantities(columns: Iterable[str], sensor: str) -> dict[str, str]:
+    """Delivered quantity -> its true-value column, for the quantities of one sensor that
+    have one (`sensor.<s>.<q>_true`, else `truth.<q>`); status columns have none."""
     cols = set(columns)
-    out: dict[str, str | None] = {}
+    out: dict[str, str] = {}
     for c in sorted(cols, key=_quantity_order):
         m = _SENSOR.match(c)
         if not m or m.group(1) != sensor:
@@ -114,7 +132,9 @@ def sensor_quantities(columns: Iterable[str], sensor: str) -> dict[str, str | No
         if q == "valid" or q.endswith("_true"):
             continue
         true_col = f"{c}_true"
-        out[c] = true_col if true_col in cols else _truth_for(cols, q)
+        truth = true_col if true_col in cols else _truth_for(cols, q)
+        if truth is not None:
+            out[c] = truth
     return out
 
 

@@ -26,7 +26,10 @@ THRUSTERS = ("1", "2", "3", "4")
 
 
 def synthetic_log(seed: int, duration: float = 120.0, rate_hz: float = 10.0) -> pd.DataFrame:
-    """A log of a DP hold with a 5 m north step at t = 30 s and a HiPAP freeze 60-80 s."""
+    """A log of a DP hold with a 5 m north step at t = 30 s and a HiPAP freeze 60-80 s.
+
+    Odd seeds log thruster commands normalised to -1..1, even seeds in newtons.
+    """
     rng = np.random.default_rng(seed)
     t = np.arange(0.0, duration, 1.0 / rate_hz)
     step = np.where(t >= 30.0, 5.0, 0.0)
@@ -60,6 +63,7 @@ def synthetic_log(seed: int, duration: float = 120.0, rate_hz: float = 10.0) -> 
         "sensor.hipap.north_true": north,
         "sensor.hipap.east_true": east,
         "sensor.hipap.valid": np.ones(t.size, dtype=bool),
+        "sensor.hipap.fault": frozen.astype(float),
         "sensor.pressure.depth": down + rng.normal(0.0, 0.02, t.size),
         "sensor.imu.heading": np.mod(yaw + rng.normal(0.0, 0.003, t.size), 2 * math.pi),
         "cs.estimate.north": north + 0.03,
@@ -82,7 +86,8 @@ def synthetic_log(seed: int, duration: float = 120.0, rate_hz: float = 10.0) -> 
         for k, c in enumerate(cmd):
             acc += alpha * (c - acc)
             thrust[k] = acc
-        cols[f"cmd.thruster.{tid}"] = cmd
+        # odd seeds log a normalised command (-1..1), as some control systems do
+        cols[f"cmd.thruster.{tid}"] = cmd / 150.0 if seed % 2 else cmd
         cols[f"thruster.{tid}.thrust"] = thrust
     for axis, vel, d_l, d_nl in (("x", u, 25.0, 60.0), ("y", v, 30.0, 80.0), ("n", r, 8.0, 5.0)):
         cols[f"force.damping_linear.{axis}"] = -d_l * vel

@@ -9,7 +9,7 @@ import pytest
 from report_synthetic import events, synthetic_log
 
 from hilbench.report import plots, signals
-from hilbench.report.itemplots import alarm_from_log, fault_windows
+from hilbench.report.itemplots import alarm_from_log, fault_windows, windows_from_flag
 from hilbench.runner.record import EventRecord
 
 
@@ -78,8 +78,11 @@ def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
         ]
         return [f.png_base64 for f in out if isinstance(f, plots.Plot)]
 
-    pngs(kept, a)  # draw another item first: its lines, limits and legends must not linger
+    # draw another item first (normalised commands: twin thrust axes): its lines, limits,
+    # legends and twin axes must not linger
+    pngs(kept, a)
     assert pngs(kept, b) == pngs(fresh, b)
+    assert pngs(kept, a) == pngs(fresh, a)
 
 
 def test_fault_windows_pair_each_fault_with_the_clear_naming_its_sensor() -> None:
@@ -114,6 +117,25 @@ def test_signal_roles_prefer_documented_names_and_accept_synonyms() -> None:
         "x": {"damping_linear": "force.damping_linear.x"},
         "y": {"umbilical": "force.umbilical.y"},
     }
+
+
+def test_faults_no_event_names_are_found_from_the_sensor_fault_column() -> None:
+    t = np.arange(0.0, 100.0, 1.0)
+    flag = ((t >= 10) & (t < 20) | (t >= 25) & (t < 30) | (t >= 70) & (t < 75)).astype(float)
+    windows = windows_from_flag("dvl", t, flag)
+    # 20 -> 25 s is closer than twice the 10 s padding: merged
+    assert [(w.start, w.end) for w in windows] == [(10.0, 30.0), (70.0, 75.0)]
+
+
+def test_force_breakdown_leaves_out_thrust_and_all_zero_terms() -> None:
+    frame = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=60).items()}
+    frame["force.thrust.x"] = np.ones_like(frame["t"])
+    frame["force.waves.x"] = np.zeros_like(frame["t"])
+    terms = plots.force_terms(frame)
+    assert list(terms) == ["x", "y", "n"]
+    assert list(terms["x"]) == ["damping_linear", "damping_nonlinear", "umbilical"]
+    zero_only = {"t": frame["t"], "force.waves.x": frame["force.waves.x"]}
+    assert isinstance(plots.force_figure(plots.Figures(), zero_only, [], "f"), plots.Skipped)
 
 
 def test_alarm_raise_and_clear_times_come_from_the_log_column() -> None:
