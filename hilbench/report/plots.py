@@ -425,9 +425,12 @@ def force_figure(
         return Skipped(title, "no nonzero force.<term>.<axis> column in the log")
     fig, axes = figs.stack(len(by_axis), height_in=max(1.8, 1.2 * len(by_axis) + 0.5))
     t = frame["t"]
+    # one colour per term on every axis, whichever terms an axis has
+    names = sorted({term for terms in by_axis.values() for term in terms})
+    colour = {term: f"C{i % 10}" for i, term in enumerate(names)}
     for ax, (axis, terms) in zip(axes, by_axis.items(), strict=True):
         for term, col in terms.items():
-            ax.plot(*decimate(t, frame[col]), linewidth=0.8, label=term)
+            ax.plot(*decimate(t, frame[col]), linewidth=0.8, color=colour[term], label=term)
         ax.set_ylabel(FORCE_LABELS[axis], fontsize=7)
     axes[-1].set_xlabel("t [s]", fontsize=7)
     mark_events(axes, events)
