@@ -126,3 +126,15 @@ def test_bad_run_directory_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture
     assert compare_main([str(a), str(tmp_path / "missing")]) == 2
     assert "not a directory" in capsys.readouterr().err
     assert compare_main([str(a), str(a), "--threshold", "-3"]) == 2
+
+
+def test_comparison_page_escapes_strings_from_the_records(tmp_path: Path) -> None:
+    evil = "<script>x</script>"
+    a = write_run(
+        tmp_path / "a",
+        [item("i", "passed", [criterion(evil, 1.0, 2.0, "pass")], title=evil, log_file=None)],
+    )
+    out = tmp_path / "c.html"
+    assert compare_main([str(a), str(a), "--out", str(out)]) == 0
+    page = out.read_text(encoding="utf-8")
+    assert "<script" not in page and "&lt;script&gt;x&lt;/script&gt;" in page

@@ -230,3 +230,23 @@ def test_alarms_in_the_log_but_not_in_the_record_are_listed(tmp_path: Path) -> N
     # the synthetic log raises cs.alarm.hipap_frozen from 63 s to 81 s
     row = html.split("<code>hipap_frozen</code>", 1)[1].split("</tr>", 1)[0]
     assert "63.0 s" in row and "81.0 s" in row and "in the log, not asserted" in row
+
+
+def test_big_runs_limit_the_figures_of_passing_items_but_never_of_failed_ones(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import hilbench.report.report as report_module
+
+    monkeypatch.setattr(report_module, "FULL_PLOTS_UP_TO", 1)  # two items make a "big" run
+    items = [
+        item("ok", "passed", [criterion("e", 0.5, 2.0, "pass")]),
+        item("bad", "failed", [criterion("e", 3.0, 2.0, "fail")]),
+    ]
+    run = write_run(tmp_path, items, duration=100.0)
+    html = write_report(run).read_text(encoding="utf-8")
+    ok, bad = html.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)
+    assert ok.count("data:image/png") == 2 and "--full-plots" in ok  # pose and track
+    # pose, track, velocities, thrust, forces, alarms, the frozen HiPAP
+    assert bad.count("data:image/png") == 7 and "--full-plots" not in bad
+    full = write_report(run, full_plots=True).read_text(encoding="utf-8")
+    assert full.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)[0].count("data:image") == 7
