@@ -250,3 +250,11 @@ def test_big_runs_limit_the_figures_of_passing_items_but_never_of_failed_ones(
     assert bad.count("data:image/png") == 7 and "--full-plots" not in bad
     full = write_report(run, full_plots=True).read_text(encoding="utf-8")
     assert full.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)[0].count("data:image") == 7
+
+
+def test_an_unreadable_log_is_noted_and_the_report_still_written(tmp_path: Path) -> None:
+    run = write_run(tmp_path, mixed_items()[:1])
+    (run / "logs/hold-pass.parquet").write_bytes(b"PAR1 not really parquet")
+    html = write_report(run).read_text(encoding="utf-8")
+    assert "log file logs/hold-pass.parquet is unreadable" in html
+    assert "0.81" in html  # the criteria are still there
