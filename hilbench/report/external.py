@@ -334,7 +334,8 @@ def overlay_figures(
     overlap: tuple[float, float],
     item: ItemRecord,
 ) -> list[Plot | Skipped]:
-    """Ours and theirs on one time axis per signal, over the span both logs cover."""
+    """Ours and theirs on one time axis per signal, over the span both logs cover, and in
+    the north-east plane for each mapped pair `<x>.north`, `<x>.east` (figs. 5.4 and 5.16)."""
     if overlap[0] >= overlap[1]:
         return [Skipped("Overlay", "the two logs cover no common time span")]
     fig, axes = plots.Figures().stack(len(overlays))
@@ -353,7 +354,36 @@ def overlay_figures(
     axes[-1].set_xlabel("t [s]", fontsize=7)
     plots.mark_events(axes, sorted(item.events, key=lambda e: e.t), overlap)
     plots.figure_legend(fig, ncol=2)
-    return [Plot("Overlay of the mapped signals", plots.to_png(fig))]
+    out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", plots.to_png(fig))]
+    by_signal = {s.signal: x for s, x in overlays}
+    for north in [s for s in by_signal if s.endswith(".north")]:
+        east = north.removesuffix(".north") + ".east"
+        if east in by_signal:
+            out.append(_track_overlay(t_ext, by_signal, ours, north, east, overlap))
+    return out
+
+
+def _track_overlay(
+    t_ext: FloatArray,
+    theirs: dict[str, FloatArray],
+    ours: dict[str, FloatArray],
+    north: str,
+    east: str,
+    overlap: tuple[float, float],
+) -> Plot:
+    fig, ax = plots.Figures().square()
+    for label, t, n, e, colour in (
+        ("hilbench", ours["t"], ours[north], ours[east], "#1f77b4"),
+        ("external", t_ext, theirs[north], theirs[east], "#d62728"),
+    ):
+        inside = (t >= overlap[0]) & (t <= overlap[1])
+        keep = plots.envelope_indices([e[inside], n[inside]], plots.MAX_POINTS)
+        ax.plot(e[inside][keep], n[inside][keep], color=colour, linewidth=0.8, label=label)
+    ax.set_xlabel(f"{east} [m]", fontsize=7)
+    ax.set_ylabel(f"{north} [m]", fontsize=7)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=6, frameon=False)
+    return Plot(f"{north.removesuffix('.north')} in the north-east plane", plots.to_png(fig))
 
 
 def compare_external_main(argv: list[str] | None = None) -> int:

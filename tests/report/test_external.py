@@ -38,6 +38,7 @@ def setup_run(tmp_path: Path) -> Path:
         {
             "t": t,
             "sensor.hipap.north": 2.0 * t,
+            "sensor.hipap.east": np.zeros_like(t),
             "cs.estimate.yaw": np.mod(6.2 + 0.01 * t, 2 * math.pi),
         }
     )
@@ -49,7 +50,8 @@ def external_log(path: Path) -> Path:
     """External samples at t = k s (k = 0..24) after the -3 s offset, with known errors.
 
     north error e_k = +0.1 m for even k, -0.3 m for odd k; heading error +2 deg throughout;
-    samples k >= 20 fall outside our log and carry huge errors that must not count.
+    samples k >= 20 fall outside our log and carry huge errors that must not count; east is
+    a constant 0.5 m.
     """
     k = np.arange(25)
     e = np.where(k % 2 == 0, 0.1, -0.3)
@@ -57,7 +59,13 @@ def external_log(path: Path) -> Path:
     north_cm = 100.0 * (2.0 * k + e) - 250.0
     heading = np.mod(np.degrees(6.2 + 0.01 * k) + 2.0, 360.0)
     pd.DataFrame(
-        {"time_ms": (k + 3) * 1000.0, "north_cm": north_cm, "heading_deg": heading, "comment": "x"}
+        {
+            "time_ms": (k + 3) * 1000.0,
+            "north_cm": north_cm,
+            "heading_deg": heading,
+            "east_m": np.full(k.size, 0.5),
+            "comment": "x",
+        }
     ).to_csv(path, index=False)
     return path
 
@@ -132,3 +140,16 @@ def test_cli_prints_rms_and_exits_2_on_unknown_item(
     assert compare_external_main([str(run), "nope", str(ext), str(mapping)]) == 2
     err = capsys.readouterr().err
     assert "no item 'nope'" in err and "Traceback" not in err
+
+
+def test_a_mapped_north_east_pair_gets_a_track_overlay(tmp_path: Path) -> None:
+    run = setup_run(tmp_path)
+    ext = external_log(tmp_path / "trial.csv")
+    mapping = tmp_path / "map.yaml"
+    east = "  - column: east_m\n    signal: sensor.hipap.east\n    unit: m\n"
+    mapping.write_text(MAPPING + east, encoding="utf-8")
+    result = compare_external(run, "trial", ext, mapping)
+    assert result.signals[2].rms == pytest.approx(0.5)  # a constant 0.5 m offset
+    page = result.page.read_text(encoding="utf-8")
+    assert page.count("data:image/png;base64,") == 2
+    assert "sensor.hipap in the north-east plane" in page
