@@ -2,9 +2,11 @@
 
 Every item gets the pose figure (north, east, depth, heading: thesis figures 5.14-5.18) and
 the north-east track (figure 5.16). A "full" set adds velocities, thrust per thruster, the
-force breakdown (figures 5.25-5.28) and, for each sensor fault event, the delivered values
-against the truth around the fault. Items that failed, errored or had a marginal or failed
-criterion always get the full set; big runs may limit the others to the two main figures.
+force breakdown (figures 5.25-5.28), the alarms that were active and, for each sensor fault
+(a `sensor_fault` event naming the sensor, or a stretch of `sensor.<s>.fault`), the
+delivered values against the truth around the fault. Items that failed, errored or had a
+marginal or failed criterion always get the full set; big runs may limit the others to the
+two main figures.
 """
 
 from __future__ import annotations
@@ -24,8 +26,9 @@ from hilbench.report.rundir import ItemLog, open_log
 from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
-FAULT_KINDS = ("fault",)
-CLEAR_KINDS = ("clear",)
+FAULT_KINDS = ("sensor_fault", "fault")  # the runner's event kinds, and a short synonym
+CLEAR_KINDS = ("clear_sensor_fault", "clear")
+MAX_FAULT_FIGURES = 6  # per item; the timeline lists every fault
 
 
 @dataclass(frozen=True)
@@ -133,7 +136,14 @@ def item_figures(
         plots.force_figure(figs, frame, events, "Force breakdown"),
         plots.alarm_figure(figs, frame, _ever_active(frame, alarm_cols), events, "Alarms active"),
     ]
-    for w in windows:
+    if len(windows) > MAX_FAULT_FIGURES:
+        out.append(
+            Skipped(
+                f"{len(windows) - MAX_FAULT_FIGURES} more sensor faults",
+                f"only the first {MAX_FAULT_FIGURES} are drawn",
+            )
+        )
+    for w in windows[:MAX_FAULT_FIGURES]:
         until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
         title = f"Sensor {w.sensor} around its fault ({w.start:g} s to {until})"
         quantities = signals.sensor_quantities(frame, w.sensor)

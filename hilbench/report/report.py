@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -37,7 +37,7 @@ from hilbench.report.verdicts import (
     sense_of,
     worst_criterion,
 )
-from hilbench.runner.record import AlarmRecord, ItemRecord, RunRecord
+from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord, RunRecord
 from hilbench.yamlload import InputError
 
 FULL_PLOTS_UP_TO = 20  # runs with more items draw the full figure set only where needed
@@ -61,7 +61,6 @@ class ItemView:
     sim_time: str
     wall_time: str
     plots_limited: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def write_report(
@@ -147,7 +146,6 @@ def item_view(
     its_findings: list[Finding],
     drawn: Drawn,
 ) -> ItemView:
-
     worst = worst_criterion(it)
     return ItemView(
         item=it,
@@ -175,7 +173,7 @@ def _noteworthy(a: AlarmRecord) -> bool:
     return a.raised is not None or a.expected is not None
 
 
-def _worst_text(c: Any) -> str:
+def _worst_text(c: CriterionResult) -> str:
     op = "≤" if sense_of(c) == "at_most" else "≥"
     unit = f" {c.unit}" if c.unit else ""
     return f"{c.name}: {fmt(c.measured)}{unit} vs {op} {fmt(c.limit)}{unit} ({c.verdict})"

@@ -40,9 +40,8 @@ class Anchors:
 
 
 def short(value: Any) -> str:
-    text = (
-        value if isinstance(value, str) else repr(value) if isinstance(value, float) else str(value)
-    )
+    """A value as text, cut at MAX_TEXT characters (the record keeps the rest)."""
+    text = value if isinstance(value, str) else str(value)
     return text if len(text) <= MAX_TEXT else text[: MAX_TEXT - 1] + "…"
 
 

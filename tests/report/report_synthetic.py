@@ -121,8 +121,10 @@ def criterion(
 def events() -> list[EventRecord]:
     return [
         EventRecord(name="setpoint north 5 m", kind="command", t=30.0, detail="north=5"),
-        EventRecord(name="freeze hipap", kind="fault", t=60.0, detail="sensor hipap frozen"),
-        EventRecord(name="clear hipap", kind="clear", t=80.0, detail="hipap"),
+        EventRecord(name="freeze", kind="sensor_fault", t=60.0, detail="freeze on hipap (h1)"),
+        EventRecord(
+            name="unfreeze", kind="clear_sensor_fault", t=80.0, detail="cleared freeze on hipap"
+        ),
         EventRecord(name="end", kind="end", t=119.9),
     ]
 
