@@ -1,0 +1,36 @@
+"""docs/report.md's YAML examples are valid inputs, and the shipped FMEA worksheet loads."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hilbench.report.external import Mapping
+from hilbench.report.traceability import Worksheet, load_worksheets
+from hilbench.yamlload import parse_yaml, validate
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def yaml_blocks() -> list[str]:
+    text = (ROOT / "docs" / "report.md").read_text(encoding="utf-8")
+    return re.findall(r"```yaml\n(.*?)```", text, flags=re.S)
+
+
+def test_the_worksheet_and_mapping_examples_validate() -> None:
+    sheet_text, mapping_text = yaml_blocks()
+    sheet = validate(Worksheet, parse_yaml(sheet_text, "docs/report.md"))
+    assert [e.id for e in sheet.items] == ["FMEA-HIPAP-FREEZE"]
+    mapping = validate(Mapping, parse_yaml(mapping_text, "docs/report.md"))
+    assert [s.unit for s in mapping.signals] == ["m", "cm", "deg"]
+    # x_SI = (raw * scale + offset) * unit: (100 cm + 250 cm) * 0.01 = 3.5 m
+    assert mapping.signals[1].to_si(np.array([100.0]))[0] == pytest.approx(3.5)
+
+
+def test_the_shipped_fmea_worksheets_load_with_unique_ids() -> None:
+    sheet = load_worksheets(ROOT / "fixtures" / "fmea")
+    ids = [e.id for e in sheet.items]
+    assert ids and len(ids) == len(set(ids))
