@@ -36,6 +36,7 @@ WIDTH_IN = 7.0
 ROW_IN = 1.45
 DPI = 72
 PALETTE_COLOURS = 64
+MAX_EVENT_MARKERS = 40
 
 STYLE: dict[str, dict[str, object]] = {
     "setpoint": {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "setpoint"},
@@ -254,10 +255,11 @@ def mark_events(
     """A dotted vertical line per event on every axis, numbered on the top axis.
 
     Numbers follow the item's whole timeline, also when a window shows only some events.
+    At most MAX_EVENT_MARKERS are drawn (a long series of faults would bury the data);
+    the timeline table lists them all.
     """
-    for i, ev in enumerate(events, start=1):
-        if not window[0] <= ev.t <= window[1]:
-            continue
+    shown = [(i, ev) for i, ev in enumerate(events, start=1) if window[0] <= ev.t <= window[1]]
+    for i, ev in shown[:MAX_EVENT_MARKERS]:
         for ax in axes:
             ax.axvline(ev.t, color="#8c564b", linestyle=":", linewidth=0.8)
         top = axes[0]
