@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,13 +21,14 @@ from hilbench.environment.current import CurrentConfig, CurrentModel, GaussMarko
 from hilbench.environment.seabed import SeabedConfig
 from hilbench.environment.ship import ShipConfig, ShipModel, ShipPath
 from hilbench.environment.waves import WaveComponents, WaveConfig, wave_components
+from hilbench.protocol.config import LinkConfig
+from hilbench.protocol.link import make_link
 from hilbench.scenario import TestCase, parse_expression
 from hilbench.scenario.environment import Environment
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.faults import SensorFaultSpec
 from hilbench.sensors.suite import SensorSuite
 from hilbench.sim.events import ScheduledEvent, Trigger
-from hilbench.sim.inprocess import InProcessLink
 from hilbench.sim.loop import Parts, Simulation, Timing
 from hilbench.vessel.params import load_vessel
 from hilbench.vessel.plant import Plant, nominal_model
@@ -72,11 +74,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
     sensor_fixture = case.sensors.fixture or vessel.sensors
     suite = SensorSuite(load_sensor_suite(sensor_fixture, case.sensors.overrides or None), rng[4])
     control, identity = make_control_system(case)
-    link = InProcessLink(control, rng[5]) if case.link.kind == "inprocess" else None
-    if link is None:
-        control, link = _wire_link(case, control)
-    else:
-        control = link
+    link = make_link(link_config(case), control, rng[5])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
     config = ControlConfig(
@@ -96,7 +94,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
         ship=ShipModel(ship_config(env)),
         seabed=seabed_config(env),
         sensors=suite,
-        control=control,
+        control=link,
         control_config=config,
         waves=waves,
         link=link,
@@ -107,6 +105,7 @@ def build_simulation(case: TestCase, seed: int) -> Built:
         raise InputError([case.problem(("control_period",), str(exc))]) from None
     x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
     sim = Simulation(parts, timing, x0)
+    _check_events(case, thrusters, suite)
     sim.events = [_scheduled(case, i, sim) for i in range(len(case.events))]
     setup = {
         "vessel": {"fixture": case.vessel.fixture, "name": vessel.name},
@@ -186,8 +185,34 @@ def seabed_config(env: Environment) -> SeabedConfig:
     )
 
 
-def make_control_system(case: TestCase) -> tuple[ControlSystem, dict[str, Any]]:
+REFERENCE_CLASS = "hilbench.control.reference:ReferenceDP"
+
+
+def link_config(case: TestCase) -> LinkConfig:
+    """The test case's `link:`; a remote control system is started as its own process."""
+    link, c = case.link, case.control
+    options: dict[str, Any] = dict(link.options)
+    if link.kind != "inprocess" and "control_command" not in options:
+        if c.command is not None:
+            options["control_command"] = list(c.command)
+        else:
+            system = c.module or REFERENCE_CLASS
+            connect = ["--connect", "{host}:{port}", "--system", system]
+            options["control_command"] = [sys.executable, "-m", "hilbench.cli", "control", *connect]
+    try:
+        return LinkConfig(kind=link.kind, pacing=link.pacing, **options)
+    except (TypeError, ValueError) as exc:
+        raise InputError([case.problem(("link", "options"), str(exc))]) from None
+
+
+def make_control_system(case: TestCase) -> tuple[ControlSystem | None, dict[str, Any]]:
+    """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
+    if case.link.kind != "inprocess":
+        name = c.module or (" ".join(c.command) if c.command else "hilbench reference DP")
+        kind = "reference" if c.reference is not None else "module" if c.module else "command"
+        params = dict(c.reference) if c.reference is not None else dict(c.parameters)
+        return None, {"name": name, "kind": kind, "link": case.link.kind, "parameters": params}
     if c.reference is not None:
         from hilbench.control.reference import ReferenceDP
 
@@ -219,16 +244,40 @@ def make_control_system(case: TestCase) -> tuple[ControlSystem, dict[str, Any]]:
             "version": str(version),
             "parameters": dict(c.parameters),
         }
-    raise BuildSkipped("external control-system commands need link: tcp or serial")
-
-
-def _wire_link(case: TestCase, control: ControlSystem) -> tuple[ControlSystem, Any]:
-    from hilbench.sim.wire import wire_link
-
-    return wire_link(case, control)
+    message = "an external control-system command needs link kind tcp or serial"
+    raise InputError([case.problem(("control", "command"), message)])
 
 
 # -- events -------------------------------------------------------------------------------
+def _check_events(case: TestCase, thrusters: ThrusterBank, suite: SensorSuite) -> None:
+    """Refuse, before the run, an event naming a thruster or sensor the vessel lacks."""
+    problems = []
+    for i, ev in enumerate(case.events):
+        try:
+            if ev.thruster_failure is not None:
+                f = ev.thruster_failure
+                thrusters.check_failure(f.thruster, f.mode, dict(f.params))
+            if (
+                ev.restore_thruster is not None
+                and ev.restore_thruster.thruster not in thrusters.ids
+            ):
+                known = ", ".join(thrusters.ids)
+                raise ValueError(
+                    f"unknown thruster {ev.restore_thruster.thruster!r}; known: {known}"
+                )
+            if ev.sensor_fault is not None:
+                f2 = ev.sensor_fault
+                suite.check_fault(f2.sensor, SensorFaultSpec(**f2.spec()))
+            for clear in (ev.clear_sensor_fault,):
+                if clear is not None and clear.sensor not in suite.names:
+                    known = ", ".join(suite.names)
+                    raise ValueError(f"unknown sensor {clear.sensor!r}; known sensors are {known}")
+        except (KeyError, ValueError) as exc:
+            problems.append(case.problem(("events", i, ev.action), str(exc).strip("'\"")))
+    if problems:
+        raise InputError(problems)
+
+
 def _scheduled(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:
     ev = case.events[index]
     if ev.when is not None:

@@ -3,14 +3,16 @@
 One step of the model, per thruster, in this order (docs/thrusters.md):
 
   1. command c clipped to [-1, 1]; |c| below the dead band is 0
-  2. commanded shaft speed n_c = sign(c) sqrt(|c|) n_max, so bollard thrust is linear in c
-     (a control system allocates force f and sends c = f / f_max)
+  2. commanded shaft speed n_c = c n_max: the command is a shaft-speed command, as Njord's
+     (thesis 4.4: the simulator "will get the commanded thrust in propeller speed"), so
+     bollard thrust is c |c| T_max and a control system sends c = sign(f) sqrt(|f| / T_max)
   3. rate limit on the reference: |n_ref,k+1 - n_ref,k| <= R h
   4. first-order shaft dynamics T n_dot = n_ref - n, exact over the step:
      n_{k+1} = n_ref + (n_k - n_ref) e^{-h/T}
   5. thrust T = rho D^4 K_T(J) |n| n, K_T forward or reverse by the sign of n, with the
      advance ratio J = V_a / (|n| D) from the axial inflow V_a of the water at the thruster:
-     K_T(J) = K_T0 - a max(J, 0), never below 0 (Fossen 2011 section 6.7; Carlton ch. 6)
+     K_T(J) = K_T0 - a max(J, 0), never below 0 (Fossen 2011 ch. 12; Carlton, Marine
+     Propellers and Propulsion)
   6. shaft torque Q = rho D^5 K_Q |n| n, shaft power P = 2 pi n Q, electrical P / eta
 
 Without supply power the drive is off: the reference drops to 0, the shaft coasts down with
@@ -62,7 +64,7 @@ def unit_direction(t: ThrusterParams) -> Array:
 
 
 def thrust_configuration(thrusters: list[ThrusterParams]) -> Array:
-    """T(alpha), 6 x n: column i is [d_i; r_i x d_i] (Fossen 2011 eq. 11.6), tau = T f."""
+    """T(alpha), 6 x n: column i is [d_i; r_i x d_i] (Fossen 2011 ch. 12), tau = T f."""
     columns = []
     for t in thrusters:
         d = unit_direction(t)
@@ -113,7 +115,12 @@ class ThrusterBank:
         self._S = np.zeros((2, n))  # state: rate-limited reference n_ref, shaft speed
         self._time_constant = self.time_constant.copy()  # with any 'slow' factor applied
         self._decay_h, self._decay = math.nan, np.ones(n)  # exp(-h / T), cached per h
-        self._out = np.zeros((5, n))  # speed, thrust, shaft power, electrical power, V_a
+        # after each step (rows of a fresh array every step, so they are safe to keep):
+        self.speed = np.zeros(n)  # rev/s, shaft speed n (with an oscillating/noisy failure)
+        self.thrust = np.zeros(n)  # N, along each thruster's direction
+        self.shaft_power = np.zeros(n)  # W, P = 2 pi n Q
+        self.electrical_power = np.zeros(n)  # W, drawn from the supply: P / eta, 0 drive off
+        self._V_a = np.zeros(n)  # m/s, axial inflow
         self._failures: dict[str, tuple[str, float]] = {}  # id -> (mode, t injected)
         self._effects: list[Effect] = [NOMINAL] * n
         self._disturbed = False  # an oscillating or noisy failure is active
@@ -121,31 +128,10 @@ class ThrusterBank:
         self.failure_events: list[tuple[float, str, str]] = []  # (t, id, "begin <mode>"|...)
         self._refresh_effects()
 
-    # -- the state after the last step (fresh arrays every step: safe to keep) ---------------
     @property
     def reference(self) -> Array:
         """rev/s, the rate-limited speed reference n_ref."""
         return self._S[0].copy()
-
-    @property
-    def speed(self) -> Array:
-        """rev/s, the shaft speed n (including an oscillating or noisy failure)."""
-        return self._out[0]
-
-    @property
-    def thrust(self) -> Array:
-        """N, along each thruster's direction."""
-        return self._out[1]
-
-    @property
-    def shaft_power(self) -> Array:
-        """W, P = 2 pi n Q."""
-        return self._out[2]
-
-    @property
-    def electrical_power(self) -> Array:
-        """W, drawn from the supply: P / eta, 0 with the drive off."""
-        return self._out[3]
 
     # -- what a control system may know -------------------------------------------------
     def info(self) -> tuple[ThrusterInfo, ...]:
@@ -165,7 +151,7 @@ class ThrusterBank:
         """Stages 1-2: normalised command -> commanded shaft speed n_c (rev/s)."""
         c = np.minimum(np.maximum(commands, -1.0), 1.0)
         c = c * (np.abs(c) >= self.dead_band)
-        return np.sign(c) * np.sqrt(np.abs(c)) * self.n_max
+        return c * self.n_max
 
     def axial_inflow(self, nu_r: Array) -> Array:
         """m/s, V_a = d . (v_r + omega x r) of each thruster through the water.
@@ -196,7 +182,7 @@ class ThrusterBank:
     @property
     def advance_ratio(self) -> Array:
         """J = sign(n) V_a / (|n| D) of the last step (0 where the shaft stands still)."""
-        n, V_a = self._out[0], self._out[4]
+        n, V_a = self.speed, self._V_a
         absn = np.abs(n)
         spinning = absn > 1e-9
         return np.where(spinning, np.sign(n) * V_a / (np.where(spinning, absn, 1.0) * self.D), 0.0)
@@ -221,12 +207,13 @@ class ThrusterBank:
             self._E[_E_DISTURBANCE] = [
                 self._disturbance(i, e, h) for i, e in enumerate(self._effects)
             ]
-        self._out = np.empty((5, len(self.ids)))
+        out = np.empty((5, len(self.ids)))
         _step_kernel(
             h, commands, np.asarray(nu_r, dtype=float), bool(powered), self._P, self._E,
-            self.T, self._decay, self._S, self._out, self.rho,
+            self.T, self._decay, self._S, out, self.rho,
         )  # fmt: skip
-        return self._out[1]
+        self.speed, self.thrust, self.shaft_power, self.electrical_power, self._V_a = out
+        return self.thrust
 
     def _disturbance(self, i: int, e: Effect, h: float) -> float:
         """rev/s added to the shaft speed at the end of this step by an oscillating or noisy
@@ -243,12 +230,29 @@ class ThrusterBank:
             return float(self._noise[i])
         return 0.0
 
+    def log_row(self) -> dict[str, float]:
+        """Per-thruster signals beside the loop's speed and thrust columns (SI units)."""
+        row: dict[str, float] = {}
+        ref, J = self._S[0], self.advance_ratio
+        for i, tid in enumerate(self.ids):
+            row[f"thruster.{tid}.reference"] = float(ref[i])
+            row[f"thruster.{tid}.advance_ratio"] = float(J[i])
+            row[f"thruster.{tid}.shaft_power"] = float(self.shaft_power[i])
+            row[f"thruster.{tid}.electrical_power"] = float(self.electrical_power[i])
+        return row
+
     @property
     def tau(self) -> Array:
         """Generalised thrust force tau = T f from the last step's thrust (thesis eq. 3.16)."""
         return self.T @ self.thrust
 
     # -- failures -----------------------------------------------------------------------
+    def check_failure(self, id: str, mode: str, params: dict[str, Any]) -> None:
+        """Raise ValueError (naming the thruster, mode or parameter) if inject() would; for
+        a test-case builder to report a bad failure event before the run starts."""
+        self._require(id)
+        parse_params(mode, params)
+
     def inject(self, id: str, mode: str, params: dict[str, Any], t: float) -> None:
         """Start failure `mode` on thruster `id` at time t (replaces any active one)."""
         i = self._require(id)
@@ -311,11 +315,11 @@ def _step_kernel(h, c, nu_r, powered, P, E, T, decay, S, out, rho):  # type: ign
     power, electrical power and V_a. The caller has checked that c is finite.
     """
     for i in range(c.shape[0]):
-        # 1-2: clip, dead band, sign-sqrt map to a commanded speed
+        # 1-2: clip, dead band, command -> commanded shaft speed
         ci = min(max(c[i], -1.0), 1.0)
         if abs(ci) < P[_P_DEAD_BAND, i]:
             ci = 0.0
-        n_c = math.copysign(math.sqrt(abs(ci)), ci) * P[_P_N_MAX, i]
+        n_c = ci * P[_P_N_MAX, i]
         # failures before the rate limit: held reference, reversed wiring, drive off
         if not math.isnan(E[_E_HOLD, i]):
             n_c = E[_E_HOLD, i]

@@ -10,11 +10,20 @@ pytest.importorskip("pymavlink")
 
 from fake_autopilot import FakeJsonAutopilot, FakeMavlinkAutopilot
 
+from hilbench.ardupilot.control_system import ArduSubControlSystem
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
-from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
-from hilbench.ardupilot.mavlink_link import MavlinkLink
-from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, sitl_command
-from hilbench.control.contract import OperatorCommand
+from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, AutopilotSilentError
+from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
+from hilbench.ardupilot.sitl import sitl_command
+from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, estimate_from_signals
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlSystem,
+    NominalModel,
+    OperatorCommand,
+)
 from hilbench.sensors.messages import DvlReading
 from hilbench.sensors.truth import ShipState, VehicleTruth
 
@@ -57,7 +66,10 @@ def bench() -> Iterator[Bench]:
     link = MavlinkLink(mav.url("gcs"))
     dvl = DvlMavlinkSender(mav.url("dvl"), DvlDeltaEncoder(rate=5.0))
     config = ArduSubConfig(
-        parameters={"SIM_GPS1_ENABLE": 0.0}, ekf_origin=(math.radians(63.4), math.radians(10.4))
+        parameters={"SIM_GPS1_ENABLE": 0.0},
+        ekf_origin=(math.radians(63.4), math.radians(10.4)),
+        heartbeat_timeout=2.0,  # s of simulated time
+        rangefinder=True,
     )
     sut = ArduSubInTheLoop(config, physics=physics, link=link, dvl=dvl)
     yield Bench(sut, fake_json, mav)
@@ -81,7 +93,7 @@ def test_default_frame_map_numbers_the_thrusters_as_ardusub_motors() -> None:
 
 def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) -> None:
     bench.json.send(frame_count=0)
-    first = bench.sut.start(mavlink_timeout=0)
+    first = bench.sut.start()
     assert first.dt == pytest.approx(0.02) and set(first.thruster_commands.values()) == {0.0}
     bench.json.pwm[0], bench.json.pwm[4] = 1900, 1300
     out = bench.step()
@@ -90,16 +102,31 @@ def test_lockstep_loop_maps_pwm_reports_truth_and_sets_parameters(bench: Bench) 
     assert reply["timestamp"] == pytest.approx(0.02)
     assert reply["position"] == pytest.approx([0.0, 0.0, 2.02])
     assert reply["velocity"] == pytest.approx([0.0, 0.0, 1.0])
-    assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0  # set at start
+    assert reply["rng_1"] == pytest.approx(30.0 - 2.02)  # seabed 30 m, level
+    for _ in range(5):  # the fake answers the GCS heartbeat; then the bench configures it
+        bench.step()
+    assert bench.sut.configured
+    assert bench.mav.params["SIM_GPS1_ENABLE"] == 0.0
     assert bench.mav.intervals  # streams requested
     assert bench.mav.origin == (634_000_000, 104_000_000, 0)  # degE7, degE7, mm at the surface
+
+
+def test_no_heartbeat_within_the_simulated_timeout_is_a_clear_error(bench: Bench) -> None:
+    bench.json.send(frame_count=0)
+    bench.sut.start()
+    bench.mav.gcs.close()  # ArduSub's MAVLink side is gone
+    with pytest.raises(MavlinkTimeoutError, match=r"no HEARTBEAT from ArduSub in 2 s"):
+        for _ in range(200):  # 4 s of simulated time
+            bench.frame += 1
+            bench.json.send(frame_count=bench.frame)
+            bench.sut.exchange(bench.truth())
 
 
 def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
     bench: Bench,
 ) -> None:
     bench.json.send(frame_count=0)
-    bench.sut.start(mavlink_timeout=0)
+    bench.sut.start()
     for _ in range(25):
         bench.step()
     bench.step(commands=[OperatorCommand("arm"), OperatorCommand("mode", {"mode": "dp"})])
@@ -109,18 +136,18 @@ def test_operator_commands_and_dvl_reach_ardusub_and_come_back_as_cs_signals(
     for _ in range(60):
         bench.step()
     status = bench.sut.status()
-    assert status.mode == "POSHOLD" and status.signals["cs.armed"] == 1.0
-    assert status.signals["cs.param.SIM_BARO_DISABLE"] == 1.0
+    assert status.mode == "POSHOLD" and status.signals["armed"] == 1.0
+    assert status.signals["param.SIM_BARO_DISABLE"] == 1.0
     assert status.alarms["ekf_velocity_lost"]  # the fake's EKF without its baro
-    assert status.signals["cs.ardupilot.frames"] == 1 + 88
-    assert status.signals["cs.dvl.sent"] == 1.0
+    assert status.signals["ardupilot.frames"] == 1 + 88
+    assert status.signals["dvl.sent"] == 1.0
     (delta,) = bench.mav.deltas
     assert delta.position_delta[0] == pytest.approx(0.2 * 0.2)  # 0.2 m/s over 1/5 s
 
 
 def test_link_cut_command_brings_surface_mode_from_the_gcs_failsafe(bench: Bench) -> None:
     bench.json.send(frame_count=0)
-    bench.sut.start(mavlink_timeout=0)
+    bench.sut.start()
     for _ in range(50):
         bench.step()
     bench.step(commands=[OperatorCommand("link", {"connected": False})])
@@ -149,10 +176,92 @@ def test_a_sitl_child_process_is_ended_with_the_test(tmp_path) -> None:  # type:
     try:
         fake_json.send(frame_count=0)
         sut.start()
-        process = sut._process
-        assert process is not None and process.poll() is None
+        sitl = sut.sitl
+        assert sitl is not None and sitl.running
+        process = sitl.process
     finally:
         sut.close(timeout=5.0)
         fake_json.close()
-    assert process.returncode is not None  # terminated, not left running
+    assert process is not None and process.returncode is not None  # ended, not left running
+    assert not sitl.running
     assert (tmp_path / "sitl.log").exists()
+
+
+def _control_config(period: float) -> ControlConfig:
+    nominal = NominalModel("n", np.eye(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6),
+                           1.0, 1.0, np.zeros(3), np.zeros(3))  # fmt: skip
+    return ControlConfig(vessel=nominal, thrusters=(), sensors=(), control_period=period)
+
+
+def test_estimate_from_signals_rotates_the_ned_velocity_into_body() -> None:
+    # heading east (yaw 90 deg) and moving north: that is 1 m/s to port, v = -1
+    eta, nu = estimate_from_signals(
+        {"estimate.north": 3.0, "estimate.east": 4.0, "estimate.depth": 5.0,
+         "attitude.roll": 0.0, "attitude.pitch": 0.0, "attitude.yaw": math.pi / 2,
+         "estimate.vn": 1.0, "estimate.ve": 0.0, "estimate.vd": 0.2,
+         "attitude.p": 0.0, "attitude.q": 0.0, "attitude.r": 0.1}
+    )  # fmt: skip
+    np.testing.assert_allclose(eta, [3, 4, 5, 0, 0, math.pi / 2])
+    np.testing.assert_allclose(nu, [0.0, -1.0, 0.2, 0.0, 0.0, 0.1], atol=1e-12)
+    eta, nu = estimate_from_signals({})
+    assert np.isnan(eta).all() and np.isnan(nu).all()
+
+
+def test_control_system_adapter_answers_each_frame_with_the_loops_truth(bench: Bench) -> None:
+    cs = ArduSubControlSystem(bench.sut, truth=bench.truth)
+    assert isinstance(cs, ControlSystem)
+    bench.json.send(frame_count=0)
+    cs.reset(_control_config(1.0 / RATE))
+    bench.json.pwm[2] = 1800
+    bench.frame = 1
+    bench.json.send(frame_count=1)
+    out = cs.step(ControlInput(t=bench.frame / RATE, measurements=()))
+    assert isinstance(out, ControlOutput)
+    assert out.thruster_commands["3"] == pytest.approx(0.75)
+    assert bench.json.read_reply()["timestamp"] == pytest.approx(0.02)
+    assert out.status.signals["ardupilot.frames"] == 2.0
+
+
+def test_control_system_adapter_refuses_a_frame_period_unlike_the_control_period(
+    bench: Bench,
+) -> None:
+    cs = ArduSubControlSystem(bench.sut, truth=bench.truth)
+    bench.json.send(frame_count=0)
+    with pytest.raises(RuntimeError, match=r"frames of 0\.02 s \(SIM_RATE_HZ 50\).*0\.01 s"):
+        cs.reset(_control_config(0.01))
+
+
+def test_a_failed_start_still_ends_the_sitl_child(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    # the stand-in never sends a servo packet: start() fails, the context ends the child
+    stand_in = (sys.executable, "-c", "import time; time.sleep(60)")
+    config = ArduSubConfig(
+        json_bind=("127.0.0.1", 0), mavlink_url=None, sitl_command=stand_in, startup_timeout=0.3
+    )
+    with pytest.raises(AutopilotSilentError), ArduSubInTheLoop(config) as sut:
+        try:
+            sut.start()
+        finally:
+            sitl = sut.sitl
+            process = sitl.process if sitl is not None else None
+    assert process is not None and process.returncode is not None
+    sut.close()  # a second close is harmless
+
+
+def test_a_missing_sitl_binary_is_a_clear_error(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from hilbench.ardupilot.sitl import SitlProcess
+
+    with pytest.raises(OSError, match="cannot start the ArduSub SITL '/nonexistent/ardusub'"):
+        SitlProcess(("/nonexistent/ardusub", "--model", "JSON"), tmp_path / "log")
+
+
+def test_the_dvl_installation_comes_from_the_control_configuration() -> None:
+    from hilbench.ardupilot.control_system import with_dvl_mounting
+    from hilbench.control.contract import SensorMounting
+
+    dvl = SensorMounting("dvl", "dvl", np.array([-0.79, 0.0, -0.10]), np.array([0, 0, -0.785]), 4.0)
+    base = ArduSubConfig(dvl_url="udpout:127.0.0.1:9", parameters={"VISO_POS_Z": 0.05})
+    cfg = with_dvl_mounting(base, [dvl])
+    assert cfg.dvl_mounting_rpy == pytest.approx((0.0, 0.0, -0.785)) and cfg.dvl_rate == 4.0
+    # the lever arm goes to ArduSub; a value the test case set itself wins
+    assert cfg.parameters == {"VISO_POS_X": -0.79, "VISO_POS_Y": 0.0, "VISO_POS_Z": 0.05}
+    assert with_dvl_mounting(ArduSubConfig(), [dvl]) == ArduSubConfig()  # no DVL link: as is

@@ -3,6 +3,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilbench.frames import RHO_SEAWATER
 from hilbench.vessel.thruster_params import ThrusterParams
@@ -98,10 +100,13 @@ def test_bollard_thrust_at_full_speed_is_rho_D4_KT_n2() -> None:
     assert b.thrust[0] == pytest.approx(-RHO_SEAWATER * 0.22**4 * 0.15 * 25.0**2, rel=1e-9)
 
 
-def test_bollard_thrust_is_linear_in_the_command() -> None:
+def test_command_is_a_shaft_speed_so_bollard_thrust_is_quadratic_in_it() -> None:
     b = bank(one_thruster())
-    run(b, 0.36, 5.0)  # n = sqrt(0.36) n_max, thrust = 0.36 T_max
+    run(b, 0.6, 5.0)  # n = 0.6 n_max, thrust = 0.36 T_max
+    assert b.speed[0] == pytest.approx(0.6 * 25.0, rel=1e-9)
     assert b.thrust[0] == pytest.approx(0.36 * b.max_thrust_forward[0], rel=1e-9)
+    run(b, -0.5, 5.0)  # reverse: 0.25 of the reverse maximum
+    assert b.thrust[0] == pytest.approx(-0.25 * b.max_thrust_reverse[0], rel=1e-9)
 
 
 def test_dead_band_and_clipping() -> None:
@@ -133,7 +138,7 @@ def test_inflow_includes_rotation_at_the_thruster() -> None:
 def test_shaft_power_scales_with_speed_cubed_at_bollard() -> None:
     b = bank(one_thruster())
     powers = []
-    for c in (0.25, 1.0):  # n = 0.5 n_max and n_max
+    for c in (0.5, 1.0):  # n = 0.5 n_max and n_max
         run(b, c, 5.0)
         powers.append(b.shaft_power[0])
     assert powers[1] / powers[0] == pytest.approx(8.0, rel=1e-6)
@@ -174,7 +179,7 @@ def test_bad_commands_are_refused_by_name() -> None:
 
 
 def test_unknown_fixture_and_bad_field_are_positioned(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match="known fixtures are minerva, sf30k"):
+    with pytest.raises(InputError, match=r"known fixtures are (.*, )?minerva, sf30k"):
         load_propulsion("minervaa")
     text = Path("fixtures/propulsion/minerva.yaml").read_text()
     bad = tmp_path / "bad.yaml"
@@ -229,3 +234,66 @@ def test_compiled_step_matches_the_readable_stages() -> None:
         np.testing.assert_allclose(b.speed, n, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(b.shaft_power, power, rtol=1e-12, atol=1e-9)
         np.testing.assert_allclose(b.electrical_power, power / b.efficiency, rtol=1e-12, atol=1e-9)
+
+
+def test_forward_motion_unloads_the_aft_thrusters_of_minerva() -> None:
+    # u = 1 m/s: aft thrusters see V_a = cos 10 deg, J = V_a / (n D); verticals see nothing
+    b = bank(*load_propulsion("minerva").thrusters)
+    nu_r = np.array([1.0, 0, 0, 0, 0, 0])
+    for _ in range(500):
+        b.step(0.01, np.ones(5), nu_r, powered=True)
+    n = 24.65
+    J = math.cos(math.radians(10)) / (n * 0.22)
+    assert b.thrust[3] == pytest.approx(RHO_SEAWATER * 0.22**4 * (0.24 - 0.3 * J) * n**2, rel=1e-4)
+    assert b.thrust[1] == pytest.approx(b.max_thrust_forward[1], rel=1e-9)
+
+
+MINERVA = load_propulsion("minerva").thrusters
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    commands=st.lists(st.floats(-3, 3), min_size=5, max_size=5),
+    nu_r=st.lists(st.floats(-3, 3), min_size=6, max_size=6),
+    powered=st.booleans(),
+    steps=st.integers(1, 20),
+)
+def test_thrust_never_exceeds_bollard_maximum_and_power_is_not_negative(
+    commands: list[float], nu_r: list[float], powered: bool, steps: int
+) -> None:
+    b = bank(*MINERVA)
+    for _ in range(steps):
+        b.step(0.05, np.array(commands), np.array(nu_r), powered)
+        limit = np.where(b.thrust >= 0, b.max_thrust_forward, b.max_thrust_reverse)
+        assert np.all(np.abs(b.thrust) <= limit * (1 + 1e-12))
+        assert np.all(b.shaft_power >= 0) and np.all(b.electrical_power >= b.shaft_power)
+
+
+def test_log_row_names_each_thruster_signal() -> None:
+    b = bank(one_thruster(id="7"))
+    run(b, 1.0, 5.0, nu_r=np.array([0.5, 0, 0, 0, 0, 0]))
+    row = b.log_row()
+    assert row["thruster.7.reference"] == pytest.approx(25.0)
+    assert row["thruster.7.advance_ratio"] == pytest.approx(0.5 / (25.0 * 0.22))
+    assert row["thruster.7.electrical_power"] == pytest.approx(row["thruster.7.shaft_power"] / 0.7)
+
+
+def test_minerva_fixture_gives_about_the_thesis_top_speed() -> None:
+    # Thesis 3.2.1: Minerva's top speed is 2 knots. Full forward on the two aft thrusters,
+    # with the inflow loss, against the Kirkeby master damping (A.3, A.4: 292 |u| u + 29 u)
+    # and no umbilical, the balance speed must be a little above 2 kn, below 3 kn.
+    b = bank(*MINERVA)
+    n = b.n_max.copy()
+    n[:3] = 0.0  # lateral and verticals off
+
+    def surplus(u: float) -> float:
+        nu_r = np.array([u, 0, 0, 0, 0, 0])
+        X = (b.T @ b.thrust_from_speed(n, b.axial_inflow(nu_r)))[0]
+        return float(X - (292 * u * u + 29 * u))
+
+    lo, hi = 0.0, 3.0
+    for _ in range(60):  # bisection on the monotone surplus
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if surplus(mid) > 0 else (lo, mid)
+    knots = lo * 3600 / 1852
+    assert 2.0 < knots < 3.0
