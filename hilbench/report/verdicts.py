@@ -78,14 +78,22 @@ def worst_criterion(item: ItemRecord) -> CriterionResult | None:
     return max(item.criteria, key=key)
 
 
-def counts_by_category(items: list[ItemRecord]) -> list[tuple[str, dict[str, int], int]]:
-    """(category, status -> count, total) per category, plus a final 'all' row."""
-    by_cat: dict[str, Counter[str]] = {}  # statuses as plain strings
+def is_marginal(item: ItemRecord) -> bool:
+    """Passed, but with a criterion in its marginal band."""
+    return item.status == "passed" and any(c.verdict == "marginal" for c in item.criteria)
+
+
+def counts_by_category(items: list[ItemRecord]) -> list[tuple[str, dict[str, int], int, int]]:
+    """(category, status -> count, passed-but-marginal count, total) per category, then 'all'."""
+    groups: dict[str, list[ItemRecord]] = {}
     for it in items:
-        by_cat.setdefault(it.category, Counter())[it.status] += 1
-    rows = [(cat, {s: cnt[s] for s in STATUS_ORDER}, cnt.total()) for cat, cnt in by_cat.items()]
-    overall: Counter[str] = Counter(str(it.status) for it in items)
-    rows.append(("all", {s: overall[s] for s in STATUS_ORDER}, overall.total()))
+        groups.setdefault(it.category, []).append(it)
+    groups["all"] = list(items)
+    rows = []
+    for cat, its in groups.items():
+        by_status: Counter[str] = Counter(str(it.status) for it in its)
+        marginal = sum(is_marginal(it) for it in its)
+        rows.append((cat, {s: by_status[s] for s in STATUS_ORDER}, marginal, len(its)))
     return rows
 
 
