@@ -536,12 +536,14 @@ def sensor_fault_figure(
             centre = circular_mean_deg(yt)
             y = wrap_degrees(y, centre)
             yt = wrap_degrees(yt, centre)
+        elif signals.is_rate(col):
+            y, yt = np.degrees(y), np.degrees(yt)
         ax.plot(*decimate(tw, yt), **STYLE["truth"])  # type: ignore[arg-type]
         ax.plot(*decimate(tw, y), color="#ff7f0e", linewidth=0.8, label="delivered")
         _shade(ax, tw, frame, fault_column, inside, "fault injected", "#c5b0d5", invert=False)
         _shade(ax, tw, frame, valid_column, inside, "flagged invalid", "#ffbb78", invert=True)
-        unit = " [deg]" if angle else ""
-        ax.set_ylabel(col.split(".", 1)[1] + unit, fontsize=7)
+        unit = signals.plot_unit(col)
+        ax.set_ylabel(col.split(".", 1)[1] + (f" [{unit}]" if unit else ""), fontsize=7)
     axes[-1].set_xlabel("t [s]", fontsize=7)
     axes[-1].set_xlim(window)
     mark_events(axes, events, window)

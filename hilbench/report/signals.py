@@ -145,7 +145,31 @@ def sensor_names(columns: Iterable[str]) -> list[str]:
 
 def is_angle(column: str) -> bool:
     """Whether a column holds an angle (rad in the log, degrees in plots)."""
-    return column.rsplit(".", 1)[-1].removesuffix("_true") in ANGLES
+    return quantity(column) in ANGLES
+
+
+RATES = frozenset({"p", "q", "r"})
+_METRES = frozenset({"north", "east", "down", "depth", "altitude", "x_ship", "y_ship"})
+_SPEEDS = frozenset({"u", "v", "w", "u_b", "v_b", "w_b", "u_w", "v_w", "w_w"})
+
+
+def quantity(column: str) -> str:
+    return column.rsplit(".", 1)[-1].removesuffix("_true")
+
+
+def is_rate(column: str) -> bool:
+    """Whether a column holds an angular rate (rad/s in the log, deg/s in plots)."""
+    return quantity(column) in RATES
+
+
+def plot_unit(column: str) -> str:
+    """The unit a plot shows a column in (angles and rates converted to degrees)."""
+    q = quantity(column)
+    if q in ANGLES:
+        return "deg"
+    if q in RATES:
+        return "deg/s"
+    return "m" if q in _METRES else "m/s" if q in _SPEEDS else ""
 
 
 def _truth_for(cols: set[str], q: str) -> str | None:

@@ -145,3 +145,11 @@ def test_alarm_raise_and_clear_times_come_from_the_log_column() -> None:
     assert (a.raised, a.cleared) == (2.0, 4.5)
     assert plots.active_intervals(t, active) == [(2.0, 2.5), (8.0, 1.5)]
     assert alarm_from_log("quiet", t, np.zeros_like(t)).raised is None
+
+
+def test_plot_units_follow_the_quantity() -> None:
+    assert signals.plot_unit("sensor.imu.heading_true") == "deg"
+    assert signals.plot_unit("sensor.imu.r") == "deg/s"
+    assert signals.plot_unit("sensor.hipap.depth") == "m"
+    assert signals.plot_unit("sensor.dvl.u_b") == "m/s"
+    assert signals.plot_unit("sensor.gps.fix_quality") == ""
