@@ -154,9 +154,9 @@ def item_view(
         setup=views.setup_sections(it.setup),
         timeline=views.timeline(it),
         criteria=[views.criterion_row(c) for c in it.criteria],
-        alarms=[views.alarm_row(a) for a in it.alarms if _noteworthy(a)]
-        + [views.alarm_row(a, from_log=True) for a in drawn.log_alarms],
-        quiet_alarms=[a.name for a in it.alarms if not _noteworthy(a)],
+        alarms=[views.alarm_row(a, it.criteria) for a in it.alarms if _noteworthy(a, it)]
+        + [views.alarm_row(a, it.criteria, from_log=True) for a in drawn.log_alarms],
+        quiet_alarms=[a.name for a in it.alarms if not _noteworthy(a, it)],
         findings=its_findings,
         figures=drawn.figures,
         log_note=drawn.note,
@@ -168,9 +168,12 @@ def item_view(
     )
 
 
-def _noteworthy(a: AlarmRecord) -> bool:
+def _noteworthy(a: AlarmRecord, it: ItemRecord) -> bool:
     """Raised, or asserted either way; the rest is listed by name only."""
-    return a.raised is not None or a.expected is not None
+    asserted = a.expected is not None or any(
+        views.names_alarm(c.expression, a.name) for c in it.criteria
+    )
+    return a.raised is not None or asserted
 
 
 def _worst_text(c: CriterionResult) -> str:

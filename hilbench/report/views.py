@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -65,12 +65,12 @@ def flatten(value: Any, prefix: str = "", depth: int = 0) -> list[tuple[str, str
 
 
 def _scalar_text(value: Any) -> str:
+    if value is None or (isinstance(value, dict | list) and not value):
+        return "—"
     if isinstance(value, float):
         return fmt(value, 6)
     if isinstance(value, list):
         return ", ".join(_scalar_text(v) for v in value)
-    if value is None:
-        return "—"
     return str(value)
 
 
@@ -150,10 +150,22 @@ class AlarmRow:
     ok: bool
 
 
-def alarm_row(a: AlarmRecord, from_log: bool = False) -> AlarmRow:
-    """Assessment of one alarm; from_log: found in the log's cs.alarm.* columns only."""
+def alarm_row(
+    a: AlarmRecord, criteria: Sequence[CriterionResult] = (), from_log: bool = False
+) -> AlarmRow:
+    """Assessment of one alarm against what the record expected of it.
+
+    When the record leaves `expected` open, the criteria whose expression names the alarm's
+    column (`cs.alarm.<name>`) are cited with their verdicts instead.
+    from_log: the alarm was found in the log's cs.alarm.* columns only.
+    """
     raised = a.raised is not None
-    if from_log:
+    citing = [c for c in criteria if names_alarm(c.expression, a.name)]
+    if a.expected is None and citing:
+        cited = "; ".join(f"{c.name} ({c.verdict})" for c in citing)
+        what = "raised" if raised else "not raised"
+        assessment, ok = f"{what}; asserted by {cited}", all(c.verdict == "pass" for c in citing)
+    elif from_log:
         assessment, ok = ("in the log, not asserted" if raised else "never active"), True
     elif a.expected is None:
         assessment, ok = ("raised, not asserted" if raised else "not raised, not asserted"), True
@@ -167,6 +179,10 @@ def alarm_row(a: AlarmRecord, from_log: bool = False) -> AlarmRow:
         assessment, ok = "not raised, as expected", True
     expected = {None: "—", True: "yes", False: "no"}[a.expected]
     return AlarmRow(a.name, seconds(a.raised), seconds(a.cleared), expected, assessment, ok)
+
+
+def names_alarm(expression: str, name: str) -> bool:
+    return re.search(rf"\bcs\.alarm\.{re.escape(name)}\b", expression) is not None
 
 
 @dataclass(frozen=True)
