@@ -40,9 +40,10 @@ import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from hilbench.report import plots
-from hilbench.report.plots import FloatArray, Plot, Skipped
+from hilbench.report import canvas, series
+from hilbench.report.canvas import Plot, Skipped
 from hilbench.report.rundir import ItemLog, load_record, open_log
+from hilbench.report.series import FloatArray
 from hilbench.report.templating import render
 from hilbench.report.views import Anchors
 from hilbench.runner.record import ItemRecord, RunRecord
@@ -338,23 +339,23 @@ def overlay_figures(
     the north-east plane for each mapped pair `<x>.north`, `<x>.east` (figs. 5.4 and 5.16)."""
     if overlap[0] >= overlap[1]:
         return [Skipped("Overlay", "the two logs cover no common time span")]
-    fig, axes = plots.Figures().stack(len(overlays))
+    fig, axes = canvas.Figures().stack(len(overlays))
     for ax, (s, x_ext) in zip(axes, overlays, strict=True):
         y_ours, y_ext = ours[s.signal], x_ext
         if s.angle:
-            centre = plots.circular_mean_deg(y_ours)
-            y_ours, y_ext = plots.wrap_degrees(y_ours, centre), plots.wrap_degrees(y_ext, centre)
+            centre = series.circular_mean_deg(y_ours)
+            y_ours, y_ext = series.wrap_degrees(y_ours, centre), series.wrap_degrees(y_ext, centre)
         ax.plot(
-            *plots.decimate(ours["t"], y_ours), color="#1f77b4", linewidth=0.9, label="hilbench"
+            *series.decimate(ours["t"], y_ours), color="#1f77b4", linewidth=0.9, label="hilbench"
         )
-        ax.plot(*plots.decimate(t_ext, y_ext), color="#d62728", linewidth=0.8, label="external")
+        ax.plot(*series.decimate(t_ext, y_ext), color="#d62728", linewidth=0.8, label="external")
         unit = "deg" if s.angle else SI_UNIT.get(s.unit, s.unit)
         ax.set_ylabel(f"{s.signal}\n[{unit}]", fontsize=6)
     axes[-1].set_xlim(overlap)
     axes[-1].set_xlabel("t [s]", fontsize=7)
-    plots.mark_events(axes, sorted(item.events, key=lambda e: e.t), overlap)
-    plots.figure_legend(fig, ncol=2)
-    out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", plots.to_png(fig))]
+    canvas.mark_events(axes, sorted(item.events, key=lambda e: e.t), overlap)
+    canvas.figure_legend(fig, ncol=2)
+    out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", canvas.to_png(fig))]
     by_signal = {s.signal: x for s, x in overlays}
     for north in [s for s in by_signal if s.endswith(".north")]:
         east = north.removesuffix(".north") + ".east"
@@ -371,19 +372,19 @@ def _track_overlay(
     east: str,
     overlap: tuple[float, float],
 ) -> Plot:
-    fig, ax = plots.Figures().square()
+    fig, ax = canvas.Figures().square()
     for label, t, n, e, colour in (
         ("hilbench", ours["t"], ours[north], ours[east], "#1f77b4"),
         ("external", t_ext, theirs[north], theirs[east], "#d62728"),
     ):
         inside = (t >= overlap[0]) & (t <= overlap[1])
-        keep = plots.envelope_indices([e[inside], n[inside]], plots.MAX_POINTS)
+        keep = series.envelope_indices([e[inside], n[inside]], series.MAX_POINTS)
         ax.plot(e[inside][keep], n[inside][keep], color=colour, linewidth=0.8, label=label)
     ax.set_xlabel(f"{east} [m]", fontsize=7)
     ax.set_ylabel(f"{north} [m]", fontsize=7)
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=6, frameon=False)
-    return Plot(f"{north.removesuffix('.north')} in the north-east plane", plots.to_png(fig))
+    return Plot(f"{north.removesuffix('.north')} in the north-east plane", canvas.to_png(fig))
 
 
 def compare_external_main(argv: list[str] | None = None) -> int:

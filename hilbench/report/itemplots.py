@@ -20,9 +20,10 @@ from pathlib import Path
 import numpy as np
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
-from hilbench.report import plots, signals
-from hilbench.report.plots import Figureish, Figures, FloatArray, Skipped
+from hilbench.report import plots, series, signals
+from hilbench.report.canvas import Figureish, Figures, Skipped
 from hilbench.report.rundir import ItemLog, open_log
+from hilbench.report.series import FloatArray
 from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
@@ -173,7 +174,7 @@ def windows_from_flag(sensor: str, t: FloatArray, flag: FloatArray) -> list[Faul
     """Fault windows of a sensor from its `sensor.<s>.fault` column (nonzero while injected),
     for faults that no event names; stretches closer than twice the padding are merged."""
     merged: list[list[float]] = []
-    for start, length in plots.active_intervals(t, flag):
+    for start, length in series.active_intervals(t, flag):
         if merged and start - merged[-1][1] <= 2 * FAULT_PAD_S:
             merged[-1][1] = start + length
         else:

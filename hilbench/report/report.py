@@ -17,8 +17,8 @@ from typing import Any
 
 from hilbench import __version__
 from hilbench.report import views
+from hilbench.report.canvas import Figureish
 from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
-from hilbench.report.plots import Figureish
 from hilbench.report.rundir import load_record
 from hilbench.report.templating import render
 from hilbench.report.traceability import (

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from report_synthetic import events, synthetic_log
 
-from hilbench.report import plots, signals
+from hilbench.report import canvas, plots, series, signals
 from hilbench.report.itemplots import alarm_from_log, fault_windows, windows_from_flag
 from hilbench.runner.record import EventRecord
 
@@ -18,7 +18,7 @@ def test_decimation_bounds_the_points_and_keeps_a_single_wild_point() -> None:
     y = np.zeros_like(t)
     y[54_321] = 7.0  # one wild point among 100 000 samples
     y[77_777] = -3.0
-    td, yd = plots.decimate(t, y, max_points=1000)
+    td, yd = series.decimate(t, y, max_points=1000)
     assert len(td) <= 1000
     assert yd.max() == 7.0 and td[yd.argmax()] == 54_321.0
     assert yd.min() == -3.0 and td[yd.argmin()] == 77_777.0
@@ -29,7 +29,7 @@ def test_track_decimation_keeps_north_and_east_paired_and_their_wild_points() ->
     k = np.arange(50_000, dtype=float)
     north, east = np.sin(k / 5000.0), np.cos(k / 5000.0)
     north[12_345] += 9.0  # a wild point in north only
-    keep = plots.envelope_indices([east, north], max_points=1000)
+    keep = series.envelope_indices([east, north], max_points=1000)
     assert len(keep) <= 1000 and np.all(np.diff(keep) > 0)
     assert 12_345 in keep
     # paired: every kept point lies on the circle except the wild one
@@ -39,25 +39,25 @@ def test_track_decimation_keeps_north_and_east_paired_and_their_wild_points() ->
 
 def test_decimation_leaves_short_series_alone_and_survives_nan_buckets() -> None:
     t = np.arange(10.0)
-    assert np.array_equal(plots.decimate(t, t, max_points=100)[0], t)
+    assert np.array_equal(series.decimate(t, t, max_points=100)[0], t)
     y = np.full(5000, np.nan)
     y[:10] = 1.0
-    td, yd = plots.decimate(np.arange(5000.0), y, max_points=100)
+    td, yd = series.decimate(np.arange(5000.0), y, max_points=100)
     assert len(td) <= 100 and np.nanmax(yd) == 1.0
 
 
 def test_heading_is_wrapped_around_its_mean_without_jumps() -> None:
     # a heading oscillating around north: 359 deg and 1 deg are neighbours, not 358 apart
     yaw = np.radians(np.array([359.0, 0.5, 1.0, 358.0, 2.0])) % (2 * math.pi)
-    centre = plots.circular_mean_deg(yaw)
-    w = plots.wrap_degrees(yaw, centre)
+    centre = series.circular_mean_deg(yaw)
+    w = series.wrap_degrees(yaw, centre)
     assert not np.isnan(w).any()
     assert np.ptp(w) == pytest.approx(4.0)
 
 
 def test_heading_band_breaks_the_line_where_it_really_wraps() -> None:
     yaw = np.radians(np.array([170.0, 179.0, 181.0, 190.0]))
-    w = plots.wrap_degrees(yaw, centre_deg=0.0)  # band -180..180: 181 deg wraps to -179
+    w = series.wrap_degrees(yaw, centre_deg=0.0)  # band -180..180: 181 deg wraps to -179
     assert np.isnan(w[2]) and w[1] == pytest.approx(179.0)
 
 
@@ -65,10 +65,10 @@ def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
     a = {c: v.to_numpy(float) for c, v in synthetic_log(seed=1, duration=60).items()}
     b = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=90).items()}
     ev = events()
-    fresh = plots.Figures()
-    kept = plots.Figures(reuse=True)
+    fresh = canvas.Figures()
+    kept = canvas.Figures(reuse=True)
 
-    def pngs(figs: plots.Figures, frame: dict[str, np.ndarray]) -> list[str]:
+    def pngs(figs: canvas.Figures, frame: dict[str, np.ndarray]) -> list[str]:
         out = [
             plots.dof_figure(figs, frame, signals.DOF_POSE, plots.POSE_LABELS, ev, "p"),
             plots.track_figure(figs, frame, "t"),
@@ -76,7 +76,7 @@ def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
             plots.alarm_figure(figs, frame, signals.alarms(frame), ev, "al"),
             plots.dof_figure(figs, frame, ["north"], plots.POSE_LABELS, ev, "one row"),
         ]
-        return [f.png_base64 for f in out if isinstance(f, plots.Plot)]
+        return [f.png_base64 for f in out if isinstance(f, canvas.Plot)]
 
     # draw another item first (normalised commands: twin thrust axes): its lines, limits,
     # legends and twin axes must not linger
@@ -135,7 +135,7 @@ def test_force_breakdown_leaves_out_thrust_and_all_zero_terms() -> None:
     assert list(terms) == ["x", "y", "n"]
     assert list(terms["x"]) == ["damping_linear", "damping_nonlinear", "umbilical"]
     zero_only = {"t": frame["t"], "force.waves.x": frame["force.waves.x"]}
-    assert isinstance(plots.force_figure(plots.Figures(), zero_only, [], "f"), plots.Skipped)
+    assert isinstance(plots.force_figure(canvas.Figures(), zero_only, [], "f"), canvas.Skipped)
 
 
 def test_alarm_raise_and_clear_times_come_from_the_log_column() -> None:
@@ -143,7 +143,7 @@ def test_alarm_raise_and_clear_times_come_from_the_log_column() -> None:
     active = ((t >= 2.0) & (t < 4.5) | (t >= 8.0)).astype(float)
     a = alarm_from_log("hipap_lost", t, active)
     assert (a.raised, a.cleared) == (2.0, 4.5)
-    assert plots.active_intervals(t, active) == [(2.0, 2.5), (8.0, 1.5)]
+    assert series.active_intervals(t, active) == [(2.0, 2.5), (8.0, 1.5)]
     assert alarm_from_log("quiet", t, np.zeros_like(t)).raised is None
 
 

@@ -1,0 +1,79 @@
+"""Time series made fit to draw: decimation that keeps extremes, angles that do not jump.
+
+Pure numpy, no plotting: each function here can be checked against a hand-made series.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+MAX_POINTS = 1000  # per line, about two per pixel column; the envelope keeps min and max
+
+
+def envelope_indices(series: Sequence[FloatArray], max_points: int) -> NDArray[np.intp]:
+    """Sample indices, in order, keeping each bucket's min and max of every series.
+
+    The same indices serve all series, so points of several series stay paired (a track's
+    north with its east), and a lone wild point in any of them survives the reduction.
+    """
+    n = len(series[0])
+    if n <= max_points:
+        return np.arange(n)
+    buckets = max(1, max_points // (2 * len(series)))
+    b = math.ceil(n / buckets)
+    base = np.arange(buckets) * b
+    picked = []
+    for y in series:
+        yp = np.concatenate([y, np.full(buckets * b - n, np.nan)]).reshape(buckets, b)
+        nan = np.isnan(yp)
+        picked.append(base + np.where(nan, np.inf, yp).argmin(axis=1))
+        picked.append(base + np.where(nan, -np.inf, yp).argmax(axis=1))
+    return np.unique(np.minimum(np.concatenate(picked), n - 1))
+
+
+def decimate(
+    t: FloatArray, y: FloatArray, max_points: int = MAX_POINTS
+) -> tuple[FloatArray, FloatArray]:
+    """At most about max_points samples: the min and the max of each bucket, in time order."""
+    keep = envelope_indices([y], max_points)
+    return t[keep], y[keep]
+
+
+def wrap_degrees(y_rad: FloatArray, centre_deg: float) -> FloatArray:
+    """Angle in degrees within centre ± 180, with NaN breaks where it wraps.
+
+    Keeping the band centred on the typical heading avoids the 0/360 jumps of a heading
+    that hovers around north (the artefact the thesis notes under figure 5.32).
+    """
+    deg = np.degrees(y_rad)
+    w = (deg - centre_deg + 180.0) % 360.0 - 180.0 + centre_deg
+    jumps = np.abs(np.diff(w)) > 180.0
+    if not jumps.any():
+        return w
+    out = w.copy()
+    out[1:][jumps] = np.nan
+    return out
+
+
+def circular_mean_deg(y_rad: FloatArray) -> float:
+    finite = y_rad[np.isfinite(y_rad)]
+    if finite.size == 0:
+        return 0.0
+    return math.degrees(math.atan2(np.sin(finite).mean(), np.cos(finite).mean()))
+
+
+def active_intervals(t: FloatArray, active: FloatArray) -> list[tuple[float, float]]:
+    """(start, duration) of each stretch where the signal is nonzero; open ends run to t[-1]."""
+    on = np.nan_to_num(active) != 0
+    if not on.any():
+        return []
+    edges = np.diff(np.concatenate([[False], on, [False]]).astype(np.int8))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    ends = np.where(stops < len(t), t[np.minimum(stops, len(t) - 1)], t[-1])
+    return [(float(t[a]), float(e - t[a])) for a, e in zip(starts, ends, strict=True)]
