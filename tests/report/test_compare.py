@@ -138,3 +138,13 @@ def test_comparison_page_escapes_strings_from_the_records(tmp_path: Path) -> Non
     assert compare_main([str(a), str(a), "--out", str(out)]) == 0
     page = out.read_text(encoding="utf-8")
     assert "<script" not in page and "&lt;script&gt;x&lt;/script&gt;" in page
+
+
+def test_the_hilbench_command_delegates_report_and_compare(tmp_path: Path) -> None:
+    from hilbench.cli import main
+
+    a, b = two_runs(tmp_path, b_position_error=2.6, b_status="failed")
+    assert main(["report", str(b)]) == 0 and (b / "index.html").is_file()
+    assert main(["compare", str(a), str(b), "--fail-on-regression"]) == 1
+    assert main(["compare", str(a), str(a), "--fail-on-regression"]) == 0
+    assert main(["report", str(tmp_path / "missing")]) == 2
