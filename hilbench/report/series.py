@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
-MAX_POINTS = 1000  # per line, about two per pixel column; the envelope keeps min and max
+MAX_POINTS = 800  # per line: about a min and a max per pixel column (418 px of plot width)
 
 
 def envelope_indices(series: Sequence[FloatArray], max_points: int) -> NDArray[np.intp]:
