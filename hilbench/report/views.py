@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,9 +40,8 @@ class Anchors:
 
 
 def short(value: Any) -> str:
-    text = (
-        value if isinstance(value, str) else repr(value) if isinstance(value, float) else str(value)
-    )
+    """A value as text, cut at MAX_TEXT characters (the record keeps the rest)."""
+    text = value if isinstance(value, str) else str(value)
     return text if len(text) <= MAX_TEXT else text[: MAX_TEXT - 1] + "…"
 
 
@@ -66,19 +65,25 @@ def flatten(value: Any, prefix: str = "", depth: int = 0) -> list[tuple[str, str
 
 
 def _scalar_text(value: Any) -> str:
+    if value is None or (isinstance(value, dict | list) and not value):
+        return "—"
     if isinstance(value, float):
         return fmt(value, 6)
     if isinstance(value, list):
         return ", ".join(_scalar_text(v) for v in value)
-    if value is None:
-        return "—"
     return str(value)
 
 
 def setup_sections(setup: dict[str, Any]) -> list[tuple[str, list[tuple[str, str]]]]:
     """The item's setup, one section per top-level key, the usual ones first."""
     keys = [k for k in SETUP_ORDER if k in setup] + [k for k in setup if k not in SETUP_ORDER]
-    return [(k.replace("_", " "), flatten(setup[k])) for k in keys]
+    sections = []
+    for k in keys:
+        value = setup[k]
+        nested = isinstance(value, dict | list) and value
+        rows = flatten(value) if nested else [(k.replace("_", " "), short(_scalar_text(value)))]
+        sections.append((k.replace("_", " "), rows))
+    return sections
 
 
 @dataclass(frozen=True)
@@ -145,9 +150,24 @@ class AlarmRow:
     ok: bool
 
 
-def alarm_row(a: AlarmRecord) -> AlarmRow:
+def alarm_row(
+    a: AlarmRecord, criteria: Sequence[CriterionResult] = (), from_log: bool = False
+) -> AlarmRow:
+    """Assessment of one alarm against what the record expected of it.
+
+    When the record leaves `expected` open, the criteria whose expression names the alarm's
+    column (`cs.alarm.<name>`) are cited with their verdicts instead.
+    from_log: the alarm was found in the log's cs.alarm.* columns only.
+    """
     raised = a.raised is not None
-    if a.expected is None:
+    citing = [c for c in criteria if names_alarm(c.expression, a.name)]
+    if a.expected is None and citing:
+        cited = "; ".join(f"{c.name} ({c.verdict})" for c in citing)
+        what = "raised" if raised else "not raised"
+        assessment, ok = f"{what}; asserted by {cited}", all(c.verdict == "pass" for c in citing)
+    elif from_log:
+        assessment, ok = ("in the log, not asserted" if raised else "never active"), True
+    elif a.expected is None:
         assessment, ok = ("raised, not asserted" if raised else "not raised, not asserted"), True
     elif a.expected and raised:
         assessment, ok = "raised as expected", True
@@ -159,6 +179,10 @@ def alarm_row(a: AlarmRecord) -> AlarmRow:
         assessment, ok = "not raised, as expected", True
     expected = {None: "—", True: "yes", False: "no"}[a.expected]
     return AlarmRow(a.name, seconds(a.raised), seconds(a.cleared), expected, assessment, ok)
+
+
+def names_alarm(expression: str, name: str) -> bool:
+    return re.search(rf"\bcs\.alarm\.{re.escape(name)}\b", expression) is not None
 
 
 @dataclass(frozen=True)

@@ -138,7 +138,8 @@ def test_plots_are_drawn_for_items_with_logs_and_skipped_with_a_note_otherwise(
     html = write_report(run).read_text(encoding="utf-8")
     assert "Thrust per thruster: commanded and actual: not drawn" in html
     assert "Force breakdown: not drawn" in html
-    assert html.count("data:image/png;base64,") == 4  # pose, track, velocities, hipap fault
+    # pose, track, velocities, alarms, hipap fault
+    assert html.count("data:image/png;base64,") == 5
 
 
 def test_strings_from_a_test_case_are_escaped(tmp_path: Path) -> None:
@@ -220,3 +221,40 @@ def test_log_path_outside_the_run_directory_is_not_read(tmp_path: Path) -> None:
     (run / "record.json").write_text(json.dumps(record))
     html = write_report(run).read_text(encoding="utf-8")
     assert "points outside the run directory" in html
+
+
+def test_alarms_in_the_log_but_not_in_the_record_are_listed(tmp_path: Path) -> None:
+    it = item("quiet-record", "passed", [criterion("e", 0.1, 1.0, "pass")], alarms=[])
+    run = write_run(tmp_path, [it])
+    html = write_report(run).read_text(encoding="utf-8")
+    # the synthetic log raises cs.alarm.hipap_frozen from 63 s to 81 s
+    row = html.split("<code>hipap_frozen</code>", 1)[1].split("</tr>", 1)[0]
+    assert "63.0 s" in row and "81.0 s" in row and "in the log, not asserted" in row
+
+
+def test_big_runs_limit_the_figures_of_passing_items_but_never_of_failed_ones(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import hilbench.report.report as report_module
+
+    monkeypatch.setattr(report_module, "FULL_PLOTS_UP_TO", 1)  # two items make a "big" run
+    items = [
+        item("ok", "passed", [criterion("e", 0.5, 2.0, "pass")]),
+        item("bad", "failed", [criterion("e", 3.0, 2.0, "fail")]),
+    ]
+    run = write_run(tmp_path, items, duration=100.0)
+    html = write_report(run).read_text(encoding="utf-8")
+    ok, bad = html.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)
+    assert ok.count("data:image/png") == 2 and "--full-plots" in ok  # pose and track
+    # pose, track, velocities, thrust, forces, alarms, the frozen HiPAP
+    assert bad.count("data:image/png") == 7 and "--full-plots" not in bad
+    full = write_report(run, full_plots=True).read_text(encoding="utf-8")
+    assert full.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)[0].count("data:image") == 7
+
+
+def test_an_unreadable_log_is_noted_and_the_report_still_written(tmp_path: Path) -> None:
+    run = write_run(tmp_path, mixed_items()[:1])
+    (run / "logs/hold-pass.parquet").write_bytes(b"PAR1 not really parquet")
+    html = write_report(run).read_text(encoding="utf-8")
+    assert "log file logs/hold-pass.parquet is unreadable" in html
+    assert "0.81" in html  # the criteria are still there
