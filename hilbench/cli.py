@@ -172,7 +172,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     for name, text in (
         ("report", "regenerate a run's HTML report (hilbench report --help)"),
-        ("compare", "compare two runs, or a run with a sea trial"),
+        ("compare", "compare two runs: status changes and criteria, worst first"),
+        ("compare-external", "compare a test item's log with a sea-trial log (CSV/Parquet)"),
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
     ):
@@ -183,6 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
 DELEGATED = {
     "report": ("hilbench.report", "report_main"),
     "compare": ("hilbench.report", "compare_main"),
+    "compare-external": ("hilbench.report", "compare_external_main"),
     "control": ("hilbench.protocol", "control_main"),
     "qualify": ("hilbench.qualify", "qualify_main"),
 }

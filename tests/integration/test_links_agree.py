@@ -22,7 +22,9 @@ duration: 20 s
 seed: 3
 link: {link}
 events:
-  - {{name: dp_on, at: 0 s, command: {{mode: dp, setpoint: {{north: 1, east: 0, depth: 100, heading: 0}}}}}}
+  - name: dp_on
+    at: 0 s
+    command: {{mode: dp, setpoint: {{north: 1, east: 0, depth: 100, heading: 0}}}}
 criteria:
   - name: moving toward the setpoint
     expect: final(truth.north) > 0.2 m
@@ -58,7 +60,7 @@ def test_nmea_streams_decode_with_an_independent_parser(tmp_path: Path) -> None:
     receiver.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
     port = receiver.getsockname()[1]
     try:
-        outcome, record = _run(
+        _, record = _run(
             tmp_path, f"{{kind: inprocess, options: {{udp_targets: ['127.0.0.1:{port}']}}}}", "nmea"
         )
         sentences: list[str] = []
