@@ -132,6 +132,10 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
             reason = "; ".join(f"{c.name}: {c.verdict}" for c in bad)
     else:
         status = outcome.status or "error"
+    asserted = " ".join(c.expect for c in case.criteria)
+    alarms = [
+        a.model_copy(update={"expected": f"cs.alarm.{a.name}" in asserted}) for a in outcome.alarms
+    ]
     return ItemRecord(
         id=case.id,
         title=case.title,
@@ -148,7 +152,7 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         setup=outcome.setup,
         events=outcome.events,
         criteria=criteria,
-        alarms=outcome.alarms,
+        alarms=alarms,
         sim_time=outcome.sim_time,
         wall_time=outcome.wall_time,
         log_file=outcome.log_file,
