@@ -121,3 +121,17 @@ def test_validation_errors_exit_2_with_file_and_line_and_nothing_runs(
     assert not out.exists()
     assert main(["validate", str(case)]) == 2
     assert main(["validate", str(tmp_path / "missing.yaml")]) == 2
+
+
+def test_two_workers_give_the_same_verdicts_and_logs_as_one(tmp_path: Path) -> None:
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    for i, limit in enumerate((1.0, 1e-6, 1.0)):
+        write_case(cases, f"p{i}", limit=limit, duration=4, seed=i + 1)
+    serial, parallel = tmp_path / "serial", tmp_path / "parallel"
+    assert run([str(cases), "--out", str(serial)]) == 1
+    assert run([str(cases), "--out", str(parallel), "-n", "2"]) == 1
+    a, b = record(serial), record(parallel)
+    assert {k: v["status"] for k, v in a.items()} == {k: v["status"] for k, v in b.items()}
+    for item in a:
+        assert _log_hash(serial, item) == _log_hash(parallel, item)
