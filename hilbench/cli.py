@@ -60,7 +60,31 @@ def _validation_problems(paths: list[str]) -> list[str]:
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
         return [f"{p}: no such file or directory" for p in missing]
-    return [str(p) for p in validate_paths([Path(p) for p in paths])]
+    problems = [str(p) for p in validate_paths([Path(p) for p in paths])]
+    return problems or _setup_problems(paths)
+
+
+def _setup_problems(paths: list[str]) -> list[str]:
+    """Build (without running) every item, so unknown fixtures, thrusters and sensors are
+    found before anything runs."""
+    from hilbench.scenario import load_testcases
+    from hilbench.sim.build import BuildSkipped, build_simulation
+    from hilbench.yamlload import InputError
+
+    problems: list[str] = []
+    for path in paths:
+        for case in load_testcases(Path(path)):
+            try:
+                built = build_simulation(case, case.seed)
+            except InputError as exc:
+                problems += [str(p) for p in exc.problems]
+                continue
+            except BuildSkipped:
+                continue
+            close = getattr(built.simulation.parts.control, "close", None)
+            if callable(close):
+                close()
+    return problems
 
 
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
@@ -148,7 +172,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     for name, text in (
         ("report", "regenerate a run's HTML report (hilbench report --help)"),
-        ("compare", "compare two runs, or a run with a sea trial"),
+        ("compare", "compare two runs: status changes and criteria, worst first"),
+        ("compare-external", "compare a test item's log with a sea-trial log (CSV/Parquet)"),
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
     ):
@@ -159,6 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
 DELEGATED = {
     "report": ("hilbench.report", "report_main"),
     "compare": ("hilbench.report", "compare_main"),
+    "compare-external": ("hilbench.report", "compare_external_main"),
     "control": ("hilbench.protocol", "control_main"),
     "qualify": ("hilbench.qualify", "qualify_main"),
 }

@@ -62,6 +62,11 @@ class LinkConfig(_Strict):
     kind: Literal["inprocess", "tcp", "serial"] = Field(
         "inprocess", description="inprocess: direct calls; tcp: SIL; serial: HIL (pyserial)"
     )
+    wire_formats: bool = Field(
+        False,
+        description="inprocess only: pass every message through the wire formats, so the "
+        "control system gets exactly the numbers a remote one would",
+    )
     pacing: Literal["lockstep", "realtime"] = Field(
         "lockstep", description="lockstep: a step waits for its telegram; realtime: wall clock"
     )
@@ -71,12 +76,23 @@ class LinkConfig(_Strict):
     udp_targets: list[str] = Field(
         default_factory=list, description="HOST:PORT receivers of the raw NMEA streams"
     )
-    serial_device: str | None = Field(None, description="bench side serial port, kind serial")
+    serial_device: str | None = Field(
+        None,
+        description="bench side serial port, kind serial; 'pty' makes a pseudo-terminal pair "
+        "and gives its other end to control_command as '{serial}' (HIL without hardware)",
+    )
     baud: PositiveInt = Field(115200, description="serial line speed, 8N1")
     control_command: list[str] | None = Field(
         None,
-        description="argv the bench starts as the control system, '{host}' and '{port}' "
-        "replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, m:C]",
+        description="argv the bench starts as the control system, '{host}', '{port}' and "
+        "'{serial}' replaced, e.g. [hilbench, control, --connect, '{host}:{port}', --system, "
+        "m:C, --serial, '{serial}']",
+    )
+    utc_epoch: float = Field(
+        0.0,
+        ge=0,
+        description="s since 1970-01-01T00:00:00Z at simulated t = 0 (the sensor suite's "
+        "utc_epoch): the NMEA sentences carry this date and time plus utc_seconds",
     )
     watchdog_timeout: PositiveFloat = Field(
         1.0, description="s simulated without a valid telegram before the thrusters stop"
@@ -95,6 +111,8 @@ class LinkConfig(_Strict):
 
     @model_validator(mode="after")
     def _consistent(self) -> LinkConfig:
+        if self.wire_formats and self.kind != "inprocess":
+            raise ValueError("wire_formats applies to link kind inprocess (the wire has them)")
         if self.kind == "serial" and not self.serial_device:
             raise ValueError("link kind serial needs 'serial_device'")
         for target in self.udp_targets:

@@ -10,8 +10,8 @@ The Link adds what a real link does to the messages (the faults of LinkFaultSpec
 the generator it is given) and the plant's watchdog: when no valid telegram has arrived for
 `watchdog_timeout` simulated seconds (counted from the first step when none has arrived
 yet), every thruster is commanded to zero until one does. Before the first telegram the
-plant holds zero as well, without the watchdog counting as tripped. `signals()` gives the values the
-loop logs as `link.*` (link.watchdog is 1.0 while tripped).
+plant holds zero as well, without the watchdog counting as tripped. `log_row()` gives the
+values the loop logs as `link.*` (link.watchdog is 1.0 while tripped).
 """
 
 from __future__ import annotations
@@ -37,6 +37,7 @@ from hilbench.protocol.telegram import (
     telegram_from_commands,
 )
 from hilbench.protocol.udp import NmeaUdpSender
+from hilbench.protocol.wire_peer import WireFormatPeer
 from hilbench.sensors.messages import AnyMeasurement
 
 COUNTS = (
@@ -190,8 +191,22 @@ class Link:
         ready = self._pop(self._inbound, t)
         measurements: tuple[AnyMeasurement, ...] = tuple(ready)  # type: ignore[arg-type]
         out = self.peer.exchange(dataclasses.replace(inp, measurements=measurements))
-        if out is None:
-            return
+        if out is not None:
+            self._receive(out, t)
+
+    def poll(self, t: float) -> ControlOutput:
+        """The communication loop between two steps (real time): take a telegram that has
+        arrived since, so the plant gets it at the 0.010 s tick rather than the next step."""
+        poll = getattr(self.peer, "poll", None)
+        if poll is not None and not self._dropped:
+            out = poll()
+            if out is not None:
+                self._receive(out, t)
+        self._deliver_outputs(t)
+        return self._apply_watchdog(t)
+
+    def _receive(self, out: ControlOutput, t: float) -> None:
+        """An answer of the control system, through the faults that act on the way back."""
         self._status = out.status  # status comes on the operator channel, not in the telegram
         if self._now("silent", t):
             self.counts["discarded"] += 1
@@ -276,9 +291,10 @@ def make_link(config: LinkConfig, cs: ControlSystem | None, rng: np.random.Gener
     """The link `config.kind` names; `cs` is required for inprocess and ignored otherwise
     (a remote control system is the process at the far end: config.control_command or one
     started by the caller, which connects to `link.peer.address`)."""
-    udp = NmeaUdpSender(config.udp_targets) if config.udp_targets else None
+    udp = NmeaUdpSender(config.udp_targets, config.utc_epoch) if config.udp_targets else None
     if config.kind == "inprocess":
         if cs is None:
             raise ValueError("link kind inprocess needs a control system object")
-        return Link(InProcessPeer(cs), config, rng, udp)
+        peer = WireFormatPeer(cs, config.utc_epoch) if config.wire_formats else InProcessPeer(cs)
+        return Link(peer, config, rng, udp)
     return Link(RemoteControlSystem(config), config, rng, udp)

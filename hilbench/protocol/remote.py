@@ -22,6 +22,7 @@ stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkE
 from __future__ import annotations
 
 import contextlib
+import os
 import subprocess
 import time
 from typing import Any
@@ -50,14 +51,21 @@ class RemoteControlSystem:
         self._server = listen(config.host, config.port)
         self._data_server = listen(config.host, config.data_port) if config.kind == "tcp" else None
         self._serial: Stream | None = None
+        self._pty_master: int | None = None  # the control system's end of a bench-made pty
         if config.kind == "serial":
             assert config.serial_device is not None  # LinkConfig checks this
-            self._serial = SerialStream(config.serial_device, config.baud)
+            device = config.serial_device
+            if device == "pty":  # HIL without hardware: a pseudo-terminal pair
+                self._pty_master, slave = os.openpty()
+                device = os.ttyname(slave)
+                os.close(slave)  # pyserial opens it again by name
+            self._serial = SerialStream(device, config.baud)
         self._session: Session | None = None
         self._process: subprocess.Popen[bytes] | None = None
         self._config: ControlConfig | None = None
         self._ids: list[str] = []
         self._step = 0
+        self._bad_run = 0
         self._last_valid_wall = time.monotonic()
         self._status = ControlStatus()
         self._held: ControlOutput | None = None
@@ -66,15 +74,27 @@ class RemoteControlSystem:
             self._spawn(config.control_command)
 
     @property
+    def pty_master(self) -> int | None:
+        """With serial_device 'pty': the file descriptor of the control system's end."""
+        return self._pty_master
+
+    @property
     def address(self) -> tuple[str, int]:
         """Where the control system connects its operator channel (port 0 resolved)."""
         host, port = self._server.getsockname()[:2]
         return str(host), int(port)
 
     def _spawn(self, command: list[str]) -> None:
+        """Start the control system; '{host}', '{port}' and '{serial}' (a serial argument for
+        `hilbench control`: `--serial fd:N` for a bench-made pty) are filled in."""
         host, port = self.address
-        argv = [a.replace("{host}", host).replace("{port}", str(port)) for a in command]
-        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL)
+        serial = f"fd:{self._pty_master}" if self._pty_master is not None else ""
+        argv = [
+            a.replace("{host}", host).replace("{port}", str(port)).replace("{serial}", serial)
+            for a in command
+        ]
+        fds = (self._pty_master,) if self._pty_master is not None else ()
+        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL, pass_fds=fds)
 
     # --- connection ---------------------------------------------------------------------
 
@@ -141,7 +161,8 @@ class RemoteControlSystem:
         session = self._require()
         self._config, self._ids = config, [t.id for t in config.thrusters]
         self._step, self._held = 0, None
-        session.send_json({"type": "reset", "config": config_to_json(config)})
+        reset = {"type": "reset", "config": config_to_json(config), "utc_epoch": self.cfg.utc_epoch}
+        session.send_json(reset)
         deadline = time.monotonic() + self.cfg.connect_timeout
         while time.monotonic() < deadline:
             messages, frames = session.poll(deadline)
@@ -166,8 +187,8 @@ class RemoteControlSystem:
         session = self._require()
         k = self._step
         self._step += 1
-        for m in inp.measurements:
-            session.send_frame(encode_measurement(m))
+        epoch = self.cfg.utc_epoch
+        session.send_frames([encode_measurement(m, epoch) for m in inp.measurements])
         tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
         tick["commands"] = [command_to_json(c) for c in inp.commands]
         session.send_json(tick)
@@ -187,12 +208,21 @@ class RemoteControlSystem:
         self._last_valid_wall = time.monotonic()
         return ControlOutput(thruster_commands=commands, status=self._status)
 
+    def poll(self) -> ControlOutput | None:
+        """Real time: the newest telegram that arrived since the last call, without waiting."""
+        session = self._require()
+        commands = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
+        if commands is None:
+            return None
+        self._last_valid_wall = time.monotonic()
+        return ControlOutput(thruster_commands=commands, status=self._status)
+
     def _collect(
         self, session: Session, k: int, deadline: float, lockstep: bool
     ) -> dict[str, float] | None:
         """Read telegrams and status until tick k's have both arrived or `deadline`."""
         commands: dict[str, float] | None = None
-        have_status, received, bad_run = False, 0, 0
+        have_status, received = False, 0
         while True:
             messages, frames = session.poll(deadline)
             received += len(messages) + len(frames)
@@ -208,13 +238,13 @@ class RemoteControlSystem:
                     got = commands_from_telegram(telegram, self._ids)
                 except ProtocolError as exc:
                     self.counters["bad_telegrams"] += 1
-                    bad_run += 1
-                    if bad_run >= self.cfg.max_bad_telegrams:
+                    self._bad_run += 1  # counted across steps: "in a row" of telegrams
+                    if self._bad_run >= self.cfg.max_bad_telegrams:
                         raise LinkError(
-                            "garbage", f"{bad_run} malformed telegrams in a row, last: {exc}"
+                            "garbage", f"{self._bad_run} malformed telegrams in a row, last: {exc}"
                         ) from None
                     continue
-                bad_run = 0
+                self._bad_run = 0
                 if lockstep and telegram.sequence != k % 65536:
                     self.counters["stale_telegrams"] += 1
                     continue
@@ -244,6 +274,9 @@ class RemoteControlSystem:
             self._session = None
         if self._serial is not None:
             self._serial.close()
+        if self._pty_master is not None:
+            with contextlib.suppress(OSError):
+                os.close(self._pty_master)
         self._server.close()
         if self._data_server is not None:
             self._data_server.close()

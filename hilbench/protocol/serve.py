@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 import time
@@ -30,11 +31,19 @@ from hilbench.protocol.operator import (
     status_to_json,
 )
 from hilbench.protocol.session import Session
-from hilbench.protocol.streams import SerialStream, SocketStream, Stream, connect, parse_address
+from hilbench.protocol.streams import (
+    FdStream,
+    SerialStream,
+    SocketStream,
+    Stream,
+    connect,
+    parse_address,
+)
 from hilbench.protocol.telegram import telegram_from_commands
 from hilbench.sensors.messages import AnyMeasurement
 
 FRAME_WAIT = 2.0  # s wall-clock a tick waits for the measurement frames it announces
+MAX_PENDING = 4096  # measurement frames or operator messages held before a tick takes them
 
 
 class _BenchGoneError(Exception):
@@ -121,6 +130,7 @@ class _Server:
     def __init__(self, cs: ControlSystem, idle_timeout: float, log: TextIO) -> None:
         self.cs, self.idle_timeout, self.log = cs, idle_timeout, log
         self.ids: list[str] | None = None
+        self.utc_epoch = 0.0
         self.received: list[AnyMeasurement | None] = []  # None: a frame that did not decode
 
     def run(self, session: Session) -> None:
@@ -133,6 +143,8 @@ class _Server:
                     raise LinkError("silent", f"no word from the bench for {self.idle_timeout} s")
                 self._take(frames)
                 queue += messages
+                if len(queue) > MAX_PENDING:
+                    raise LinkError("flood", f"more than {MAX_PENDING} operator messages queued")
                 continue
             message = queue.pop(0)
             kind = message["type"]
@@ -146,9 +158,11 @@ class _Server:
                 raise LinkError("garbage", f"unexpected message type {kind[:40]!r}")
 
     def _take(self, frames: list[bytes]) -> None:
+        if len(self.received) + len(frames) > MAX_PENDING:
+            raise LinkError("flood", f"more than {MAX_PENDING} measurement frames without a tick")
         for frame in frames:
             try:
-                self.received.append(decode_measurement(frame))
+                self.received.append(decode_measurement(frame, self.utc_epoch))
             except ProtocolError as exc:
                 print(f"hilbench control: measurement frame dropped: {exc}", file=self.log)
                 self.received.append(None)
@@ -159,6 +173,10 @@ class _Server:
         except ProtocolError as exc:
             session.send_json({"type": "error", "message": str(exc)})
             raise LinkError("garbage", str(exc)) from None
+        epoch = message.get("utc_epoch", 0.0)
+        if not isinstance(epoch, int | float) or isinstance(epoch, bool) or not epoch >= 0:
+            raise LinkError("garbage", "reset.utc_epoch must be a non-negative number")
+        self.utc_epoch = float(epoch)
         self.ids = [t.id for t in config.thrusters]
         self.cs.reset(config)
         session.send_json({"type": "ready"})
@@ -197,10 +215,13 @@ _SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")
 
 
 def load_system(spec: str) -> ControlSystem:
-    """'package.module:ClassName' -> an instance (importlib, never eval)."""
+    """'package.module:ClassName' -> an instance (importlib, never eval); the current folder
+    is searched first, as `python -m` does."""
     if not _SYSTEM.fullmatch(spec):
         raise ValueError(f"--system must be module:Class, got {spec!r}")
     module_name, class_name = spec.split(":")
+    if os.getcwd() not in sys.path:  # as `python -m`: the user's own module in this folder
+        sys.path.insert(0, os.getcwd())
     module = importlib.import_module(module_name)
     cls = getattr(module, class_name, None)
     if not isinstance(cls, type):
@@ -215,7 +236,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hilbench control", description=__doc__.split("\n")[0])
     p.add_argument("--connect", required=True, metavar="HOST:PORT", help="bench operator port")
     p.add_argument("--system", required=True, metavar="MODULE:CLASS", help="ControlSystem class")
-    p.add_argument("--serial", metavar="DEVICE", help="serial data link (the bench's kind serial)")
+    p.add_argument(
+        "--serial", metavar="DEVICE", help="serial data link (kind serial): a device, or fd:N"
+    )
     p.add_argument("--baud", type=int, default=115200)
     p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S")
     return p
@@ -229,12 +252,19 @@ def control_main(argv: list[str]) -> int:
     except (ValueError, ImportError) as exc:
         print(f"hilbench control: {exc}", file=sys.stderr)
         return 2
+    serial_device, stream = args.serial, None
+    if serial_device and serial_device.startswith("fd:"):  # an inherited pty end
+        if not serial_device[3:].isdigit():
+            print("hilbench control: --serial fd:N needs a descriptor number", file=sys.stderr)
+            return 2
+        stream, serial_device = FdStream(int(serial_device[3:]), "serial (fd)"), None
     return serve_control_system(
         system,
         host,
         port,
-        serial_device=args.serial,
+        serial_device=serial_device,
         baud=args.baud,
+        data_stream=stream,
         connect_timeout=args.connect_timeout,
     )
 

@@ -2,9 +2,11 @@
 
 Every item gets the pose figure (north, east, depth, heading: thesis figures 5.14-5.18) and
 the north-east track (figure 5.16). A "full" set adds velocities, thrust per thruster, the
-force breakdown (figures 5.25-5.28) and, for each sensor fault event, the delivered values
-against the truth around the fault. Items that failed, errored or had a marginal or failed
-criterion always get the full set; big runs may limit the others to the two main figures.
+force breakdown (figures 5.25-5.28), the alarms that were active and, for each sensor fault
+(a `sensor_fault` event naming the sensor, or a stretch of `sensor.<s>.fault`), the
+delivered values against the truth around the fault. Items that failed, errored or had a
+marginal or failed criterion always get the full set; big runs may limit the others to the
+two main figures.
 """
 
 from __future__ import annotations
@@ -13,18 +15,21 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
-from hilbench.report import plots, signals
-from hilbench.report.plots import Figureish, FloatArray, Skipped
-from hilbench.report.rundir import ItemLog
-from hilbench.runner.record import EventRecord, ItemRecord
+from hilbench.report import plots, series, signals
+from hilbench.report.canvas import Figureish, Figures, Skipped
+from hilbench.report.rundir import ItemLog, open_log
+from hilbench.report.series import FloatArray
+from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
-FAULT_KINDS = ("fault",)
-CLEAR_KINDS = ("clear",)
+FAULT_KINDS = ("sensor_fault", "fault")  # the runner's event kinds, and a short synonym
+CLEAR_KINDS = ("clear_sensor_fault", "clear")
+MAX_FAULT_FIGURES = 6  # per item; the timeline lists every fault
 
 
 @dataclass(frozen=True)
@@ -67,56 +72,155 @@ def _named_sensors(ev: EventRecord, sensors: Sequence[str]) -> list[str]:
     return [s for s in sensors if s.lower() in words]
 
 
-def item_figures(log: ItemLog, item: ItemRecord, full: bool) -> list[Figureish]:
-    """The item's figures in report order, read from its log in one pass."""
+@dataclass(frozen=True)
+class Drawn:
+    """What the log of one item gave the report."""
+
+    figures: list[Figureish]
+    note: str  # why there are no figures, if there are none
+    full: bool  # the full figure set was drawn
+    log_alarms: list[AlarmRecord]  # alarms in the log that the record does not list
+
+
+def item_figures(
+    figs: Figures, log: ItemLog, item: ItemRecord, full: bool
+) -> tuple[list[Figureish], list[AlarmRecord]]:
+    """The item's figures in report order and its unrecorded alarms, in one pass over the log."""
     events = sorted(item.events, key=lambda e: e.t)
     cols = log.columns
-    pose_cols = _role_columns(cols, signals.DOF_POSE)
-    wanted = list(pose_cols)
+    alarm_cols = signals.alarms(cols)
+    wanted = [*_role_columns(cols, signals.DOF_POSE), *alarm_cols.values()]
     windows: list[FaultWindow] = []
     if full:
         wanted += _role_columns(cols, signals.DOF_VELOCITY)
         wanted += [c for d in signals.thrusters(cols).values() for c in d.values()]
         wanted += [c for d in signals.forces(cols).values() for c in d.values()]
         windows = fault_windows(events, signals.sensor_names(cols))
-        for w in windows:
-            q = signals.sensor_quantities(cols, w.sensor)
-            wanted += [c for pair in q.items() for c in pair if c]
-            wanted.append(f"sensor.{w.sensor}.valid")
+        suspects = {w.sensor for w in windows}
+        suspects |= {s for s in signals.sensor_names(cols) if f"sensor.{s}.fault" in cols}
+        for sensor in sorted(suspects):
+            q = signals.sensor_quantities(cols, sensor)
+            wanted += [c for pair in q.items() for c in pair]
+            wanted += [f"sensor.{sensor}.valid", f"sensor.{sensor}.fault"]
     frame = _as_arrays(log, wanted)
+    if full:
+        named = {w.sensor for w in windows}
+        for col in sorted(c for c in frame if c.startswith("sensor.") and c.endswith(".fault")):
+            sensor = col.split(".")[1]
+            if sensor not in named:
+                windows += windows_from_flag(sensor, frame["t"], frame[col])
+    recorded = {a.name for a in item.alarms}
+    from_log = [
+        alarm_from_log(name, frame["t"], frame[col])
+        for name, col in alarm_cols.items()
+        if name not in recorded and col in frame
+    ]
+    unrecorded = [a for a in from_log if a.raised is not None]
     out: list[Figureish] = [
         plots.dof_figure(
+            figs,
             frame,
             signals.DOF_POSE,
             plots.POSE_LABELS,
             events,
             "Position and heading: desired, measured, estimated, true",
         ),
-        plots.track_figure(frame, "Track in the north-east plane"),
+        plots.track_figure(figs, frame, "Track in the north-east plane"),
     ]
     if not full:
-        return out
+        return out, unrecorded
     out += [
         plots.dof_figure(
-            frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
+            figs, frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
         ),
-        plots.thrust_figure(frame, events, "Thrust per thruster: commanded and actual"),
-        plots.force_figure(frame, events, "Force breakdown"),
+        plots.thrust_figure(figs, frame, events, "Thrust per thruster: commanded and actual"),
+        plots.force_figure(figs, frame, events, "Force breakdown"),
+        plots.alarm_figure(figs, frame, _ever_active(frame, alarm_cols), events, "Alarms active"),
     ]
-    for w in windows:
+    if len(windows) > MAX_FAULT_FIGURES:
+        out.append(
+            Skipped(
+                f"{len(windows) - MAX_FAULT_FIGURES} more sensor faults",
+                f"only the first {MAX_FAULT_FIGURES} are drawn",
+            )
+        )
+    for w in windows[:MAX_FAULT_FIGURES]:
         until = "the end" if math.isinf(w.end) else f"{w.end:g} s"
         title = f"Sensor {w.sensor} around its fault ({w.start:g} s to {until})"
         quantities = signals.sensor_quantities(frame, w.sensor)
-        valid = f"sensor.{w.sensor}.valid"
+        valid, fault = f"sensor.{w.sensor}.valid", f"sensor.{w.sensor}.fault"
         window = _padded(w, frame["t"])
         out.append(
             plots.sensor_fault_figure(
-                frame, quantities, valid if valid in frame else None, window, events, title
+                figs,
+                frame,
+                quantities,
+                valid if valid in frame else None,
+                fault if fault in frame else None,
+                window,
+                events,
+                title,
             )
         )
     if not windows and any(e.kind in FAULT_KINDS for e in events):
         out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
-    return out
+    return out, unrecorded
+
+
+MAX_FLAG_WINDOWS = 3  # per sensor, from its fault column
+
+
+def windows_from_flag(sensor: str, t: FloatArray, flag: FloatArray) -> list[FaultWindow]:
+    """Fault windows of a sensor from its `sensor.<s>.fault` column (nonzero while injected),
+    for faults that no event names; stretches closer than twice the padding are merged."""
+    merged: list[list[float]] = []
+    for start, length in series.active_intervals(t, flag):
+        if merged and start - merged[-1][1] <= 2 * FAULT_PAD_S:
+            merged[-1][1] = start + length
+        else:
+            merged.append([start, start + length])
+    return [FaultWindow(sensor, a, b) for a, b in merged[:MAX_FLAG_WINDOWS]]
+
+
+def _ever_active(frame: dict[str, FloatArray], alarm_cols: dict[str, str]) -> dict[str, str]:
+    return {n: c for n, c in alarm_cols.items() if c in frame and np.nan_to_num(frame[c]).any()}
+
+
+def alarm_from_log(name: str, t: FloatArray, active: FloatArray) -> AlarmRecord:
+    """First raise and the first clear after it, from a cs.alarm.<name> column."""
+    on = np.nan_to_num(active) != 0
+    if not on.any():
+        return AlarmRecord(name=name, raised=None, cleared=None, expected=None)
+    k = int(np.argmax(on))
+    off = np.flatnonzero(~on[k:])
+    return AlarmRecord(
+        name=name,
+        raised=float(t[k]),
+        cleared=float(t[k + off[0]]) if off.size else None,
+        expected=None,
+    )
+
+
+def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Drawn:
+    """The item's figures, or a note saying why there are none."""
+    opened = open_log(run_dir, item)
+    if isinstance(opened, str):
+        return Drawn([], opened, full, [])
+    try:
+        figures, alarms = item_figures(figs, opened, item, full)
+    except (OSError, ValueError, KeyError) as exc:  # a log that opens but holds bad data
+        return Drawn([], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full, [])
+    return Drawn(figures, "", full, alarms)
+
+
+def draw_items(run_dir: Path, items: Sequence[ItemRecord], fulls: Sequence[bool]) -> list[Drawn]:
+    """Every item's figures, in item order.
+
+    Serial on purpose: worker processes would need a main-module guard in every caller
+    (spawn) or risk pyarrow's thread pools (fork), for a gain only on idle multi-core hosts.
+    """
+    figs = Figures(reuse=True)
+    return [draw_item(figs, run_dir, it, f) for it, f in zip(items, fulls, strict=True)]
 
 
 def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:

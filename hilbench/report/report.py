@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from hilbench import __version__
 from hilbench.report import views
-from hilbench.report.itemplots import item_figures, needs_full_set
-from hilbench.report.plots import Figureish
-from hilbench.report.rundir import load_record, open_log
+from hilbench.report.canvas import Figureish
+from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
+from hilbench.report.rundir import load_record
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -37,7 +37,7 @@ from hilbench.report.verdicts import (
     sense_of,
     worst_criterion,
 )
-from hilbench.runner.record import ItemRecord, RunRecord
+from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord, RunRecord
 from hilbench.yamlload import InputError
 
 FULL_PLOTS_UP_TO = 20  # runs with more items draw the full figure set only where needed
@@ -52,6 +52,7 @@ class ItemView:
     timeline: list[views.TimelineRow]
     criteria: list[views.CriterionRow]
     alarms: list[views.AlarmRow]
+    quiet_alarms: list[str]
     findings: list[Finding]
     figures: list[Figureish]
     log_note: str
@@ -60,7 +61,6 @@ class ItemView:
     sim_time: str
     wall_time: str
     plots_limited: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def write_report(
@@ -92,7 +92,10 @@ def write_report(
 
 
 def report_context(
-    run_dir: Path, record: RunRecord, sheet: Worksheet | None, full_plots: bool | None
+    run_dir: Path,
+    record: RunRecord,
+    sheet: Worksheet | None,
+    full_plots: bool | None,
 ) -> dict[str, Any]:
     anchors = views.Anchors()
     items = record.items
@@ -101,15 +104,11 @@ def report_context(
     fmea_rows = fmea_coverage(items, sheet)
     req_rows = requirement_coverage(items, sheet)
     all_full = len(items) <= FULL_PLOTS_UP_TO if full_plots is None else full_plots
+    fulls = [all_full or needs_full_set(it) for it in items]
+    drawn = draw_items(run_dir, items, fulls)
     item_views = [
-        item_view(
-            run_dir,
-            it,
-            anchors,
-            [f for f in log if f.item_id == it.id],
-            all_full or needs_full_set(it),
-        )
-        for it in items
+        item_view(it, anchors, [f for f in log if f.item_id == it.id], d)
+        for it, d in zip(items, drawn, strict=True)
     ]
     return {
         "record": record,
@@ -142,22 +141,11 @@ def _coverage_view(row: Coverage, anchors: views.Anchors, kind: str) -> dict[str
 
 
 def item_view(
-    run_dir: Path,
     it: ItemRecord,
     anchors: views.Anchors,
     its_findings: list[Finding],
-    full: bool,
+    drawn: Drawn,
 ) -> ItemView:
-    opened = open_log(run_dir, it)
-    figures: list[Figureish] = []
-    note = ""
-    if isinstance(opened, str):
-        note = opened
-    else:
-        try:
-            figures = item_figures(opened, it, full)
-        except (OSError, ValueError) as exc:  # a log that parses but holds bad data
-            note = f"figures not drawn: {type(exc).__name__}: {views.short(str(exc))}"
     worst = worst_criterion(it)
     return ItemView(
         item=it,
@@ -166,19 +154,29 @@ def item_view(
         setup=views.setup_sections(it.setup),
         timeline=views.timeline(it),
         criteria=[views.criterion_row(c) for c in it.criteria],
-        alarms=[views.alarm_row(a) for a in it.alarms],
+        alarms=[views.alarm_row(a, it.criteria) for a in it.alarms if _noteworthy(a, it)]
+        + [views.alarm_row(a, it.criteria, from_log=True) for a in drawn.log_alarms],
+        quiet_alarms=[a.name for a in it.alarms if not _noteworthy(a, it)],
         findings=its_findings,
-        figures=figures,
-        log_note=note,
+        figures=drawn.figures,
+        log_note=drawn.note,
         fmea_links=[(f, anchors("fmea", f)) for f in dict.fromkeys(it.fmea)],
         requirement_links=[(r, anchors("req", r)) for r in dict.fromkeys(it.requirements)],
         sim_time=views.duration(it.sim_time),
         wall_time=views.duration(it.wall_time),
-        plots_limited=not full,
+        plots_limited=not drawn.full,
     )
 
 
-def _worst_text(c: Any) -> str:
+def _noteworthy(a: AlarmRecord, it: ItemRecord) -> bool:
+    """Raised, or asserted either way; the rest is listed by name only."""
+    asserted = a.expected is not None or any(
+        views.names_alarm(c.expression, a.name) for c in it.criteria
+    )
+    return a.raised is not None or asserted
+
+
+def _worst_text(c: CriterionResult) -> str:
     op = "≤" if sense_of(c) == "at_most" else "≥"
     unit = f" {c.unit}" if c.unit else ""
     return f"{c.name}: {fmt(c.measured)}{unit} vs {op} {fmt(c.limit)}{unit} ({c.verdict})"

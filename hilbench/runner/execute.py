@@ -65,14 +65,16 @@ def wall_clock_limit(seconds: float) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def simulate(case: Any, run_dir: Path, seed: int | None, timeout: float) -> Outcome:
+def simulate(
+    case: Any, run_dir: Path, seed: int | None, timeout: float, mutant: str | None = None
+) -> Outcome:
     from hilbench.sim.build import BuildSkipped, build_simulation
 
     seed = case.seed if seed is None else seed
     wall0 = time.perf_counter()
     try:
         with wall_clock_limit(timeout):
-            built = build_simulation(case, seed)
+            built = build_simulation(case, seed, mutant)
             result = built.simulation.run()
     except BuildSkipped as exc:
         return Outcome("skipped", str(exc), seed=seed)
@@ -130,6 +132,10 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
             reason = "; ".join(f"{c.name}: {c.verdict}" for c in bad)
     else:
         status = outcome.status or "error"
+    asserted = " ".join(c.expect for c in case.criteria)
+    alarms = [
+        a.model_copy(update={"expected": f"cs.alarm.{a.name}" in asserted}) for a in outcome.alarms
+    ]
     return ItemRecord(
         id=case.id,
         title=case.title,
@@ -146,7 +152,7 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         setup=outcome.setup,
         events=outcome.events,
         criteria=criteria,
-        alarms=outcome.alarms,
+        alarms=alarms,
         sim_time=outcome.sim_time,
         wall_time=outcome.wall_time,
         log_file=outcome.log_file,

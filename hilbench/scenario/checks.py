@@ -12,9 +12,9 @@ from collections.abc import Iterable
 
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import TIME_REF_WORDS, time_ref_events
-from hilbench.scenario.functions import walk_names
-from hilbench.scenario.syntax import Call, Compare, Node
+from hilbench.scenario.functions import measures_time, walk_names
 from hilbench.scenario.testcase import TestCase
+from hilbench.scenario.units import UNITS, quantity_unit
 from hilbench.scenario.verdict import limit_of
 from hilbench.yamlload import Loc, Problem
 
@@ -32,9 +32,19 @@ def check_case(case: TestCase) -> list[Problem]:
     for i, ev in enumerate(case.events):
         if ev.name in TIME_REF_WORDS or ev.name == "t":
             problems.append(case.problem(("events", i, "name"), f"{ev.name!r} is a reserved word"))
-    for i in range(len(case.criteria)):
+        if ev.at is not None and ev.at + ev.delay > case.duration:
+            message = f"at {ev.at + ev.delay:g} s, after the end of the test ({case.duration:g} s)"
+            problems.append(case.problem(("events", i, "at"), message))
+    for i, crit in enumerate(case.criteria):
         problems += _event_refs(case, i, events)
-        problems += _marginal(case, i)
+        start = crit.during[0] if crit.during is not None else None
+        if isinstance(start, float) and start > case.duration:
+            message = f"the window starts after the end of the test ({case.duration:g} s)"
+            problems.append(case.problem(("criteria", i, "during", 0), message))
+        unit_problems = _units(case, i)
+        problems += unit_problems
+        if not any(p.path.endswith(".marginal") for p in unit_problems):
+            problems += _marginal(case, i)
     return problems
 
 
@@ -63,8 +73,6 @@ def _event_refs(case: TestCase, i: int, events: set[str]) -> list[Problem]:
         for name in sorted(time_ref_events(ref) - events):
             offset = ref.find(name) if isinstance(ref, str) else None
             out.append(case.problem(loc, _unknown_event(name, events), offset))
-    if crit.within is not None and time_ref_events(crit.within):
-        out.append(case.problem(("criteria", i, "within"), "within: is a duration, like 30 s"))
     expr = parse_expression(crit.expect)
     for node, is_event in walk_names(expr.node):
         if is_event and node.name not in events:
@@ -92,7 +100,8 @@ def _marginal(case: TestCase, i: int) -> list[Problem]:
             case.problem(
                 loc,
                 "a marginal band needs a criterion that measures a value against a limit "
-                "(x < limit, always(x < limit), settles, holds_for, raised with within=)",
+                "(x < limit, always(x < limit), settles, holds_for, "
+                "eventually or raised with within=)",
             )
         ]
     sense, limit = found
@@ -102,9 +111,29 @@ def _marginal(case: TestCase, i: int) -> list[Problem]:
     inside = marginal < limit if sense in ("<", "<=") else marginal > limit
     if not inside:
         side = "below" if sense in ("<", "<=") else "above"
-        message = f"the marginal band starts on the passing side: {side} {limit:g}"
+        unit = crit.report_unit()
+        shown = f"{limit / UNITS[unit].factor:g} {unit}" if unit else f"{limit:g}"
+        message = f"the marginal band starts on the passing side: {side} {shown}"
         return [case.problem(loc, message)]
     return []
+
+
+def _units(case: TestCase, i: int) -> list[Problem]:
+    """A criterion measuring a time reports in a time unit; a marginal's unit fits."""
+    crit = case.criteria[i]
+    out: list[Problem] = []
+    time = measures_time(parse_expression(crit.expect).node)
+    if time and crit.unit is not None and UNITS[crit.unit].dimension != "time":
+        message = f"this criterion measures a time; {crit.unit!r} is not a unit of time"
+        out.append(case.problem(("criteria", i, "unit"), message))
+    if isinstance(crit.marginal, str):
+        given = quantity_unit(crit.marginal)
+        unit = crit.report_unit()
+        wanted = "time" if time else (UNITS[unit].dimension if unit else None)
+        if given is not None and wanted is not None and UNITS[given].dimension != wanted:
+            message = f"{given!r} is not a unit of {wanted}"
+            out.append(case.problem(("criteria", i, "marginal"), message))
+    return out
 
 
 def validate_signals(case: TestCase, known: set[str]) -> list[Problem]:
@@ -123,4 +152,41 @@ def validate_signals(case: TestCase, known: set[str]) -> list[Problem]:
     return out
 
 
-__all__ = ["Call", "Compare", "Node", "check_case", "validate_signals"]
+__all__ = ["check_case", "validate_references", "validate_signals"]
+
+
+def validate_references(
+    case: TestCase,
+    *,
+    vessels: Iterable[str] | None = None,
+    sensor_suites: Iterable[str] | None = None,
+    sensors: Iterable[str] | None = None,
+    thrusters: Iterable[str] | None = None,
+) -> list[Problem]:
+    """Problems for fixture, sensor and thruster names the bench does not know.
+
+    Each list is optional (None: not checked); the simulator passes the names its fixtures
+    define, so that `hilbench validate` reports e.g. an unknown thruster at its line.
+    """
+    out: list[Problem] = []
+
+    def check(loc: Loc, name: str | None, known: Iterable[str] | None, what: str) -> None:
+        if name is None or known is None:
+            return
+        names = sorted(set(known))
+        if name not in names:
+            listed = ", ".join(names) if names else "none"
+            message = f"unknown {what} {name!r}; known {what}s are {listed}"
+            out.append(case.problem(loc, message + _suggest(name, names)))
+
+    check(("vessel", "fixture"), case.vessel.fixture, vessels, "vessel")
+    check(("sensors", "fixture"), case.sensors.fixture, sensor_suites, "sensor suite")
+    for name in case.sensors.overrides:
+        check(("sensors", "overrides", name), name, sensors, "sensor")
+    for i, ev in enumerate(case.events):
+        spec = ev.action_spec
+        if ev.action in ("sensor_fault", "clear_sensor_fault"):
+            check(("events", i, ev.action, "sensor"), spec.sensor, sensors, "sensor")
+        elif ev.action in ("thruster_failure", "restore_thruster"):
+            check(("events", i, ev.action, "thruster"), spec.thruster, thrusters, "thruster")
+    return out

@@ -5,22 +5,27 @@ window. Arithmetic and comparisons work sample by sample; reductions turn a sign
 number; temporal forms turn a condition into a verdict (`Outcome`, in `temporal.py`).
 
 Undefined samples (NaN, e.g. a setpoint not yet given) are skipped by reductions; a
-comparison with NaN is false (IEEE 754), so `always(x < 1)` fails where x is undefined.
+comparison with NaN is false (IEEE 754), so `always(x < 1)` fails where x is undefined; as a
+condition (an alarm column in `and`, `or`, `not`, a temporal form or a trigger) an undefined
+sample is false.
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
-import pandas as pd
 
 from hilbench.scenario.functions import bind, resolve
 from hilbench.scenario.syntax import Binary, Bool, Call, Compare, Name, Node, Num, Str, Unary
 from hilbench.scenario.tokens import ExpressionError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 Value = Any  # float | bool | str | numpy.ndarray
 TIME_EPS = 1e-6  # s: samples and event times closer than this are simultaneous
@@ -75,8 +80,10 @@ class WindowContext:
         if "t" not in log.columns:
             raise ExpressionError("the log has no column 't'")
         t_all = log["t"].to_numpy(dtype=float)
-        lo = t_all[0] if t0 is None and len(t_all) else (t0 if t0 is not None else 0.0)
-        hi = t_all[-1] if t1 is None and len(t_all) else (t1 if t1 is not None else 0.0)
+        if len(t_all) == 0:
+            raise ExpressionError("the log has no rows")
+        lo = float(t_all[0]) if t0 is None else t0  # default: from the first sample
+        hi = float(t_all[-1]) if t1 is None else t1  # to the last
         mask = (t_all >= lo - TIME_EPS) & (t_all <= hi + TIME_EPS)
         return cls(log, mask, t_all[mask], float(lo), float(hi), events)
 
@@ -85,7 +92,9 @@ class WindowContext:
             return self.t
         if name not in self._cache:
             if name not in self.log.columns:
-                raise ExpressionError(f"unknown signal {name!r}: not a column of the log", pos)
+                close = difflib.get_close_matches(name, [str(c) for c in self.log.columns], 3)
+                hint = f"; did you mean {', '.join(close)}?" if close else ""
+                raise ExpressionError(f"unknown signal {name!r}: not in the log{hint}", pos)
             column = self.log[name].to_numpy()[self.mask]
             if column.dtype.kind in "biuf":
                 column = column.astype(float)
@@ -99,8 +108,14 @@ class WindowContext:
 
 
 def evaluate(node: Node, ctx: Context) -> Value:
+    """The value of the tree; any failure is an ExpressionError (never another exception)."""
     with np.errstate(all="ignore"):
-        return _eval(node, ctx)
+        try:
+            return _eval(node, ctx)
+        except (TypeError, ValueError, ArithmeticError) as exc:
+            if isinstance(exc, ExpressionError):
+                raise
+            raise ExpressionError(f"cannot evaluate: {exc}", node.pos) from None
 
 
 def _eval(node: Node, ctx: Context) -> Value:
@@ -113,7 +128,7 @@ def _eval(node: Node, ctx: Context) -> Value:
     if isinstance(node, Unary):
         v = _eval(node.operand, ctx)
         if node.op == "not":
-            return np.logical_not(v)
+            return np.logical_not(truth(v))
         return -v if node.op == "-" else v
     if isinstance(node, Binary):
         return _binary(node, ctx)
@@ -124,13 +139,21 @@ def _eval(node: Node, ctx: Context) -> Value:
     raise ExpressionError(f"cannot evaluate {type(node).__name__}", node.pos)
 
 
+def truth(v: Value) -> Value:
+    """A value as a condition: non-zero is true; an undefined (NaN) sample is false."""
+    if isinstance(v, bool | np.bool_) or (isinstance(v, np.ndarray) and v.dtype == bool):
+        return v
+    x = _number(v)
+    return np.logical_and(x != 0, ~np.isnan(x))
+
+
 def _binary(node: Binary, ctx: Context) -> Value:
     a = _eval(node.left, ctx)
     b = _eval(node.right, ctx)
     if node.op == "and":
-        return np.logical_and(a, b)
+        return np.logical_and(truth(a), truth(b))
     if node.op == "or":
-        return np.logical_or(a, b)
+        return np.logical_or(truth(a), truth(b))
     a, b = _number(a), _number(b)
     if node.op == "+":
         return a + b

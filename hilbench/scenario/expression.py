@@ -4,7 +4,7 @@ e = parse_expression("rms(hypot(truth.north - cmd.setpoint.north, "
                      "truth.east - cmd.setpoint.east)) < 0.3 m")
 e.signals()                   -> {"truth.north", "cmd.setpoint.north", ...}
 e.evaluate_log(log, events)   -> True / False (or a number, or one value per sample)
-parse_expression("truth.depth > 50 m").evaluate_row({"truth.depth": 51.0}, t=3.0) -> True
+parse_expression("truth.down > 50 m").evaluate_row({"truth.down": 51.0}, t=3.0) -> True
 """
 
 from __future__ import annotations
@@ -12,16 +12,18 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hilbench.runner.record import EventRecord
 from hilbench.scenario import functions
-from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate
+from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate, truth
 from hilbench.scenario.syntax import Node, parse
 from hilbench.scenario.tokens import ExpressionError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def event_times(events: Sequence[EventRecord] | Mapping[str, float]) -> dict[str, float]:
@@ -70,6 +72,10 @@ class Expression:
     def evaluate_row(self, values: Mapping[str, Any], t: float) -> float | bool | str:
         """The value on the latest values (for `when:` triggers); `t` is the time in s."""
         return _plain(evaluate(self.node, RowContext(values, t)))  # type: ignore[no-any-return]
+
+    def holds_row(self, values: Mapping[str, Any], t: float) -> bool:
+        """The value as a condition (non-zero is true, undefined is false), for triggers."""
+        return bool(truth(evaluate(self.node, RowContext(values, t))))
 
     def evaluate_log(
         self,

@@ -128,3 +128,41 @@ def test_imu_frame_fills_the_rov_string_tail():
 def test_rejects(payload: bytes, fragment: str):
     with pytest.raises(ProtocolError, match=fragment):
         decode_measurement(payload)
+
+
+def test_dvl_without_bottom_lock_sends_empty_fields_and_gets_nan_back():
+    nan = math.nan
+    reading = DvlReading(
+        "dvl", 3.0, 3.2, True, False, nan, nan, nan, 0.2, 0.1, -0.01, (nan, nan, nan, nan), nan
+    )
+    payload = encode_measurement(reading)
+    assert b"!init;;;;;;;0.2000;0.1000;-0.0100;;;;;;;\r\n,,,,,,,,\r\n" in payload
+    back = decode_measurement(payload)
+    assert isinstance(back, DvlReading)
+    assert math.isnan(back.u_b) and math.isnan(back.altitude) and back.u_w == 0.2
+
+
+def test_the_scenario_epoch_gives_real_dates_and_comes_off_again():
+    epoch = 1397210400.0  # 2014-04-11T10:00:00Z, the sensor suite's default utc_epoch
+    fix = HipapFix("hipap", 5.0, 5.4, True, "B01", 1, 2, 3, 4, 100, 5, 6, 0.3, 3600.25)
+    payload = encode_measurement(fix, epoch)
+    assert b"$PSIMSSB,110000.250,B01," in payload  # 10:00 + 3600.25 s
+    assert b"$GPZDA,110000.250,11,04,2014,00,00*" in payload
+    back = decode_measurement(payload, epoch)
+    assert isinstance(back, HipapFix)
+    assert back.utc_seconds == pytest.approx(3600.25, abs=1e-6)
+
+
+def test_nan_values_travel_as_null_fields_in_the_nmea_sentences_too():
+    nan = math.nan
+    gps = GpsFix("gps", 1.0, 1.1, False, nan, nan, nan, nan, nan, 0, 0, nan, UTC)
+    payload = encode_measurement(gps)
+    assert b"$GPGGA,083015.250,,,,,0,00,,0.00,M,0.00,M,,*" in payload
+    assert b"$HEHDT,,T*" in payload
+    back = decode_measurement(payload)
+    assert isinstance(back, GpsFix)
+    assert all(math.isnan(v) for v in (back.latitude, back.longitude, back.heading, back.hdop))
+    fix = HipapFix("hipap", 1.0, 1.4, False, "B01", nan, nan, nan, nan, nan, nan, nan, nan, UTC)
+    back_fix = decode_measurement(encode_measurement(fix))
+    assert isinstance(back_fix, HipapFix)
+    assert all(math.isnan(v) for v in (back_fix.x_ship, back_fix.north_rel, back_fix.depth))

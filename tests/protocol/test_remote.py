@@ -121,25 +121,22 @@ def test_crashing_control_system_is_a_link_error():
     link.close()
 
 
-def test_control_main_runs_a_separate_process():
+def test_control_main_runs_a_separate_process(monkeypatch):
     cmd = [
         sys.executable,
         "-m",
-        "hilbench.protocol.serve",
+        "hilbench.protocol",
         "--connect",
         "{host}:{port}",
         "--system",
         "protocol_test_controller:ProportionalController",
     ]
     env_path = os.pathsep.join([str(HERE), str(HERE.parents[1])])
-    os.environ["PYTHONPATH"] = env_path + os.pathsep + os.environ.get("PYTHONPATH", "")
-    try:
-        cfg = LinkConfig(kind="tcp", control_command=cmd, connect_timeout=20)
-        link = make_link(cfg, None, np.random.default_rng(1))
-        remote = _run(link, 10)
-        link.close()
-    finally:
-        os.environ["PYTHONPATH"] = os.environ["PYTHONPATH"][len(env_path) + 1 :]
+    monkeypatch.setenv("PYTHONPATH", env_path + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cfg = LinkConfig(kind="tcp", control_command=cmd, connect_timeout=20)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    remote = _run(link, 10)
+    link.close()
     local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
     _assert_same_outputs(local, remote)
 
@@ -155,7 +152,7 @@ def test_control_main_reports_an_absent_bench():
         [
             sys.executable,
             "-m",
-            "hilbench.protocol.serve",
+            "hilbench.protocol",
             "--connect",
             "127.0.0.1:1",
             "--system",
@@ -170,3 +167,85 @@ def test_control_main_reports_an_absent_bench():
     )
     assert result.returncode == 1
     assert "cannot connect" in result.stderr
+
+
+def test_realtime_pacing_does_not_wait_and_takes_the_newest_telegram():
+    from hilbench.protocol.pacing import RealTimePacer
+
+    cfg = LinkConfig(kind="tcp", pacing="realtime", connect_timeout=5)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    thread = _serve_in_thread(link, ProportionalController())
+    link.reset(control_config())
+    pacer = RealTimePacer(0.02)
+    outs = []
+    for inp in _inputs(30):
+        pacer.wait()
+        outs.append(link.step(inp))
+    link.close()
+    thread.join(timeout=5)
+    # the first step cannot have its answer yet: the plant holds zero
+    assert all(v == 0.0 for v in outs[0].thruster_commands.values())
+    assert link.signals()["telegrams"] >= 10  # answers arrive while the bench paces on
+    assert link.signals()["timeouts"] == 0  # real time never waits for a step
+    assert outs[-1].thruster_commands["1"] != 0.0
+    assert len(pacer.lateness) == 30
+
+
+def test_serial_hil_without_hardware_a_separate_process_on_a_bench_made_pty(monkeypatch):
+    cmd = [
+        sys.executable,
+        "-m",
+        "hilbench.protocol",
+        "--connect",
+        "{host}:{port}",
+        "--system",
+        "protocol_test_controller:ProportionalController",
+        "--serial",
+        "{serial}",
+    ]
+    env_path = os.pathsep.join([str(HERE), str(HERE.parents[1])])
+    monkeypatch.setenv("PYTHONPATH", env_path + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cfg = LinkConfig(kind="serial", serial_device="pty", control_command=cmd, connect_timeout=20)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    remote = _run(link, 10)
+    link.close()
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), 10)
+    _assert_same_outputs(local, remote)
+
+
+def test_realtime_two_loops_the_communication_loop_picks_up_telegrams_between_steps():
+    from hilbench.protocol.pacing import TwoLoopPacer
+
+    cfg = LinkConfig(kind="tcp", pacing="realtime", connect_timeout=5)
+    link = make_link(cfg, None, np.random.default_rng(1))
+    thread = _serve_in_thread(link, ProportionalController())
+    link.reset(control_config())
+    pacer = TwoLoopPacer(simulation_period=0.05, communication_period=0.01)
+    inputs, k, picked_up = _inputs(10), 0, 0
+    while k < len(inputs):
+        due = pacer.wait()
+        if due:
+            link.step(inputs[k])
+            k += 1
+        else:
+            before = link.counts["received"]
+            link.poll(inputs[k - 1].t if k else 0.0)
+            picked_up += link.counts["received"] - before
+    link.close()
+    thread.join(timeout=5)
+    # each answer comes back within a 10 ms communication tick, not at the next 50 ms step
+    assert picked_up >= 3  # (most of them on an idle machine; 2 cores shared here)
+    assert len(pacer.communication.lateness) == 50 and len(pacer.simulation_lateness) == 10
+
+
+def test_load_system_finds_a_module_in_the_current_folder(tmp_path, monkeypatch):
+    from hilbench.protocol.serve import load_system
+
+    (tmp_path / "my_cs_module.py").write_text(
+        "class Mine:\n    def reset(self, config): pass\n    def step(self, inp): return None\n"
+    )
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "path", [p for p in sys.path if p not in ("", str(tmp_path))])
+    assert type(load_system("my_cs_module:Mine")).__name__ == "Mine"
+    with pytest.raises(ValueError, match="has no class"):
+        load_system("my_cs_module:Other")

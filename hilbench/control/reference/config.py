@@ -149,8 +149,8 @@ class AllocationConfig(_Section):
     )
     command_law: Literal["quadratic", "linear"] = Field(
         default="quadratic",
-        description="bollard thrust ~ c|c| (hilbench's thrusters: the command is a shaft-speed "
-        "command, n = c n_max, docs/thrusters.md) or thrust ~ c",
+        description="thrust ~ c|c| (a drive taking a shaft-speed command, as hilbench's "
+        "thrusters do: n = c n_max, docs/thrusters.md, and Njord's, thesis 4.4) or thrust ~ c",
     )
     reallocate_on_failure: bool = Field(default=True, description="remove a failed thruster")
 
