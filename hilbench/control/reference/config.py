@@ -7,7 +7,7 @@ present), deep-merged into the defaults of the selected tuning:
     control:
       reference:
         tuning: minerva            # or sf30k; default: chosen from the nominal model's name
-        controller: {bandwidth: [0.3, 0.3, 0.3, 0.5]}
+        controller: {bandwidth: [0.3, 0.3, 0.3, 0.8]}
         signal: {wild_point_gate: null}   # disable the HiPAP wild-point filter
 
 Every switch a qualification mutant needs (a filter disabled, a correction skipped, an
