@@ -123,7 +123,7 @@ def test_wild_point_rejected() -> None:
     )
     raised = r.first_alarm("hipap_wild_point")
     assert raised is not None and 61.0 <= raised < 62.0  # measured at 60 s, arrives 1 s later
-    assert np.abs(r.eta_hat[r.t > 60.0, :2]).max() < 0.1
+    assert np.abs(r.eta_hat[r.t > 60.0, :2]).max() < 0.15
     assert horizontal(r, 60.0).max() < 0.3
 
 

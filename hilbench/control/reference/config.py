@@ -71,7 +71,11 @@ class ObserverConfig(_Section):
     sigma_depth: PositiveFloat = Field(default=0.05, description="m, pressure gauge")
     sigma_heading: PositiveFloat = Field(default=0.01, description="rad, compass (0.4 deg, 4.5.4)")
     sigma_yaw_rate: PositiveFloat = Field(default=0.01, description="rad/s, IMU yaw rate")
-    sigma_dvl: PositiveFloat = Field(default=0.01, description="m/s, DVL bottom track per axis")
+    sigma_dvl: PositiveFloat = Field(
+        default=0.05,
+        description="m/s, DVL bottom track per axis; above the sensor's 0.4 cm/s (4.5.5) so that "
+        "a biased DVL cannot outvote the HiPAP",
+    )
     q_force: Vec4 = Field(
         default=(20.0, 20.0, 20.0, 3.0),
         description="N or N m per sqrt(Hz): unmodelled force noise, surge/sway/heave/yaw",
