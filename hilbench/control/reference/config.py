@@ -180,7 +180,7 @@ class AlarmConfig(_Section):
     )
     failure_window: PositiveFloat = Field(default=6.0, description="s of evidence per decision")
     failure_min_impulse: PositiveFloat = Field(
-        default=150.0, description="N s of commanded thrust in the window before deciding"
+        default=50.0, description="N s of commanded thrust in the window before deciding"
     )
     failure_ratio: float = Field(
         default=0.45, gt=0, lt=1, description="fraction of the commanded thrust found missing"
