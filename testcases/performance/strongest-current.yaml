@@ -3,9 +3,10 @@ title: Strongest current Minerva holds, current toward ${direction} deg
 category: performance
 tags: [minerva, current, capability]
 purpose: >
-  A capability plot in one test per direction: the current grows by 0.1 m/s every 40 s from
-  0.3 m/s; the measured value is the strongest current under which the vehicle was still
-  within 2 m of its setpoint. The limit states what the tuned system must at least hold.
+  A capability test in one item per direction: the current grows by 0.1 m/s every 40 s from
+  0.3 m/s and the run ends when the vehicle is 2 m off its setpoint. The measured value is
+  the current it was lost at (0.8 m/s if never): lost only at 0.4 m/s or more means it held
+  at least the 0.36 m/s of the thesis's section 5.4 current.
 matrix:
   direction: [0, 90]
 vessel: minerva-kirkeby-master
@@ -28,6 +29,6 @@ events:
     when: hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east) > 2 m
     end: position lost
 criteria:
-  - name: strongest current held (within 2 m)
-    expect: max(env.current.speed) >= 0.5
-    description: the run ends when the vehicle is 2 m off; the last current seen is its limit
+  - name: current at which position was lost
+    expect: final(env.current.speed) >= 0.4
+    description: the run ends when the vehicle is 2 m off; the current then is its limit
