@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from harness import Run, SensorSim, minerva_config, run
+from harness import Run, SensorSim, minerva_config, run, sf30k_config
 
 from hilbench.control.contract import OperatorCommand
 from hilbench.control.reference import ReferenceDP
@@ -181,3 +181,43 @@ def test_operator_flags_a_thruster_failed() -> None:
     r = run(ReferenceDP(), 40.0, commands=[(0.0, HOLD), (20.0, failed)])
     assert r.first_alarm("thruster_failure_1") == pytest.approx(20.0)
     assert r.cmd_of("1")[r.t >= 20.0].max() == 0.0
+
+
+@pytest.mark.parametrize("thruster", ["1", "4"])
+def test_sf30k_holds_after_losing_a_horizontal_thruster(thruster: str) -> None:
+    """SF 30k has four vectored horizontal thrusters: three still span surge, sway and yaw."""
+    r = run(
+        ReferenceDP(),
+        140.0,
+        config=sf30k_config(),
+        commands=[(0.0, HOLD)],
+        current_ned=(0.3, -0.2, 0.0),
+        thruster_loss={thruster: 100.0},
+    )
+    raised = r.first_alarm(f"thruster_failure_{thruster}")
+    assert raised is not None and raised - 100.0 < 10.0
+    assert horizontal(r, 100.0).max() < 2.0
+    settled = r.t > raised + 5.0
+    assert math.degrees(np.abs(r.eta[settled, 5]).max()) < 5.0
+    flagged = [k for k, v in r.alarms[-1].items() if v and k.startswith("thruster_failure")]
+    assert flagged == [f"thruster_failure_{thruster}"]
+
+
+def test_heading_and_depth_change_while_holding_position() -> None:
+    turn = OperatorCommand("setpoint", {"heading": math.radians(90.0), "depth": DEPTH + 5.0})
+    r = run(ReferenceDP(), 90.0, commands=[(0.0, HOLD), (20.0, turn)])
+    late = r.t >= 70.0
+    assert math.degrees(np.abs(r.eta[late, 5] - math.pi / 2).max()) < 2.0
+    assert np.abs(r.eta[late, 2] - (DEPTH + 5.0)).max() < 0.2
+    assert horizontal(r, 20.0).max() < 0.5  # the turn does not walk it off station
+    assert math.degrees(np.abs(np.diff(r.eta[:, 5])).max()) < 1.0  # smooth: no jump
+
+
+def test_a_gain_with_the_wrong_sign_fails_station_keeping() -> None:
+    """The criteria above can fail: a sign error in the surge gain (a qualification mutant)."""
+    m_surge, w = 460.0 + 293.0, 0.3
+    kp = [-m_surge * w**2, m_surge * w**2, 786.0 * w**2, 107.3 * 0.8**2]
+    cfg = minerva_config({"controller": {"Kp": kp}})
+    r = run(ReferenceDP(), 80.0, config=cfg, commands=[(0.0, HOLD)])
+    assert horizontal(r, 60.0).max() > 1.0
+    assert r.first_alarm("position_error") is not None

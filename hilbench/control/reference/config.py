@@ -7,7 +7,7 @@ present), deep-merged into the defaults of the selected tuning:
     control:
       reference:
         tuning: minerva            # or sf30k; default: chosen from the nominal model's name
-        controller: {bandwidth: [0.3, 0.3, 0.3, 0.5]}
+        controller: {bandwidth: [0.3, 0.3, 0.3, 0.8]}
         signal: {wild_point_gate: null}   # disable the HiPAP wild-point filter
 
 Every switch a qualification mutant needs (a filter disabled, a correction skipped, an
@@ -111,7 +111,7 @@ class ControllerConfig(_Section):
     model unless given: Kp = M w^2, Kd = 2 zeta w M - D_L, Ki = Kp w / integral_ratio."""
 
     bandwidth: Vec4 = Field(
-        default=(0.3, 0.3, 0.3, 0.5), description="rad/s, closed-loop w per DOF"
+        default=(0.3, 0.3, 0.3, 0.8), description="rad/s, closed-loop w per DOF"
     )
     zeta: Vec4 = Field(default=(0.9, 0.9, 0.9, 0.9), description="closed-loop relative damping")
     integral_ratio: PositiveFloat = Field(
@@ -147,7 +147,7 @@ class AllocationConfig(_Section):
         "heading and depth before horizontal position (an ROV that gives up its heading "
         "spins: yaw damping is small)",
     )
-    command_law: Literal["linear", "quadratic"] = Field(
+    command_law: Literal["quadratic", "linear"] = Field(
         default="quadratic",
         description="thrust ~ c|c| (a drive taking a shaft-speed command, as hilbench's "
         "thrusters do: n = c n_max, docs/thrusters.md, and Njord's, thesis 4.4) or thrust ~ c",
@@ -179,7 +179,7 @@ class AlarmConfig(_Section):
         default=150.0, description="N s of commanded thrust in the window before deciding"
     )
     failure_ratio: float = Field(
-        default=0.6, gt=0, lt=1, description="fraction of the commanded thrust found missing"
+        default=0.45, gt=0, lt=1, description="fraction of the commanded thrust found missing"
     )
 
 
@@ -203,13 +203,12 @@ TUNINGS: dict[str, dict[str, Any]] = {
         "observer": {"q_force": (60.0, 60.0, 60.0, 20.0), "q_bias": (3.0, 3.0, 3.0, 1.0)},
         "guidance": {"omega": (0.2, 0.2, 0.2, 0.25)},
         "controller": {
-            "bandwidth": (0.25, 0.25, 0.25, 0.35),
+            "bandwidth": (0.25, 0.25, 0.25, 1.0),
             "integral_limit": (500.0, 500.0, 500.0, 200.0),
         },
         "alarms": {
             "thruster_rated_power": 3000.0,
             "power_limit": 18000.0,
-            "failure_min_impulse": 400.0,
         },
     },
     "generic": {"tuning": "generic"},
