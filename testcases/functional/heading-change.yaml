@@ -20,7 +20,7 @@ events:
 criteria:
   - name: heading settles within 2 deg after the first turn
     expect: settles(wrap(truth.yaw - cmd.setpoint.heading), 2 deg, within=60 s)
-    during: [turn_east, turn_through_north]
+    during: [turn_east, turn_through_north - 0.1 s]
   - name: turn through north takes the short way and settles
     expect: settles(wrap(truth.yaw - cmd.setpoint.heading), 2 deg, within=60 s)
     after: turn_through_north

@@ -20,7 +20,7 @@ events:
 criteria:
   - name: horizontal position error RMS while holding
     expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.3 m
-    during: [dp_on + 30 s, step]
+    during: [dp_on + 30 s, step - 0.1 s]  # up to the sample before the step
   - name: heading error RMS
     expect: rms(wrap(truth.yaw - cmd.setpoint.heading)) < 2 deg
     unit: deg

@@ -32,10 +32,10 @@ events:
 criteria:
   - name: horizontal position error RMS while holding
     expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
-    during: [dp_on + 40 s, move_north]
+    during: [dp_on + 40 s, move_north - 0.1 s]
   - name: the waves move the vehicle (orbital motion visible in heave)
     expect: std(truth.w) > 0.05
-    during: [dp_on + 40 s, move_north]
+    during: [dp_on + 40 s, move_north - 0.1 s]
   - name: reaches the new position within 1.5 m in 100 s
     expect: eventually(hypot(truth.north - 11, truth.east + 0.3) < 1.5 m)
     during: [move_north, move_north + 100 s]
