@@ -77,7 +77,8 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     overrides = {"sensors": dict(case.sensors.overrides)} if case.sensors.overrides else None
     suite = SensorSuite(load_sensor_suite(sensor_fixture, overrides), rng[4])
     control, identity = make_control_system(case, mutant)
-    link = make_link(link_config(case, mutant), control, rng[5])
+    epoch = suite.utc_epoch.timestamp()
+    link = make_link(link_config(case, mutant, utc_epoch=epoch), control, rng[5])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
     config = ControlConfig(
@@ -199,10 +200,14 @@ def _mutant_class_path(mutant: str | None) -> str | None:
     return mutant_by_id(mutant).class_path
 
 
-def link_config(case: TestCase, mutant: str | None = None) -> LinkConfig:
+def link_config(
+    case: TestCase, mutant: str | None = None, utc_epoch: float | None = None
+) -> LinkConfig:
     """The test case's `link:`; a remote control system is started as its own process."""
     link, c = case.link, case.control
     options: dict[str, Any] = dict(link.options)
+    if utc_epoch is not None:
+        options.setdefault("utc_epoch", utc_epoch)  # NMEA dates: the scenario's day, not 1970
     if link.kind != "inprocess" and "control_command" not in options:
         if c.command is not None:
             options["control_command"] = list(c.command)

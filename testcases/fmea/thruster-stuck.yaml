@@ -3,6 +3,11 @@ id: fmea-thruster-stuck
 title: Port aft thruster stuck at 30 % shaft speed
 fmea: [FMEA-THR-STUCK]
 tags: [fmea, minerva, thruster]
+purpose: >
+  A thruster stuck at 30 % shaft speed cannot be removed: it keeps pushing (about 32 N and a
+  yaw moment). Minerva's two other horizontal thrusters cannot cancel a force and a moment
+  and also hold position in three horizontal DOF, so under the documented priority the
+  DP system detects the failure, keeps heading and depth, and gives up horizontal position.
 duration: 120 s
 events:
   - name: dp_on
@@ -14,6 +19,9 @@ events:
 criteria:
   - name: failure alarm within 15 s
     expect: raised(cs.alarm.thruster_failure_4, within=15 s, after=stuck)
-  - name: horizontal error below 3 m
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 3 m
+  - name: heading kept within 10 deg
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 10 deg
+    after: stuck
+  - name: depth kept within 0.5 m
+    expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
     after: stuck

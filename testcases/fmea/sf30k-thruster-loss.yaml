@@ -1,0 +1,37 @@
+id: fmea-sf30k-thruster-loss
+title: SF 30k, loss of horizontal thruster ${thruster} (redundant vectored layout)
+category: failure
+tags: [fmea, sf30k, thruster]
+fmea: [FMEA-THR-LOSS]
+purpose: >
+  SF 30k's four vectored horizontal thrusters are redundant for surge, sway and yaw: after
+  the loss is detected and the thruster removed, the other three still hold position within
+  2 m and heading within 5 deg (issue #6).
+matrix:
+  thruster: ["1", "2", "3", "4"]
+vessel: sf30k-berg
+sensors:
+  overrides:
+    hipap: {behaviour: []}
+environment:
+  current: {model: constant, speed: 0.1, direction: 45}
+  seabed: {depth: 300}
+initial: {north: 0, east: 0, depth: 200, heading: 0}
+duration: 150 s
+seed: 3
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 200, heading: 0}}
+  - name: thruster_loss
+    at: 40 s
+    thruster_failure: {thruster: "${thruster}", mode: loss}
+criteria:
+  - name: failure alarm within 10 s, not before
+    expect: raised(cs.alarm.thruster_failure_${thruster}, within=10 s, after=thruster_loss)
+  - name: position held within 2 m after reallocation
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
+    after: thruster_loss
+  - name: heading held within 5 deg
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 5 deg
+    after: thruster_loss

@@ -1,0 +1,28 @@
+extends: _minerva-dp.yaml
+id: fmea-thruster-loss-vertical
+title: Loss of vertical thruster ${thruster}
+fmea: [FMEA-THR-LOSS]
+tags: [fmea, minerva, thruster]
+purpose: >
+  One of Minerva's two vertical thrusters lost: the other can hold the 5 N of net buoyancy and
+  the roll moment it now makes is taken by the metacentric restoring moment. The DP system
+  detects the loss, raises the alarm and holds depth and position on the rest.
+matrix:
+  thruster: ["2", "3"]
+duration: 120 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: thruster_loss
+    at: 30 s
+    thruster_failure: {thruster: "${thruster}", mode: loss}
+criteria:
+  - name: failure alarm within 10 s, not before
+    expect: raised(cs.alarm.thruster_failure_${thruster}, within=10 s, after=thruster_loss)
+  - name: depth kept within 1 m
+    expect: max(abs(truth.down - cmd.setpoint.depth)) < 1 m
+    after: thruster_loss
+  - name: horizontal position within 2 m
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
+    after: thruster_loss
