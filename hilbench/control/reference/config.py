@@ -72,9 +72,10 @@ class ObserverConfig(_Section):
     sigma_heading: PositiveFloat = Field(default=0.01, description="rad, compass (0.4 deg, 4.5.4)")
     sigma_yaw_rate: PositiveFloat = Field(default=0.01, description="rad/s, IMU yaw rate")
     sigma_dvl: PositiveFloat = Field(
-        default=0.05,
-        description="m/s, DVL bottom track per axis; above the sensor's 0.4 cm/s (4.5.5) so that "
-        "a biased DVL cannot outvote the HiPAP",
+        default=0.02,
+        description="m/s, DVL bottom track per axis; above the sensor's 0.4 cm/s (4.5.5) for "
+        "mounting and scale errors. A trade: 0.05 rides out a 5 cm/s DVL bias (fmea dvl-bias) "
+        "but follows a drifting HiPAP (fmea hipap-drift) too far; 0.02 the other way round",
     )
     q_force: Vec4 = Field(
         default=(20.0, 20.0, 20.0, 3.0),
