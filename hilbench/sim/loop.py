@@ -188,18 +188,22 @@ class Simulation:
         )
 
     def _with_sensor_fault_events(self) -> list[EventRecord]:
-        """The event log plus each sensor fault's start and end (a fault with a `duration`
-        ends by itself, inside the sensor room), in time order."""
-        faults = getattr(self.parts.sensors, "fault_events", [])
+        """The event log plus what the parts did by themselves: a sensor fault with a
+        `duration` ending, a supply tripping on overload. In time order."""
         extra = [
             EventRecord(
-                name=f"{f.sensor}.{f.kind}.{f.action}",
-                kind=f"sensor_fault_{f.action}",
+                name=f"{f.sensor}.{f.kind}.end",
+                kind="sensor_fault_end",
                 t=f.t,
-                detail=f"{f.kind} on {f.sensor} ({f.handle}) {f.action}",
+                detail=f"{f.kind} on {f.sensor} ({f.handle}) ended",
             )
-            for f in faults
+            for f in getattr(self.parts.sensors, "fault_events", [])
             if f.action == "end"
+        ]
+        extra += [
+            EventRecord(name="power.trip", kind="power", t=t, detail=what)
+            for t, what in getattr(self.parts.supply, "events", [])
+            if "injected" not in what and what != "restored"
         ]
         return sorted(self.event_log + extra, key=lambda e: e.t)
 
@@ -303,9 +307,8 @@ class Simulation:
         R = Rzyx(float(eta[3]), float(eta[4]), float(eta[5]))
         nu_r = nu.copy()
         nu_r[:3] -= R.T @ current_ned
-        powered = not parts.supply.tripped
-        thrust = parts.thrusters.step(h, self.commands, nu_r, powered)
-        powered = parts.supply.step(h, float(np.sum(parts.thrusters.electrical_power)))
+        thrust = parts.thrusters.step(h, self.commands, nu_r, not parts.supply.tripped)
+        parts.supply.step(h, float(np.sum(parts.thrusters.electrical_power)))
         tau = parts.thrusters.T @ thrust
         ship = parts.ship.state(self.t)
         try:
@@ -325,7 +328,6 @@ class Simulation:
                 raise SimulationError("diverged", str(exc), self.t) from exc
             raise
         parts.current.step(h)
-        del powered
 
     def _log_row(self, truth: VehicleTruth) -> None:
         parts = self.parts
