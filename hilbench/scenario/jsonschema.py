@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from hilbench.scenario.events import ACTIONS
+from hilbench.scenario.setup import CONTROL_KINDS
 from hilbench.scenario.testcase import TestCase
 
 SCHEMA_ID = "https://hilbench.example/schemas/testcase.json"
@@ -39,7 +40,7 @@ def testcase_json_schema() -> dict[str, Any]:
         {"oneOf": [{"required": ["at"]}, {"required": ["when"]}]},
         {"oneOf": [{"required": [a]} for a in ACTIONS]},
     ]
-    defs["ControlSetup"]["oneOf"] = [{"required": [k]} for k in ("reference", "module", "command")]
+    defs["ControlSetup"]["oneOf"] = [{"required": [k]} for k in CONTROL_KINDS]
     _allow_placeholders(schema)
     return schema
 

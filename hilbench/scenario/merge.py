@@ -12,12 +12,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from hilbench.scenario.setup import CONTROL_KINDS
 from hilbench.scenario.sources import Doc
 from hilbench.yamlload import InputError, Loc, Problem, read_yaml
 
 NOT_INHERITED = ("id", "extends")
 SHORTHANDS = ("vessel", "sensors")  # `vessel: minerva` is `vessel: {fixture: minerva}`
-CONTROL_KINDS = ("reference", "module", "command")
 
 
 def read_doc(path: Path) -> Doc:

@@ -18,6 +18,7 @@ from hilbench.scenario.base import (
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
+CONTROL_KINDS = ("reference", "module", "command", "ardupilot")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
 
 
@@ -81,8 +82,86 @@ class LinkSetup(Strict):
     )
 
 
+ARDUSUB_START_MODES = ("MANUAL", "STABILIZE", "ACRO", "ALT_HOLD", "POSHOLD", "GUIDED", "SURFACE")
+ARDUPILOT_PARAMETER = r"^[A-Z][A-Z0-9_]{0,15}$"  # MAVLink: at most 16 characters
+HOST_PORT = r"^(?:(?:tcp|udpout|udpin|udp):)?[A-Za-z0-9.-]+:[0-9]{1,5}$"
+
+
+class ArdupilotAddress(Strict):
+    """A running ArduSub SITL: where its MAVLink ports are and where the bench listens for
+    its servo packets (ArduPilot's JSON interface: ArduSub sends to this UDP port)."""
+
+    mavlink: str = Field(
+        pattern=HOST_PORT,
+        description="host:port of its ground-station MAVLink port (TCP; SERIAL0 is 5760), "
+        "or a pymavlink address such as udpin:127.0.0.1:14550",
+    )
+    json_port: int = Field(
+        9002, ge=0, le=65535, description="UDP port the bench binds for the JSON physics "
+        "(9002 + 10 x instance; 0: any free port, for tests)"
+    )  # fmt: skip
+    dvl: str | None = Field(
+        None, pattern=HOST_PORT,
+        description="host:port of the MAVLink port the DVL is sent on (SERIAL1 is 5762); "
+        "none: no DVL",
+    )  # fmt: skip
+
+
+class ArdupilotSetup(Strict):
+    """ArduSub's SITL as the system under test (docs/ardusub.md): the bench is its physics
+    (JSON), its ground station and its DVL (MAVLink). Either `binary` (the bench starts it
+    as a child process; the environment variable HILBENCH_ARDUSUB names it when this is
+    null) or `address` (an instance started by the user)."""
+
+    binary: str | None = Field(
+        None, min_length=1, description="path of the ArduSub SITL binary (build/sitl/bin/"
+        "ardusub); none: $HILBENCH_ARDUSUB, or `address`"
+    )  # fmt: skip
+    args: list[str] = Field(
+        default_factory=list, description="further command-line arguments of the binary"
+    )
+    defaults: list[str] = Field(
+        default_factory=list,
+        description="parameter files loaded before the bench's own (e.g. ArduPilot's "
+        "Tools/autotest/default_params/sub.parm)",
+    )
+    address: ArdupilotAddress | None = Field(
+        None, description="a running instance instead of `binary`"
+    )
+    instance: int = Field(
+        0, ge=0, le=50, description="SITL instance (-I): every port moves by 10 per instance"
+    )
+    frame: Literal["vectored", "vectored_6dof"] = Field(
+        "vectored_6dof", description="ArduSub's FRAME_CONFIG: vectored (1, BlueROV2, 6 "
+        "thrusters) or vectored_6dof (2, BlueROV2 Heavy, 8 thrusters)"
+    )  # fmt: skip
+    speedup: float = Field(
+        10.0, gt=0, le=1000, description="how many times faster than wall time ArduSub may run"
+    )
+    sim_rate_hz: int = Field(
+        400, ge=50, le=4000, description="Hz, ArduSub's frame rate SIM_RATE_HZ; the control "
+        "period is 1 / sim_rate_hz"
+    )  # fmt: skip
+    parameters: dict[Annotated[str, Field(pattern=ARDUPILOT_PARAMETER)], float] = Field(
+        default_factory=dict, description="ArduSub parameters set at start (name: value)"
+    )
+    mode: Literal[ARDUSUB_START_MODES] | None = Field(  # type: ignore[valid-type]
+        None, description="flight mode to start in: " + ", ".join(ARDUSUB_START_MODES)
+    )
+    arm: bool = Field(False, description="arm the thrusters at start")
+
+    @model_validator(mode="after")
+    def _binary_or_address(self) -> ArdupilotSetup:
+        if self.binary is not None and self.address is not None:
+            raise ValueError("give binary or address, not both")
+        if self.address is not None and (self.args or self.defaults):
+            raise ValueError("args and defaults are for a binary the bench starts")
+        return self
+
+
 class ControlSetup(Strict):
-    """The control system under test: exactly one of reference, module or command."""
+    """The control system under test: exactly one of reference, module, command or
+    ardupilot."""
 
     reference: dict[str, Any] | None = Field(
         None, description="the reference DP control system, with these parameters"
@@ -93,23 +172,28 @@ class ControlSetup(Strict):
     command: list[str] | None = Field(
         None, min_length=1, description="argv of an external process reached over the link"
     )
+    ardupilot: ArdupilotSetup | None = Field(
+        None, description="ArduSub's SITL, with the bench as its physics, ground station and DVL"
+    )
     parameters: dict[str, Any] = Field(
         default_factory=dict, description="given to the control system (module or command)"
     )
 
     @model_validator(mode="after")
     def _exactly_one(self) -> ControlSetup:
-        given = [k for k in ("reference", "module", "command") if getattr(self, k) is not None]
+        given = [k for k in CONTROL_KINDS if getattr(self, k) is not None]
         if len(given) != 1:
             found = ", ".join(given) if given else "none"
-            raise ValueError(f"give exactly one of reference, module, command (found {found})")
+            raise ValueError(f"give exactly one of {', '.join(CONTROL_KINDS)} (found {found})")
         if self.reference is not None and self.parameters:
             raise ValueError("the reference system takes its parameters under reference:")
+        if self.ardupilot is not None and self.parameters:
+            raise ValueError("ArduSub takes its parameters under ardupilot: parameters:")
         return self
 
     @property
     def kind(self) -> str:
-        return "reference" if self.reference is not None else "module" if self.module else "command"
+        return next(k for k in CONTROL_KINDS if getattr(self, k) is not None)
 
 
 class InitialState(Strict):

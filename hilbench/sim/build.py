@@ -76,10 +76,23 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     sensor_fixture = case.sensors.fixture or vessel.sensors
     overrides = {"sensors": dict(case.sensors.overrides)} if case.sensors.overrides else None
     suite = SensorSuite(load_sensor_suite(sensor_fixture, overrides), rng[4])
-    control, identity = make_control_system(case, mutant)
-    link = make_link(link_config(case, mutant), control, rng[5])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
+    # -- ArduSub in the loop (hilbench.sim.ardupilot_setup): its JSON interface is fed the
+    # plant's state, read from the Simulation made below (late_sim); it paces the loop at
+    # 1 / sim_rate_hz and is its own `link` (link faults cut its ground-station link).
+    late_sim: list[Simulation] = []
+    link: Any
+    if case.control.ardupilot is not None:
+        from hilbench.sim.ardupilot_setup import make_ardupilot_system
+
+        link, identity = make_ardupilot_system(case, lambda: late_sim[0]._truth())
+        control_period = link.frame_period
+        step = case.step or control_period
+    else:
+        control, identity = make_control_system(case, mutant)
+        link = make_link(link_config(case, mutant), control, rng[5])
+    # -- end ArduSub
     config = ControlConfig(
         vessel=nominal_model(vessel),
         thrusters=thrusters.info(),
@@ -108,6 +121,7 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         raise InputError([case.problem(("control_period",), str(exc))]) from None
     x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
     sim = Simulation(parts, timing, x0)
+    late_sim.append(sim)  # ArduSub's truth (see above)
     _check_events(case, thrusters, suite)
     sim.events = [_scheduled(case, i, sim) for i in range(len(case.events))]
     setup = {
