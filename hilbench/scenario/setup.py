@@ -4,6 +4,7 @@ initial state. Fixtures are named here and resolved by the simulator."""
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, Field, field_validator, model_validator
@@ -92,7 +93,6 @@ class ArdupilotAddress(Strict):
     its servo packets (ArduPilot's JSON interface: ArduSub sends to this UDP port)."""
 
     mavlink: str = Field(
-        pattern=HOST_PORT,
         description="host:port of its ground-station MAVLink port (TCP; SERIAL0 is 5760), "
         "or a pymavlink address such as udpin:127.0.0.1:14550",
     )
@@ -101,10 +101,16 @@ class ArdupilotAddress(Strict):
         "(9002 + 10 x instance; 0: any free port, for tests)"
     )  # fmt: skip
     dvl: str | None = Field(
-        None, pattern=HOST_PORT,
-        description="host:port of the MAVLink port the DVL is sent on (SERIAL1 is 5762); "
-        "none: no DVL",
+        None, description="host:port of the MAVLink port the DVL is sent on (SERIAL1 is "
+        "5762); none: no DVL",
     )  # fmt: skip
+
+    @field_validator("mavlink", "dvl")
+    @classmethod
+    def _host_port(cls, v: str | None) -> str | None:
+        if v is not None and not re.match(HOST_PORT, v):
+            raise ValueError(f"{v!r}: expected host:port, or tcp:, udpout:, udpin: host:port")
+        return v
 
 
 class ArdupilotSetup(Strict):
@@ -142,13 +148,24 @@ class ArdupilotSetup(Strict):
         400, ge=50, le=4000, description="Hz, ArduSub's frame rate SIM_RATE_HZ; the control "
         "period is 1 / sim_rate_hz"
     )  # fmt: skip
-    parameters: dict[Annotated[str, Field(pattern=ARDUPILOT_PARAMETER)], float] = Field(
+    parameters: dict[str, float] = Field(
         default_factory=dict, description="ArduSub parameters set at start (name: value)"
     )
     mode: Literal[ARDUSUB_START_MODES] | None = Field(  # type: ignore[valid-type]
         None, description="flight mode to start in: " + ", ".join(ARDUSUB_START_MODES)
     )
     arm: bool = Field(False, description="arm the thrusters at start")
+
+    @field_validator("parameters")
+    @classmethod
+    def _parameter_names(cls, v: dict[str, float]) -> dict[str, float]:
+        bad = [name for name in v if not re.match(ARDUPILOT_PARAMETER, name)]
+        if bad:
+            raise ValueError(
+                f"{', '.join(map(repr, bad))}: ArduPilot parameter names are upper-case "
+                "letters, digits and _, at most 16 characters (e.g. FS_GCS_ENABLE)"
+            )
+        return v
 
     @model_validator(mode="after")
     def _binary_or_address(self) -> ArdupilotSetup:

@@ -98,8 +98,8 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         thrusters=thrusters.info(),
         sensors=suite.mountings(),
         control_period=control_period,
-        origin_latitude=math.radians(suite.config.origin.latitude),
-        origin_longitude=math.radians(suite.config.origin.longitude),
+        origin_latitude=suite.config.origin.latitude,  # rad already (the sensor schema converts)
+        origin_longitude=suite.config.origin.longitude,
         parameters=dict(identity.get("parameters", {})),
     )
     parts = Parts(
