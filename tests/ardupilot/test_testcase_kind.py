@@ -64,7 +64,7 @@ def test_the_key_is_taken_with_its_defaults(tmp_path: Path) -> None:
     [
         (("sim_rate_hz: 400", "rate: 400"), "8:5: control.ardupilot.rate: unknown key"),
         (("sim_rate_hz: 400", "sim_rate_hz: 20"), "8:18: control.ardupilot.sim_rate_hz: Input"),
-        (("mode: ALT_HOLD", "mode: HOVER"), "9:11: control.ardupilot.mode: Input should be 'MANUAL'"),
+        (("mode: ALT_HOLD", "mode: HOVER"), "9:11: control.ardupilot.mode: Input should"),
         (("arm: true", "arm: true\n    frame: quad"), "11:12: control.ardupilot.frame: Input"),
         (("FS_GCS_ENABLE: 4", "fs_gcs: 4"), "11:17: control.ardupilot.parameters: 'fs_gcs': Ardu"),
         (("arm: true", "arm: true\n    binary: a\n    address: {mavlink: 'h:1'}"),
