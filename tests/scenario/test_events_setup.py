@@ -79,12 +79,17 @@ def test_sensor_fault_parameters_fit_the_kind() -> None:
         event(at=1, sensor_fault={"sensor": "hipap", "kind": "melt"})
 
 
-def test_control_system_is_one_of_three() -> None:
+def test_control_system_is_one_of_four() -> None:
     assert ControlSetup(reference={}).kind == "reference"
     assert ControlSetup(module="my_dp.control:Controller").kind == "module"
     assert ControlSetup(command=["./dp", "--port", "5000"]).kind == "command"
+    assert ControlSetup(ardupilot={"binary": "ardusub"}).kind == "ardupilot"
     with pytest.raises(ValidationError, match="exactly one"):
         ControlSetup(reference={}, command=["x"])
+    with pytest.raises(ValidationError, match=r"found command, ardupilot"):
+        ControlSetup(command=["x"], ardupilot={})
+    with pytest.raises(ValidationError, match="under ardupilot: parameters:"):
+        ControlSetup(ardupilot={}, parameters={"FS_GCS_ENABLE": 4})
     with pytest.raises(ValidationError, match="exactly one"):
         ControlSetup()
     with pytest.raises(ValidationError, match="should match pattern"):
