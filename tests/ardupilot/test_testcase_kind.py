@@ -12,12 +12,13 @@ from pathlib import Path
 import pytest
 
 from hilbench.runner.execute import simulate
-from hilbench.scenario import evaluate_criteria
+from hilbench.scenario import evaluate_criteria, parse_expression
 from hilbench.scenario.loader import load_testcases, validate_paths
 from hilbench.sim.ardupilot_setup import ARDUSUB_ENV, defaults_file
 from hilbench.sim.build import BuildSkipped, build_simulation
 from hilbench.yamlload import InputError
 
+ROOT = Path(__file__).resolve().parents[2]
 BASE = """\
 id: ardusub-case
 vessel: bluerov2-heavy
@@ -264,3 +265,9 @@ def test_a_case_runs_end_to_end_against_the_fake_autopilot(tmp_path: Path) -> No
     assert target.alt == pytest.approx(-3.0)
     assert mav.deltas  # the DVL at 4 Hz over 2-2.6 m of water: bottom lock
     assert log["cs.signal.dvl.sent"].iloc[-1] == len(mav.deltas)
+    # every signal the real ArduSub cases judge is one this run logs
+    named = set()
+    for real in load_testcases(ROOT / "testcases" / "integration" / "ardusub"):
+        for c in real.criteria:
+            named |= parse_expression(c.expect).signals()
+    assert named and named - {"t"} <= set(log.columns), sorted(named - set(log.columns))
