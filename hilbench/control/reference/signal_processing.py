@@ -75,8 +75,8 @@ def sensor_value(m: AnyMeasurement) -> tuple[float, ...]:
         return (m.depth,)
     if isinstance(m, ImuReading):
         return (m.heading, m.r)
-    if isinstance(m, DvlReading):
-        return (m.u_b, m.v_b, m.w_b)
+    if isinstance(m, DvlReading):  # bottom track, or water track without bottom lock
+        return (m.u_b, m.v_b, m.w_b) if m.bottom_lock else (m.u_w, m.v_w, m.w_w)
     raise TypeError(f"unknown measurement type {type(m).__name__}")
 
 
@@ -141,6 +141,13 @@ class SensorHealth:
     def start(self, t: float) -> None:
         """The time from which a sensor that never spoke counts as lost."""
         self._t0 = t
+
+    def started_at(self, t: float) -> float:
+        return self._t0 if self._t0 is not None else t
+
+    def timeout_of(self, name: str) -> float:
+        """s without a valid message before the sensor counts as lost."""
+        return self._tracks[name].timeout
 
     def is_lost(self, name: str, t: float) -> bool:
         track = self._tracks.get(name)

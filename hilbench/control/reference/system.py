@@ -118,9 +118,7 @@ class ReferenceDP:
         if old_ref is not None:
             self.reference.x, self.reference.v, self.reference.a = old_ref.x, old_ref.v, old_ref.a
         old_pid = getattr(self, "controller", None)
-        self.controller = PidController(
-            self.plant, cfg.controller, pole_placement_gains(self.plant, cfg.controller)
-        )
+        self.controller = self.make_controller()
         if old_pid is not None:
             self.controller.z = old_pid.z
         failed = getattr(self, "allocator", None)
@@ -137,6 +135,11 @@ class ReferenceDP:
             self.allocator, self.plant, cfg.alarms
         )
         self.monitor.allocator, self.monitor.cfg = self.allocator, cfg.alarms
+
+    def make_controller(self) -> PidController:
+        """The PID with its gains (a subclass may return a mutated one)."""
+        c = self.cfg.controller
+        return PidController(self.plant, c, pole_placement_gains(self.plant, c))
 
     def alarm_names(self) -> list[str]:
         names = [
@@ -170,9 +173,14 @@ class ReferenceDP:
         self.update_mode(inp.t)
         thrust_cmd = self.control(dt)
         commands = self.allocator.command(thrust_cmd)
-        self.monitor.update(inp.t, dt, commands, self.observer)
+        self.monitor.update(inp.t, dt, commands, self.observer, self.manoeuvring())
         self.update_alarms(inp.t, commands)
         return ControlOutput(commands, self.status())
+
+    def manoeuvring(self) -> bool:
+        """On a path, or the reference model still moving the setpoint."""
+        speed = float(np.linalg.norm(self.desired.eta_dot[:3]))
+        return self.mode.startswith("path") or speed > 0.05 or abs(self.desired.eta_dot[3]) > 0.02
 
     def period(self, t: float) -> float:
         """The control period: measured from the step times unless told to assume it."""
@@ -229,16 +237,22 @@ class ReferenceDP:
         self.reference.reset(eta)
 
     def expand_pattern(self, p: dict[str, Any]) -> list[tuple[float, float, float]]:
+        """A `path` command's pattern as waypoints (the bench usually sends them expanded)."""
+        if "points" in p:
+            return [(float(q[0]), float(q[1]), float(q[2])) for q in p["points"]]
         if p.get("pattern") != "lawnmower":
             raise ValueError(f"unknown path pattern {p.get('pattern')!r}; known: lawnmower")
         start = p.get("start", self.desired.eta[:3].tolist())
+        if p.get("depth") is not None:
+            start = [start[0], start[1], p["depth"]]
+        turn = {"right": "starboard", "left": "port"}.get(str(p.get("turn")), p.get("turn"))
         return lawnmower(
             (float(start[0]), float(start[1]), float(start[2])),
             float(p.get("heading", 0.0)),
-            float(p["leg_length"]),
+            float(p.get("leg_length", p.get("length", 0.0))),
             float(p["spacing"]),
             int(p["legs"]),
-            str(p.get("turn", "starboard")),
+            str(turn or "starboard"),
         )
 
     def start_path(self, points: Sequence[Sequence[float]], speed: Any) -> None:
@@ -284,6 +298,7 @@ class ReferenceDP:
 
     def fuse_imu(self, m: ImuReading, mount: SensorMounting | None) -> None:
         self.attitude = (m.roll, m.pitch)
+        self.observer.attitude = self.attitude
         self.omega = np.array([m.p, m.q, m.r])
         o = self.cfg.observer
         psi = self.imu_heading(m, mount)
@@ -378,19 +393,17 @@ class ReferenceDP:
     # --- modes and alarms ------------------------------------------------------------------
 
     def position_reference_age(self, t: float) -> float:
+        """s since the last accepted HiPAP fix arrived (since the start if none was)."""
         if self.last_fix_accepted is None:
-            return math.inf if self.t_prev is None else t - self.health_start(t)
+            return math.inf if self.t_prev is None else t - self.health.started_at(t)
         return t - self.last_fix_accepted
-
-    def health_start(self, t: float) -> float:
-        return self.health._t0 if self.health._t0 is not None else t
 
     def hipap_names(self) -> list[str]:
         return [s.name for s in self.config.sensors if s.kind == "hipap"]
 
     def hipap_lost(self, t: float) -> bool:
         names = self.hipap_names()
-        timeout = max((self.health._tracks[n].timeout for n in names), default=3.0)
+        timeout = max((self.health.timeout_of(n) for n in names), default=3.0)
         usable = [
             n
             for n in names
@@ -473,7 +486,10 @@ class ReferenceDP:
             self.observer.set_tau(self.observer.t, self.tau_cmd)
             return np.zeros(len(self.allocator.ids))
         self.desired = self.guidance(dt)
-        tau = self.controller.step(self.observer.eta4, self.observer.nu4, self.desired, dt)
+        moving_setpoint = self.mode.startswith("dp") and self.manoeuvring()
+        tau = self.controller.step(
+            self.observer.eta4, self.observer.nu4, self.desired, dt, not moving_setpoint
+        )
         if self.mode == "heading_depth_hold":
             tau[:2] = 0.0
         self.tau_cmd = tau
