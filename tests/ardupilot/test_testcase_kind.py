@@ -8,13 +8,16 @@ an ArduSub binary the case is skipped with the reason.
 
 import threading
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
+from hilbench.ardupilot.system import ArduSubFrame
+from hilbench.control.contract import ControlInput, ControlStatus, OperatorCommand
 from hilbench.runner.execute import simulate
 from hilbench.scenario import evaluate_criteria, parse_expression
 from hilbench.scenario.loader import load_testcases, validate_paths
-from hilbench.sim.ardupilot_setup import ARDUSUB_ENV, defaults_file
+from hilbench.sim.ardupilot_setup import ARDUSUB_ENV, ArduSubUnderTest, defaults_file
 from hilbench.sim.build import BuildSkipped, build_simulation
 from hilbench.yamlload import InputError
 
@@ -271,3 +274,42 @@ def test_a_case_runs_end_to_end_against_the_fake_autopilot(tmp_path: Path) -> No
         for c in real.criteria:
             named |= parse_expression(c.expect).signals()
     assert named and named - {"t"} <= set(log.columns), sorted(named - set(log.columns))
+
+
+# -- the start sequence ------------------------------------------------------------------------
+class StubSut:
+    """ArduSubInTheLoop's surface as ArduSubUnderTest uses it, recording each frame's commands."""
+
+    def __init__(self) -> None:
+        self.configured = False  # ArduSub has sent its first HEARTBEAT
+        self.link = SimpleNamespace(signals={})
+        self.sent: list[list[tuple[str, object]]] = []
+
+    def exchange(self, truth: object, measurements: object, commands: tuple) -> ArduSubFrame:
+        self.sent.append([(c.kind, next(iter(c.payload.values()), None)) for c in commands])
+        return ArduSubFrame({}, dt=0.01, frame_count=len(self.sent), restarted=False, lost=0)
+
+    def status(self) -> ControlStatus:
+        return ControlStatus()
+
+
+def test_start_mode_and_arming_are_retried_each_second_until_reported(tmp_path: Path) -> None:
+    [case] = load_testcases(write(tmp_path, BASE))
+    sut = StubSut()
+    system = ArduSubUnderTest(sut, lambda: None, case.control.ardupilot, None, 0.0, {})  # type: ignore[arg-type]
+    system.period = 0.01  # as reset() takes it from the control configuration
+
+    def step(t: float, *commands: OperatorCommand) -> list[tuple[str, object]]:
+        system.step(ControlInput(t=t, measurements=(), commands=commands))
+        return sut.sent[-1]
+
+    depth = OperatorCommand("setpoint", {"depth": 5.0})
+    assert step(0.0, depth) == []  # ArduSub not up yet: the test's command is held
+    sut.configured = True
+    assert step(0.01) == [("mode", "ALT_HOLD"), ("arm", True), ("setpoint", 5.0)]
+    assert step(0.5) == []
+    assert step(1.01) == [("mode", "ALT_HOLD"), ("arm", True)]  # not reported yet: again
+    assert step(1.5, OperatorCommand("mode", {"mode": "dp"})) == [("mode", "dp")]
+    assert step(2.01) == [("arm", True)]  # the test's own mode command ended the mode retries
+    sut.link.signals.update(armed=1.0)
+    assert step(3.02) == [] and step(4.03) == []
