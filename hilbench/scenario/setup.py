@@ -4,6 +4,7 @@ initial state. Fixtures are named here and resolved by the simulator."""
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, Field, field_validator, model_validator
@@ -18,6 +19,7 @@ from hilbench.scenario.base import (
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
+CONTROL_KINDS = ("reference", "module", "command", "ardupilot")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
 
 
@@ -81,8 +83,102 @@ class LinkSetup(Strict):
     )
 
 
+ARDUSUB_START_MODES = ("MANUAL", "STABILIZE", "ACRO", "ALT_HOLD", "POSHOLD", "GUIDED", "SURFACE")
+ARDUPILOT_PARAMETER = r"^[A-Z][A-Z0-9_]{0,15}$"  # MAVLink: at most 16 characters
+HOST_PORT = r"^(?:(?:tcp|udpout|udpin|udp):)?[A-Za-z0-9.-]+:[0-9]{1,5}$"
+
+
+class ArdupilotAddress(Strict):
+    """A running ArduSub SITL: where its MAVLink ports are and where the bench listens for
+    its servo packets (ArduPilot's JSON interface: ArduSub sends to this UDP port)."""
+
+    mavlink: str = Field(
+        description="host:port of its ground-station MAVLink port (TCP; SERIAL0 is 5760), "
+        "or a pymavlink address such as udpin:127.0.0.1:14550",
+    )
+    json_port: int = Field(
+        9002, ge=0, le=65535, description="UDP port the bench binds for the JSON physics "
+        "(9002 + 10 x instance; 0: any free port, for tests)"
+    )  # fmt: skip
+    dvl: str | None = Field(
+        None, description="host:port of the MAVLink port the DVL is sent on (SERIAL1 is "
+        "5762); none: no DVL",
+    )  # fmt: skip
+
+    @field_validator("mavlink", "dvl")
+    @classmethod
+    def _host_port(cls, v: str | None) -> str | None:
+        if v is not None and not re.match(HOST_PORT, v):
+            raise ValueError(f"{v!r}: expected host:port, or tcp:, udpout:, udpin: host:port")
+        return v
+
+
+class ArdupilotSetup(Strict):
+    """ArduSub's SITL as the system under test (docs/ardusub.md): the bench is its physics
+    (JSON), its ground station and its DVL (MAVLink). Either `binary` (the bench starts it
+    as a child process; the environment variable HILBENCH_ARDUSUB names it when this is
+    null) or `address` (an instance started by the user)."""
+
+    binary: str | None = Field(
+        None, min_length=1, description="path of the ArduSub SITL binary (build/sitl/bin/"
+        "ardusub); none: $HILBENCH_ARDUSUB, or `address`"
+    )  # fmt: skip
+    args: list[str] = Field(
+        default_factory=list, description="further command-line arguments of the binary"
+    )
+    defaults: list[str] = Field(
+        default_factory=list,
+        description="parameter files loaded before the bench's own (e.g. ArduPilot's "
+        "Tools/autotest/default_params/sub.parm)",
+    )
+    address: ArdupilotAddress | None = Field(
+        None, description="a running instance instead of `binary`"
+    )
+    instance: int = Field(
+        0, ge=0, le=50, description="SITL instance (-I): every port moves by 10 per instance"
+    )
+    frame: Literal["vectored", "vectored_6dof"] = Field(
+        "vectored_6dof", description="ArduSub's FRAME_CONFIG: vectored (1, BlueROV2, 6 "
+        "thrusters) or vectored_6dof (2, BlueROV2 Heavy, 8 thrusters)"
+    )  # fmt: skip
+    speedup: float = Field(
+        10.0, gt=0, le=1000, description="how many times faster than wall time ArduSub may run"
+    )
+    sim_rate_hz: int = Field(
+        400, ge=50, le=4000, description="Hz, ArduSub's frame rate SIM_RATE_HZ; the control "
+        "period is 1 / sim_rate_hz"
+    )  # fmt: skip
+    parameters: dict[str, float] = Field(
+        default_factory=dict, description="ArduSub parameters set at start (name: value)"
+    )
+    mode: Literal[ARDUSUB_START_MODES] | None = Field(  # type: ignore[valid-type]
+        None, description="flight mode to start in: " + ", ".join(ARDUSUB_START_MODES)
+    )
+    arm: bool = Field(False, description="arm the thrusters at start")
+
+    @field_validator("parameters")
+    @classmethod
+    def _parameter_names(cls, v: dict[str, float]) -> dict[str, float]:
+        bad = [name for name in v if not re.match(ARDUPILOT_PARAMETER, name)]
+        if bad:
+            raise ValueError(
+                f"{', '.join(map(repr, bad))}: ArduPilot parameter names are upper-case "
+                "letters, digits and _, at most 16 characters (e.g. FS_GCS_ENABLE)"
+            )
+        return v
+
+    @model_validator(mode="after")
+    def _binary_or_address(self) -> ArdupilotSetup:
+        if self.binary is not None and self.address is not None:
+            raise ValueError("give binary or address, not both")
+        if self.address is not None and (self.args or self.defaults):
+            raise ValueError("args and defaults are for a binary the bench starts")
+        return self
+
+
 class ControlSetup(Strict):
-    """The control system under test: exactly one of reference, module or command."""
+    """The control system under test: exactly one of reference, module, command or
+    ardupilot."""
 
     reference: dict[str, Any] | None = Field(
         None, description="the reference DP control system, with these parameters"
@@ -93,23 +189,28 @@ class ControlSetup(Strict):
     command: list[str] | None = Field(
         None, min_length=1, description="argv of an external process reached over the link"
     )
+    ardupilot: ArdupilotSetup | None = Field(
+        None, description="ArduSub's SITL, with the bench as its physics, ground station and DVL"
+    )
     parameters: dict[str, Any] = Field(
         default_factory=dict, description="given to the control system (module or command)"
     )
 
     @model_validator(mode="after")
     def _exactly_one(self) -> ControlSetup:
-        given = [k for k in ("reference", "module", "command") if getattr(self, k) is not None]
+        given = [k for k in CONTROL_KINDS if getattr(self, k) is not None]
         if len(given) != 1:
             found = ", ".join(given) if given else "none"
-            raise ValueError(f"give exactly one of reference, module, command (found {found})")
+            raise ValueError(f"give exactly one of {', '.join(CONTROL_KINDS)} (found {found})")
         if self.reference is not None and self.parameters:
             raise ValueError("the reference system takes its parameters under reference:")
+        if self.ardupilot is not None and self.parameters:
+            raise ValueError("ArduSub takes its parameters under ardupilot: parameters:")
         return self
 
     @property
     def kind(self) -> str:
-        return "reference" if self.reference is not None else "module" if self.module else "command"
+        return next(k for k in CONTROL_KINDS if getattr(self, k) is not None)
 
 
 class InitialState(Strict):
