@@ -49,9 +49,13 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         print("hilbench: no test cases found in " + " ".join(args.paths), file=sys.stderr)
         return EXIT_USAGE
     if code in (0, 1):
-        print(f"hilbench: report in {out / 'index.html'}")
+        report = out / "index.html"
+        print(
+            f"hilbench: report in {report}" if report.is_file() else f"hilbench: results in {out}"
+        )
         return code
-    return EXIT_USAGE
+    print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
+    return EXIT_FAILED if code == 3 else EXIT_USAGE
 
 
 def _validation_problems(paths: list[str]) -> list[str]:

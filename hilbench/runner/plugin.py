@@ -59,7 +59,8 @@ def pytest_configure(config: pytest.Config) -> None:
         config.pluginmanager.register(RecordCollector(config), "hilbench-records")
 
 
-def pytest_configure_node(node: Any) -> None:  # pytest-xdist hook: every worker, one run dir
+@pytest.hookimpl(optionalhook=True)  # pytest-xdist's hook; without xdist it never fires
+def pytest_configure_node(node: Any) -> None:  # every worker writes into one run dir
     node.workerinput[OUT_KEY] = str(node.config.stash[_out_key])
 
 

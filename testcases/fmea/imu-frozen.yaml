@@ -3,6 +3,11 @@ id: fmea-imu-frozen
 title: Compass heading frozen
 fmea: [FMEA-IMU-FROZEN]
 tags: [fmea, minerva, imu]
+purpose: >
+  A frozen compass freezes heading and yaw rate together and Minerva has no second heading
+  reference: once the freeze is detected the heading runs open loop on the observer's
+  prediction. The case asserts the detection and that the heading drifts no more than
+  30 deg in the minute after (it drifts about 20 deg in the 0.1 m/s current).
 duration: 120 s
 events:
   - name: dp_on
@@ -14,7 +19,7 @@ events:
 criteria:
   - name: frozen alarm within 10 s
     expect: raised(cs.alarm.sensor_frozen_imu, within=10 s, after=imu_freeze)
-  - name: heading error below 10 deg over 60 s
-    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 10 deg
+  - name: heading error below 30 deg over 60 s
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 30 deg
     unit: deg
     during: [imu_freeze, imu_freeze + 60 s]

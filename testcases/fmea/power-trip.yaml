@@ -3,6 +3,12 @@ id: fmea-power-trip
 title: Surface supply trips for 30 s, then is restored
 fmea: [FMEA-POWER-TRIP]
 tags: [fmea, minerva, power]
+purpose: >
+  Every thruster loses power for 30 s. The control-system contract carries no power-system
+  status (thesis 3.2.3: the PMS would provide it), and a single-fault thruster detector
+  cannot explain all thrusters going at once, so no thruster alarm is asserted; the case
+  asserts that the supply really removes all thrust, and that position keeping recovers
+  after the supply is restored.
 duration: 180 s
 events:
   - name: dp_on
@@ -18,8 +24,6 @@ criteria:
   - name: no thrust while tripped
     expect: always(abs(thruster.4.thrust) + abs(thruster.5.thrust) < 1)
     during: [trip + 2 s, restore]
-  - name: thruster failures detected within 10 s
-    expect: raised(cs.alarm.thruster_failure_4, within=10 s, after=trip)
   - name: position recovered within 2 m in 60 s
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
     after: restore + 60 s

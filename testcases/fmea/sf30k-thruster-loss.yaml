@@ -6,7 +6,8 @@ fmea: [FMEA-THR-LOSS]
 purpose: >
   SF 30k's four vectored horizontal thrusters are redundant for surge, sway and yaw: after
   the loss is detected and the thruster removed, the other three still hold position within
-  2 m and heading within 5 deg (issue #6).
+  2 m and heading within 5 deg (issue #6). A 0.3 m/s current makes every horizontal thruster
+  work, so that its loss is observable.
 matrix:
   thruster: ["1", "2", "3", "4"]
 vessel: sf30k-berg
@@ -14,7 +15,7 @@ sensors:
   overrides:
     hipap: {behaviour: []}
 environment:
-  current: {model: constant, speed: 0.1, direction: 45}
+  current: {model: constant, speed: 0.3, direction: 45}
   seabed: {depth: 300}
 initial: {north: 0, east: 0, depth: 200, heading: 0}
 duration: 150 s
@@ -31,7 +32,7 @@ criteria:
     expect: raised(cs.alarm.thruster_failure_${thruster}, within=10 s, after=thruster_loss)
   - name: position held within 2 m after reallocation
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
-    after: thruster_loss
-  - name: heading held within 5 deg
+    after: thruster_loss + 10 s
+  - name: heading held within 5 deg after reallocation
     expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 5 deg
-    after: thruster_loss
+    after: thruster_loss + 10 s

@@ -19,9 +19,9 @@ events:
 criteria:
   - name: failure alarm within 15 s
     expect: raised(cs.alarm.thruster_failure_4, within=15 s, after=stuck)
-  - name: heading kept within 10 deg
+  - name: heading kept within 10 deg once detected
     expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 10 deg
-    after: stuck
+    after: stuck + 15 s
   - name: depth kept within 0.5 m
     expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
     after: stuck

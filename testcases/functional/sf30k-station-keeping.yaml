@@ -6,14 +6,14 @@ requirements: [REQ-DP-STATION, REQ-DP-SETPOINT, REQ-DP-HEADING]
 purpose: The reference system's SF 30k tuning holds position and moves 10 m.
 vessel: sf30k-berg
 environment:
-  seabed: {depth: 300}
-initial: {north: 0, east: 0, depth: 200, heading: 0}
+  seabed: {depth: 150}   # DVL bottom lock (range 90 m)
+initial: {north: 0, east: 0, depth: 100, heading: 0}
 duration: 220 s
 seed: 1
 events:
   - name: dp_on
     at: 0 s
-    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 200, heading: 0}}
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: step
     at: 120 s
     command: {setpoint: {north: 10}}
