@@ -85,10 +85,34 @@ def _setup_problems(paths: list[str]) -> list[str]:
                 continue
             except BuildSkipped:
                 continue
+            if case.link.kind == "inprocess" and case.control.ardupilot is None:
+                problems += [str(p) for p in _signal_problems(case, built.simulation)]
             close = getattr(built.simulation.parts.control, "close", None)
             if callable(close):
                 close()
     return problems
+
+
+def _signal_problems(case: object, sim: object) -> list[object]:
+    """Unknown signals in criteria and conditions, from the columns of a zero-length run.
+
+    A control system's own signals may first appear later in a run, so `cs.*` names are
+    checked only for the reference system's alarms and estimates (declared at reset)."""
+    from hilbench.scenario import TestCase, parse_expression
+    from hilbench.scenario.checks import validate_signals
+    from hilbench.sim.loop import Simulation, Timing
+
+    assert isinstance(case, TestCase) and isinstance(sim, Simulation)
+    sim.timing = Timing(sim.timing.step, sim.timing.control_period, sim.timing.log_period, 0.0)
+    result = sim.run()
+    if result.error is not None:
+        return []  # the run itself will report it
+    known = {str(c) for c in result.log.columns}
+    texts = [c.expect for c in case.criteria] + [ev.when for ev in case.events if ev.when]
+    used = set().union(*(parse_expression(t).signals() for t in texts)) if texts else set()
+    checked = ("cs.alarm.", "cs.estimate.") if case.control.reference is not None else ()
+    known |= {n for n in used if n.startswith("cs.") and not n.startswith(checked)}
+    return list(validate_signals(case, known))
 
 
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
@@ -125,8 +149,11 @@ def _cmd_schema(args: argparse.Namespace, extra: list[str]) -> int:
     text = json.dumps(testcase_json_schema(), indent=2)
     if args.output:
         Path(args.output).write_text(text + "\n", encoding="utf-8")
-    else:
+        return EXIT_OK
+    try:
         print(text)
+    except BrokenPipeError:  # `hilbench schema | head`
+        sys.stderr.close()
     return EXIT_OK
 
 

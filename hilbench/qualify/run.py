@@ -24,7 +24,7 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hilbench qualify", description=__doc__.split("\n")[0])
-    p.add_argument("paths", nargs="+", metavar="PATH")
+    p.add_argument("paths", nargs="*", metavar="PATH")
     p.add_argument("--mutants", help="comma-separated mutant ids (default: all)")
     p.add_argument("--list", action="store_true", help="list the mutants and exit")
     p.add_argument("-k", help="only test items matching this pytest -k expression")
@@ -85,6 +85,9 @@ def qualify_main(argv: list[str]) -> int:
         for m in MUTANTS:
             print(f"{m.id:32s} {m.description}")
         return EXIT_OK
+    if not args.paths:
+        print("hilbench qualify: give the test cases to qualify (PATH...)", file=sys.stderr)
+        return EXIT_USAGE
     try:
         mutants = _selected(args.mutants)
     except KeyError as exc:

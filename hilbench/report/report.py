@@ -214,6 +214,12 @@ def front_matter(record: RunRecord, sheet: Worksheet | None) -> dict[str, Any]:
     }
 
 
+def _default_worksheet() -> Path | None:
+    """fixtures/fmea/ of the project in the current folder, as `hilbench run` uses it."""
+    default = Path("fixtures") / "fmea"
+    return default if default.is_dir() else None
+
+
 def report_main(argv: list[str] | None = None) -> int:
     """`hilbench report RUN_DIR [--out FILE] [--fmea PATH]`: 0 written, 2 bad input."""
     parser = argparse.ArgumentParser(
@@ -223,7 +229,9 @@ def report_main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("run_dir", type=Path, metavar="RUN_DIR")
     parser.add_argument("--out", type=Path, help="write here instead of RUN_DIR/index.html")
-    parser.add_argument("--fmea", type=Path, help="FMEA worksheet YAML file or folder")
+    parser.add_argument(
+        "--fmea", type=Path, help="FMEA worksheet YAML file or folder (default fixtures/fmea/)"
+    )
     parser.add_argument(
         "--full-plots", action="store_true", help="every figure for every item, however big the run"
     )
@@ -233,7 +241,10 @@ def report_main(argv: list[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         path = write_report(
-            args.run_dir, args.out, fmea=args.fmea, full_plots=True if args.full_plots else None
+            args.run_dir,
+            args.out,
+            fmea=args.fmea or _default_worksheet(),
+            full_plots=True if args.full_plots else None,
         )
     except InputError as exc:
         print(f"hilbench report: {exc}", file=sys.stderr)

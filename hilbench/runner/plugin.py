@@ -116,6 +116,11 @@ class InvalidTestCase(pytest.Item):
     def setup(self) -> None:
         raise TestCaseValidationError(self.problems)
 
+    def _repr_failure_py(
+        self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None
+    ) -> Any:
+        return str(excinfo.value)
+
     def runtest(self) -> None:  # never reached: setup raises
         raise TestCaseValidationError(self.problems)
 
@@ -176,6 +181,17 @@ class TestCaseItem(pytest.Item):
             return f"ERROR: {excinfo.value}"
         return str(super().repr_failure(excinfo))
 
+    def _repr_failure_py(
+        self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None
+    ) -> Any:
+        """Setup errors too: the reason, never a traceback of the bench (pytest uses this,
+        not repr_failure, for an error raised in setup)."""
+        from hilbench.runner import execute
+
+        if isinstance(excinfo.value, execute.TestCaseError):
+            return f"ERROR: {excinfo.value}"
+        return super()._repr_failure_py(excinfo, style)
+
     def reportinfo(self) -> tuple[Path, int, str]:
         return self.path, 0, f"{self.case.category}: {self.name}"
 
@@ -187,6 +203,7 @@ class RecordCollector:
     def __init__(self, config: pytest.Config) -> None:
         self.config = config
         self.records: dict[str, ItemRecord] = {}
+        self.started = results.now_utc()
 
     def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
         for name, value in report.user_properties:
@@ -199,7 +216,7 @@ class RecordCollector:
         if not self.records:
             return
         run_dir = self.config.stash[_out_key]
-        results.write_run_record(run_dir, list(self.records.values()))
+        results.write_run_record(run_dir, list(self.records.values()), started=self.started)
         if not self.config.getoption("--hilbench-no-report"):
             results.write_report_quietly(run_dir, self._worksheet())
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import math
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,7 +24,7 @@ from hilbench.environment.ship import ShipConfig, ShipModel, ShipPath
 from hilbench.environment.waves import WaveComponents, WaveConfig, wave_components
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.link import make_link
-from hilbench.scenario import TestCase, parse_expression
+from hilbench.scenario import ExpressionError, TestCase, parse_expression
 from hilbench.scenario.environment import Environment
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.faults import SensorFaultSpec
@@ -322,8 +323,15 @@ def _scheduled(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:
     ev = case.events[index]
     if ev.when is not None:
         expr = parse_expression(ev.when)
+
+        def condition(values: Mapping[str, float], t: float) -> bool:
+            try:
+                return expr.holds_row(values, t)  # undefined (NaN) is false
+            except ExpressionError as exc:  # e.g. a signal the log does not have
+                raise InputError([case.problem(("events", index, "when"), str(exc))]) from None
+
         trigger = Trigger(
-            when=lambda values, t: expr.holds_row(values, t),  # undefined (NaN) is false
+            when=condition,
             delay=ev.delay,
             edge=ev.edge,
             once=ev.once,

@@ -71,3 +71,16 @@ def test_command_lines_parse_with_the_real_cli(doc: str, line: int, cmd: str) ->
     assert not bad, f"{doc}:{line}: unknown options {bad}"
     if args.command in ("validate", "list") and all((ROOT / p).exists() for p in args.paths):
         assert main([args.command, *[str(ROOT / p) for p in args.paths]]) == 0
+
+
+def test_the_first_example_of_the_language_runs_and_passes_on_the_reference_system(
+    tmp_path: Path,
+) -> None:
+    from hilbench.runner.execute import judge, simulate
+
+    (_, _, body) = next(b for b in blocks("yaml") if b[0] == "testcases.md")
+    path = tmp_path / "station-keeping.yaml"
+    path.write_text(body, encoding="utf-8")
+    (case,) = load_testcases(path)
+    record = judge(case, simulate(case, tmp_path / "run", seed=None, timeout=300.0))
+    assert record.status == "passed", record.reason
