@@ -133,10 +133,11 @@ def timeline(item: ItemRecord) -> list[TimelineRow]:
     events = sorted(item.events, key=lambda e: e.t)
     rows = [TimelineRow(f"E{i}", e.t, e.kind, e.name, e.detail) for i, e in enumerate(events, 1)]
     for a in item.alarms:
+        times = f"{a.episodes} episodes; first raised, last cleared" if a.episodes > 1 else ""
         if a.raised is not None:
-            rows.append(TimelineRow("", a.raised, "alarm raised", a.name, ""))
+            rows.append(TimelineRow("", a.raised, "alarm raised", a.name, times))
         if a.cleared is not None:
-            rows.append(TimelineRow("", a.cleared, "alarm cleared", a.name, ""))
+            rows.append(TimelineRow("", a.cleared, "alarm cleared", a.name, times))
     return sorted(rows, key=lambda r: (r.t, r.label == ""))
 
 
@@ -178,7 +179,8 @@ def alarm_row(
     else:
         assessment, ok = "not raised, as expected", True
     expected = {None: "—", True: "yes", False: "no"}[a.expected]
-    return AlarmRow(a.name, seconds(a.raised), seconds(a.cleared), expected, assessment, ok)
+    name = f"{a.name} ({a.episodes} episodes)" if a.episodes > 1 else a.name
+    return AlarmRow(name, seconds(a.raised), seconds(a.cleared), expected, assessment, ok)
 
 
 def names_alarm(expression: str, name: str) -> bool:

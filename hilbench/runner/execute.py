@@ -133,8 +133,9 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
     else:
         status = outcome.status or "error"
     asserted = " ".join(c.expect for c in case.criteria)
-    alarms = [
-        a.model_copy(update={"expected": f"cs.alarm.{a.name}" in asserted}) for a in outcome.alarms
+    alarms = [  # expected: True where a criterion asserts the alarm; None: not asserted
+        a.model_copy(update={"expected": True}) if f"cs.alarm.{a.name}" in asserted else a
+        for a in outcome.alarms
     ]
     return ItemRecord(
         id=case.id,

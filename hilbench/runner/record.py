@@ -43,6 +43,7 @@ class AlarmRecord(BaseModel):
     raised: float | None = Field(None, description="s, first time the alarm became active")
     cleared: float | None = None
     expected: bool | None = Field(None, description="whether a criterion expected it")
+    episodes: int = Field(0, ge=0, description="how many times it became active")
 
 
 class ItemRecord(BaseModel):

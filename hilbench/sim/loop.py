@@ -100,9 +100,10 @@ class SimResult:
 
 @dataclass
 class _AlarmTrack:
-    raised: float | None = None
-    cleared: float | None = None
+    raised: float | None = None  # first raise
+    cleared: float | None = None  # last clear
     active: bool = False
+    episodes: int = 0
 
 
 @dataclass
@@ -288,15 +289,17 @@ class Simulation:
     def _track_alarms(self, out: ControlOutput) -> None:
         for name, active in out.status.alarms.items():
             track = self.alarm_tracks.setdefault(name, _AlarmTrack())
-            if active and not track.active and track.raised is None:
-                track.raised = self.t
+            if active and not track.active:
+                track.episodes += 1
+                if track.raised is None:
+                    track.raised = self.t
             if not active and track.active:
                 track.cleared = self.t
             track.active = bool(active)
 
     def _alarm_records(self) -> list[AlarmRecord]:
         return [
-            AlarmRecord(name=name, raised=tr.raised, cleared=tr.cleared)
+            AlarmRecord(name=name, raised=tr.raised, cleared=tr.cleared, episodes=tr.episodes)
             for name, tr in sorted(self.alarm_tracks.items())
         ]
 
