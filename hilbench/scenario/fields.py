@@ -13,7 +13,9 @@ from pydantic_core import PydanticCustomError
 
 from hilbench.scenario.expression import Expression, parse_expression
 from hilbench.scenario.functions import signals
+from hilbench.scenario.syntax import Node, Num
 from hilbench.scenario.tokens import ExpressionError
+from hilbench.scenario.units import UNITS
 
 TIME_REF_WORDS = frozenset({"start", "end"})
 
@@ -62,6 +64,18 @@ def _condition(text: str) -> str:
     return text
 
 
+def _numbers(node: Any) -> list[Num]:
+    """Every number literal of an expression tree."""
+    if isinstance(node, Num):
+        return [node]
+    found: list[Num] = []
+    for child in vars(node).values() if hasattr(node, "__dict__") else ():
+        for item in child if isinstance(child, list | tuple) else (child,):
+            if isinstance(item, Node):
+                found += _numbers(item)
+    return found
+
+
 def _time_ref(value: Any) -> Any:
     """A time in s: a number, or text like "10 s", "thruster_loss + 5 s", "end - 30 s"."""
     if isinstance(value, bool) or not isinstance(value, int | float | str):
@@ -76,6 +90,16 @@ def _time_ref(value: Any) -> Any:
             "expression",
             "{message}",
             {"message": "a time may not use functions", "offset": 0},
+        )
+    wrong = [n for n in _numbers(expr.node) if n.unit and UNITS[n.unit].dimension != "time"]
+    if wrong:
+        raise PydanticCustomError(
+            "expression",
+            "{message}",
+            {
+                "message": f"{wrong[0].text!r} is not a time: use s, ms, min or h",
+                "offset": max(0, value.find(wrong[0].text)),
+            },
         )
     dotted = sorted(n for n in signals(expr.node) if "." in n or n == "t")
     if dotted:
