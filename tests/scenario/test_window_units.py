@@ -22,7 +22,7 @@ def test_a_window_with_a_length_or_angle_for_a_time_is_refused_at_its_column(
     tmp_path: Path, unit: str
 ) -> None:
     f = tmp_path / "w.yaml"
-    f.write_text(CASE.format(unit=unit))
+    f.write_text(CASE.replace("{unit}", unit))
     with pytest.raises(
         InputError, match=rf"w.yaml:9:\d+: criteria\[0\]\.after: '20 {unit}' is not a time"
     ):
@@ -31,6 +31,6 @@ def test_a_window_with_a_length_or_angle_for_a_time_is_refused_at_its_column(
 
 def test_time_units_in_a_window_are_accepted(tmp_path: Path) -> None:
     f = tmp_path / "w.yaml"
-    f.write_text(CASE.format(unit="s").replace("go + 20 s", "go + 0.5 min"))
+    f.write_text(CASE.replace("{unit}", "s").replace("go + 20 s", "go + 0.5 min"))
     (case,) = load_testcases(f)
     assert case.criteria[0].after == "go + 0.5 min"
