@@ -20,6 +20,7 @@ from hilbench.environment.current import CurrentModel
 from hilbench.environment.ship import ShipModel
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.link import make_link
+from hilbench.protocol.pacing import RealTimePacer
 from hilbench.scenario import TestCase
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.suite import SensorSuite
@@ -117,6 +118,8 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         raise InputError([case.problem(("control_period",), str(exc))]) from None
     x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
     sim = Simulation(parts, timing, x0)
+    if case.link.pacing == "realtime":  # the wall clock paces every control period
+        sim.pacer = RealTimePacer(control_period)
     late_sim.append(sim)  # ArduSub's truth (see above)
     check_events(case, thrusters, suite)
     sim.events = [scheduled_event(case, i, sim) for i in range(len(case.events))]

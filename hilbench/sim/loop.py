@@ -114,6 +114,7 @@ class Simulation:
     events: list[ScheduledEvent] = field(default_factory=list)
     log_forces: bool = True
     path: PathMonitor = field(default_factory=PathMonitor)
+    pacer: Any = None  # hilbench.protocol.pacing.RealTimePacer for `pacing: realtime`
 
     def __post_init__(self) -> None:
         self.x = np.array(self.x0, dtype=float)
@@ -153,10 +154,15 @@ class Simulation:
         wall0 = time.perf_counter()
         error: SimulationError | None = None
         ended_by = "duration"
+        self.lateness = math.nan
         try:
             self._reset_control()
+            if self.pacer is not None:
+                self.pacer.start()
             for k in range(n_steps + 1):
                 self.t = k * h
+                if self.pacer is not None and k > 0 and k % steps_per_control == 0:
+                    self.lateness = float(self.pacer.wait())  # real time: wait for the clock
                 self._fire_time_events(eps)
                 truth = self._truth()
                 parts.sensors.sample(truth)
@@ -335,6 +341,8 @@ class Simulation:
     def _log_row(self, truth: VehicleTruth) -> None:
         parts = self.parts
         row: dict[str, float] = {"t": self.t}
+        if self.pacer is not None:
+            row["sim.lateness_ms"] = self.lateness * 1000.0
         for i, name in enumerate(ETA_NAMES):
             row[f"truth.{name}"] = float(truth.eta[i])
         for i, name in enumerate(NU_NAMES):

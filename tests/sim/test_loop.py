@@ -76,3 +76,17 @@ def test_unknown_thruster_and_nan_commands_are_contract_errors() -> None:
 def test_same_parts_give_the_same_log() -> None:
     a, b = simulation().run().log, simulation().run().log
     assert a.equals(b)
+
+
+def test_a_real_time_run_is_paced_by_the_wall_clock_and_logs_its_lateness() -> None:
+    import time
+
+    from hilbench.protocol.pacing import RealTimePacer
+
+    sim = simulation(duration=1.0)
+    sim.pacer = RealTimePacer(0.1)
+    wall = time.perf_counter()
+    result = sim.run()
+    assert time.perf_counter() - wall >= 0.95  # 1 s of simulation took 1 s of wall time
+    lateness = result.log["sim.lateness_ms"].to_numpy()[1:]
+    assert (lateness >= 0).all() and np.isfinite(lateness).all()
