@@ -186,6 +186,12 @@ class AlarmConfig(_Section):
     failure_ratio: float = Field(
         default=0.45, gt=0, lt=1, description="fraction of the commanded thrust found missing"
     )
+    thruster_time_constant: float = Field(
+        default=0.2,
+        ge=0,
+        description="s, first-order lag of a thruster's shaft speed behind its command "
+        "(the thrusters' data sheet): the thrust the detector expects follows it",
+    )
 
 
 class ReferenceDPConfig(_Section):
@@ -214,6 +220,7 @@ TUNINGS: dict[str, dict[str, Any]] = {
         "alarms": {
             "thruster_rated_power": 3000.0,
             "power_limit": 18000.0,
+            "thruster_time_constant": 0.3,  # fixtures/propulsion/sf30k.yaml
         },
     },
     "generic": {"tuning": "generic"},

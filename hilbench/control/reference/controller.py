@@ -12,6 +12,7 @@ Gains by pole placement on the nominal model unless given explicitly.
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,9 +52,30 @@ class PidController:
     saturated: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=bool))
     last_error: np.ndarray = field(default_factory=lambda: np.zeros(4))
     last_tau: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    # (t, z) over the last seconds, oldest first: what the integral was before a fault
+    history: deque[tuple[float, np.ndarray]] = field(default_factory=deque)
 
     def reset_integrator(self) -> None:
         self.z = np.zeros(4)
+        self.history.clear()
+
+    def remember(self, t: float, horizon: float) -> None:
+        """Keep z's values over the last `horizon` seconds."""
+        self.history.append((t, self.z.copy()))
+        while len(self.history) > 1 and self.history[0][0] < t - horizon:
+            self.history.popleft()
+
+    def rewind_integral(self) -> None:
+        """Back to z as it was `horizon` seconds ago (bumpless reconfiguration).
+
+        Between a thruster's loss and its detection the integral winds up against the force
+        the dead thruster no longer gives; once the allocation drops that thruster the healthy
+        ones deliver tau, and the wound-up part would drive the vessel the other way (SF 30k:
+        heading 7 deg past the setpoint, unwinding over the integral's 10 s time constant).
+        """
+        if self.history:
+            self.z = self.history[0][1].copy()
+        self.history.clear()
 
     def error(self, eta_hat: np.ndarray, eta_d: np.ndarray) -> np.ndarray:
         """e = eta_hat - eta_d in NED, the heading error wrapped to [-pi, pi)."""

@@ -62,7 +62,9 @@ class ThrusterMonitor:
     explained: float = 0.0
     shares: np.ndarray = field(default_factory=lambda: np.zeros(0))
     b_slow: np.ndarray | None = None  # NED, the environment's force as the detector assumes it
+    c_lag: dict[str, float] = field(default_factory=dict)  # the commands as the shafts follow
     _elapsed: float = 0.0
+    _relative: bool = False  # the residual runs on the water-relative velocity
 
     def _size(self) -> None:
         n = len(self.allocator.ids)
@@ -88,16 +90,29 @@ class ThrusterMonitor:
         commands: dict[str, float],
         observer: KalmanObserver,
         manoeuvring: bool = False,
+        nu_r: np.ndarray | None = None,
     ) -> None:
         """One period. While manoeuvring (a path, a setpoint change under way) the nominal
         model's errors at speed are as large as a thruster's share: no evidence is taken,
-        and the residual settles again afterwards."""
+        and the residual settles again afterwards.
+
+        `nu_r` is the water-relative velocity (DVL water track) when no bottom-track aided
+        velocity exists: the residual then runs on the relative-velocity model
+        M nu_r_dot + D(nu_r) nu_r + g = tau (Fossen 2011 eq. 10.1, constant current), in
+        which the current's force is the damping of nu_r and no environment force is added.
+        """
         self._size()
         if dt <= 0:
             return
+        relative = nu_r is not None
+        if relative != self._relative:  # another velocity, another momentum: start again
+            self._relative = relative
+            self.p0, self.integral = None, np.zeros(4)
+            self.r, self.r_slow = np.zeros(4), np.zeros(4)
+            self.restart()
         if manoeuvring and self._elapsed >= SETTLE_TIME:
             self.restart()
-        thrust = self.allocator.thrust_of_command(commands)
+        thrust = self.allocator.thrust_of_command(self.delivered(dt, commands))
         if self.b_slow is None:
             self.b_slow = observer.bias
         # the environment as the observer's NED bias, slowed so that a thruster's loss does
@@ -106,8 +121,11 @@ class ThrusterMonitor:
         settling = self._elapsed < SETTLE_TIME
         tc_b = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT
         self.b_slow = self.b_slow + (1.0 - math.exp(-dt / tc_b)) * (observer.bias - self.b_slow)
-        environment = R4(float(observer.x[3])).T @ self.b_slow
-        self.residual(dt, self.allocator.T @ thrust + environment, observer.nu4)
+        if nu_r is None:
+            environment = R4(float(observer.x[3])).T @ self.b_slow
+            self.residual(dt, self.allocator.T @ thrust + environment, observer.nu4)
+        else:
+            self.residual(dt, self.allocator.T @ thrust, nu_r)
         self._elapsed += dt
         settling = self._elapsed < SETTLE_TIME
         tc = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT
@@ -119,6 +137,20 @@ class ThrusterMonitor:
             return  # let the residual and its slow part settle first
         self.fit(dt, r_hp, thrust)
         self.decide()
+
+    def delivered(self, dt: float, commands: dict[str, float]) -> dict[str, float]:
+        """The commands as the shafts follow them: n = c n_max behind a first-order lag.
+
+        The thrust a healthy thruster gives while its command ramps lags the command; after a
+        loss the controller ramps the healthy ones hard, and without the lag their shortfall
+        reads as a partial loss of exactly the thrusters that took over (SF 30k: loss of
+        thruster 2 declared as loss of 4, which shares its surge and yaw).
+        """
+        tc = self.cfg.thruster_time_constant
+        a = 1.0 - math.exp(-dt / tc) if tc > 0 else 1.0
+        for tid, c in commands.items():
+            self.c_lag[tid] = self.c_lag.get(tid, c) + a * (c - self.c_lag.get(tid, c))
+        return dict(self.c_lag)
 
     def fit(self, dt: float, r_hp: np.ndarray, thrust: np.ndarray) -> None:
         """Single-fault hypotheses: alpha_i = h_i / G_ii and the share of the residual's energy

@@ -87,6 +87,7 @@ class ReferenceDP:
         self.last_fix_accepted: float | None = None
         self.wild_point_event = False
         self.tau_cmd = np.zeros(4)
+        self.water_velocity: np.ndarray | None = None  # nu_r, BODY, without bottom lock
         self.desired = Desired(np.zeros(4), np.zeros(4), np.zeros(4))
         self.observer = KalmanObserver(self.plant, self.cfg.observer)
         self.build_blocks()
@@ -173,9 +174,24 @@ class ReferenceDP:
         self.update_mode(inp.t)
         thrust_cmd = self.control(dt)
         commands = self.allocator.command(thrust_cmd)
-        self.monitor.update(inp.t, dt, commands, self.observer, self.manoeuvring())
+        known_failures = len(self.monitor.detected)
+        self.monitor.update(
+            inp.t, dt, commands, self.observer, self.manoeuvring(), self.relative_velocity()
+        )
+        newly_failed = len(self.monitor.detected) > known_failures
+        if newly_failed and self.cfg.allocation.reallocate_on_failure:
+            self.controller.rewind_integral()  # to before the loss: the window of evidence
+        self.controller.remember(inp.t, self.cfg.alarms.failure_window)
         self.update_alarms(inp.t, commands)
         return ControlOutput(commands, self.status())
+
+    def relative_velocity(self) -> np.ndarray | None:
+        """nu_r (surge, sway, heave, yaw) from the DVL's water track when it has no bottom
+        lock, else None: the observer's velocity is then only the model's (no velocity
+        aiding), and it follows the commanded, not the delivered, thrust."""
+        if self.water_velocity is None:
+            return None
+        return np.array([*self.water_velocity, float(self.observer.nu4[3])])
 
     def manoeuvring(self) -> bool:
         """On a path, or the reference model still moving the setpoint."""
@@ -359,6 +375,13 @@ class ReferenceDP:
             return
         self.observer.fuse(Observation("depth", m.t, (D_ROW,), z, R_z))
 
+    def dvl_water_velocity(self, m: DvlReading, mount: SensorMounting | None) -> np.ndarray:
+        """Water track nu_r = nu - nu_c (BODY, mounting corrected): the DVL above its range."""
+        v = np.array([m.u_w, m.v_w, m.w_w])
+        if not self.cfg.signal.dvl_mounting_correction or mount is None:
+            return v
+        return dvl_body_velocity(v, np.asarray(mount.orientation), self.r_of(mount), self.omega)
+
     def dvl_velocity(self, m: DvlReading, mount: SensorMounting | None) -> np.ndarray:
         v = np.array([m.u_b, m.v_b, m.w_b])
         if not self.cfg.signal.dvl_mounting_correction or mount is None:
@@ -367,7 +390,9 @@ class ReferenceDP:
 
     def fuse_dvl(self, m: DvlReading, mount: SensorMounting | None) -> None:
         if not m.bottom_lock:
+            self.water_velocity = self.dvl_water_velocity(m, mount)
             return
+        self.water_velocity = None
         R_z = np.eye(3) * self.cfg.observer.sigma_dvl**2
         z = self.dvl_velocity(m, mount)
         self.observer.fuse(Observation("velocity", m.t, LINEAR_VELOCITY, z, R_z))
