@@ -6,8 +6,12 @@ fmea: [FMEA-THR-LOSS]
 purpose: >
   SF 30k's four vectored horizontal thrusters are redundant for surge, sway and yaw: after
   the loss is detected and the thruster removed, the other three still hold position within
-  2 m and heading within 5 deg (issue #6). A 0.3 m/s current makes every horizontal thruster
-  work, so that its loss is observable.
+  2 m and heading within 5 deg (issue #6). The 0.3 m/s current flows toward 200 deg, 20 deg
+  off the stern: holding against it takes forward thrust on all four horizontal thrusters
+  (about 1.3 : 0.6 for 2 and 3 against 1 and 4, from cos 20 +- sin 20), so each one carries
+  load and its loss is observable. (Toward 45 deg, as before, thrusters 1 and 4 carried
+  nothing; straight along the surge axis the vessel holds in reverse thrust, the weak
+  direction, whose start-up offset is still near 2 m when the thruster is lost.)
 matrix:
   thruster: ["1", "2", "3", "4"]
 vessel: sf30k-berg
@@ -15,7 +19,7 @@ sensors:
   overrides:
     hipap: {behaviour: []}
 environment:
-  current: {model: constant, speed: 0.3, direction: 45}
+  current: {model: constant, speed: 0.3, direction: 200}
   seabed: {depth: 300}
 initial: {north: 0, east: 0, depth: 200, heading: 0}
 duration: 150 s

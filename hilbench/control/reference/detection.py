@@ -40,7 +40,7 @@ SETTLE_TIME_CONSTANT = 2.0  # s
 MIN_EXPLAINED = 0.5  # fraction of the residual's energy the failure hypothesis must explain
 MIN_MARGIN = 0.2  # ... and by how much more than the next-best hypothesis
 MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and no rival
-MOMENT_ARM = 0.5  # m, weights a yaw moment against a force in the fit
+MOMENT_ARM = 1.0  # m, weights a yaw moment against a force in the fit
 
 
 @dataclass
