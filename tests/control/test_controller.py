@@ -106,3 +106,16 @@ def test_parameter_command_changes_one_field() -> None:
     assert cfg.signal.wild_point_gate is None
     with pytest.raises(InputError, match=r"unknown parameter 'controller\.nope'"):
         with_parameter(cfg, "controller.nope", 1.0)
+
+
+def test_rewind_returns_the_integral_of_one_horizon_ago() -> None:
+    # 1 m north for 10 s at 0.1 s: z_N grows by 0.1 m s per period; with a 6 s horizon the
+    # oldest value kept is the one remembered at t = 4.0 s (after 41 steps: 4.1 m s)
+    c = pid(integral_limit=(1e6, 1e6, 1e6, 1e6))
+    for k in range(101):
+        c.step(np.array([1.0, 0, 50, 0.0]), np.zeros(4), at([0, 0, 50, 0.0]), 0.1)
+        c.remember(0.1 * k, 6.0)
+    assert c.z[0] == pytest.approx(10.1)
+    c.rewind_integral()
+    assert c.z[0] == pytest.approx(4.1)
+    assert not c.history  # the next rewind starts from here
