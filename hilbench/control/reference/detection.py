@@ -7,7 +7,10 @@ A generalised-momentum residual (De Luca's disturbance observer, in the 4-DOF pl
 
 converges with time constant 1/K_o to the force the model does not explain. tau_exp includes
 the observer's NED bias, slowed and rotated into BODY (a current's force turns with the
-vessel); what is left of the slow part is removed with a long low-pass. What remains after a
+vessel); what is left of the slow part is removed with a long low-pass. Without DVL bottom
+lock the observer's velocity is only its model's, driven by the commanded thrust, and would
+hide the loss: the residual then runs on the DVL's water-track velocity nu_r, in the
+relative-velocity model where the current's force is the damping of nu_r. What remains after a
 thruster stops is a step of -T_i f_i. Over a forgetting window, one hypothesis per thruster
 (a single fault) fits the missing fraction alpha_i of that thruster's expected force
 phi_i = T_i f_i (lagged by the same 1/K_o) by least squares,
@@ -143,8 +146,7 @@ class ThrusterMonitor:
 
         The thrust a healthy thruster gives while its command ramps lags the command; after a
         loss the controller ramps the healthy ones hard, and without the lag their shortfall
-        reads as a partial loss of exactly the thrusters that took over (SF 30k: loss of
-        thruster 2 declared as loss of 4, which shares its surge and yaw).
+        would read as a partial loss of exactly the thrusters that took over.
         """
         tc = self.cfg.thruster_time_constant
         a = 1.0 - math.exp(-dt / tc) if tc > 0 else 1.0
