@@ -7,7 +7,10 @@ A generalised-momentum residual (De Luca's disturbance observer, in the 4-DOF pl
 
 converges with time constant 1/K_o to the force the model does not explain. tau_exp includes
 the observer's NED bias, slowed and rotated into BODY (a current's force turns with the
-vessel); what is left of the slow part is removed with a long low-pass. What remains after a
+vessel); what is left of the slow part is removed with a long low-pass. Without DVL bottom
+lock the observer's velocity is only its model's, driven by the commanded thrust, and would
+hide the loss: the residual then runs on the DVL's water-track velocity nu_r, in the
+relative-velocity model where the current's force is the damping of nu_r. What remains after a
 thruster stops is a step of -T_i f_i. Over a forgetting window, one hypothesis per thruster
 (a single fault) fits the missing fraction alpha_i of that thruster's expected force
 phi_i = T_i f_i (lagged by the same 1/K_o) by least squares,
@@ -40,7 +43,7 @@ SETTLE_TIME_CONSTANT = 2.0  # s
 MIN_EXPLAINED = 0.5  # fraction of the residual's energy the failure hypothesis must explain
 MIN_MARGIN = 0.2  # ... and by how much more than the next-best hypothesis
 MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and no rival
-MOMENT_ARM = 0.5  # m, weights a yaw moment against a force in the fit
+MOMENT_ARM = 1.0  # m, weights a yaw moment against a force in the fit
 
 
 @dataclass
@@ -62,7 +65,9 @@ class ThrusterMonitor:
     explained: float = 0.0
     shares: np.ndarray = field(default_factory=lambda: np.zeros(0))
     b_slow: np.ndarray | None = None  # NED, the environment's force as the detector assumes it
+    c_lag: dict[str, float] = field(default_factory=dict)  # the commands as the shafts follow
     _elapsed: float = 0.0
+    _relative: bool = False  # the residual runs on the water-relative velocity
 
     def _size(self) -> None:
         n = len(self.allocator.ids)
@@ -88,16 +93,29 @@ class ThrusterMonitor:
         commands: dict[str, float],
         observer: KalmanObserver,
         manoeuvring: bool = False,
+        nu_r: np.ndarray | None = None,
     ) -> None:
         """One period. While manoeuvring (a path, a setpoint change under way) the nominal
         model's errors at speed are as large as a thruster's share: no evidence is taken,
-        and the residual settles again afterwards."""
+        and the residual settles again afterwards.
+
+        `nu_r` is the water-relative velocity (DVL water track) when no bottom-track aided
+        velocity exists: the residual then runs on the relative-velocity model
+        M nu_r_dot + D(nu_r) nu_r + g = tau (Fossen 2011 eq. 10.1, constant current), in
+        which the current's force is the damping of nu_r and no environment force is added.
+        """
         self._size()
         if dt <= 0:
             return
+        relative = nu_r is not None
+        if relative != self._relative:  # another velocity, another momentum: start again
+            self._relative = relative
+            self.p0, self.integral = None, np.zeros(4)
+            self.r, self.r_slow = np.zeros(4), np.zeros(4)
+            self.restart()
         if manoeuvring and self._elapsed >= SETTLE_TIME:
             self.restart()
-        thrust = self.allocator.thrust_of_command(commands)
+        thrust = self.allocator.thrust_of_command(self.delivered(dt, commands))
         if self.b_slow is None:
             self.b_slow = observer.bias
         # the environment as the observer's NED bias, slowed so that a thruster's loss does
@@ -106,8 +124,11 @@ class ThrusterMonitor:
         settling = self._elapsed < SETTLE_TIME
         tc_b = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT
         self.b_slow = self.b_slow + (1.0 - math.exp(-dt / tc_b)) * (observer.bias - self.b_slow)
-        environment = R4(float(observer.x[3])).T @ self.b_slow
-        self.residual(dt, self.allocator.T @ thrust + environment, observer.nu4)
+        if nu_r is None:
+            environment = R4(float(observer.x[3])).T @ self.b_slow
+            self.residual(dt, self.allocator.T @ thrust + environment, observer.nu4)
+        else:
+            self.residual(dt, self.allocator.T @ thrust, nu_r)
         self._elapsed += dt
         settling = self._elapsed < SETTLE_TIME
         tc = SETTLE_TIME_CONSTANT if settling else SLOW_TIME_CONSTANT
@@ -119,6 +140,19 @@ class ThrusterMonitor:
             return  # let the residual and its slow part settle first
         self.fit(dt, r_hp, thrust)
         self.decide()
+
+    def delivered(self, dt: float, commands: dict[str, float]) -> dict[str, float]:
+        """The commands as the shafts follow them: n = c n_max behind a first-order lag.
+
+        The thrust a healthy thruster gives while its command ramps lags the command; after a
+        loss the controller ramps the healthy ones hard, and without the lag their shortfall
+        would read as a partial loss of exactly the thrusters that took over.
+        """
+        tc = self.cfg.thruster_time_constant
+        a = 1.0 - math.exp(-dt / tc) if tc > 0 else 1.0
+        for tid, c in commands.items():
+            self.c_lag[tid] = self.c_lag.get(tid, c) + a * (c - self.c_lag.get(tid, c))
+        return dict(self.c_lag)
 
     def fit(self, dt: float, r_hp: np.ndarray, thrust: np.ndarray) -> None:
         """Single-fault hypotheses: alpha_i = h_i / G_ii and the share of the residual's energy
