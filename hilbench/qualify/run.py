@@ -107,7 +107,7 @@ def qualify_main(argv: list[str]) -> int:
             file=sys.stderr,
         )
         return EXIT_USAGE
-    q = Qualification(items=sorted(baseline))
+    q = Qualification(items=sorted(baseline), fast=args.fast)
     for m in mutants:
         print(f"hilbench qualify: mutant {m.id}: {m.description}")
         statuses = _run_program(args.paths, out / m.id, args, m.id, stop_first=args.fast)

@@ -14,6 +14,7 @@ CAUGHT = ("failed", "error")
 @dataclass
 class Qualification:
     items: list[str]
+    fast: bool = False  # each mutant stopped at its first catch: "weak tests" is unknown
     mutants: list[tuple[str, str]] = field(default_factory=list)  # (id, description)
     matrix: dict[str, dict[str, str]] = field(default_factory=dict)  # mutant -> item -> status
 
@@ -36,7 +37,9 @@ class Qualification:
         return [m for m, _ in self.mutants if not self.catchers(m)]
 
     def weak_tests(self) -> list[str]:
-        """Items that caught no mutant (among those they ran for)."""
+        """Items that caught no mutant ([] with `fast`: most items never ran)."""
+        if self.fast:
+            return []
         return [
             i
             for i in self.items
@@ -51,7 +54,9 @@ class Qualification:
             out.append(f"{m:{width}s}  {', '.join(who) if who else 'NOT CAUGHT'}")
         if self.uncaught():
             out.append("gaps (no test catches): " + ", ".join(self.uncaught()))
-        if self.weak_tests():
+        if self.fast:
+            out.append("weak tests: not known with --fast (each mutant stopped at its first catch)")
+        elif self.weak_tests():
             out.append("weak tests (catch nothing): " + ", ".join(self.weak_tests()))
         return out
 

@@ -1,0 +1,30 @@
+extends: _minerva.yaml
+id: current-surge-windup
+title: A current surge that saturates the thrusters, then stops
+tags: [minerva, dp, current, saturation]
+requirements: [REQ-DP-CURRENT]
+purpose: >
+  For 60 s the current (0.9 m/s) is beyond what the thrusters can hold, so they saturate and
+  the vehicle is pushed off; then the current stops. A controller whose integral kept
+  winding up while saturated overshoots far past the setpoint on the way back (integrator
+  wind-up); with anti-windup the return is clean.
+environment:
+  current: {model: constant, speed: 0.0, direction: 0}
+  seabed: {depth: 150}
+duration: 200 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: surge
+    at: 20 s
+    environment: {current: {model: constant, speed: 0.9, direction: 0}}
+  - name: calm
+    at: 80 s
+    environment: {current: {model: constant, speed: 0.0, direction: 0}}
+criteria:
+  - name: overshoot on the way back below 5 m (wind-up would carry it about 20 m past)
+    expect: min(truth.north) > -5 m
+    after: calm
+  - name: back within 0.5 m of the setpoint
+    expect: final(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.5 m
