@@ -115,8 +115,23 @@ def _signal_problems(case: object, sim: object) -> list[object]:
     return list(validate_signals(case, known))
 
 
+def _worksheet_problems() -> list[str]:
+    """The project's FMEA worksheet (fixtures/fmea/), which the report reads."""
+    folder = Path("fixtures") / "fmea"
+    if not folder.is_dir():
+        return []
+    from hilbench.report.traceability import load_worksheets
+    from hilbench.yamlload import InputError
+
+    try:
+        load_worksheets(folder)
+    except InputError as exc:
+        return [str(p) for p in exc.problems]
+    return []
+
+
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
-    problems = _validation_problems(args.paths)
+    problems = _validation_problems(args.paths) + _worksheet_problems()
     for p in problems:
         print(p, file=sys.stderr)
     if problems:
