@@ -19,6 +19,7 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     import pytest
 
+    from hilbench.runner.invoke import program_argv
     from hilbench.runner.results import default_run_dir
 
     problems = _validation_problems(args.paths)
@@ -28,18 +29,11 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         print(f"hilbench: {len(problems)} problem(s); nothing was run", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.out) if args.out else default_run_dir()
-    pytest_args = [*args.paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
-    pytest_args += ["--rootdir", str(Path.cwd())]
-    pytest_args += ["-o", "addopts=", "-o", "testpaths=", "-q"]
-    for flag, value in (("-k", args.k), ("-m", args.m), ("--junitxml", args.junitxml)):
-        if value:
-            pytest_args += [flag, value]
-    if args.n:
-        pytest_args += ["-n", str(args.n)]
+    pytest_args = program_argv(args.paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
+    if args.junitxml:
+        pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
         pytest_args += ["--hilbench-seed", str(args.seed)]
-    if args.timeout is not None:
-        pytest_args += ["--hilbench-timeout", str(args.timeout)]
     if args.fmea:
         pytest_args += ["--hilbench-report-fmea", args.fmea]
     if args.x:

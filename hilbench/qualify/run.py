@@ -42,25 +42,10 @@ def _run_program(
     """Item id -> status for one pass over the program (pytest in this process)."""
     import pytest
 
-    argv = [
-        *paths,
-        "--hilbench-collect-all",
-        "--hilbench-out",
-        str(out),
-        "--hilbench-no-report",
-        "--hilbench-timeout",
-        str(args.timeout),
-        "-q",
-        "-p",
-        "no:cacheprovider",
-        "-o",
-        "addopts=",
-        "-o",
-        "testpaths=",
-    ]
-    for flag, value in (("-k", args.k), ("-m", args.m), ("-n", args.n)):
-        if value:
-            argv += [flag, str(value)]
+    from hilbench.runner.invoke import program_argv
+
+    argv = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
+    argv += ["--hilbench-no-report", "-p", "no:cacheprovider"]
     if mutant is not None:
         argv += ["--hilbench-mutant", mutant]
     if stop_first:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -39,20 +39,7 @@ FaultKind = Literal[
     "high_variance",
 ]
 
-FAULT_KINDS: tuple[str, ...] = (
-    "dropout",
-    "freeze",
-    "bias",
-    "drift",
-    "noise_scale",
-    "wild_points",
-    "stuck",
-    "random",
-    "latency",
-    "reduced_rate",
-    "invalid_flag",
-    "high_variance",
-)
+FAULT_KINDS: tuple[str, ...] = get_args(FaultKind)  # in the Literal's order (FAULT_BITS)
 
 _EPISODIC = ("mean_interval", "episode")
 # kind -> (required parameters, optional parameters); `field` and `duration` apply to all

@@ -1,0 +1,28 @@
+"""The pytest command line that runs a test program, shared by `hilbench run` and `qualify`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def program_argv(
+    paths: list[str],
+    out: Path,
+    *,
+    k: str | None = None,
+    m: str | None = None,
+    n: str | None = None,
+    timeout: float | None = None,
+) -> list[str]:
+    """pytest arguments that collect every given YAML file and write one run directory.
+
+    The project's own pytest settings (addopts, testpaths) are cleared so that only the given
+    paths run, whatever folder the user runs from."""
+    argv = [*paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
+    argv += ["--rootdir", str(Path.cwd()), "-o", "addopts=", "-o", "testpaths=", "-q"]
+    for flag, value in (("-k", k), ("-m", m), ("-n", n)):
+        if value:
+            argv += [flag, str(value)]
+    if timeout is not None:
+        argv += ["--hilbench-timeout", str(timeout)]
+    return argv
