@@ -11,7 +11,9 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, model_validator
 
 # The names of the test-case language (hilbench.scenario.events.LinkFaultKind).
-FaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+FaultKind = Literal[
+    "latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent", "overrun"
+]
 FAULT_PARAMETERS: dict[str, tuple[str, ...]] = {
     "latency": ("extra",),
     "jitter": ("std",),
@@ -19,6 +21,7 @@ FAULT_PARAMETERS: dict[str, tuple[str, ...]] = {
     "corrupt": ("probability",),
     "disconnect": (),
     "silent": (),
+    "overrun": ("extra",),
 }
 
 
@@ -34,11 +37,12 @@ class LinkFaultSpec(_Strict):
         "by a further |N(0, std)|; packet_loss: each message dropped with `probability`; "
         "corrupt: one byte of each telegram flipped with `probability` (the CRC rejects it); "
         "disconnect: connection closed, reopened at `end`; silent: the control system's "
-        "telegrams never arrive"
+        "telegrams never arrive; overrun: the control system's period stretched by `extra` "
+        "(an overloaded control computer: it is stepped only once period + extra has passed)"
     )
     start: float = Field(0.0, ge=0, description="s, simulated time the fault begins")
     end: float | None = Field(None, description="s, when it clears; none = until cleared")
-    extra: float = Field(0.0, ge=0, le=60, description="s, added latency (kind latency)")
+    extra: float = Field(0.0, ge=0, le=60, description="s, latency or overrun (those kinds)")
     std: float = Field(0.0, ge=0, le=60, description="s, jitter standard deviation (jitter)")
     probability: float = Field(0.0, ge=0, le=1, description="packet_loss and corrupt")
 

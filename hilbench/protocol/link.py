@@ -27,6 +27,7 @@ from hilbench.control.contract import (
     ControlOutput,
     ControlStatus,
     ControlSystem,
+    OperatorCommand,
 )
 from hilbench.protocol.config import FaultKind, LinkConfig, LinkFaultSpec
 from hilbench.protocol.errors import ProtocolError
@@ -115,6 +116,9 @@ class Link:
         self._t0: float | None = None
         self._dropped = False
         self._t_last = 0.0
+        self._period = 0.0  # s, the control period the bench steps the system at
+        self._t_stepped: float | None = None  # when the control system last ran
+        self._deferred: list[OperatorCommand] = []  # operator commands held through an overrun
         self.watchdog_tripped = False
         self.counts = dict.fromkeys(COUNTS, 0)
 
@@ -158,6 +162,7 @@ class Link:
         self._ids = [t.id for t in config.thrusters]
         self._held = ControlOutput(dict.fromkeys(self._ids, 0.0), ControlStatus())
         self._inbound, self._outbound, self._last_valid, self._t0 = [], [], None, None
+        self._period, self._t_stepped, self._deferred = config.control_period, None, []
         self.peer.reset(config)
 
     def step(self, inp: ControlInput) -> ControlOutput:
@@ -188,11 +193,27 @@ class Link:
             delay = self._release(self._inbound, t + self._delay(t)) - t
             item = dataclasses.replace(m, t_arrival=m.t_arrival + delay) if delay > 0 else m
             self._push(self._inbound, t + delay, item)
+        if self._overrunning(t):
+            self._deferred += inp.commands  # they wait, as the measurements do, for its step
+            return
+        self._t_stepped = t
         ready = self._pop(self._inbound, t)
         measurements: tuple[AnyMeasurement, ...] = tuple(ready)  # type: ignore[arg-type]
-        out = self.peer.exchange(dataclasses.replace(inp, measurements=measurements))
+        commands, self._deferred = (*self._deferred, *inp.commands), []
+        out = self.peer.exchange(
+            dataclasses.replace(inp, measurements=measurements, commands=commands)
+        )
         if out is not None:
             self._receive(out, t)
+
+    def _overrunning(self, t: float) -> bool:
+        """An overloaded control computer: its period stretched by the overrun's `extra`, it
+        runs at the first tick at least period + extra after its last step, and the
+        thrusters keep its last telegram meanwhile (as a real one's would)."""
+        extra = max((f.extra for f in self._now("overrun", t)), default=0.0)
+        if extra == 0.0 or self._t_stepped is None:
+            return False
+        return t - self._t_stepped < self._period + extra - TIME_EPSILON
 
     def poll(self, t: float) -> ControlOutput:
         """The communication loop between two steps (real time): take a telegram that has

@@ -185,7 +185,7 @@ _CONFIGURED: list[tuple[str, str, dict[str, Any]]] = [
     ),
     (
         "heading-error-not-wrapped",
-        "heading error not wrapped to [-180, 180) deg",
+        "heading differences (setpoint, error) not wrapped to [-180, 180) deg",
         {"controller": {"wrap_heading_error": False}},
     ),
     (

@@ -66,7 +66,9 @@ THRUSTER_FAILURE_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] 
     "noisy": (("amplitude",), ("correlation_time",)),
     "ignores_commands": ((), ()),
 }
-LinkFaultKind = Literal["latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent"]
+LinkFaultKind = Literal[
+    "latency", "jitter", "packet_loss", "corrupt", "disconnect", "silent", "overrun"
+]
 
 
 def _id_text(value: Any) -> Any:
@@ -240,11 +242,13 @@ class LinkFault(Strict):
         description="latency: every message delayed by `extra`; jitter: each delayed by a "
         "further |N(0, std)|; packet_loss: each dropped with `probability`; corrupt: a byte "
         "flipped with `probability` (the checksum rejects it); disconnect: connection closed "
-        "until the fault clears; silent: the control system's telegrams never arrive"
+        "until the fault clears; silent: the control system's telegrams never arrive; "
+        "overrun: the control system's period stretched by `extra` (an overloaded computer)"
     )
     params: Annotated[dict[str, float], WithJsonSchema(_NUMBERS_OR_QUANTITIES)] = Field(
         default_factory=dict,
-        description="latency: extra (s); jitter: std (s); packet_loss, corrupt: probability",
+        description="latency, overrun: extra (s); jitter: std (s); packet_loss, corrupt: "
+        "probability",
     )
 
     @field_validator("params", mode="before")
@@ -278,6 +282,7 @@ LINK_FAULT_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "corrupt": (("probability",), ()),
     "disconnect": ((), ()),
     "silent": ((), ()),
+    "overrun": (("extra",), ()),
 }
 
 

@@ -9,7 +9,7 @@ import pytest
 from protocol_test_controller import control_config, measurements_at
 from pydantic import ValidationError
 
-from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput
+from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, OperatorCommand
 from hilbench.protocol.config import LinkConfig, LinkFaultSpec
 from hilbench.protocol.link import Link, make_link
 from hilbench.protocol.nmea import decode_gga, decode_hdt, decode_rmc, decode_zda
@@ -24,10 +24,12 @@ class ClockController:
     def reset(self, config: ControlConfig) -> None:
         self.ids = [t.id for t in config.thrusters]
         self.calls: list[float] = []
+        self.commands_at: list[float] = []
         self.seen: list[tuple[float, float, float]] = []  # (t of the call, m.t, m.t_arrival)
 
     def step(self, inp: ControlInput) -> ControlOutput:
         self.calls.append(inp.t)
+        self.commands_at += [inp.t for _ in inp.commands]
         self.seen += [(inp.t, m.t, m.t_arrival) for m in inp.measurements]
         return ControlOutput({"1": inp.t / 100, "2": 0.5})
 
@@ -122,6 +124,26 @@ def test_silent_control_system_and_recovery():
     assert [k for k, x in enumerate(tripped) if x] == list(range(15, 30))
     assert all(v == 0.0 for o in outs[15:30] for v in o.values())
     assert _produced_at(outs[30]) == pytest.approx(3.0)
+
+
+def test_overrun_stretches_the_control_period_and_keeps_what_waits():
+    cs = ClockController()
+    fault = LinkFaultSpec(kind="overrun", start=1.0, end=3.0, extra=0.2)
+    link = make_link(LinkConfig(faults=[fault]), cs, np.random.default_rng(0))
+    link.reset(control_config())  # nominal period 0.1 s: overrun, one step per 0.3 s
+    outs = []
+    for k in range(40):
+        cmd = (OperatorCommand("mode", {"mode": "dp"}),) if k == 11 else ()
+        inp = ControlInput(k * DT, measurements_at(k), cmd)
+        outs.append(link.step(inp).thruster_commands)
+    calls = [round(t, 9) for t in cs.calls]
+    assert [t for t in calls if 0.95 < t < 3.05] == [1.2, 1.5, 1.8, 2.1, 2.4, 2.7, 3.0]
+    assert _produced_at(outs[10]) == pytest.approx(0.9)  # held between the system's steps
+    assert _produced_at(outs[14]) == pytest.approx(1.2)
+    assert [round(t, 9) for t in cs.commands_at] == [1.2]  # the command waited for its step
+    sent = [m.t for k in range(40) for m in measurements_at(k)]
+    assert sorted(m_t for _, m_t, _ in cs.seen) == sorted(sent)  # no measurement lost
+    assert not link.watchdog_tripped
 
 
 def test_inject_and_clear_at_run_time():

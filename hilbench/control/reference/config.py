@@ -132,12 +132,17 @@ class ControllerConfig(_Section):
     buoyancy_feedforward: bool = Field(default=True, description="compensate W - B in heave")
     damping_feedforward: bool = Field(default=True, description="D(nu_d) nu_d of the nominal model")
     acceleration_feedforward: bool = Field(default=True, description="M a_d of the nominal model")
-    reset_integrator_on_mode_change: bool = True
+    reset_integrator_on_mode_change: bool = Field(
+        default=True, description="empty the integral on a mode change and while idle or manual"
+    )
     use_measured_period: bool = Field(
         default=True,
         description="integrate over the measured step interval, not the nominal period",
     )
-    wrap_heading_error: bool = Field(default=True, description="heading error to [-pi, pi)")
+    wrap_heading_error: bool = Field(
+        default=True,
+        description="heading differences (setpoint - heading, the error) to [-pi, pi)",
+    )
 
 
 class AllocationConfig(_Section):

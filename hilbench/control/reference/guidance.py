@@ -44,6 +44,7 @@ class ReferenceModel3:
     v: np.ndarray = field(default_factory=lambda: np.zeros(4))
     a: np.ndarray = field(default_factory=lambda: np.zeros(4))
     sub_step: float = 0.02
+    wrap_heading: bool = True  # False only to qualify a test program (a mutant)
 
     def reset(self, eta: np.ndarray, eta_dot: np.ndarray | None = None) -> None:
         self.x = np.asarray(eta, dtype=float).copy()
@@ -66,7 +67,8 @@ class ReferenceModel3:
 
     def step(self, setpoint: np.ndarray, dt: float) -> Desired:
         r = np.asarray(setpoint, dtype=float).copy()
-        r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
+        if self.wrap_heading:
+            r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
         n = max(1, math.ceil(dt / self.sub_step - 1e-9))
         h = dt / n
         for _ in range(n):

@@ -115,6 +115,7 @@ class ReferenceDP:
             np.asarray(g.zeta),
             np.asarray(g.max_speed),
             np.asarray(g.max_acceleration),
+            wrap_heading=cfg.controller.wrap_heading_error,
         )
         if old_ref is not None:
             self.reference.x, self.reference.v, self.reference.a = old_ref.x, old_ref.v, old_ref.a
@@ -505,7 +506,9 @@ class ReferenceDP:
 
     def control(self, dt: float) -> np.ndarray:
         if self.mode in ("idle", "manual"):
-            self.controller.reset_integrator()
+            # the disturbance the integral held may be gone when closed loop resumes
+            if self.cfg.controller.reset_integrator_on_mode_change:
+                self.controller.reset_integrator()
             self.reference.reset(self.observer.eta4)
             self.tau_cmd = np.zeros(4)
             self.observer.set_tau(self.observer.t, self.tau_cmd)

@@ -1,0 +1,31 @@
+extends: _minerva-dp.yaml
+id: fmea-control-overrun
+title: Control computer overloaded, its period tripled, during a setpoint move
+fmea: [FMEA-CS-OVERRUN]
+tags: [fmea, minerva, link, timing]
+purpose: >
+  The control computer overruns: from 20 s on its control period is 0.3 s instead of the
+  nominal 0.1 s (the bench steps it only every third period; the thrusters hold its last
+  telegram between). A control system that integrates over the period it measures keeps its
+  response; one that assumes the nominal period runs its reference model, integral and
+  monitoring at a third of their speed. A 5 m move north and a 45 deg turn follow under the overrun.
+duration: 150 s
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: overrun
+    at: 20 s
+    link_fault: {kind: overrun, params: {extra: 0.2 s}}
+  - name: move
+    at: 30 s
+    command: {setpoint: {north: 5, heading: 45}}
+criteria:
+  - name: reaches the new position within 0.3 m in 35 s and stays
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.3 m, within=35 s)
+    after: move
+  - name: reaches the new heading within 2 deg in 35 s and stays
+    expect: settles(wrap(truth.heading - cmd.setpoint.heading), 2 deg, within=35 s)
+    after: move
+  - name: no false thruster-failure alarm
+    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_2 or cs.alarm.thruster_failure_3 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
