@@ -84,7 +84,10 @@ def qualify_main(argv: list[str]) -> int:
     if not baseline:
         print("hilbench qualify: no test items ran", file=sys.stderr)
         return EXIT_USAGE
-    bad = sorted(i for i, s in baseline.items() if s != "passed")
+    skipped = sorted(i for i, s in baseline.items() if s == "skipped")
+    if skipped:  # e.g. ArduSub cases without a SITL binary: nothing to qualify them against
+        print(f"hilbench qualify: left out, skipped here: {', '.join(skipped)}")
+    bad = sorted(i for i, s in baseline.items() if s not in ("passed", "skipped"))
     if bad:
         print(
             f"hilbench qualify: aborted: the reference system does not pass {len(bad)} "
@@ -92,7 +95,7 @@ def qualify_main(argv: list[str]) -> int:
             file=sys.stderr,
         )
         return EXIT_USAGE
-    q = Qualification(items=sorted(baseline), fast=args.fast)
+    q = Qualification(items=sorted(set(baseline) - set(skipped)), fast=args.fast)
     for m in mutants:
         print(f"hilbench qualify: mutant {m.id}: {m.description}")
         statuses = _run_program(args.paths, out / m.id, args, m.id, stop_first=args.fast)
