@@ -53,7 +53,9 @@ def test_kernel_step_and_breakdown_equal_the_oracle(
     plant = Plant(load_vessel(name, overrides), UncertaintyFactors.draw(rng))
     for depth in (0.2, 3.0, 35.0):  # 0.2 m: the hull pierces the surface
         x = random_state(rng, depth)
-        tau = rng.uniform(-200, 200, 6)
+        # up to 200 N (N m), limited to 20 M_ii so a small vehicle (BlueROV2, 0.3 kg m^2 in
+        # yaw) is not spun past the plant's divergence check within one 0.05 s step
+        tau = rng.uniform(-1, 1, 6) * np.minimum(200.0, 20.0 * np.diag(plant.M))
         current = np.array([0.4, -0.3, 0.02])
         ship = (5.0, -7.0)
         x_fast = plant.step(x, 12.3, 0.05, tau, current, waves, ship, profile)
