@@ -14,7 +14,7 @@ def with_dvl_mounting(config: ArduSubConfig, sensors: Sequence[SensorMounting]) 
     """The DVL's mounting as ArduSub needs it: its orientation and rate for the encoder, and
     its lever arm as VISO_POS_X/Y/Z (parameters the test case sets itself are kept)."""
     dvl = next((m for m in sensors if m.kind == "dvl"), None)
-    if dvl is None or config.dvl_url is None:
+    if dvl is None or (config.dvl_url is None and config.waterlinked is None):
         return config
     arm = {f"VISO_POS_{axis}": float(dvl.position[i]) for i, axis in enumerate("XYZ")}
     return replace(

@@ -3,7 +3,8 @@
 ArduSub simulates its own IMU, compass, barometer and GPS from the state hilbench sends,
 so unlike an in-process control system it is given the plant's kinematics (that is what
 ArduPilot's JSON SITL interface is); what stays behind the wall is everything else: the
-DVL reaches it only as VISION_POSITION_DELTA, the operator only over MAVLink.
+DVL reaches it only as VISION_POSITION_DELTA (sent by the bench, or by a driver reading the
+bench's Water Linked TCP JSON DVL), the operator only over MAVLink.
 
     sut = ArduSubInTheLoop(config)               # binds the JSON port
     frame = sut.start()                          # SITL up, MAVLink connected, first frame
@@ -19,7 +20,7 @@ Operator commands (hilbench.control.contract.OperatorCommand) understood here:
     parameter  {"name", "value"}: PARAM_SET, e.g. SIM_BARO_DISABLE 1 (fault injection)
     sticks     {"x", "y", "z", "r"}: MANUAL_CONTROL axes (z 500 neutral)
     link       {"connected": bool}: ground-station link up or cut
-    dvl        {"connected": bool}: DVL messages sent or not
+    dvl        {"connected": bool}: DVL messages sent or not (either protocol)
     thruster_failed is the plant's business and is passed over here.
 """
 
@@ -33,6 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder, DvlMavlinkSender
+from hilbench.ardupilot.dvl_waterlinked import WATERLINKED_PORT, WaterLinkedEncoder
+from hilbench.ardupilot.dvl_waterlinked_server import WaterLinkedDvl, WaterLinkedDvlServer
 from hilbench.ardupilot.fdm import fdm_from_truth
 from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics, Frame
 from hilbench.ardupilot.mavlink_link import MavlinkLink, MavlinkTimeoutError
@@ -45,6 +48,16 @@ from hilbench.sensors.truth import VehicleTruth
 
 MODE_ALIASES = {"dp": "POSHOLD", "manual": "MANUAL"}
 EKF_ATTITUDE, EKF_VELOCITY_HORIZ, EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS = 1, 2, 8, 16
+
+
+@dataclass(frozen=True)
+class WaterLinkedConfig:
+    """The DVL as a Water Linked A50/A125 TCP JSON server (hilbench.ardupilot.dvl_waterlinked)."""
+
+    bind: tuple[str, int] = ("127.0.0.1", WATERLINKED_PORT)
+    utc_epoch: float = 0.0  # s, Unix time at simulated t = 0 (the timestamps' base)
+    beam_angle: float = math.radians(22.5)  # rad, from the DVL's z axis (A50)
+    velocity_std: float = 0.002  # m/s, the model's bottom-track noise (covariance, fom)
 
 
 @dataclass(frozen=True)
@@ -61,6 +74,7 @@ class ArduSubConfig:
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
+    waterlinked: WaterLinkedConfig | None = None  # serve the DVL as Water Linked's TCP JSON
     rangefinder: bool = False  # send rng_1 (downward range) for ArduSub's SITL rangefinder
     parameters: Mapping[str, float] = field(default_factory=dict)  # PARAM_SET at start
     ekf_origin: tuple[float, float] | None = None  # rad (lat, lon): SET_GPS_GLOBAL_ORIGIN
@@ -95,6 +109,7 @@ class ArduSubInTheLoop:
         physics: ArduPilotJsonPhysics | None = None,
         link: MavlinkLink | None = None,
         dvl: DvlMavlinkSender | None = None,
+        waterlinked: WaterLinkedDvl | None = None,
     ) -> None:
         self.config = config
         self.frame_map = config.frame_map()
@@ -102,7 +117,9 @@ class ArduSubInTheLoop:
         self.physics = physics or ArduPilotJsonPhysics(config.json_bind, config.json_timeout)
         self.link = link
         self.dvl = dvl
+        self.waterlinked = waterlinked
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
+        self._attitude = (0.0, 0.0, 0.0)  # rad, last IMU roll, pitch, heading (dead reckoning)
         self.configured = False  # streams requested, parameters and EKF origin set
         self._physics_closed = False
 
@@ -123,6 +140,16 @@ class ArduSubInTheLoop:
         if self.dvl is None and self.config.dvl_url:
             encoder = DvlDeltaEncoder(self.config.dvl_mounting_rpy, self.config.dvl_rate)
             self.dvl = DvlMavlinkSender(self.config.dvl_url, encoder, connect_retries=retries)
+        wl = self.config.waterlinked
+        if self.waterlinked is None and wl is not None:
+            wl_encoder = WaterLinkedEncoder(
+                utc_epoch=wl.utc_epoch,
+                mounting_rpy=self.config.dvl_mounting_rpy,
+                beam_angle=wl.beam_angle,
+                velocity_std=wl.velocity_std,
+                rate=self.config.dvl_rate,
+            )
+            self.waterlinked = WaterLinkedDvl(wl_encoder, WaterLinkedDvlServer(wl.bind))
         return self._frame(self.physics.receive(timeout=self.config.startup_timeout))
 
     def exchange(
@@ -137,8 +164,14 @@ class ArduSubInTheLoop:
         for m in measurements:
             if isinstance(m, ImuReading):
                 self._rates = (m.p, m.q, m.r)
-            elif isinstance(m, DvlReading) and self.dvl is not None:
-                self.dvl.send(m, self._rates)
+                self._attitude = (m.roll, m.pitch, m.heading)
+            elif isinstance(m, DvlReading):
+                if self.dvl is not None:
+                    self.dvl.send(m, self._rates)
+                if self.waterlinked is not None:
+                    self.waterlinked.send(m, self._attitude)
+        if self.waterlinked is not None:
+            self.waterlinked.server.service()  # new clients, their commands, pending output
         if self.link is not None:
             self.link.tick(truth.t)
             self._configure_when_ready(truth.t)
@@ -169,9 +202,13 @@ class ArduSubInTheLoop:
         if cmd.kind == "thruster_failed":
             return
         if cmd.kind == "dvl":
-            if self.dvl is None:
-                raise ValueError("dvl command, but no DVL link is configured (dvl_url)")
-            self.dvl.enabled = bool(p["connected"])
+            if self.dvl is None and self.waterlinked is None:
+                raise ValueError(
+                    "dvl command, but no DVL link is configured (dvl_url, waterlinked)"
+                )
+            for sender in (self.dvl, self.waterlinked):
+                if sender is not None:
+                    sender.enabled = bool(p["connected"])
             return
         link = self.link
         if link is None:
@@ -224,6 +261,12 @@ class ArduSubInTheLoop:
         if self.dvl is not None:
             signals["dvl.sent"] = float(self.dvl.encoder.sent)
             signals["dvl.skipped"] = float(self.dvl.encoder.skipped)
+        if self.waterlinked is not None:
+            wl, server = self.waterlinked.encoder, self.waterlinked.server
+            signals["dvl.sent"] = float(wl.sent)  # velocity reports, valid or not
+            signals["dvl.invalid"] = float(wl.invalid)
+            signals["dvl.clients"] = float(len(server.clients))
+            signals["dvl.dropped_clients"] = float(server.dropped)
         alarms: dict[str, bool] = {}
         if "ekf_flags" in signals:
             flags = int(signals["ekf_flags"])
@@ -243,6 +286,9 @@ class ArduSubInTheLoop:
         if self.dvl is not None:
             self.dvl.close()
             self.dvl = None
+        if self.waterlinked is not None:
+            self.waterlinked.close()
+            self.waterlinked = None
         if self.link is not None:
             self.link.close()
             self.link = None

@@ -113,6 +113,26 @@ class ArdupilotAddress(Strict):
         return v
 
 
+class ArdupilotDvl(Strict):
+    """How the bench's DVL reaches ArduSub: as MAVLink VISION_POSITION_DELTA on SERIAL1 (what
+    ArduSub reads), or as a Water Linked DVL A50/A125 would, its TCP JSON protocol served for
+    a driver (BlueOS's DVL extension) that forwards it to ArduSub (docs/ardusub.md)."""
+
+    protocol: Literal["mavlink", "waterlinked"] = Field(
+        "mavlink", description="mavlink: VISION_POSITION_DELTA to ArduSub; waterlinked: Water "
+        "Linked's TCP JSON (json_v3.1) served on host:port"
+    )  # fmt: skip
+    host: str = Field(
+        "127.0.0.1", pattern=r"^[A-Za-z0-9.:-]{1,253}$",
+        description="waterlinked: address the bench's DVL server binds (127.0.0.1: this "
+        "machine only; 0.0.0.0 exposes it to the network)",
+    )  # fmt: skip
+    port: int = Field(
+        16171, ge=0, le=65535, description="waterlinked: TCP port (Water Linked's 16171; + 10 x "
+        "instance; 0: any free port, for tests)"
+    )  # fmt: skip
+
+
 class ArdupilotSetup(Strict):
     """ArduSub's SITL as the system under test (docs/ardusub.md): the bench is its physics
     (JSON), its ground station and its DVL (MAVLink). Either `binary` (the bench starts it
@@ -137,10 +157,15 @@ class ArdupilotSetup(Strict):
     instance: int = Field(
         0, ge=0, le=50, description="SITL instance (-I): every port moves by 10 per instance"
     )
-    frame: Literal["vectored", "vectored_6dof"] = Field(
-        "vectored_6dof", description="ArduSub's FRAME_CONFIG: vectored (1, BlueROV2, 6 "
-        "thrusters) or vectored_6dof (2, BlueROV2 Heavy, 8 thrusters)"
+    frame: Literal["vectored", "vectored_6dof"] | None = Field(
+        None, description="ArduSub's FRAME_CONFIG: vectored (1, BlueROV2, 6 thrusters) or "
+        "vectored_6dof (2, BlueROV2 Heavy, 8 thrusters); none: the one with as many motors as "
+        "the vessel's propulsion has thrusters"
     )  # fmt: skip
+    dvl: ArdupilotDvl = Field(
+        default_factory=lambda: ArdupilotDvl.model_validate({}),
+        description="how the DVL reaches ArduSub (default: MAVLink VISION_POSITION_DELTA)",
+    )
     speedup: float = Field(
         10.0, gt=0, le=1000, description="how many times faster than wall time ArduSub may run"
     )

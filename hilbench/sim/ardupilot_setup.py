@@ -10,7 +10,14 @@ The test case's operator commands map onto ArduSubInTheLoop.command: `mode: dp` 
 POSHOLD, `mode: manual` MANUAL; a setpoint with only `depth` is a depth target (ALT_HOLD,
 GUIDED), one with north, east and depth a GUIDED position target. A `link_fault` of kind
 `disconnect` or `silent` cuts the ground-station link (heartbeats and MANUAL_CONTROL stop)
-until its `clear_link_fault`; the DVL, on its own MAVLink connection, is not cut.
+until its `clear_link_fault`; the DVL, on its own connection, is not cut.
+
+`frame` left out is the ArduSub frame with as many motors as the vessel's propulsion has
+thrusters (6: vectored, 8: vectored_6dof); a frame that does not fit the propulsion, or
+thruster ids other than ArduSub's motor numbers "1".."n", is refused at its line. `dvl:
+{protocol: waterlinked}` serves the DVL as a Water Linked A50 on TCP (host, port + 10 x
+instance) instead of sending VISION_POSITION_DELTA to SERIAL1; its timestamps, beam angle and
+noise come from the case's sensor suite.
 """
 
 from __future__ import annotations
@@ -25,16 +32,20 @@ from pathlib import Path
 from typing import Any
 
 from hilbench.ardupilot.control_system import ArduSubControlSystem
+from hilbench.ardupilot.pwm import FRAME_CONFIG, SUB_FRAMES
 from hilbench.ardupilot.sitl import sitl_command
-from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop
+from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, WaterLinkedConfig
 from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, OperatorCommand
 from hilbench.scenario import TestCase
 from hilbench.scenario.setup import ArdupilotSetup
+from hilbench.sensors.config import load_sensor_suite
+from hilbench.sensors.dvl import DvlConfig
 from hilbench.sensors.truth import VehicleTruth
+from hilbench.vessel.params import load_vessel
+from hilbench.vessel.thrusters import load_propulsion
 from hilbench.yamlload import InputError, Problem
 
 ARDUSUB_ENV = "HILBENCH_ARDUSUB"  # names the SITL binary when the test case gives none
-FRAME_CONFIG = {"vectored": 1, "vectored_6dof": 2}  # ArduSub FRAME_CONFIG values
 JSON_PORT, GCS_PORT, DVL_PORT = 9002, 5760, 5762  # instance 0; + 10 per instance
 PORT_STEP = 10
 START_RETRY = 1.0  # s of simulated time between start attempts (mode, arm), as an operator
@@ -153,6 +164,7 @@ class ArduSubUnderTest(ArduSubControlSystem):
 def defaults_file(setup: ArdupilotSetup) -> str:
     """The bench's ArduPilot parameter file: frame rate and frame, then the test case's
     parameters (a file is read at boot, so parameters that need a reboot work here)."""
+    assert setup.frame is not None  # resolved by make_ardupilot_system
     values: dict[str, float] = {
         "SIM_RATE_HZ": float(setup.sim_rate_hz),
         "FRAME_CONFIG": float(FRAME_CONFIG[setup.frame]),
@@ -170,13 +182,15 @@ def make_ardupilot_system(
     Raises InputError for what ArduSub cannot do as written, and
     hilbench.sim.build.BuildSkipped when ArduSub cannot run here.
     """
-    setup = case.control.ardupilot
-    assert setup is not None
+    assert case.control.ardupilot is not None
+    setup = _with_frame(case, case.control.ardupilot)
     _check_case(case, setup)
     binary = _binary(setup)
     if importlib.util.find_spec("pymavlink") is None:
         _skip("ArduSub test cases need pymavlink: pip install 'hilbench[ardusub]'")
     config = ardusub_config(setup, binary is not None)
+    if config.waterlinked is not None:
+        config = replace(config, waterlinked=_waterlinked_from_suite(case, config.waterlinked))
     where = str(binary) if binary else f"running instance at {config.mavlink_url}"
     identity: dict[str, Any] = {
         "name": f"ArduSub SITL ({where})",
@@ -184,6 +198,7 @@ def make_ardupilot_system(
         "binary": str(binary) if binary else None,
         "address": setup.address.model_dump() if setup.address else None,
         "frame": setup.frame,
+        "dvl_protocol": setup.dvl.protocol,
         "sim_rate_hz": setup.sim_rate_hz,
         "mode": setup.mode,
         "arm": setup.arm,
@@ -205,13 +220,61 @@ def ardusub_config(setup: ArdupilotSetup, started_here: bool) -> ArduSubConfig:
     else:
         a = setup.address
         json_port, gcs, dvl = a.json_port, _url(a.mavlink), _url(a.dvl) if a.dvl else None
+    waterlinked = None
+    if setup.dvl.protocol == "waterlinked":
+        dvl = None  # the DVL's driver, not the bench, sends VISION_POSITION_DELTA
+        port = setup.dvl.port + shift if setup.dvl.port else 0
+        waterlinked = WaterLinkedConfig(bind=(setup.dvl.host, port))
     return ArduSubConfig(
-        frame=setup.frame,
+        frame=setup.frame or "vectored_6dof",
         json_bind=("127.0.0.1", json_port),
         mavlink_url=gcs,
         dvl_url=dvl,
+        waterlinked=waterlinked,
         parameters={} if started_here else dict(setup.parameters),
     )
+
+
+def _waterlinked_from_suite(case: TestCase, wl: WaterLinkedConfig) -> WaterLinkedConfig:
+    """The Water Linked reports' time base, beam angle and noise from the case's DVL."""
+    vessel = load_vessel(case.vessel.fixture, case.vessel.overrides or None)
+    overrides = {"sensors": dict(case.sensors.overrides)} if case.sensors.overrides else None
+    suite = load_sensor_suite(case.sensors.fixture or vessel.sensors, overrides)
+    dvl = next((s for s in suite.sensors if isinstance(s, DvlConfig)), None)
+    epoch = suite.utc_epoch.timestamp()
+    if dvl is None:
+        return replace(wl, utc_epoch=epoch)
+    return replace(wl, utc_epoch=epoch, beam_angle=dvl.beam_angle, velocity_std=dvl.noise)
+
+
+def _with_frame(case: TestCase, setup: ArdupilotSetup) -> ArdupilotSetup:
+    """The setup with its ArduSub frame: as given, or the one that fits the propulsion;
+    refuses a frame or thruster ids that ArduSub's motors cannot drive."""
+    vessel = load_vessel(case.vessel.fixture, case.vessel.overrides or None)
+    ids = [t.id for t in load_propulsion(vessel.propulsion).thrusters]
+    fitting = [name for name, motors in SUB_FRAMES.items() if len(motors) == len(ids)]
+    where = ("control", "ardupilot", "frame")
+    if setup.frame is None and not fitting:
+        message = (
+            f"no ArduSub frame drives the {len(ids)} thrusters of propulsion "
+            f"{vessel.propulsion!r} (vectored: 6, vectored_6dof: 8)"
+        )
+        raise InputError([case.problem(("vessel",), message)])
+    frame = setup.frame or fitting[0]
+    if len(SUB_FRAMES[frame]) != len(ids):
+        message = (
+            f"frame {frame} has {len(SUB_FRAMES[frame])} motors, propulsion "
+            f"{vessel.propulsion!r} has {len(ids)} thrusters"
+        )
+        raise InputError([case.problem(where, message)])
+    motors = [str(n) for n in range(1, len(ids) + 1)]
+    if ids != motors:
+        message = (
+            f"propulsion {vessel.propulsion!r} names its thrusters {ids}; ArduSub drives "
+            f"motors {motors}: name thruster n after the servo output that drives it"
+        )
+        raise InputError([case.problem(("vessel",), message)])
+    return setup.model_copy(update={"frame": frame})
 
 
 def _url(address: str) -> str:

@@ -56,10 +56,11 @@ def test_the_key_is_taken_with_its_defaults(tmp_path: Path) -> None:
     assert (a.binary, a.address, a.frame, a.instance, a.arm) == (
         None,
         None,
-        "vectored_6dof",
+        None,  # the ArduSub frame that fits the vessel's propulsion (built later)
         0,
         True,
     )
+    assert a.dvl.protocol == "mavlink"
     assert a.parameters == {"FS_GCS_ENABLE": 4.0, "EK3_SRC1_VELXY": 6.0}
 
 
@@ -182,7 +183,9 @@ def test_a_configured_binary_paces_the_loop_and_gets_the_defaults_file(
         "SIM_RATE_HZ 400\nFRAME_CONFIG 2\nFS_GCS_ENABLE 4\nEK3_SRC1_VELXY 6\n"
     )
     assert built.setup["control_system"]["kind"] == "ardupilot"
-    assert defaults_file(case.control.ardupilot).startswith("SIM_RATE_HZ 400\n")  # type: ignore[arg-type]
+    # frame left out: the one with the Heavy's eight motors, vectored_6dof (FRAME_CONFIG 2)
+    assert system.setup.frame == "vectored_6dof"
+    assert defaults_file(system.setup).startswith("SIM_RATE_HZ 400\n")
 
 
 # -- end to end against the fake autopilot ----------------------------------------------------
