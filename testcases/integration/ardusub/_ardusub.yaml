@@ -4,6 +4,10 @@
 # with _). Without an ArduSub binary (control.ardupilot.binary, or the environment
 # variable HILBENCH_ARDUSUB) every case is SKIPPED with that reason.
 #
+# The ArduSub frame follows the vessel (frame left out: the one with as many motors as the
+# propulsion has thrusters), so a case on the standard BlueROV2 (six T200s, vectored,
+# FRAME_CONFIG 1) extends _ardusub-bluerov2.yaml instead, or sets `vessel: bluerov2`.
+#
 # The vehicle starts at the surface (ArduSub's home altitude is 0) in still water over a
 # 20 m seabed, in ALT_HOLD and armed. ArduSub's own sensors (IMU, compass, barometer) are
 # simulated by the SITL from the bench's truth; there is no GPS under water, and the DVL
@@ -20,7 +24,9 @@ log_period: 0.1 s
 control:
   ardupilot:
     binary: null              # null: $HILBENCH_ARDUSUB
-    frame: vectored_6dof      # FRAME_CONFIG 2, BlueROV2 Heavy
+    # frame: left out, follows the vessel (bluerov2-heavy: vectored_6dof, FRAME_CONFIG 2)
+    dvl: {protocol: mavlink}  # VISION_POSITION_DELTA to SERIAL1; waterlinked: TCP JSON on
+                              # 127.0.0.1:16171 for a DVL driver such as BlueOS's extension
     sim_rate_hz: 400          # Hz: the control period and the plant step are 2.5 ms
     speedup: 10
     mode: ALT_HOLD
