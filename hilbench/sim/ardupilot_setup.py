@@ -226,7 +226,7 @@ def ardusub_config(setup: ArdupilotSetup, started_here: bool) -> ArduSubConfig:
         port = setup.dvl.port + shift if setup.dvl.port else 0
         waterlinked = WaterLinkedConfig(bind=(setup.dvl.host, port))
     return ArduSubConfig(
-        frame=setup.frame or "vectored_6dof",
+        frame=setup.frame or "vectored_6dof",  # resolved by _with_frame when built
         json_bind=("127.0.0.1", json_port),
         mavlink_url=gcs,
         dvl_url=dvl,
