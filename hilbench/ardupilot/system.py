@@ -149,7 +149,12 @@ class ArduSubInTheLoop:
                 velocity_std=wl.velocity_std,
                 rate=self.config.dvl_rate,
             )
-            self.waterlinked = WaterLinkedDvl(wl_encoder, WaterLinkedDvlServer(wl.bind))
+            try:
+                server = WaterLinkedDvlServer(wl.bind)
+            except OSError as e:
+                host, port = wl.bind
+                raise OSError(f"cannot serve the Water Linked DVL on {host}:{port}: {e}") from e
+            self.waterlinked = WaterLinkedDvl(wl_encoder, server)
         return self._frame(self.physics.receive(timeout=self.config.startup_timeout))
 
     def exchange(

@@ -123,7 +123,7 @@ class ArdupilotDvl(Strict):
         "Linked's TCP JSON (json_v3.1) served on host:port"
     )  # fmt: skip
     host: str = Field(
-        "127.0.0.1", pattern=r"^[A-Za-z0-9.:-]{1,253}$",
+        "127.0.0.1", pattern=r"^[A-Za-z0-9.-]{1,253}$",
         description="waterlinked: address the bench's DVL server binds (127.0.0.1: this "
         "machine only; 0.0.0.0 exposes it to the network)",
     )  # fmt: skip

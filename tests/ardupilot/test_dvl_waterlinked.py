@@ -294,3 +294,29 @@ def test_connections_beyond_the_limit_are_refused_and_a_long_line_disconnects() 
         first.close()
         second.close()
         server.close()
+
+
+def test_a_port_in_use_is_a_clear_error_naming_it() -> None:
+    from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, WaterLinkedConfig
+
+    taken = WaterLinkedDvlServer(("127.0.0.1", 0))
+    config = ArduSubConfig(mavlink_url=None, waterlinked=WaterLinkedConfig(bind=taken.address))
+    sut = ArduSubInTheLoop(config, physics=_NoPhysics())  # type: ignore[arg-type]
+    try:
+        with pytest.raises(
+            OSError, match=f"cannot serve the Water Linked DVL on 127.0.0.1:{taken.address[1]}"
+        ):
+            sut.start()
+    finally:
+        sut.close()
+        taken.close()
+
+
+class _NoPhysics:
+    """Stands in for the JSON driver: start() fails before it is asked for a frame."""
+
+    def receive(self, timeout: float) -> None:
+        raise AssertionError("not reached")
+
+    def close(self) -> None:
+        pass
