@@ -320,3 +320,36 @@ class _NoPhysics:
 
     def close(self) -> None:
         pass
+
+
+def test_a_driver_as_blueos_gives_ardusub_what_the_mavlink_path_sends() -> None:
+    # BlueOS's DVL extension: dt = time / 1000, position_delta = v dt, confidence
+    # 100 (1 - min(fom, 0.4) / 0.4), invalid reports ignored; EKF3 takes position_delta /
+    # time_delta as the velocity, and that must agree with the bench's MAVLink encoder for
+    # the same readings (DVL mounted level, so no rotation into BODY). The intervals differ
+    # after an invalid reading: `time` counts from it, the MAVLink encoder from its last sent
+    from hilbench.ardupilot.dvl_mavlink import DvlDeltaEncoder
+
+    wl, mav = _encoder(), DvlDeltaEncoder(rate=4.0)
+    readings = [_dvl(0.25 * k, 0.1 * k, -0.05, 0.02) for k in range(1, 6)]
+    readings.insert(3, _dvl(0.85, lock=False))
+    forwarded = []
+    for reading in readings:
+        r = decode_report(encode_report(wl.velocity_report(reading)))
+        assert isinstance(r, VelocityReport)
+        expected = mav.encode(reading)
+        if not r.velocity_valid:
+            assert expected is None  # neither path gives ArduSub an invalid reading
+            continue
+        dt = r.time / 1000.0
+        forwarded.append(((r.vx * dt, r.vy * dt, r.vz * dt), round(dt * 1e6)))
+        assert expected is not None
+        velocity = [d / dt for d in forwarded[-1][0]]
+        mav_velocity = [d / (expected.time_delta_usec * 1e-6) for d in expected.position_delta]
+        assert velocity == pytest.approx(mav_velocity, abs=1e-9)
+        after_invalid = reading.t == 1.0
+        assert (forwarded[-1][1] == expected.time_delta_usec) != after_invalid
+        assert forwarded[-1][1] == (150_000 if after_invalid else 250_000)
+        confidence = 100.0 * (1.0 - min(r.fom, 0.4) / 0.4)
+        assert confidence == pytest.approx(99.5)  # fom 2 mm/s
+    assert len(forwarded) == 5
