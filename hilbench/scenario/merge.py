@@ -2,8 +2,8 @@
 
 Mappings merge key by key (recursively); everything else, lists included, is replaced by
 the extending file's value. A mapping that chooses another alternative replaces the base's
-whole: a current or waves with another `model:`, a `control:` naming reference, module or
-command. `vessel: name` counts as `vessel: {fixture: name}` (so a child may add overrides).
+whole: a current or waves with another `model:`, a `control:` naming another kind than the
+base's (reference, module, command, ardupilot); the same kind merges like any mapping. `vessel: name` counts as `vessel: {fixture: name}` (so a child may add overrides).
 The base's `id` is not inherited. Bases may extend further bases; a cycle is an error.
 """
 
@@ -37,7 +37,10 @@ def _replaces(b: dict[str, Any], c: dict[str, Any], loc: Loc) -> bool:
     """Whether the child's mapping chooses another alternative than the base's."""
     if "model" in b and "model" in c and b["model"] != c["model"]:
         return True
-    return loc == ("control",) and any(k in c for k in CONTROL_KINDS)
+    if loc != ("control",):
+        return False
+    kinds_c = {k for k in c if k in CONTROL_KINDS}
+    return bool(kinds_c) and kinds_c != {k for k in b if k in CONTROL_KINDS}
 
 
 def resolve_extends(path: Path, chain: tuple[Path, ...] = ()) -> Doc:

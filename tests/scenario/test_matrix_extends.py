@@ -147,3 +147,21 @@ def test_extends_replaces_a_block_that_chooses_another_alternative(tmp_path: Pat
     assert (c.vessel.fixture, c.vessel.overrides) == ("minerva", {"mass": 2})
     assert c.control.kind == "module" and c.control.reference is None
     assert c.environment.current is not None and c.environment.current.model == "constant"
+
+
+def test_extends_merges_a_control_block_of_the_same_kind(tmp_path: Path) -> None:
+    found(
+        tmp_path,
+        {
+            "_base.yaml": "vessel: minerva\nduration: 10\n"
+            "control: {reference: {controller: {anti_windup: true}, observer: {q: 1}}}\n",
+            "child.yaml": "extends: _base.yaml\n"
+            "control: {reference: {controller: {bandwidth: [0.2, 0.2, 0.2, 0.5]}}}\n",
+        },
+    )
+    [c] = load_testcases(tmp_path / "child.yaml")
+    assert c.control.kind == "reference"
+    assert c.control.reference == {
+        "controller": {"anti_windup": True, "bandwidth": [0.2, 0.2, 0.2, 0.5]},
+        "observer": {"q": 1},
+    }
