@@ -28,6 +28,8 @@ ROW_IN = 1.45
 DPI = 72
 PALETTE_COLOURS = 64
 MAX_EVENT_MARKERS = 40
+TICK_LABEL_SIZE = 7.0
+EVENT_COLOUR = "#8c564b"
 
 
 @dataclass(frozen=True)
@@ -56,7 +58,7 @@ def to_png(fig: Figure) -> str:
     a report with hundreds of figures stays a few megabytes. Octree quantisation is
     deterministic: the same figure gives the same bytes.
     """
-    canvas = FigureCanvasAgg(fig)
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     fig.set_dpi(DPI)
     canvas.draw()
     image = Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB")
@@ -105,8 +107,16 @@ class Figures:
         return fig, axes
 
 
+def _agg_figure(size_in: tuple[float, float]) -> Figure:
+    """A figure with its own Agg canvas for good: the canvas keeps its renderer, and text
+    metrics are cached per renderer, so a kept figure measures its labels only once."""
+    fig = Figure(figsize=size_in, dpi=DPI)
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def _new_stack(rows: int, height: float, left: float) -> tuple[Figure, list[Axes]]:
-    fig = Figure(figsize=(WIDTH_IN, height))
+    fig = _agg_figure((WIDTH_IN, height))
     fig.subplots_adjust(
         left=left, right=0.93, top=1 - 0.42 / height, bottom=0.42 / height, hspace=0.12
     )
@@ -117,7 +127,7 @@ def _new_stack(rows: int, height: float, left: float) -> tuple[Figure, list[Axes
 
 
 def _new_square() -> tuple[Figure, list[Axes]]:
-    fig = Figure(figsize=(4.2, 4.0))
+    fig = _agg_figure((4.2, 4.0))
     fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
     ax = fig.subplots()
     _style_axes(ax)
@@ -141,20 +151,33 @@ def _clear(fig: Figure, axes: list[Axes]) -> None:
         ax.yaxis.set_inverted(False)
         ax.set_zorder(0)
         ax.patch.set_visible(True)
-        _style_axes(ax)
+        _reset_ticks(ax)
         ax.relim()
         ax.set_autoscale_on(True)
 
 
 def _style_axes(ax: Axes) -> None:
-    # Few ticks: every tick is several artists, and they dominate the drawing time.
-    # Locators and formatters are set explicitly, so that a reused axes forgets fixed ticks.
+    """Grid and tick style of a new axes (a reused one keeps them: see _reset_ticks)."""
+    _reset_ticks(ax)
+    ax.tick_params(labelsize=TICK_LABEL_SIZE)
+    ax.grid(True, linewidth=0.3, alpha=0.6)
+
+
+def _reset_ticks(ax: Axes) -> None:
+    """Tick locators and formatters as new, so that a reused axes forgets fixed ticks.
+
+    Few ticks: every tick is several artists, and they dominate the drawing time. The
+    label size is restored only where a figure changed it (restyling every tick of every
+    axes costs more than drawing a line of data).
+    """
     ax.xaxis.set_major_locator(MaxNLocator(nbins=7))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=4))
     ax.xaxis.set_major_formatter(ScalarFormatter())
     ax.yaxis.set_major_formatter(ScalarFormatter())
-    ax.tick_params(labelsize=7)
-    ax.grid(True, linewidth=0.3, alpha=0.6)
+    for axis in (ax.xaxis, ax.yaxis):
+        ticks = axis.majorTicks
+        if ticks and ticks[0].label1.get_fontsize() != TICK_LABEL_SIZE:
+            axis.set_tick_params(labelsize=TICK_LABEL_SIZE)
 
 
 def mark_events(
@@ -169,16 +192,31 @@ def mark_events(
     the timeline table lists them all.
     """
     shown = [(i, ev) for i, ev in enumerate(events, start=1) if window[0] <= ev.t <= window[1]]
-    for i, ev in shown[:MAX_EVENT_MARKERS]:
-        for ax in axes:
-            ax.axvline(ev.t, color="#8c564b", linestyle=":", linewidth=0.8)
-        top = axes[0]
+    shown = shown[:MAX_EVENT_MARKERS]
+    if not shown:
+        return
+    times = [ev.t for _, ev in shown]
+    for ax in axes:
+        # one collection per axes, not a line per event: an artist each costs as much to
+        # set up and draw as the data; zorder 2 draws them over the data lines, as lines
+        ax.vlines(
+            times,
+            0.0,
+            1.0,
+            transform=ax.get_xaxis_transform(),
+            colors=EVENT_COLOUR,
+            linestyles=":",
+            linewidth=0.8,
+            zorder=2,
+        )
+    top = axes[0]
+    for i, ev in shown:
         top.annotate(
             f"E{i}",
             (ev.t, 1.0),
             xycoords=("data", "axes fraction"),
             fontsize=6,
-            color="#8c564b",
+            color=EVENT_COLOUR,
             ha="left",
             va="bottom",
         )
