@@ -7,6 +7,7 @@ logs, drawing every figure and writing index.html. Target: below 15 s on the CI 
 
 from __future__ import annotations
 
+import resource
 import sys
 import tempfile
 import time
@@ -38,14 +39,26 @@ def fifty_items() -> list:  # type: ignore[type-arg]
     return items
 
 
+def cpu_seconds() -> float:
+    """User and system CPU time of this process and of its finished children (the report's
+    worker processes are joined before write_report returns)."""
+    own, children = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = write_run(Path(tmp), fifty_items(), duration=DURATION_S)
-        start, cpu = time.perf_counter(), time.process_time()
-        write_report(run_dir)
-        print(f"report_seconds {time.perf_counter() - start:.2f}")
+        start, cpu = time.perf_counter(), cpu_seconds()
+        out = write_report(run_dir)
+        wall = time.perf_counter() - start
+        print(f"report_seconds {wall:.2f}")
         # on a shared machine the CPU time says more than the wall time
-        print(f"report_cpu_seconds {time.process_time() - cpu:.2f}")
+        print(f"report_cpu_seconds {cpu_seconds() - cpu:.2f}")
+        print(f"report_bytes {out.stat().st_size}")
 
 
 if __name__ == "__main__":

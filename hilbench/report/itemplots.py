@@ -11,6 +11,7 @@ two main figures.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Sequence
@@ -24,6 +25,7 @@ from hilbench.report import plots, series, signals
 from hilbench.report.canvas import Figureish, Figures, Skipped
 from hilbench.report.rundir import ItemLog, open_log
 from hilbench.report.series import FloatArray
+from hilbench.report.workers import pool_map, worker_count
 from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
@@ -213,14 +215,33 @@ def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Dra
     return Drawn(figures, "", full, alarms)
 
 
-def draw_items(run_dir: Path, items: Sequence[ItemRecord], fulls: Sequence[bool]) -> list[Drawn]:
-    """Every item's figures, in item order.
+def draw_items(
+    run_dir: Path,
+    items: Sequence[ItemRecord],
+    fulls: Sequence[bool],
+    workers: int | None = None,
+) -> list[Drawn]:
+    """Every item's figures, in item order: in worker processes when there are CPUs to spare.
 
-    Serial on purpose: worker processes would need a main-module guard in every caller
-    (spawn) or risk pyarrow's thread pools (fork), for a gain only on idle multi-core hosts.
+    workers: at most this many processes (None: hilbench.report.workers.MAX_WORKERS; 1:
+    serially, here). The figures are the same bytes whichever process draws them.
     """
+    jobs = [(Path(run_dir), it, f) for it, f in zip(items, fulls, strict=True)]
+    n = worker_count(sum(1 for it in items if it.log_file), workers)
+    if n > 1 and (drawn := pool_map(_draw_job, jobs, n)) is not None:
+        return drawn
     figs = Figures(reuse=True)
-    return [draw_item(figs, run_dir, it, f) for it, f in zip(items, fulls, strict=True)]
+    return [draw_item(figs, *job) for job in jobs]
+
+
+@functools.cache
+def _worker_figures() -> Figures:
+    """The figures a worker process keeps between the items it draws."""
+    return Figures(reuse=True)
+
+
+def _draw_job(job: tuple[Path, ItemRecord, bool]) -> Drawn:
+    return draw_item(_worker_figures(), *job)
 
 
 def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:
