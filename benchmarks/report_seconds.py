@@ -3,10 +3,13 @@
 The run mixes outcomes as a real FMEA program does (mostly passed, some failed, marginal,
 errored and skipped) with 10-minute logs at 10 Hz; the time covers reading the record and
 logs, drawing every figure and writing index.html. Target: below 15 s on the CI machine.
+Also printed: the CPU seconds of the report and its worker processes, and the size of
+index.html. `--workers 1` draws serially, for comparison.
 """
 
 from __future__ import annotations
 
+import argparse
 import resource
 import sys
 import tempfile
@@ -50,10 +53,13 @@ def cpu_seconds() -> float:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, help="as hilbench report --workers")
+    workers = parser.parse_args().workers
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = write_run(Path(tmp), fifty_items(), duration=DURATION_S)
         start, cpu = time.perf_counter(), cpu_seconds()
-        out = write_report(run_dir)
+        out = write_report(run_dir, workers=workers)
         wall = time.perf_counter() - start
         print(f"report_seconds {wall:.2f}")
         # on a shared machine the CPU time says more than the wall time

@@ -69,6 +69,7 @@ def write_report(
     *,
     fmea: Path | None = None,
     full_plots: bool | None = None,
+    workers: int | None = None,
 ) -> Path:
     """Write the run's report (default `<run_dir>/index.html`) and return its path.
 
@@ -76,6 +77,8 @@ def write_report(
     it the worksheet embedded in the record is used, if any.
     full_plots: draw every figure for every item (default: yes up to FULL_PLOTS_UP_TO items;
     above that, only failed, errored and marginal items get the full set).
+    workers: draw in at most this many processes (default: up to two, when the CPUs are
+    there; 1: in this process). The report is the same bytes either way.
     Raises InputError for a missing or corrupt run directory or worksheet.
     """
     run_dir = Path(run_dir)
@@ -85,7 +88,7 @@ def write_report(
         if fmea
         else worksheet_from_record(record, str(run_dir / "record.json"))
     )
-    html = render("report.html", **report_context(run_dir, record, sheet, full_plots))
+    html = render("report.html", **report_context(run_dir, record, sheet, full_plots, workers))
     target = Path(out) if out else run_dir / "index.html"
     target.write_text(html, encoding="utf-8")
     return target
@@ -96,6 +99,7 @@ def report_context(
     record: RunRecord,
     sheet: Worksheet | None,
     full_plots: bool | None,
+    workers: int | None = None,
 ) -> dict[str, Any]:
     anchors = views.Anchors()
     items = record.items
@@ -105,7 +109,7 @@ def report_context(
     req_rows = requirement_coverage(items, sheet)
     all_full = len(items) <= FULL_PLOTS_UP_TO if full_plots is None else full_plots
     fulls = [all_full or needs_full_set(it) for it in items]
-    drawn = draw_items(run_dir, items, fulls)
+    drawn = draw_items(run_dir, items, fulls, workers)
     item_views = [
         item_view(it, anchors, [f for f in log if f.item_id == it.id], d)
         for it, d in zip(items, drawn, strict=True)
@@ -220,8 +224,19 @@ def _default_worksheet() -> Path | None:
     return default if default.is_dir() else None
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be 1 or more, not {value}")
+    return value
+
+
 def report_main(argv: list[str] | None = None) -> int:
-    """`hilbench report RUN_DIR [--out FILE] [--fmea PATH]`: 0 written, 2 bad input."""
+    """`hilbench report RUN_DIR [--out FILE] [--fmea PATH] [--full-plots] [--workers N]`:
+    0 written, 2 bad input."""
     parser = argparse.ArgumentParser(
         prog="hilbench report",
         description="Regenerate a run's HTML report from its run "
@@ -235,6 +250,12 @@ def report_main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--full-plots", action="store_true", help="every figure for every item, however big the run"
     )
+    parser.add_argument(
+        "--workers",
+        type=_positive_int,
+        metavar="N",
+        help="draw figures in at most N processes (default: up to 2 when CPUs are free)",
+    )
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage
@@ -245,6 +266,7 @@ def report_main(argv: list[str] | None = None) -> int:
             args.out,
             fmea=args.fmea or _default_worksheet(),
             full_plots=True if args.full_plots else None,
+            workers=args.workers,
         )
     except InputError as exc:
         print(f"hilbench report: {exc}", file=sys.stderr)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 from report_synthetic import events, synthetic_log
 
 from hilbench.report import canvas, plots, series, signals
@@ -153,3 +154,21 @@ def test_plot_units_follow_the_quantity() -> None:
     assert signals.plot_unit("sensor.hipap.depth") == "m"
     assert signals.plot_unit("sensor.dvl.u_b") == "m/s"
     assert signals.plot_unit("sensor.gps.fix_quality") == ""
+
+
+def test_a_long_log_is_drawn_decimated_with_its_wild_point_and_its_whole_span(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # 10 min at 10 Hz: 6000 samples per line, drawn as at most MAX_POINTS
+    frame = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=600).items()}
+    drawn: list[Figure] = []
+    monkeypatch.setattr(plots, "to_png", lambda fig: drawn.append(fig) or "")
+    plots.dof_figure(canvas.Figures(), frame, ["north"], plots.POSE_LABELS, events(), "north")
+    (fig,) = drawn
+    raw = next(line for line in fig.axes[0].lines if line.get_label() == "measured (raw)")
+    t, north = raw.get_xdata(), raw.get_ydata()
+    assert len(t) <= series.MAX_POINTS < len(frame["t"])
+    # the HiPAP wild point (+6 m at 45 s), which a max position error criterion measures
+    hipap = frame["sensor.hipap.north"]
+    assert north.max() == hipap.max() and t[north.argmax()] == 45.0
+    assert (t[0], t[-1]) == (frame["t"][0], frame["t"][-1])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import ClassVar
@@ -258,3 +259,20 @@ def test_an_unreadable_log_is_noted_and_the_report_still_written(tmp_path: Path)
     html = write_report(run).read_text(encoding="utf-8")
     assert "log file logs/hold-pass.parquet is unreadable" in html
     assert "0.81" in html  # the criteria are still there
+
+
+def test_report_main_takes_a_worker_count_and_refuses_zero(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    run = write_run(tmp_path / "run", mixed_items()[:3], duration=60.0)
+    serial, pooled = tmp_path / "serial.html", tmp_path / "pooled.html"
+    assert report_main([str(run), "--out", str(serial), "--workers", "1"]) == 0
+    assert report_main([str(run), "--out", str(pooled), "--workers", "2"]) == 0
+    # the same page but for the minute it was generated in
+    same_minute = re.compile(r"\d{4}-\d\d-\d\d \d\d:\d\d UTC")
+    assert same_minute.sub("", serial.read_text(encoding="utf-8")) == same_minute.sub(
+        "", pooled.read_text(encoding="utf-8")
+    )
+    capsys.readouterr()
+    assert report_main([str(run), "--workers", "0"]) == 2
+    assert "must be 1 or more" in capsys.readouterr().err
