@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import threading
 from pathlib import Path
 
@@ -14,6 +15,18 @@ from hilbench.report import itemplots, workers
 def test_pool_results_come_back_in_job_order() -> None:
     jobs = [-5, 3, -1, 0, -8, 2]
     assert workers.pool_map(abs, jobs, 2) == [5, 3, 1, 0, 8, 2]
+
+
+def test_a_pool_whose_worker_dies_says_so_and_the_items_are_drawn_here(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    assert workers.pool_map(os._exit, [3, 3], 2) is None  # the worker process is gone
+    items = mixed_items()[:2]
+    run_dir = write_run(tmp_path, items, duration=60.0)
+    monkeypatch.setattr(itemplots, "worker_count", lambda *_: 2)
+    monkeypatch.setattr(itemplots, "pool_map", lambda *_: None)
+    drawn = itemplots.draw_items(run_dir, items, [False, False])
+    assert [len(d.figures) for d in drawn] == [2, 2]  # pose and track, drawn serially
 
 
 def test_items_drawn_by_two_workers_are_the_bytes_drawn_serially(tmp_path: Path) -> None:
