@@ -16,6 +16,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import threading
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -57,9 +58,17 @@ def pool_map(
     does it itself.
     """
     try:
-        with ProcessPoolExecutor(
-            max_workers=workers, mp_context=multiprocessing.get_context("fork")
-        ) as pool:
+        with (
+            warnings.catch_warnings(),
+            ProcessPoolExecutor(
+                max_workers=workers, mp_context=multiprocessing.get_context("fork")
+            ) as pool,
+        ):
+            # Python 3.12+ warns at every fork from a process with native threads; ours
+            # are OpenBLAS's and Arrow's, which re-initialise in the child (module doc)
+            warnings.filterwarnings(
+                "ignore", r".*multi-threaded, use of fork\(\)", DeprecationWarning
+            )
             # one job at a time: items differ several-fold in cost, so a worker that
             # finishes early takes the next one rather than waiting with a fixed share
             return list(pool.map(work, jobs, chunksize=1))
