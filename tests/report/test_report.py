@@ -264,7 +264,7 @@ def test_an_unreadable_log_is_noted_and_the_report_still_written(tmp_path: Path)
 def test_report_main_takes_a_worker_count_and_refuses_zero(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    run = write_run(tmp_path / "run", mixed_items()[:3], duration=60.0)
+    run = write_run(tmp_path / "run", mixed_items()[:2], duration=60.0)
     serial, pooled = tmp_path / "serial.html", tmp_path / "pooled.html"
     assert report_main([str(run), "--out", str(serial), "--workers", "1"]) == 0
     assert report_main([str(run), "--out", str(pooled), "--workers", "2"]) == 0

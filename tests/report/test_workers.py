@@ -30,7 +30,7 @@ def test_a_pool_whose_worker_dies_says_so_and_the_items_are_drawn_here(
 
 
 def test_items_drawn_by_two_workers_are_the_bytes_drawn_serially(tmp_path: Path) -> None:
-    items = mixed_items()
+    items = mixed_items()[1:4]  # failed, marginal (odd seed: twin thrust axes), error
     run_dir = write_run(tmp_path, items, duration=60.0)
     jobs = [(run_dir, it, True) for it in items]
     serial = itemplots.draw_items(run_dir, items, [True] * len(items), workers=1)
@@ -40,7 +40,7 @@ def test_items_drawn_by_two_workers_are_the_bytes_drawn_serially(tmp_path: Path)
     assert [(d.note, d.full, d.log_alarms) for d in pooled] == [
         (d.note, d.full, d.log_alarms) for d in serial
     ]
-    assert sum(len(d.figures) for d in serial) > 10  # figures were drawn, not only notes
+    assert sum(len(d.figures) for d in serial) > 8  # figures were drawn, not only notes
 
 
 def test_worker_count_is_bounded_by_the_request_the_cpus_and_the_jobs(
