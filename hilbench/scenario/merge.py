@@ -3,7 +3,8 @@
 Mappings merge key by key (recursively); everything else, lists included, is replaced by
 the extending file's value. A mapping that chooses another alternative replaces the base's
 whole: a current or waves with another `model:`, a `control:` naming another kind than the
-base's (reference, module, command, ardupilot); the same kind merges like any mapping. `vessel: name` counts as `vessel: {fixture: name}` (so a child may add overrides).
+base's (reference, module, command, ardupilot); the same kind merges like any mapping.
+`vessel: name` counts as `vessel: {fixture: name}` (so a child may add overrides).
 The base's `id` is not inherited. Bases may extend further bases; a cycle is an error.
 """
 
