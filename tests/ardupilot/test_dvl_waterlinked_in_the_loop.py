@@ -6,32 +6,20 @@ driver (as BlueOS's extension) reads the bench's TCP JSON meanwhile. The DVL mod
 reports must carry that sinking as vz, at the suite's 4 Hz, and a dropout must stop them.
 """
 
+import socket
 import threading
 import time
 
 import numpy as np
 import pytest
-from fake_autopilot import FakeJsonAutopilot
+from fake_loop import RATE, fake_loop
 
-from hilbench.ardupilot.control_system import ArduSubControlSystem
 from hilbench.ardupilot.dvl_waterlinked import VelocityReport, decode_report
-from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
 from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop, WaterLinkedConfig
-from hilbench.control.contract import ControlConfig
-from hilbench.environment.current import CurrentConfig, CurrentModel
-from hilbench.environment.seabed import SeabedConfig
-from hilbench.environment.ship import ShipConfig, ShipModel
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.faults import SensorFaultSpec
-from hilbench.sensors.suite import SensorSuite
 from hilbench.sim.events import ScheduledEvent, Trigger
-from hilbench.sim.loop import Parts, Simulation, Timing
-from hilbench.vessel.params import load_vessel
-from hilbench.vessel.plant import Plant, nominal_model
-from hilbench.vessel.power import PowerSupply
-from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
 
-RATE = 50  # Hz, ArduPilot's frame rate = 1 / control period
 DURATION = 12.0  # s
 DROPOUT_AT = 10.0  # s
 W_TERMINAL = 0.151  # m/s, the Heavy's sink at 1600 us (test_in_the_sim_loop.py)
@@ -43,8 +31,6 @@ def _reader(sut: ArduSubInTheLoop, lines: list[bytes], stop: threading.Event) ->
         time.sleep(0.01)
     if sut.waterlinked is None:
         return
-    import socket
-
     with socket.create_connection(sut.waterlinked.server.address, timeout=5.0) as s:
         s.settimeout(0.05)
         buf = b""
@@ -60,67 +46,32 @@ def _reader(sut: ArduSubInTheLoop, lines: list[bytes], stop: threading.Event) ->
 
 
 def test_a_dvl_driver_reads_the_sinking_heavy_and_the_dropout_silences_it() -> None:
-    vessel = load_vessel("bluerov2-heavy")
-    propulsion = load_propulsion(vessel.propulsion)
-    rng = np.random.default_rng(5)
-    plant = Plant(vessel)
-    thrusters = ThrusterBank(list(propulsion.thrusters), rng)
-    sensors = SensorSuite(load_sensor_suite("bluerov2"), rng)  # the A50 at 4 Hz
-    physics = ArduPilotJsonPhysics(("127.0.0.1", 0), timeout=5.0)
-    epoch = sensors.utc_epoch.timestamp()
+    epoch = load_sensor_suite("bluerov2").utc_epoch.timestamp()
     config = ArduSubConfig(
         mavlink_url=None, waterlinked=WaterLinkedConfig(bind=("127.0.0.1", 0), utc_epoch=epoch)
     )
-    sut = ArduSubInTheLoop(config, physics=physics)
-    sim_box: list[Simulation] = []
-    control = ArduSubControlSystem(sut, truth=lambda: sim_box[0]._truth())
-    control_config = ControlConfig(
-        vessel=nominal_model(vessel),
-        thrusters=thrusters.info(),
-        sensors=sensors.mountings(),
-        control_period=1.0 / RATE,
-    )
-    parts = Parts(
-        plant=plant,
-        thrusters=thrusters,
-        supply=PowerSupply(propulsion.power),
-        current=CurrentModel(CurrentConfig(), rng),
-        ship=ShipModel(ShipConfig()),
-        seabed=SeabedConfig(depth=30.0),  # 25 m under the DVL: within the A50's 50 m
-        sensors=sensors,
-        control=control,
-        control_config=control_config,
-    )
-    timing = Timing(step=1.0 / RATE, control_period=1.0 / RATE, log_period=0.1, duration=DURATION)
     dropout = ScheduledEvent(
         name="dvl_dropout",
         kind="sensor_fault",
         trigger=Trigger(at=DROPOUT_AT),
         action=lambda sim, t: sim.parts.sensors.inject("dvl", SensorFaultSpec(kind="dropout"), t),
     )
-    sim = Simulation(
-        parts, timing, plant.initial_state([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]), events=[dropout]
+    loop = fake_loop(
+        "bluerov2-heavy",
+        "bluerov2",  # the A50 at 4 Hz
+        config,
+        seed=5,
+        seabed_depth=30.0,  # 25 m under the DVL: within the A50's 50 m
+        duration=DURATION,
+        events=[dropout],
     )
-    sim_box.append(sim)
-
-    autopilot = FakeJsonAutopilot(physics.address, frame_rate=RATE)
-    autopilot.pwm[4:8] = [1600] * 4  # motors 5-8, the verticals: command +0.25, thrust down
-    stop = threading.Event()
     lines: list[bytes] = []
-    frames = round(DURATION * RATE) + 2
-    runner = threading.Thread(target=lambda: autopilot.run_lockstep(frames, 1.0, 60.0, stop))
-    reader = threading.Thread(target=_reader, args=(sut, lines, stop))
-    runner.start()
-    reader.start()
-    try:
-        result = sim.run()
-        time.sleep(0.2)  # the last lines on their way
-    finally:
-        stop.set()
-        runner.join(timeout=10.0)
-        reader.join(timeout=10.0)
-        sut.close()
-        autopilot.close()
+
+    def driver(stop: threading.Event) -> None:
+        _reader(loop.sut, lines, stop)
+
+    # motors 5-8, the verticals: command +0.25, thrust down
+    result, _ = loop.run({4: 1600, 5: 1600, 6: 1600, 7: 1600}, helpers=[driver], linger=0.2)
     assert result.error is None
 
     reports = [decode_report(line) for line in lines]  # every line decodes strictly

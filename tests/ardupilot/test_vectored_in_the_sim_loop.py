@@ -3,77 +3,28 @@ autopilot: motors 5 and 6 at 1700 us must drive its two verticals, and only them
 the vehicle at the heave terminal velocity its thrust, damping and buoyancy fix."""
 
 import math
-import threading
 
-import numpy as np
 import pytest
-from fake_autopilot import FakeJsonAutopilot
+from fake_loop import fake_loop
 
-from hilbench.ardupilot.control_system import ArduSubControlSystem
-from hilbench.ardupilot.json_physics import ArduPilotJsonPhysics
-from hilbench.ardupilot.system import ArduSubConfig, ArduSubInTheLoop
-from hilbench.control.contract import ControlConfig
-from hilbench.environment.current import CurrentConfig, CurrentModel
-from hilbench.environment.seabed import SeabedConfig
-from hilbench.environment.ship import ShipConfig, ShipModel
-from hilbench.sensors.config import load_sensor_suite
-from hilbench.sensors.suite import SensorSuite
-from hilbench.sim.loop import Parts, Simulation, Timing
-from hilbench.vessel.params import load_vessel
-from hilbench.vessel.plant import Plant, nominal_model
-from hilbench.vessel.power import PowerSupply
-from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
+from hilbench.ardupilot.system import ArduSubConfig
 
-RATE = 50  # Hz
 DURATION = 10.0  # s
 
 
 def test_vertical_pwm_on_the_vectored_frame_sinks_the_bluerov2_at_its_terminal_velocity() -> None:
-    vessel = load_vessel("bluerov2")
-    propulsion = load_propulsion(vessel.propulsion)
-    rng = np.random.default_rng(3)
-    plant = Plant(vessel)
-    thrusters = ThrusterBank(list(propulsion.thrusters), rng)
-    sensors = SensorSuite(load_sensor_suite("bluerov2"), rng)
-    physics = ArduPilotJsonPhysics(("127.0.0.1", 0), timeout=5.0)
-    sut = ArduSubInTheLoop(ArduSubConfig(frame="vectored", mavlink_url=None), physics=physics)
-    sim_box: list[Simulation] = []
-    control = ArduSubControlSystem(sut, truth=lambda: sim_box[0]._truth())
-    parts = Parts(
-        plant=plant,
-        thrusters=thrusters,
-        supply=PowerSupply(propulsion.power),
-        current=CurrentModel(CurrentConfig(), rng),
-        ship=ShipModel(ShipConfig()),
-        seabed=SeabedConfig(depth=60.0),
-        sensors=sensors,
-        control=control,
-        control_config=ControlConfig(
-            vessel=nominal_model(vessel),
-            thrusters=thrusters.info(),
-            sensors=sensors.mountings(),
-            control_period=1.0 / RATE,
-        ),
+    loop = fake_loop(
+        "bluerov2",
+        "bluerov2",
+        ArduSubConfig(frame="vectored", mavlink_url=None),
+        seed=3,
+        seabed_depth=60.0,
+        duration=DURATION,
     )
-    timing = Timing(step=1.0 / RATE, control_period=1.0 / RATE, log_period=0.1, duration=DURATION)
-    sim = Simulation(parts, timing, plant.initial_state([0.0, 0.0, 5.0, 0.0, 0.0, 0.0]))
-    sim_box.append(sim)
-
-    autopilot = FakeJsonAutopilot(physics.address, frame_rate=RATE)
-    autopilot.pwm[4:6] = [1700] * 2  # motors 5, 6: command +0.5, thrust down
-    autopilot.pwm[6:8] = [1900] * 2  # outputs 7, 8 drive nothing on the vectored frame
-    stop = threading.Event()
-    frames = round(DURATION * RATE) + 2
-    runner = threading.Thread(target=lambda: autopilot.run_lockstep(frames, 1.0, 60.0, stop))
-    runner.start()
-    try:
-        result = sim.run()
-    finally:
-        stop.set()
-        runner.join(timeout=10.0)
-        sut.close()
-        autopilot.close()
+    # motors 5, 6: command +0.5, thrust down; outputs 7, 8 drive nothing on the vectored frame
+    result, _ = loop.run({4: 1700, 5: 1700, 6: 1900, 7: 1900})
     assert result.error is None
+    vessel, propulsion = loop.vessel, loop.propulsion
 
     # heave balance, level, no current: D_L,33 w + d_NL,3 w^2 = 2 T(w) - (B - W), each
     # vertical T(w) = rho D^3 n (K_T D n - a w) at n = 0.5 n_max (the command is shaft speed)
