@@ -21,6 +21,7 @@ CASES = [
     ("fmea/control-overrun.yaml", "fmea-control-overrun", "control-period-assumed"),
     ("functional/dp-after-slack-water.yaml", "dp-after-slack-water", "integrator-not-reset"),
     ("functional/heading-change.yaml", "heading-change", "heading-error-not-wrapped"),
+    ("functional/tms-line-speed.yaml", "tms-line-speed", "no-damping-feedforward"),
 ]
 
 
