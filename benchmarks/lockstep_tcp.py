@@ -4,8 +4,9 @@ A station-keeping test case on Minerva (0.3 m/s current, DP on at t = 0) is buil
 runner builds it, then its control system is replaced by the reference DP system running as
 its own process (`python -m hilbench.protocol --system hilbench.control.reference:ReferenceDP`,
 the same as `hilbench control`), reached through make_link(kind=tcp, lockstep). The wall
-clock runs from the first step (the process start and connection are not loop time). The
-same case in-process is timed too, for comparison.
+clock runs from the first step (the process start and connection are not loop time, nor is
+loading the plant's compiled kernels: a short in-process run warms them first, so both
+figures time the same loop). The same case in-process is timed too, for comparison.
 
     PYTHONPATH=$PWD python benchmarks/lockstep_tcp.py [--seconds 120]
 
@@ -79,6 +80,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=120.0, help="simulated seconds")
     args = parser.parse_args()
+    _run(2.0, remote=False)  # numba's cached kernels load on first use: not loop time
     rtf_tcp, north_tcp = _run(args.seconds, remote=True)
     rtf_local, north_local = _run(args.seconds, remote=False)
     print(f"lockstep_tcp_rtf {rtf_tcp:.0f}")
