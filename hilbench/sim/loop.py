@@ -43,6 +43,10 @@ ETA_NAMES = ("north", "east", "down", "roll", "pitch", "yaw")
 NU_NAMES = ("u", "v", "w", "p", "q", "r")
 DOF_NAMES = ("x", "y", "z", "k", "m", "n")
 SETPOINT_KEYS = ("north", "east", "depth", "heading")
+# log column names, built once: a row has a few hundred and is logged ten times a second
+TRUTH_COLUMNS = tuple(f"truth.{name}" for name in (*ETA_NAMES, *NU_NAMES))
+SETPOINT_COLUMNS = {key: f"cmd.setpoint.{key}" for key in SETPOINT_KEYS}
+ESTIMATE_COLUMNS = tuple(f"cs.estimate.{name}" for name in (*ETA_NAMES, *NU_NAMES))
 
 
 class SimulationError(Exception):
@@ -128,6 +132,13 @@ class Simulation:
         self.alarm_tracks: dict[str, _AlarmTrack] = {}
         self.end_requested: str | None = None
         self._thruster_index = {tid: i for i, tid in enumerate(self.parts.thrusters.ids)}
+        self._thruster_columns = [
+            (tid, f"cmd.thruster.{tid}", f"thruster.{tid}.speed", f"thruster.{tid}.thrust",
+             f"thruster.{tid}.failed")
+            for tid in self.parts.thrusters.ids
+        ]  # fmt: skip
+        self._force_columns: dict[str, tuple[str, ...]] = {}
+        self._status_columns: dict[str, str] = {}  # "alarm.x" -> "cs.alarm.x", signals alike
 
     # -- actions the events call ----------------------------------------------------------
     def send_command(self, command: OperatorCommand) -> None:
@@ -229,6 +240,8 @@ class Simulation:
                 self._fire(ev)
 
     def _fire_condition_events(self, eps: float) -> None:
+        if not any(ev.trigger.when is not None for ev in self.events):
+            return  # no `when:` trigger: the latest row need not be read back
         values = self.recorder.last()
         for ev in self.events:
             if ev.trigger.when is not None and ev.due(values, self.t, eps):
@@ -343,22 +356,20 @@ class Simulation:
         row: dict[str, float] = {"t": self.t}
         if self.pacer is not None:
             row["sim.lateness_ms"] = self.lateness * 1000.0
-        for i, name in enumerate(ETA_NAMES):
-            row[f"truth.{name}"] = float(truth.eta[i])
-        for i, name in enumerate(NU_NAMES):
-            row[f"truth.{name}"] = float(truth.nu[i])
+        row.update(zip(TRUTH_COLUMNS, truth.eta.tolist() + truth.nu.tolist(), strict=True))
         row["truth.heading"] = wrap_2pi(float(truth.eta[5]))
         c = truth.current_ned
         row["env.current.north"], row["env.current.east"] = float(c[0]), float(c[1])
         row["env.current.speed"] = math.hypot(float(c[0]), float(c[1]))
         row["ship.north"], row["ship.east"] = truth.ship.north, truth.ship.east
         row["ship.heading"] = truth.ship.heading
-        failures = parts.thrusters.active_failures()
-        for i, tid in enumerate(parts.thrusters.ids):
-            row[f"cmd.thruster.{tid}"] = float(self.commands[i])
-            row[f"thruster.{tid}.speed"] = float(parts.thrusters.speed[i])
-            row[f"thruster.{tid}.thrust"] = float(parts.thrusters.thrust[i])
-            row[f"thruster.{tid}.failed"] = 1.0 if tid in failures else 0.0
+        thrusters = parts.thrusters
+        failures = thrusters.active_failures()
+        commands = self.commands.tolist()
+        speed, thrust = thrusters.speed.tolist(), thrusters.thrust.tolist()
+        for i, (tid, cmd, n, f, failed) in enumerate(self._thruster_columns):
+            row[cmd], row[n], row[f] = commands[i], speed[i], thrust[i]
+            row[failed] = 1.0 if tid in failures else 0.0
         row["power.total"] = float(parts.supply.total_power)
         row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
         for part in (parts.thrusters, parts.supply):
@@ -366,7 +377,7 @@ class Simulation:
             if extra is not None:
                 row.update(extra())
         for key, value in self.setpoint.items():
-            row[f"cmd.setpoint.{key}"] = value
+            row[SETPOINT_COLUMNS[key]] = value
         row["cmd.path.cross_track"], row["cmd.path.leg"] = self.path.cross_track(
             float(truth.eta[0]), float(truth.eta[1])
         )
@@ -382,23 +393,33 @@ class Simulation:
 
     def _log_forces(self, row: dict[str, float]) -> None:
         breakdown = self.parts.plant.breakdown
+        columns = self._force_columns
         for term, values in breakdown.items():
-            for j, dof in enumerate(DOF_NAMES):
-                row[f"force.{term}.{dof}"] = float(values[j])
+            names = columns.get(term)
+            if names is None:
+                names = columns[term] = tuple(f"force.{term}.{dof}" for dof in DOF_NAMES)
+            row.update(zip(names, np.asarray(values, dtype=float).tolist(), strict=True))
 
-    @staticmethod
-    def _log_status(out: ControlOutput, row: dict[str, float], text: dict[str, str]) -> None:
+    def _column(self, kind: str, name: str) -> str:
+        """'cs.<kind>.<name>', built once per name."""
+        key = f"{kind}.{name}"
+        column = self._status_columns.get(key)
+        if column is None:
+            column = self._status_columns[key] = f"cs.{key}"
+        return column
+
+    def _log_status(self, out: ControlOutput, row: dict[str, float], text: dict[str, str]) -> None:
         status = out.status
         text["cs.mode"] = str(status.mode)
         eta_hat, nu_hat = np.asarray(status.eta_hat), np.asarray(status.nu_hat)
-        for i, name in enumerate(ETA_NAMES):
-            row[f"cs.estimate.{name}"] = float(eta_hat[i])
-        for i, name in enumerate(NU_NAMES):
-            row[f"cs.estimate.{name}"] = float(nu_hat[i])
+        estimate = np.asarray(eta_hat[:6], dtype=float).tolist()
+        estimate += np.asarray(nu_hat[:6], dtype=float).tolist()
+        row.update(zip(ESTIMATE_COLUMNS, estimate, strict=True))
+        column = self._column
         for name, active in status.alarms.items():
-            row[f"cs.alarm.{name}"] = 1.0 if active else 0.0
+            row[column("alarm", name)] = 1.0 if active else 0.0
         for name, value in status.signals.items():
             try:
-                row[f"cs.signal.{name}"] = float(value)
+                row[column("signal", name)] = float(value)
             except (TypeError, ValueError):
                 text[f"cs.signal.{name}"] = str(value)[:200]
