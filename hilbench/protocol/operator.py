@@ -186,12 +186,22 @@ def status_from_json(d: dict[str, Any]) -> ControlStatus:
     signals = _get(d, "signals", dict, w)
     if not all(isinstance(v, bool) for v in alarms.values()):
         raise ProtocolError("status.alarms: every value must be true or false")
-    if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in signals.values()):
-        raise ProtocolError("status.signals: every value must be a number")
     return ControlStatus(
         mode=text(d, "mode", w),
         eta_hat=array(d, "eta_hat", (6,), w),
         nu_hat=array(d, "nu_hat", (6,), w),
         alarms=dict(alarms),
-        signals={k: number(signals, k, "status.signals") for k in signals},
+        signals=_signals(signals),
     )
+
+
+def _signals(signals: dict[str, Any]) -> dict[str, float]:
+    """Every value a finite number, as float. A status carries dozens each step and JSON
+    gives them as floats: those pass in one sweep; anything else goes through `number`,
+    which names what is wrong."""
+    values = list(signals.values())
+    if all(type(v) is float for v in values) and all(map(math.isfinite, values)):
+        return dict(signals)
+    if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
+        raise ProtocolError("status.signals: every value must be a number")
+    return {k: number(signals, k, "status.signals") for k in signals}

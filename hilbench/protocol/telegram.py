@@ -37,14 +37,40 @@ _LAYOUT = struct.Struct(">BBHBB8h4xH")  # 1+1+2+1+1+16+4+2 = 28
 assert _LAYOUT.size == TELEGRAM_BYTES
 
 
-def crc16_ccitt(data: bytes) -> int:
-    """CRC-16/CCITT-FALSE; crc16_ccitt(b"123456789") == 0x29B1 (the standard check value)."""
+def crc16_ccitt_bitwise(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE bit by bit, as the standard defines it: the oracle of the table."""
     crc = 0xFFFF
     for byte in data:
         crc ^= byte << 8
         for _ in range(8):
             crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else (crc << 1)
             crc &= 0xFFFF
+    return crc
+
+
+def _crc_table() -> tuple[int, ...]:
+    """The CRC register after shifting each possible top byte through the eight steps."""
+    table = []
+    for top in range(256):
+        crc = top << 8
+        for _ in range(8):
+            crc = (((crc << 1) ^ 0x1021) if crc & 0x8000 else (crc << 1)) & 0xFFFF
+        table.append(crc)
+    return tuple(table)
+
+
+_CRC_TABLE = _crc_table()
+
+
+def crc16_ccitt(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE; crc16_ccitt(b"123456789") == 0x29B1 (the standard check value).
+
+    A byte at a time through a 256-entry table (the same register as the bit loop of
+    crc16_ccitt_bitwise, eight times fewer steps: both ends compute one per telegram)."""
+    crc = 0xFFFF
+    table = _CRC_TABLE
+    for byte in data:
+        crc = ((crc << 8) & 0xFFFF) ^ table[(crc >> 8) ^ byte]
     return crc
 
 

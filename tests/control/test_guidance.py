@@ -76,3 +76,17 @@ def test_path_switches_legs_and_finishes() -> None:
         legs.add(path.leg)
     assert legs == {0, 1}
     assert path.finished and pos == pytest.approx([3.0, 3.0, 12.0])
+
+
+def test_float_step_is_the_readable_step_to_the_last_bit() -> None:
+    # step() is step_readable() unrolled to floats: the same operations in the same order,
+    # through both saturations (a 50 m, 90 deg move) and back inside them
+    fast, readable = model(0.4), model(0.4)
+    for ref in (fast, readable):
+        ref.reset(np.array([1.0, -2.0, 30.0, math.radians(350.0)]))
+    for k in range(600):
+        r = np.array([40.0, 30.0, 35.0, math.radians(80.0)]) if k < 400 else np.zeros(4)
+        a, b = fast.step(r, 0.1), readable.step_readable(r, 0.1)
+        for x, y in ((a.eta, b.eta), (a.eta_dot, b.eta_dot), (a.eta_ddot, b.eta_ddot)):
+            assert x.tolist() == y.tolist()
+    assert max(abs(fast.v[0]), abs(fast.a[0])) > 0  # it moved

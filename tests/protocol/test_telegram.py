@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from hilbench.protocol.errors import ProtocolError
 from hilbench.protocol.telegram import (
     Telegram,
     commands_from_telegram,
     crc16_ccitt,
+    crc16_ccitt_bitwise,
     decode_telegram,
     encode_telegram,
     telegram_from_commands,
@@ -17,6 +20,12 @@ from hilbench.protocol.telegram import (
 
 def test_crc_standard_check_value():
     assert crc16_ccitt(b"123456789") == 0x29B1  # CRC-16/CCITT-FALSE catalogue check value
+    assert crc16_ccitt_bitwise(b"123456789") == 0x29B1
+
+
+@given(st.binary(max_size=64))
+def test_crc_table_matches_the_bit_loop(data: bytes):
+    assert crc16_ccitt(data) == crc16_ccitt_bitwise(data)
 
 
 def test_layout_bytes_exact():

@@ -44,6 +44,9 @@ class ReferenceModel3:
     v: np.ndarray = field(default_factory=lambda: np.zeros(4))
     a: np.ndarray = field(default_factory=lambda: np.zeros(4))
     sub_step: float = 0.02
+    _coeffs: tuple[tuple[np.ndarray, np.ndarray], tuple[list[float], ...]] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     def reset(self, eta: np.ndarray, eta_dot: np.ndarray | None = None) -> None:
         self.x = np.asarray(eta, dtype=float).copy()
@@ -64,11 +67,16 @@ class ReferenceModel3:
             self.a[:2] *= self.max_acceleration[0] / accel_ne
         self.a[2:] = np.clip(self.a[2:], -self.max_acceleration[2:], self.max_acceleration[2:])
 
-    def step(self, setpoint: np.ndarray, dt: float) -> Desired:
+    def _input(self, setpoint: np.ndarray, dt: float) -> tuple[np.ndarray, int, float]:
+        """r with its heading taken the short way round; n Euler sub-steps of h."""
         r = np.asarray(setpoint, dtype=float).copy()
         r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
         n = max(1, math.ceil(dt / self.sub_step - 1e-9))
-        h = dt / n
+        return r, n, dt / n
+
+    def step_readable(self, setpoint: np.ndarray, dt: float) -> Desired:
+        """`step` as the equations read (jerk, Euler, saturate): the oracle of `step`."""
+        r, n, h = self._input(setpoint, dt)
         for _ in range(n):
             j = self.jerk(r)
             self.x = self.x + h * self.v
@@ -76,6 +84,50 @@ class ReferenceModel3:
             self.a = self.a + h * j
             self.saturate()
         return Desired(self.x.copy(), self.v.copy(), self.a.copy())
+
+    def _coefficients(self) -> tuple[list[float], ...]:
+        """w^3, (2 zeta + 1) w^2, (2 zeta + 1) w of `jerk`, computed as it does, kept while
+        omega and zeta are the same arrays."""
+        key = (self.omega, self.zeta)
+        cached = self._coeffs
+        if cached is None or cached[0][0] is not key[0] or cached[0][1] is not key[1]:
+            w, z = self.omega, self.zeta
+            c = (w**3, (2 * z + 1) * w**2, (2 * z + 1) * w)
+            cached = (key, tuple(np.asarray(ci, dtype=float).tolist() for ci in c))
+            self._coeffs = cached
+        return cached[1]
+
+    def step(self, setpoint: np.ndarray, dt: float) -> Desired:
+        """Advance over dt; the desired trajectory at its end.
+
+        `step_readable` unrolled to floats (the same operations in the same order, so the
+        same numbers to the last bit; tests/control/test_guidance.py checks it): a control
+        period's five sub-steps on 4-vectors cost more in numpy calls than in arithmetic.
+        """
+        r_arr, n, h = self._input(setpoint, dt)
+        w3, c2, c1 = self._coefficients()
+        r, x, v, a = r_arr.tolist(), self.x.tolist(), self.v.tolist(), self.a.tolist()
+        v_max, a_max = self.max_speed.tolist(), self.max_acceleration.tolist()
+        for _ in range(n):
+            j = [w3[i] * (r[i] - x[i]) - c2[i] * v[i] - c1[i] * a[i] for i in range(4)]
+            x = [x[i] + h * v[i] for i in range(4)]
+            v = [v[i] + h * a[i] for i in range(4)]
+            a = [a[i] + h * j[i] for i in range(4)]
+            _saturate(v, v_max)
+            _saturate(a, a_max)
+        self.x, self.v, self.a = np.array(x), np.array(v), np.array(a)
+        return Desired(self.x.copy(), self.v.copy(), self.a.copy())
+
+
+def _saturate(y: list[float], limit: list[float]) -> None:
+    """`ReferenceModel3.saturate` on one vector of floats: the horizontal norm, then each
+    vertical and yaw component clipped (as np.clip: a NaN stays NaN)."""
+    norm_ne = math.hypot(y[0], y[1])
+    if norm_ne > limit[0]:
+        k = limit[0] / norm_ne
+        y[0], y[1] = y[0] * k, y[1] * k
+    for i in (2, 3):
+        y[i] = min(max(y[i], -limit[i]), limit[i])
 
 
 def lawnmower(

@@ -32,6 +32,9 @@ NX = 12
 POSITION = (N, E)
 HEADING_AND_RATE = (PSI, R)
 LINEAR_VELOCITY = (U, V, W)
+_EYE = np.eye(NX)
+_EYE.flags.writeable = False
+_SKEW_Z = skew(np.array([0.0, 0.0, 1.0]))  # dR/dpsi = S(e_z) R
 
 
 @dataclass(frozen=True)
@@ -74,6 +77,11 @@ class KalmanObserver:
     last_innovation: dict[str, Innovation] = field(default_factory=dict)
     attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
     _Qc: tuple[ObserverConfig, np.ndarray] | None = None
+    # the last rotation (roll, pitch, psi) -> R: f and F of one sub-step ask for the same one
+    _rotation: tuple[tuple[float, float, float], np.ndarray] | None = None
+    _index: dict[tuple[int, ...], tuple[list[int], tuple[np.ndarray, ...]]] = field(
+        default_factory=dict
+    )  # rows -> (rows as a list, np.ix_(rows, rows)): the few row sets, built once
 
     def start(self, t: float, x0: np.ndarray, P0_diag: np.ndarray) -> None:
         self.t, self.x, self.P = t, x0.astype(float).copy(), np.diag(P0_diag.astype(float))
@@ -84,8 +92,13 @@ class KalmanObserver:
     # --- model -----------------------------------------------------------------------------
 
     def rotation(self, psi: float) -> np.ndarray:
-        """R(Theta) BODY -> NED with the measured roll and pitch (thesis eq. 3.3)."""
-        return Rzyx(self.attitude[0], self.attitude[1], psi)
+        """R(Theta) BODY -> NED with the measured roll and pitch (thesis eq. 3.3); read-only."""
+        key = (self.attitude[0], self.attitude[1], float(psi))
+        if self._rotation is None or self._rotation[0] != key:
+            R = Rzyx(*key)
+            R.flags.writeable = False
+            self._rotation = (key, R)
+        return self._rotation[1]
 
     def f(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """x_dot of the control plant (model.py), biases constant."""
@@ -101,17 +114,19 @@ class KalmanObserver:
 
     def F(self, x: np.ndarray) -> np.ndarray:
         """Jacobian df/dx of `f`."""
-        c, s = math.cos(x[PSI]), math.sin(x[PSI])
-        bn, be = x[BN], x[BE]
+        psi = float(x[PSI])
+        c, s = math.cos(psi), math.sin(psi)
+        bn, be = float(x[BN]), float(x[BE])
         m, p = self.plant.m, self.plant
         out = np.zeros((NX, NX))
-        Rot = self.rotation(float(x[PSI]))
+        Rot = self.rotation(psi)
         out[N : D + 1, U : W + 1] = Rot
-        out[N : D + 1, PSI] = skew(np.array([0.0, 0.0, 1.0])) @ Rot @ x[U : W + 1]  # dR/dpsi
+        out[N : D + 1, PSI] = _SKEW_Z @ Rot @ x[U : W + 1]  # dR/dpsi
         out[PSI, R] = 1.0
-        nu = x[U : R + 1]
+        nu = x[U : R + 1].tolist()
+        d_l, d_nl, m = p.d_l.tolist(), p.d_nl.tolist(), m.tolist()  # floats: no numpy scalars
         for j in range(4):
-            out[U + j, U + j] = -(p.d_l[j] + 2.0 * p.d_nl[j] * abs(nu[j])) / m[j]
+            out[U + j, U + j] = -(d_l[j] + 2.0 * d_nl[j] * abs(nu[j])) / m[j]
         out[U, PSI] = (-s * bn + c * be) / m[0]
         out[U, BN], out[U, BE] = c / m[0], s / m[0]
         out[V, PSI] = (-c * bn - s * be) / m[1]
@@ -155,7 +170,7 @@ class KalmanObserver:
             dt = min(self.cfg.max_prediction_step, t_target - self.t, t_change - self.t)
             if dt <= 1e-12:  # exactly on a change: take the new force
                 dt = min(self.cfg.max_prediction_step, t_target - self.t)
-            Phi = np.eye(NX) + self.F(self.x) * dt
+            Phi = _EYE + self.F(self.x) * dt
             self.x = self.x + self.f(self.x, tau) * dt
             self.P = Phi @ self.P @ Phi.T + Qc * dt
             self.t += dt
@@ -164,17 +179,24 @@ class KalmanObserver:
 
     # --- measurement update ----------------------------------------------------------------
 
+    def _rows(self, rows: tuple[int, ...]) -> tuple[list[int], tuple[np.ndarray, ...]]:
+        index = self._index.get(rows)
+        if index is None:
+            index = (list(rows), np.ix_(rows, rows))
+            self._index[rows] = index
+        return index
+
     def _update(self, obs: Observation) -> bool:
-        rows = list(obs.rows)
+        rows, block = self._rows(obs.rows)
         innov = obs.z - self.x[rows]
-        S = self.P[np.ix_(rows, rows)] + obs.R_z
+        S = self.P[block] + obs.R_z
         d2 = mahalanobis_squared(innov, S)
         accepted = obs.gate is None or d2 <= obs.gate
         self.last_innovation[obs.kind] = Innovation(innov, d2, accepted)
         if not accepted:
             return False
         K = np.linalg.solve(S, self.P[rows, :]).T
-        I_KH = np.eye(NX)
+        I_KH = _EYE.copy()
         I_KH[:, rows] -= K
         self.x = self.x + K @ innov
         self.P = I_KH @ self.P @ I_KH.T + K @ obs.R_z @ K.T  # Joseph form
