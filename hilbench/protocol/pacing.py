@@ -9,12 +9,20 @@ t0 + k * period on time.monotonic(); wait() sleeps to the next one and records h
 loop woke (lateness >= 0). An overrun does not shift later deadlines: the loop catches up, so
 lateness measures the schedule, not just the last iteration. `TwoLoopPacer` runs both loops on
 the communication grid, the simulation loop on every n-th tick.
+
+What makes a loop late is mostly the operating system, not the loop's own work: on a loaded
+machine a process that wakes from sleep waits for a CPU for up to the scheduler's time
+slice (a few ms), however little it has to do. `spin` (busy-wait the last seconds before a
+deadline) removes the timer's wake-up delay but not that wait; a real-time scheduling class
+does (`realtime_priority`, opt-in: it needs the privilege, and it is what HIL rigs run at).
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,3 +104,30 @@ class TwoLoopPacer:
         if due:
             self.simulation_lateness.append(late)
         return due
+
+
+@contextlib.contextmanager
+def realtime_priority(priority: int = 10) -> Iterator[bool]:
+    """Run the block under SCHED_FIFO at `priority` (Linux, with CAP_SYS_NICE or root);
+    yields whether it could, and restores the process's previous policy afterwards.
+
+    Without the privilege (or off Linux) it changes nothing and yields False: the loop
+    then runs, and is late, as an ordinary process. A paced loop sleeps most of each period,
+    so the real-time class costs other processes little CPU; the kernel's real-time
+    throttling (sched_rt_runtime_us) bounds it in any case.
+    """
+    setscheduler = getattr(os, "sched_setscheduler", None)
+    if setscheduler is None:
+        yield False
+        return
+    before = os.sched_getscheduler(0), os.sched_getparam(0)
+    try:
+        setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError):
+        yield False
+        return
+    try:
+        yield True
+    finally:
+        with contextlib.suppress(PermissionError, OSError):
+            setscheduler(0, before[0], before[1])

@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
-from hilbench.protocol.pacing import RealTimePacer, TwoLoopPacer, lateness_summary_ms
+from hilbench.protocol.pacing import (
+    RealTimePacer,
+    TwoLoopPacer,
+    lateness_summary_ms,
+    realtime_priority,
+)
 
 
 class FakeClock:
@@ -54,3 +61,22 @@ def test_summary_in_milliseconds():
     assert s["p50"] == pytest.approx(1.0)
     assert s["max"] == pytest.approx(10.0)
     assert lateness_summary_ms([]) == {"p50": 0.0, "p99": 0.0, "max": 0.0}
+
+
+def test_realtime_priority_is_scoped_to_the_block():
+    before = os.sched_getscheduler(0), os.sched_getparam(0).sched_priority
+    with realtime_priority(5) as fifo:
+        policy = os.sched_getscheduler(0)
+        assert policy == (os.SCHED_FIFO if fifo else before[0])
+    assert (os.sched_getscheduler(0), os.sched_getparam(0).sched_priority) == before
+
+
+def test_realtime_priority_without_the_privilege_changes_nothing(monkeypatch):
+    def refuse(pid: int, policy: int, param: os.sched_param) -> None:
+        raise PermissionError("not permitted")
+
+    before = os.sched_getscheduler(0)
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    with realtime_priority() as fifo:
+        assert fifo is False
+        assert os.sched_getscheduler(0) == before
