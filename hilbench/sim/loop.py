@@ -138,7 +138,8 @@ class Simulation:
             for tid in self.parts.thrusters.ids
         ]  # fmt: skip
         self._force_columns: dict[str, tuple[str, ...]] = {}
-        self._status_columns: dict[str, str] = {}  # "alarm.x" -> "cs.alarm.x", signals alike
+        self._alarm_columns: dict[str, str] = {}  # alarm name -> "cs.alarm.<name>"
+        self._signal_columns: dict[str, str] = {}  # signal name -> "cs.signal.<name>"
 
     # -- actions the events call ----------------------------------------------------------
     def send_command(self, command: OperatorCommand) -> None:
@@ -306,8 +307,11 @@ class Simulation:
         return commands
 
     def _track_alarms(self, out: ControlOutput) -> None:
+        tracks = self.alarm_tracks
         for name, active in out.status.alarms.items():
-            track = self.alarm_tracks.setdefault(name, _AlarmTrack())
+            track = tracks.get(name)
+            if track is None:
+                track = tracks[name] = _AlarmTrack()
             if active and not track.active:
                 track.episodes += 1
                 if track.raised is None:
@@ -400,14 +404,6 @@ class Simulation:
                 names = columns[term] = tuple(f"force.{term}.{dof}" for dof in DOF_NAMES)
             row.update(zip(names, np.asarray(values, dtype=float).tolist(), strict=True))
 
-    def _column(self, kind: str, name: str) -> str:
-        """'cs.<kind>.<name>', built once per name."""
-        key = f"{kind}.{name}"
-        column = self._status_columns.get(key)
-        if column is None:
-            column = self._status_columns[key] = f"cs.{key}"
-        return column
-
     def _log_status(self, out: ControlOutput, row: dict[str, float], text: dict[str, str]) -> None:
         status = out.status
         text["cs.mode"] = str(status.mode)
@@ -415,11 +411,17 @@ class Simulation:
         estimate = np.asarray(eta_hat[:6], dtype=float).tolist()
         estimate += np.asarray(nu_hat[:6], dtype=float).tolist()
         row.update(zip(ESTIMATE_COLUMNS, estimate, strict=True))
-        column = self._column
+        alarm_columns, signal_columns = self._alarm_columns, self._signal_columns
         for name, active in status.alarms.items():
-            row[column("alarm", name)] = 1.0 if active else 0.0
+            column = alarm_columns.get(name)
+            if column is None:
+                column = alarm_columns[name] = f"cs.alarm.{name}"
+            row[column] = 1.0 if active else 0.0
         for name, value in status.signals.items():
+            column = signal_columns.get(name)
+            if column is None:
+                column = signal_columns[name] = f"cs.signal.{name}"
             try:
-                row[column("signal", name)] = float(value)
+                row[column] = float(value)
             except (TypeError, ValueError):
-                text[f"cs.signal.{name}"] = str(value)[:200]
+                text[column] = str(value)[:200]
