@@ -16,6 +16,7 @@ _INTEGER = re.compile(r"[+-]?\d+")
 _CONTROL = re.compile(r"[\x00-\x09\x0b\x0c\x0e-\x1f\x7f]")  # all but CR and LF
 MAX_FIELD_CHARS = 32  # no honest number on these links is longer
 _FIXED = tuple(f"%.{d}f" for d in range(13))  # printf formats of the encoders' decimals
+_ZERO = tuple("0." + "0" * d for d in range(13))  # zero (and a rounded -0) at d decimals
 
 
 def parse_float(text: str, what: str) -> float:
@@ -40,8 +41,10 @@ def format_float(value: float, decimals: int, what: str) -> str:
     """Fixed-point text for an encoder; a NaN or infinity has no wire form."""
     if not math.isfinite(value):
         raise ProtocolError(f"{what}: cannot encode non-finite value {value!r}")
-    fixed = _FIXED[decimals] if 0 <= decimals < len(_FIXED) else f"%.{decimals}f"
-    text = fixed % value  # the same digits as f"{value:.{decimals}f}", without parsing a spec
+    if 0 <= decimals < len(_FIXED):
+        text = _FIXED[decimals] % value  # the digits of f"{value:.{decimals}f}", no spec parse
+        return _ZERO[decimals] if text.lstrip("-").strip("0.") == "" else text
+    text = f"{value:.{decimals}f}"
     return "0." + "0" * decimals if text.lstrip("-").strip("0.") == "" else text
 
 

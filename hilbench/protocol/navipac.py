@@ -46,16 +46,17 @@ class NavipacString:
 
 _NAMES = [f.name for f in fields(NavipacString)]
 _VELOCITIES = {"u_b", "v_b", "w_b", "u_w", "v_w", "w_w"}
+# per field, in order: (name, decimals, the error prefix), built once
+_FIELDS = [(n, 4 if n in _VELOCITIES else 3, f"Navipac {n}") for n in _NAMES]
 
 
 def encode_navipac(s: NavipacString) -> str:
     parts = [HEADER]
-    for name in _NAMES:
+    for name, decimals, what in _FIELDS:
         value = getattr(s, name)
         if name == "psi_s" and value is not None:
             value = math.degrees(value) % 360.0
-        decimals = 4 if name in _VELOCITIES else 3
-        text = format_optional(value, decimals, f"Navipac {name}")
+        text = format_optional(value, decimals, what)
         parts.append("0.000" if name == "psi_s" and text == "360.000" else text)
     return ";".join(parts) + "\r\n"
 
@@ -71,8 +72,8 @@ def decode_navipac(data: str | bytes) -> NavipacString:
     if len(parts) != 1 + len(_NAMES):
         raise ProtocolError(f"Navipac: expected {1 + len(_NAMES)} fields, got {len(parts)}")
     values = {
-        name: parse_optional_float(part, f"Navipac {name}")
-        for name, part in zip(_NAMES, parts[1:], strict=True)
+        name: parse_optional_float(part, what)
+        for (name, _, what), part in zip(_FIELDS, parts[1:], strict=True)
     }
     psi = values["psi_s"]
     if psi is not None:

@@ -32,6 +32,7 @@ from hilbench.protocol.fields import (
 MAX_ROV_CHARS = 300
 N_FIELDS = 9
 _ANGLES = ("phi_C", "r", "roll", "pitch", "p", "q")
+_ANGLE_WHAT = tuple(f"ROV string {n}" for n in _ANGLES)  # error prefixes, built once
 
 
 @dataclass(frozen=True)
@@ -55,11 +56,12 @@ def encode_rov_string(s: RovString) -> str:
     phi = _degrees(s.phi_C)
     if phi is not None and not math.isnan(phi) and not 0.0 <= phi <= 360.0:
         raise ProtocolError(f"ROV string phi_C: {phi} degrees outside [0, 360]")
+    angles = (phi, *(_degrees(v) for v in (s.r, s.roll, s.pitch, s.p, s.q)))
     parts = [
         format_optional(s.d, 3, "ROV string d"),
         format_optional(s.alt, 3, "ROV string alt"),
         "" if s.n_turns is None else str(int(s.n_turns)),
-        *(format_optional(_degrees(getattr(s, n)), 4, f"ROV string {n}") for n in _ANGLES),
+        *[format_optional(a, 4, w) for a, w in zip(angles, _ANGLE_WHAT, strict=True)],
     ]
     return ",".join(parts) + "\r\n"
 
@@ -74,8 +76,8 @@ def decode_rov_string(data: str | bytes) -> RovString:
     if parts[2] and not re.fullmatch(r"-?\d{1,9}", parts[2]):
         raise ProtocolError(f"ROV string n_turns: expected an integer, got {parts[2][:20]!r}")
     angles = {
-        name: parse_optional_float(part, f"ROV string {name}")
-        for name, part in zip(_ANGLES, parts[3:], strict=True)
+        name: parse_optional_float(part, what)
+        for name, what, part in zip(_ANGLES, _ANGLE_WHAT, parts[3:], strict=True)
     }
     phi = angles["phi_C"]
     if phi is not None and not 0.0 <= phi <= 360.0:

@@ -51,8 +51,23 @@ def control_plant(nominal: NominalModel) -> ControlPlant4:
 
 
 def R4(psi: float) -> np.ndarray:
-    """Rotation of the [north, east, down, yaw] vector from BODY: blockdiag(R_z(psi), 1, 1)."""
+    """Rotation of the [north, east, down, yaw] vector from BODY: blockdiag(R_z(psi), 1, 1).
+
+    Read-only: a control period asks for the same heading's rotation several times (the
+    controller's terms, the detector), so the last one is kept."""
+    psi = float(psi)
+    last = _R4_LAST[0]
+    if (
+        last is not None
+        and last[0] == psi
+        and math.copysign(1.0, last[0]) == math.copysign(1.0, psi)
+    ):
+        return last[1]
     c, s = math.cos(psi), math.sin(psi)
-    return np.array(
-        [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
-    )
+    R = np.array([[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    R.flags.writeable = False
+    _R4_LAST[0] = (psi, R)
+    return R
+
+
+_R4_LAST: list[tuple[float, np.ndarray] | None] = [None]
