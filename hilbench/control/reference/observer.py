@@ -79,6 +79,7 @@ class KalmanObserver:
     _Qc: tuple[ObserverConfig, np.ndarray] | None = None
     # the last rotation (roll, pitch, psi) -> R: f and F of one sub-step ask for the same one
     _rotation: tuple[tuple[float, float, float], np.ndarray] | None = None
+    _plant_lists: tuple[ControlPlant4, tuple[list[float], ...]] | None = None
     _index: dict[tuple[int, ...], tuple[list[int], tuple[np.ndarray, ...]]] = field(
         default_factory=dict
     )  # rows -> (rows as a list, np.ix_(rows, rows)): the few row sets, built once
@@ -101,7 +102,32 @@ class KalmanObserver:
         return self._rotation[1]
 
     def f(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """x_dot of the control plant (model.py), biases constant."""
+        """x_dot of the control plant (model.py), biases constant.
+
+        `f_readable` with the 4-vector terms on floats: the same operations in the same order
+        (tests/control/test_observer.py checks them bit for bit)."""
+        psi = x[PSI]
+        nu = x[U : R + 1].tolist()
+        d_l, d_nl, m, g = self._plant_floats()
+        t = np.asarray(tau, dtype=float).tolist()
+        b_body = (R4(psi).T @ x[BN:]).tolist()
+        accel = [
+            (t[j] - (d_l[j] * nu[j] + d_nl[j] * abs(nu[j]) * nu[j]) + b_body[j] + g[j]) / m[j]
+            for j in range(4)
+        ]
+        position_rate = (self.rotation(psi) @ x[U : W + 1]).tolist()
+        return np.array([*position_rate, nu[3], *accel, 0.0, 0.0, 0.0, 0.0])
+
+    def _plant_floats(self) -> tuple[list[float], ...]:
+        """d_l, d_nl, m and the restoring force as floats, kept while the plant is."""
+        if self._plant_lists is None or self._plant_lists[0] is not self.plant:
+            p = self.plant
+            lists = tuple(np.asarray(a, dtype=float).tolist() for a in (p.d_l, p.d_nl, p.m))
+            self._plant_lists = (p, (*lists, p.restoring().tolist()))
+        return self._plant_lists[1]
+
+    def f_readable(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """x_dot of the control plant (model.py), biases constant: the oracle of `f`."""
         psi, nu, b = x[PSI], x[U : R + 1], x[BN:]
         dx = np.zeros(NX)
         dx[N : D + 1] = self.rotation(psi) @ nu[:3]
@@ -197,7 +223,8 @@ class KalmanObserver:
             return False
         K = np.linalg.solve(S, self.P[rows, :]).T
         I_KH = _EYE.copy()
-        I_KH[:, rows] -= K
+        for c, row in enumerate(rows):  # I - K H, H selecting `rows`: a column of K each
+            I_KH[:, row] -= K[:, c]
         self.x = self.x + K @ innov
         self.P = I_KH @ self.P @ I_KH.T + K @ obs.R_z @ K.T  # Joseph form
         return True
