@@ -11,6 +11,7 @@ from hilbench.control.contract import SensorMounting
 from hilbench.control.reference.signal_processing import (
     SensorHealth,
     continuous_heading,
+    cross,
     dvl_body_velocity,
     hipap_origin_north_east,
     pressure_origin_depth,
@@ -98,3 +99,11 @@ def test_freeze_after_four_identical_valid_values_and_recovery() -> None:
     assert h.is_frozen("hipap")
     h.observe(fix(4.0, 5.2))
     assert not h.is_frozen("hipap")
+
+
+def test_cross_is_numpys_cross_to_the_last_bit() -> None:
+    rng = np.random.default_rng(11)
+    for _ in range(500):
+        a, b = rng.normal(0, 10, 3), rng.normal(0, 10, 3)
+        assert cross(a, b).tolist() == np.cross(a, b).tolist()
+    assert cross(np.array([1.0, 0, 0]), np.array([0, 1.0, 0])).tolist() == [0.0, 0.0, 1.0]

@@ -46,6 +46,9 @@ MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and n
 MOMENT_ARM = 1.0  # m, weights a yaw moment against a force in the fit
 
 
+_RESIDUAL_NAMES = ("residual.surge", "residual.sway", "residual.heave", "residual.yaw")
+
+
 @dataclass
 class ThrusterMonitor:
     allocator: ThrustAllocator
@@ -68,6 +71,7 @@ class ThrusterMonitor:
     c_lag: dict[str, float] = field(default_factory=dict)  # the commands as the shafts follow
     _elapsed: float = 0.0
     _relative: bool = False  # the residual runs on the water-relative velocity
+    _missing_names: tuple[list[str], list[str]] | None = None  # ids, their signal names
 
     def _size(self) -> None:
         n = len(self.allocator.ids)
@@ -204,11 +208,10 @@ class ThrusterMonitor:
         self.detected.discard(thruster_id)
 
     def signals(self) -> dict[str, float]:
-        out = {
-            f"residual.{n}": float(v)
-            for n, v in zip(("surge", "sway", "heave", "yaw"), self.r - self.r_slow, strict=True)
-        }
-        for tid, a in zip(self.allocator.ids, self.alpha, strict=False):
-            out[f"thrust_missing.{tid}"] = float(a)
+        out = dict(zip(_RESIDUAL_NAMES, np.asarray(self.r - self.r_slow).tolist(), strict=True))
+        ids = self.allocator.ids
+        if self._missing_names is None or self._missing_names[0] != ids:
+            self._missing_names = (list(ids), [f"thrust_missing.{tid}" for tid in ids])
+        out.update(zip(self._missing_names[1], np.asarray(self.alpha).tolist(), strict=False))
         out["thrust_missing.explained"] = float(self.explained)
         return out

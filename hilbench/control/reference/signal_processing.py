@@ -8,6 +8,7 @@ timeouts and freezes.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -56,8 +57,24 @@ def dvl_body_velocity(v_dvl: Vec3, mounting_angles: Vec3, r_dvl: Vec3, omega: Ve
     The DVL measures the velocity of its own point, nu_1 + omega x r_dvl (rigid body), in a
     frame rotated by R_m from BODY; so nu_1 = R_m v_dvl - omega x r_dvl.
     """
-    R_m = Rzyx(*mounting_angles)
-    return np.asarray(R_m @ v_dvl - np.cross(omega, r_dvl))
+    R_m = _mounting_rotation(*np.asarray(mounting_angles, dtype=float).tolist())
+    return np.asarray(R_m @ v_dvl - cross(omega, r_dvl))
+
+
+@functools.lru_cache(maxsize=16)
+def _mounting_rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Rzyx of a mounting's fixed angles, built once per mounting (read-only)."""
+    R = Rzyx(roll, pitch, yaw)
+    R.flags.writeable = False
+    return R
+
+
+def cross(a: Vec3, b: Vec3) -> np.ndarray:
+    """a x b of two 3-vectors: np.cross's products and differences, on floats (np.cross
+    spends its time in setup for three components)."""
+    a0, a1, a2 = np.asarray(a, dtype=float).tolist()
+    b0, b1, b2 = np.asarray(b, dtype=float).tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def mahalanobis_squared(innovation: np.ndarray, S: np.ndarray) -> float:

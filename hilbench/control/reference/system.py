@@ -64,10 +64,25 @@ from hilbench.sensors.messages import (
 DOF_NED = ("north", "east", "depth", "heading")
 DOF_BODY = ("surge", "sway", "heave", "yaw")
 ZERO3 = np.zeros(3)
+# status signal names per DOF, built once: desired, desired_rate, error, tau_cmd, bias, integral
+_SIGNAL_NAMES = tuple(
+    (
+        f"desired.{n}",
+        f"desired_rate.{n}",
+        f"error.{n}",
+        f"tau_cmd.{b}",
+        f"bias.{n}",
+        f"integral.{n}",
+    )
+    for n, b in zip(DOF_NED, DOF_BODY, strict=True)
+)
 
 
 class ReferenceDP:
     """Kalman-filter observer + nonlinear PID + thrust allocation, with alarms."""
+
+    _names_cache: tuple[object, tuple[tuple[str, ...], tuple[tuple[str, str, str], ...]]] | None
+    _names_cache = None  # see _sensor_names
 
     def reset(self, config: ControlConfig) -> None:
         self.config = config
@@ -424,10 +439,23 @@ class ReferenceDP:
         return t - self.last_fix_accepted
 
     def hipap_names(self) -> list[str]:
-        return [s.name for s in self.config.sensors if s.kind == "hipap"]
+        return list(self._sensor_names()[0])
+
+    def _sensor_names(self) -> tuple[tuple[str, ...], tuple[tuple[str, str, str], ...]]:
+        """The HiPAP sensors' names, and (name, its lost alarm, its frozen alarm) per sensor;
+        kept while the configuration's sensors are the same."""
+        sensors = self.config.sensors
+        cached = self._names_cache
+        if cached is None or cached[0] is not sensors:
+            hipaps = tuple(s.name for s in sensors if s.kind == "hipap")
+            alarms = tuple(
+                (s.name, f"sensor_lost_{s.name}", f"sensor_frozen_{s.name}") for s in sensors
+            )
+            cached = self._names_cache = (sensors, (hipaps, alarms))
+        return cached[1]
 
     def hipap_lost(self, t: float) -> bool:
-        names = self.hipap_names()
+        names = self._sensor_names()[0]
         timeout = max((self.health.timeout_of(n) for n in names), default=3.0)
         usable = [
             n
@@ -455,11 +483,12 @@ class ReferenceDP:
 
     def update_alarms(self, t: float, commands: dict[str, float]) -> None:
         a, cfg = self.alarms, self.cfg.alarms
-        for s in self.config.sensors:
-            a.set(f"sensor_lost_{s.name}", self.health.is_lost(s.name, t), t)
-            a.set(f"sensor_frozen_{s.name}", self.health.is_frozen(s.name), t)
+        hipaps, sensor_alarms = self._sensor_names()
+        for name, lost, frozen in sensor_alarms:
+            a.set(lost, self.health.is_lost(name, t), t)
+            a.set(frozen, self.health.is_frozen(name), t)
         ready = self.known >= {"position", "depth", "heading"}
-        a.set("hipap_lost", bool(self.hipap_names()) and self.hipap_lost(t), t)
+        a.set("hipap_lost", bool(hipaps) and self.hipap_lost(t), t)
         a.hold("hipap_wild_point", self.wild_point_event, t, cfg.wild_point_hold)
         a.set("position_reference_lost", self.mode == "heading_depth_hold", t)
         for tid in self.allocator.failed | self.monitor.detected:
@@ -527,26 +556,32 @@ class ReferenceDP:
     # --- status ----------------------------------------------------------------------------
 
     def status(self) -> ControlStatus:
-        eta = np.zeros(6)
-        nu = np.zeros(6)
-        x = self.observer.x
-        eta[[0, 1, 2, 5]] = x[0:4]
-        eta[3], eta[4] = self.attitude
-        nu[[0, 1, 2, 5]] = x[4:8]
-        nu[3], nu[4] = self.omega[0], self.omega[1]
+        N, E, D, psi, u, v, w, r = self.observer.x[0:8].tolist()
+        roll, pitch = self.attitude
+        p, q = float(self.omega[0]), float(self.omega[1])
+        eta = np.array([N, E, D, roll, pitch, psi], dtype=float)
+        nu = np.array([u, v, w, p, q, r], dtype=float)
         return ControlStatus(self.mode, eta, nu, self.alarms.snapshot(), self.signals())
 
     def signals(self) -> dict[str, float]:
         s: dict[str, float] = {}
-        e = self.controller.last_error
-        bias = self.observer.bias
-        for j, (ned, body) in enumerate(zip(DOF_NED, DOF_BODY, strict=True)):
-            s[f"desired.{ned}"] = float(self.desired.eta[j])
-            s[f"desired_rate.{ned}"] = float(self.desired.eta_dot[j])
-            s[f"error.{ned}"] = float(e[j])
-            s[f"tau_cmd.{body}"] = float(self.tau_cmd[j])
-            s[f"bias.{ned}"] = float(bias[j])
-            s[f"integral.{ned}"] = float(self.controller.z[j])
+        columns = zip(
+            _SIGNAL_NAMES,
+            *(
+                np.asarray(a[:4], dtype=float).tolist()
+                for a in (
+                    self.desired.eta,
+                    self.desired.eta_dot,
+                    self.controller.last_error,
+                    self.tau_cmd,
+                    self.observer.bias,
+                    self.controller.z,
+                )
+            ),
+            strict=True,
+        )
+        for names, *values in columns:
+            s.update(zip(names, values, strict=True))
         s["position_std"] = self.observer.position_std()
         inn = self.observer.last_innovation.get("position")
         if inn is not None:
