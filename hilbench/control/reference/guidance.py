@@ -44,6 +44,7 @@ class ReferenceModel3:
     v: np.ndarray = field(default_factory=lambda: np.zeros(4))
     a: np.ndarray = field(default_factory=lambda: np.zeros(4))
     sub_step: float = 0.02
+    wrap_heading: bool = True  # False only to qualify a test program (a mutant)
     _coeffs: tuple[tuple[np.ndarray, np.ndarray], tuple[list[float], ...]] | None = field(
         default=None, init=False, repr=False, compare=False
     )
@@ -68,9 +69,11 @@ class ReferenceModel3:
         self.a[2:] = np.clip(self.a[2:], -self.max_acceleration[2:], self.max_acceleration[2:])
 
     def _input(self, setpoint: np.ndarray, dt: float) -> tuple[np.ndarray, int, float]:
-        """r with its heading taken the short way round; n Euler sub-steps of h."""
+        """r with its heading taken the short way round (if wrap_heading); n Euler sub-steps
+        of h."""
         r = np.asarray(setpoint, dtype=float).copy()
-        r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
+        if self.wrap_heading:
+            r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
         n = max(1, math.ceil(dt / self.sub_step - 1e-9))
         return r, n, dt / n
 
