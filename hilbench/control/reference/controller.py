@@ -54,6 +54,9 @@ class PidController:
     last_tau: np.ndarray = field(default_factory=lambda: np.zeros(4))
     # (t, z) over the last seconds, oldest first: what the integral was before a fault
     history: deque[tuple[float, np.ndarray]] = field(default_factory=deque)
+    _bounds: tuple[tuple[object, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     def reset_integrator(self) -> None:
         self.z = np.zeros(4)
@@ -95,8 +98,20 @@ class PidController:
         frozen_body = self.saturated & (np.sign(tau_i_change) == np.sign(self.last_tau))
         frozen = np.array([frozen_body[0] or frozen_body[1]] * 2 + [frozen_body[2], frozen_body[3]])
         self.z = self.z + np.where(frozen, 0.0, e * dt)
-        limit = np.asarray(self.cfg.integral_limit) / np.maximum(self.gains.Ki, 1e-12)
-        self.z = np.clip(self.z, -limit, limit)
+        lower, upper = self._integral_bounds()
+        self.z = np.clip(self.z, lower, upper)
+
+    def _integral_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """-+ integral_limit / Ki, kept while the configuration and the gains are the same."""
+        key = (self.cfg, self.gains.Ki)
+        if (
+            self._bounds is None
+            or self._bounds[0][0] is not key[0]
+            or self._bounds[0][1] is not key[1]
+        ):
+            limit = np.asarray(self.cfg.integral_limit) / np.maximum(self.gains.Ki, 1e-12)
+            self._bounds = (key, (-limit, limit))
+        return self._bounds[1]
 
     def last_tau_i(self, psi: float) -> np.ndarray:
         """The integral action's force in BODY, -Ki R^T z."""

@@ -46,6 +46,8 @@ MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and n
 MOMENT_ARM = 1.0  # m, weights a yaw moment against a force in the fit
 
 
+_FIT_WEIGHTS = np.array([1.0, 1.0, 1.0, 1.0 / MOMENT_ARM**2])  # force vs moment in the fit
+_FIT_WEIGHTS.flags.writeable = False
 _RESIDUAL_NAMES = ("residual.surge", "residual.sway", "residual.heave", "residual.yaw")
 
 
@@ -162,7 +164,7 @@ class ThrusterMonitor:
         """Single-fault hypotheses: alpha_i = h_i / G_ii and the share of the residual's energy
         that thruster i alone explains, h_i^2 / (G_ii rr)."""
         forget = math.exp(-dt / self.cfg.failure_window)
-        w = np.array([1.0, 1.0, 1.0, 1.0 / MOMENT_ARM**2])
+        w = _FIT_WEIGHTS
         self._G = forget * self._G + np.einsum("ji,j,ji->i", self._phi, w, self._phi) * dt
         self._h = forget * self._h - (self._phi.T * w) @ r_hp * dt
         self._impulse = forget * self._impulse + np.abs(thrust) * dt

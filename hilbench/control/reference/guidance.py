@@ -108,29 +108,37 @@ class ReferenceModel3:
         period's five sub-steps on 4-vectors cost more in numpy calls than in arithmetic.
         """
         r_arr, n, h = self._input(setpoint, dt)
-        w3, c2, c1 = self._coefficients()
-        r, x, v, a = r_arr.tolist(), self.x.tolist(), self.v.tolist(), self.a.tolist()
-        v_max, a_max = self.max_speed.tolist(), self.max_acceleration.tolist()
+        (w0, w1, w2, w3), (p0, p1, p2, p3), (q0, q1, q2, q3) = self._coefficients()
+        r0, r1, r2, r3 = r_arr.tolist()
+        x0, x1, x2, x3 = self.x.tolist()
+        v0, v1, v2, v3 = self.v.tolist()
+        a0, a1, a2, a3 = self.a.tolist()
+        vm0, _, vm2, vm3 = self.max_speed.tolist()
+        am0, _, am2, am3 = self.max_acceleration.tolist()
         for _ in range(n):
-            j = [w3[i] * (r[i] - x[i]) - c2[i] * v[i] - c1[i] * a[i] for i in range(4)]
-            x = [x[i] + h * v[i] for i in range(4)]
-            v = [v[i] + h * a[i] for i in range(4)]
-            a = [a[i] + h * j[i] for i in range(4)]
-            _saturate(v, v_max)
-            _saturate(a, a_max)
-        self.x, self.v, self.a = np.array(x), np.array(v), np.array(a)
+            # jerk: w^3 (r - x) - (2 zeta + 1) w^2 v - (2 zeta + 1) w a
+            j0 = w0 * (r0 - x0) - p0 * v0 - q0 * a0
+            j1 = w1 * (r1 - x1) - p1 * v1 - q1 * a1
+            j2 = w2 * (r2 - x2) - p2 * v2 - q2 * a2
+            j3 = w3 * (r3 - x3) - p3 * v3 - q3 * a3
+            x0, x1, x2, x3 = x0 + h * v0, x1 + h * v1, x2 + h * v2, x3 + h * v3
+            v0, v1, v2, v3 = v0 + h * a0, v1 + h * a1, v2 + h * a2, v3 + h * a3
+            a0, a1, a2, a3 = a0 + h * j0, a1 + h * j1, a2 + h * j2, a3 + h * j3
+            # saturate: the horizontal norm, then heave and yaw clipped (a NaN stays NaN)
+            speed_ne = math.hypot(v0, v1)
+            if speed_ne > vm0:
+                k = vm0 / speed_ne
+                v0, v1 = v0 * k, v1 * k
+            v2, v3 = min(max(v2, -vm2), vm2), min(max(v3, -vm3), vm3)
+            accel_ne = math.hypot(a0, a1)
+            if accel_ne > am0:
+                k = am0 / accel_ne
+                a0, a1 = a0 * k, a1 * k
+            a2, a3 = min(max(a2, -am2), am2), min(max(a3, -am3), am3)
+        self.x = np.array([x0, x1, x2, x3])
+        self.v = np.array([v0, v1, v2, v3])
+        self.a = np.array([a0, a1, a2, a3])
         return Desired(self.x.copy(), self.v.copy(), self.a.copy())
-
-
-def _saturate(y: list[float], limit: list[float]) -> None:
-    """`ReferenceModel3.saturate` on one vector of floats: the horizontal norm, then each
-    vertical and yaw component clipped (as np.clip: a NaN stays NaN)."""
-    norm_ne = math.hypot(y[0], y[1])
-    if norm_ne > limit[0]:
-        k = limit[0] / norm_ne
-        y[0], y[1] = y[0] * k, y[1] * k
-    for i in (2, 3):
-        y[i] = min(max(y[i], -limit[i]), limit[i])
 
 
 def lawnmower(

@@ -13,6 +13,7 @@ and b a slowly varying bias in NED (current, umbilical, model error).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -35,8 +36,16 @@ class ControlPlant4:
         return np.asarray(self.d_l * nu + self.d_nl * np.abs(nu) * nu)
 
     def restoring(self) -> np.ndarray:
-        """The net weight as a generalised force: +(W - B) in heave, NED z down."""
-        return np.array([0.0, 0.0, self.net_weight, 0.0])
+        """The net weight as a generalised force: +(W - B) in heave, NED z down (read-only,
+        built once per net weight: the observer, controller and detector ask every step)."""
+        return _restoring(self.net_weight)
+
+
+@functools.lru_cache(maxsize=8)
+def _restoring(net_weight: float) -> np.ndarray:
+    g = np.array([0.0, 0.0, net_weight, 0.0])
+    g.flags.writeable = False
+    return g
 
 
 def control_plant(nominal: NominalModel) -> ControlPlant4:
