@@ -121,6 +121,7 @@ class Link:
         self._deferred: list[OperatorCommand] = []  # operator commands held through an overrun
         self.watchdog_tripped = False
         self.counts = dict.fromkeys(COUNTS, 0)
+        self._columns: dict[str, str] = {}  # signal -> "link.<signal>", built once
 
     # --- faults ---------------------------------------------------------------------------
 
@@ -300,7 +301,14 @@ class Link:
 
     def log_row(self) -> dict[str, float]:
         """signals() as the loop logs them: link.watchdog, link.dropped, ..."""
-        return {f"link.{k}": v for k, v in self.signals().items()}
+        columns = self._columns
+        row: dict[str, float] = {}
+        for k, v in self.signals().items():
+            column = columns.get(k)
+            if column is None:
+                column = columns[k] = f"link.{k}"
+            row[column] = v
+        return row
 
     def close(self) -> None:
         self.peer.close()

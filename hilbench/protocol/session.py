@@ -12,7 +12,7 @@ from typing import Any
 
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.framing import FrameDecoder, LineDecoder, encode_frame, encode_line
-from hilbench.protocol.streams import Stream, readable
+from hilbench.protocol.streams import READ_CHUNK, Stream, readable
 
 MAX_READ_PER_POLL = 4 * 65_536  # bytes taken from one stream in one poll (bounded memory)
 
@@ -76,15 +76,22 @@ class Session:
         return messages, frames
 
     def _read_some(self, stream: Stream) -> bytes:
-        data = stream.read_available()
-        while len(data) < MAX_READ_PER_POLL and readable([stream], time.monotonic()):
+        """What the stream holds, up to MAX_READ_PER_POLL. A read that came back short of
+        READ_CHUNK emptied the stream's buffer: only a full one asks select() for more
+        (a lockstep step reads each channel once, one system call fewer per read)."""
+        data = last = stream.read_available()
+        while (
+            len(last) >= READ_CHUNK
+            and len(data) < MAX_READ_PER_POLL
+            and readable([stream], time.monotonic())
+        ):
             try:
-                more = stream.read_available()
+                last = stream.read_available()
             except LinkError:
                 break  # decode what came before the close; the next poll reports it
-            if not more:
+            if not last:
                 break
-            data += more
+            data += last
         return data
 
     def close(self, data_too: bool = True) -> None:

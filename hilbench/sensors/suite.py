@@ -71,6 +71,7 @@ class SensorSuite:
         self._events: list[FaultEvent] = []
         self._next_expiry = math.inf
         self._row: dict[str, float] = {}
+        self._columns: dict[str, tuple[tuple[tuple[str, str], ...], tuple[str, ...], str, str]] = {}
         for s in self._sensors:
             for key in (*s.LOG_VALUES, *(f"{k}_true" for k in s.LOG_TRUE), *_STATUS_KEYS):
                 self._row[f"sensor.{s.name}.{key}"] = math.nan
@@ -135,15 +136,33 @@ class SensorSuite:
         return out
 
     def _log_delivered(self, q: Queued) -> None:
-        s = self._by_name[q.message.sensor]
-        prefix = f"sensor.{s.name}."
+        values, truths, valid, wild = self._columns_of(q.message.sensor)
         row = self._row
-        for key in s.LOG_VALUES:
-            row[prefix + key] = _log_value(getattr(q.message, key))
-        for key, value in zip(s.LOG_TRUE, q.true, strict=True):
-            row[f"{prefix}{key}_true"] = value
-        row[prefix + "valid"] = 1.0 if q.message.valid else 0.0
-        row[prefix + "wild"] = 1.0 if q.wild else 0.0
+        message = q.message
+        for key, column in values:
+            row[column] = _log_value(getattr(message, key))
+        for column, value in zip(truths, q.true, strict=True):
+            row[column] = value
+        row[valid] = 1.0 if message.valid else 0.0
+        row[wild] = 1.0 if q.wild else 0.0
+
+    def _columns_of(
+        self, name: str
+    ) -> tuple[tuple[tuple[str, str], ...], tuple[str, ...], str, str]:
+        """A sensor's log columns: (field, column) per logged value, the truth columns, and
+        the valid and wild columns; built once per sensor."""
+        columns = self._columns.get(name)
+        if columns is None:
+            s = self._by_name[name]
+            prefix = f"sensor.{s.name}."
+            columns = (
+                tuple((key, prefix + key) for key in s.LOG_VALUES),
+                tuple(f"{prefix}{key}_true" for key in s.LOG_TRUE),
+                prefix + "valid",
+                prefix + "wild",
+            )
+            self._columns[name] = columns
+        return columns
 
     def log_row(self) -> dict[str, float]:
         """Last delivered value, its truth, validity and faults per sensor (fixed key set)."""
