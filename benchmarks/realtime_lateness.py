@@ -17,8 +17,10 @@ shared machine is waiting for a CPU after each sleep, up to a time slice of the 
 scheduler. `--scheduler fifo` (the default) runs the loop under SCHED_FIFO when the process
 may (pacing.realtime_priority), as a HIL rig would; without the privilege it falls back to
 the ordinary scheduler and prints `realtime_scheduler normal`. Measured on the 2-core
-shared machine under a load of 3.5: p99 0.03 ms with fifo, 3.2 ms normal, 2.8 ms normal with
---spin 0.001 (busy-waiting does not win the CPU back; it only costs it).
+shared machine under a load of 3.5-4: p99 0.03 ms with fifo (60 s), 3.2 ms normal, 2.8 ms
+normal with --spin 0.001 (busy-waiting does not win the CPU back from other processes). On a
+quiet machine normal gives p99 about 0.1 ms and --spin 0.002 about 0.001 ms, for 20 % of a
+core: so the pacer's spin stays 0 by default, an option for a dedicated bench computer.
 """
 
 from __future__ import annotations
