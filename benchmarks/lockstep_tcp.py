@@ -12,6 +12,14 @@ figures time the same loop). The same case in-process is timed too, for comparis
 
 prints `lockstep_tcp_rtf <value>`, `inprocess_rtf <value>` and the largest difference of
 truth.north between the two runs (the wire formats' round-off, propagated by the loop).
+
+Lockstep is serial: the wall time is the CPU time of the two processes added (the two
+wake-ups per step cost about 16 us). Where it went on the 2-core shared machine, in ms of CPU
+per simulated second (10 control steps, 20 plant steps, 10 log rows): bench loop 3.0 (plant,
+sensors, log rows, recorder, link), bench side of the wire 4.3 (frames out, tick, status and
+telegram in, select/recv/send), reference DP step 5.4 (6.5-7 in its own process, whose caches
+the bench's work cools), control-system side of the wire 3 (frames in, status JSON out).
+The same loop against hilbench.control.example:MinimalDP runs at rtf 129.
 """
 
 from __future__ import annotations
