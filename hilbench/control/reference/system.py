@@ -78,6 +78,11 @@ _SIGNAL_NAMES = tuple(
 )
 
 
+def _four(a: np.ndarray) -> list[float]:
+    """The first four components (surge/north ... yaw/heading) as floats."""
+    return np.asarray(a, dtype=float)[:4].tolist()  # type: ignore[no-any-return]
+
+
 class ReferenceDP:
     """Kalman-filter observer + nonlinear PID + thrust allocation, with alarms."""
 
@@ -568,22 +573,17 @@ class ReferenceDP:
 
     def signals(self) -> dict[str, float]:
         s: dict[str, float] = {}
-        columns = zip(
+        per_dof = zip(  # per DOF: the names, then desired, rate, error, tau, bias, integral
             _SIGNAL_NAMES,
-            *(
-                np.asarray(a[:4], dtype=float).tolist()
-                for a in (
-                    self.desired.eta,
-                    self.desired.eta_dot,
-                    self.controller.last_error,
-                    self.tau_cmd,
-                    self.observer.bias,
-                    self.controller.z,
-                )
-            ),
+            _four(self.desired.eta),
+            _four(self.desired.eta_dot),
+            _four(self.controller.last_error),
+            _four(self.tau_cmd),
+            _four(self.observer.bias),
+            _four(self.controller.z),
             strict=True,
         )
-        for names, *values in columns:
+        for names, *values in per_dof:
             s.update(zip(names, values, strict=True))
         s["position_std"] = self.observer.position_std()
         inn = self.observer.last_innovation.get("position")
