@@ -6,13 +6,14 @@ What other rooms use (docs/protocol.md has the byte-level description):
   RemoteControlSystem                       the bench side of a separate-process system
   serve_control_system, control_main        the control-system side (`hilbench control`)
   RealTimePacer, TwoLoopPacer               real-time pacing with lateness recorded
+  realtime_priority()                       opt-in SCHED_FIFO for a paced block (with privilege)
   ProtocolError, LinkError                  malformed bytes; a peer that cannot be worked with
 """
 
 from hilbench.protocol.config import LinkConfig, LinkFaultSpec
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.link import Link, make_link
-from hilbench.protocol.pacing import RealTimePacer, TwoLoopPacer
+from hilbench.protocol.pacing import RealTimePacer, TwoLoopPacer, realtime_priority
 from hilbench.protocol.remote import RemoteControlSystem
 from hilbench.protocol.serve import control_main, serve_control_system
 
@@ -27,5 +28,6 @@ __all__ = [
     "TwoLoopPacer",
     "control_main",
     "make_link",
+    "realtime_priority",
     "serve_control_system",
 ]
