@@ -65,7 +65,7 @@ class FrameDecoder:
 
 def encode_line(message: dict[str, Any]) -> bytes:
     try:
-        text = json.dumps(message, separators=(",", ":"), allow_nan=False)
+        text = _ENCODER.encode(message)
     except (TypeError, ValueError) as exc:
         raise ProtocolError(f"operator message: cannot encode as JSON: {exc}") from None
     return text.encode("utf-8") + b"\n"
@@ -99,9 +99,15 @@ def _reject_constant(name: str) -> float:
     raise ProtocolError(f"operator line: {name} is not a JSON number")
 
 
+# json.dumps / json.loads with these options, built once (they build an encoder/decoder per
+# call otherwise: four operator messages a step)
+_ENCODER = json.JSONEncoder(separators=(",", ":"), allow_nan=False)
+_DECODER = json.JSONDecoder(parse_constant=_reject_constant)
+
+
 def decode_line(line: bytes) -> dict[str, Any]:
     try:
-        value = json.loads(line.decode("utf-8"), parse_constant=_reject_constant)
+        value = _DECODER.decode(line.decode("utf-8"))
     except UnicodeDecodeError:
         raise ProtocolError("operator line: not UTF-8") from None
     except (json.JSONDecodeError, RecursionError) as exc:
