@@ -45,6 +45,9 @@ class ReferenceModel3:
     a: np.ndarray = field(default_factory=lambda: np.zeros(4))
     sub_step: float = 0.02
     wrap_heading: bool = True  # False only to qualify a test program (a mutant)
+    _coeffs: tuple[tuple[np.ndarray, np.ndarray], tuple[list[float], ...]] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     def reset(self, eta: np.ndarray, eta_dot: np.ndarray | None = None) -> None:
         self.x = np.asarray(eta, dtype=float).copy()
@@ -65,18 +68,76 @@ class ReferenceModel3:
             self.a[:2] *= self.max_acceleration[0] / accel_ne
         self.a[2:] = np.clip(self.a[2:], -self.max_acceleration[2:], self.max_acceleration[2:])
 
-    def step(self, setpoint: np.ndarray, dt: float) -> Desired:
+    def _input(self, setpoint: np.ndarray, dt: float) -> tuple[np.ndarray, int, float]:
+        """r with its heading taken the short way round (if wrap_heading); n Euler sub-steps
+        of h."""
         r = np.asarray(setpoint, dtype=float).copy()
         if self.wrap_heading:
             r[3] = self.x[3] + wrap_pi(r[3] - self.x[3])
         n = max(1, math.ceil(dt / self.sub_step - 1e-9))
-        h = dt / n
+        return r, n, dt / n
+
+    def step_readable(self, setpoint: np.ndarray, dt: float) -> Desired:
+        """`step` as the equations read (jerk, Euler, saturate): the oracle of `step`."""
+        r, n, h = self._input(setpoint, dt)
         for _ in range(n):
             j = self.jerk(r)
             self.x = self.x + h * self.v
             self.v = self.v + h * self.a
             self.a = self.a + h * j
             self.saturate()
+        return Desired(self.x.copy(), self.v.copy(), self.a.copy())
+
+    def _coefficients(self) -> tuple[list[float], ...]:
+        """w^3, (2 zeta + 1) w^2, (2 zeta + 1) w of `jerk`, computed as it does, kept while
+        omega and zeta are the same arrays."""
+        key = (self.omega, self.zeta)
+        cached = self._coeffs
+        if cached is None or cached[0][0] is not key[0] or cached[0][1] is not key[1]:
+            w, z = self.omega, self.zeta
+            c = (w**3, (2 * z + 1) * w**2, (2 * z + 1) * w)
+            cached = (key, tuple(np.asarray(ci, dtype=float).tolist() for ci in c))
+            self._coeffs = cached
+        return cached[1]
+
+    def step(self, setpoint: np.ndarray, dt: float) -> Desired:
+        """Advance over dt; the desired trajectory at its end.
+
+        `step_readable` unrolled to floats (the same operations in the same order, so the
+        same numbers to the last bit; tests/control/test_guidance.py checks it): a control
+        period's five sub-steps on 4-vectors cost more in numpy calls than in arithmetic.
+        """
+        r_arr, n, h = self._input(setpoint, dt)
+        (w0, w1, w2, w3), (p0, p1, p2, p3), (q0, q1, q2, q3) = self._coefficients()
+        r0, r1, r2, r3 = r_arr.tolist()
+        x0, x1, x2, x3 = self.x.tolist()
+        v0, v1, v2, v3 = self.v.tolist()
+        a0, a1, a2, a3 = self.a.tolist()
+        vm0, _, vm2, vm3 = self.max_speed.tolist()
+        am0, _, am2, am3 = self.max_acceleration.tolist()
+        for _ in range(n):
+            # jerk: w^3 (r - x) - (2 zeta + 1) w^2 v - (2 zeta + 1) w a
+            j0 = w0 * (r0 - x0) - p0 * v0 - q0 * a0
+            j1 = w1 * (r1 - x1) - p1 * v1 - q1 * a1
+            j2 = w2 * (r2 - x2) - p2 * v2 - q2 * a2
+            j3 = w3 * (r3 - x3) - p3 * v3 - q3 * a3
+            x0, x1, x2, x3 = x0 + h * v0, x1 + h * v1, x2 + h * v2, x3 + h * v3
+            v0, v1, v2, v3 = v0 + h * a0, v1 + h * a1, v2 + h * a2, v3 + h * a3
+            a0, a1, a2, a3 = a0 + h * j0, a1 + h * j1, a2 + h * j2, a3 + h * j3
+            # saturate: the horizontal norm, then heave and yaw clipped (a NaN stays NaN)
+            speed_ne = math.hypot(v0, v1)
+            if speed_ne > vm0:
+                k = vm0 / speed_ne
+                v0, v1 = v0 * k, v1 * k
+            v2, v3 = min(max(v2, -vm2), vm2), min(max(v3, -vm3), vm3)
+            accel_ne = math.hypot(a0, a1)
+            if accel_ne > am0:
+                k = am0 / accel_ne
+                a0, a1 = a0 * k, a1 * k
+            a2, a3 = min(max(a2, -am2), am2), min(max(a3, -am3), am3)
+        self.x = np.array([x0, x1, x2, x3])
+        self.v = np.array([v0, v1, v2, v3])
+        self.a = np.array([a0, a1, a2, a3])
         return Desired(self.x.copy(), self.v.copy(), self.a.copy())
 
 

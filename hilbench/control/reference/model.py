@@ -13,6 +13,7 @@ and b a slowly varying bias in NED (current, umbilical, model error).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -35,8 +36,16 @@ class ControlPlant4:
         return np.asarray(self.d_l * nu + self.d_nl * np.abs(nu) * nu)
 
     def restoring(self) -> np.ndarray:
-        """The net weight as a generalised force: +(W - B) in heave, NED z down."""
-        return np.array([0.0, 0.0, self.net_weight, 0.0])
+        """The net weight as a generalised force: +(W - B) in heave, NED z down (read-only,
+        built once per net weight: the observer, controller and detector ask every step)."""
+        return _restoring(self.net_weight)
+
+
+@functools.lru_cache(maxsize=8)
+def _restoring(net_weight: float) -> np.ndarray:
+    g = np.array([0.0, 0.0, net_weight, 0.0])
+    g.flags.writeable = False
+    return g
 
 
 def control_plant(nominal: NominalModel) -> ControlPlant4:
@@ -51,8 +60,23 @@ def control_plant(nominal: NominalModel) -> ControlPlant4:
 
 
 def R4(psi: float) -> np.ndarray:
-    """Rotation of the [north, east, down, yaw] vector from BODY: blockdiag(R_z(psi), 1, 1)."""
+    """Rotation of the [north, east, down, yaw] vector from BODY: blockdiag(R_z(psi), 1, 1).
+
+    Read-only: a control period asks for the same heading's rotation several times (the
+    controller's terms, the detector), so the last one is kept."""
+    psi = float(psi)
+    last = _R4_LAST[0]
+    if (
+        last is not None
+        and last[0] == psi
+        and math.copysign(1.0, last[0]) == math.copysign(1.0, psi)
+    ):
+        return last[1]
     c, s = math.cos(psi), math.sin(psi)
-    return np.array(
-        [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
-    )
+    R = np.array([[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    R.flags.writeable = False
+    _R4_LAST[0] = (psi, R)
+    return R
+
+
+_R4_LAST: list[tuple[float, np.ndarray] | None] = [None]
