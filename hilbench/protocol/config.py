@@ -74,6 +74,12 @@ class LinkConfig(_Strict):
     pacing: Literal["lockstep", "realtime"] = Field(
         "lockstep", description="lockstep: a step waits for its telegram; realtime: wall clock"
     )
+    realtime_priority: bool = Field(
+        False,
+        description="pacing realtime: run the paced loop under the SCHED_FIFO real-time "
+        "scheduler (Linux, root or CAP_SYS_NICE; without them the ordinary one, noted in the "
+        "event log)",
+    )
     host: str = Field("127.0.0.1", description="address the bench listens on")
     port: int = Field(0, ge=0, le=65535, description="operator channel port; 0 = any free")
     data_port: int = Field(0, ge=0, le=65535, description="TCP data link port; 0 = any free")

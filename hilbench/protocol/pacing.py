@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+REALTIME_PRIORITY = 10  # of 1-99: above ordinary work, below the kernel's own threads
+
 
 @dataclass
 class RealTimePacer:
@@ -34,9 +36,16 @@ class RealTimePacer:
     clock: Callable[[], float] = time.monotonic
     sleep: Callable[[float], None] = time.sleep
     spin: float = 0.0  # s before a deadline spent polling the clock instead of sleeping
+    priority: int | None = None  # SCHED_FIFO priority of the paced loop; None: ordinary
     lateness: list[float] = field(default_factory=list)  # s, per iteration
     _t0: float | None = None
     _k: int = 0
+
+    def scheduling(self) -> contextlib.AbstractContextManager[bool]:
+        """The scheduler the paced loop runs under; yields whether it is the real-time one."""
+        if self.priority is None:
+            return contextlib.nullcontext(False)
+        return realtime_priority(self.priority)
 
     def start(self) -> None:
         self._t0, self._k, self.lateness = self.clock(), 0, []
@@ -107,7 +116,7 @@ class TwoLoopPacer:
 
 
 @contextlib.contextmanager
-def realtime_priority(priority: int = 10) -> Iterator[bool]:
+def realtime_priority(priority: int = REALTIME_PRIORITY) -> Iterator[bool]:
     """Run the block under SCHED_FIFO at `priority` (Linux, with CAP_SYS_NICE or root);
     yields whether it could, and restores the process's previous policy afterwards.
 

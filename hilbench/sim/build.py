@@ -20,7 +20,7 @@ from hilbench.environment.current import CurrentModel
 from hilbench.environment.ship import ShipModel
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.link import make_link
-from hilbench.protocol.pacing import RealTimePacer
+from hilbench.protocol.pacing import REALTIME_PRIORITY, RealTimePacer
 from hilbench.scenario import TestCase
 from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.suite import SensorSuite
@@ -79,6 +79,7 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     # 1 / sim_rate_hz and is its own `link` (link faults cut its ground-station link).
     late_sim: list[Simulation] = []
     link: Any
+    realtime_priority = False  # ArduSub's SITL paces itself
     if case.control.ardupilot is not None:
         from hilbench.sim.ardupilot_setup import make_ardupilot_system
 
@@ -88,7 +89,9 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     else:
         control, identity = make_control_system(case, mutant)
         epoch = suite.utc_epoch.timestamp()
-        link = make_link(link_config(case, mutant, utc_epoch=epoch), control, rng[5])
+        link_cfg = link_config(case, mutant, utc_epoch=epoch)
+        link = make_link(link_cfg, control, rng[5])
+        realtime_priority = link_cfg.realtime_priority
     # -- end ArduSub
     config = ControlConfig(
         vessel=nominal_model(vessel),
@@ -119,7 +122,8 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     x0 = plant.initial_state(np.array(case.initial.eta()), np.array(case.initial.nu()))
     sim = Simulation(parts, timing, x0)
     if case.link.pacing == "realtime":  # the wall clock paces every control period
-        sim.pacer = RealTimePacer(control_period)
+        priority = REALTIME_PRIORITY if realtime_priority else None
+        sim.pacer = RealTimePacer(control_period, priority=priority)
     late_sim.append(sim)  # ArduSub's truth (see above)
     check_events(case, thrusters, suite)
     sim.events = [scheduled_event(case, i, sim) for i in range(len(case.events))]

@@ -8,6 +8,7 @@ simulated time: the same parts and seed give the same log, bit for bit.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -167,9 +168,11 @@ class Simulation:
         error: SimulationError | None = None
         ended_by = "duration"
         self.lateness = math.nan
+        scheduling = contextlib.ExitStack()
         try:
             self._reset_control()
             if self.pacer is not None:
+                self._note_scheduler(scheduling.enter_context(self.pacer.scheduling()))
                 self.pacer.start()
             for k in range(n_steps + 1):
                 self.t = k * h
@@ -192,6 +195,7 @@ class Simulation:
         except SimulationError as exc:
             error = exc
         finally:
+            scheduling.close()
             close = getattr(parts.control, "close", None)
             if callable(close):
                 close()
@@ -205,6 +209,14 @@ class Simulation:
             wall_time=time.perf_counter() - wall0,
             error=error,
         )
+
+    def _note_scheduler(self, realtime: bool) -> None:
+        if getattr(self.pacer, "priority", None) is None:
+            return
+        if realtime:
+            self.note("scheduler", "pacing", f"SCHED_FIFO priority {self.pacer.priority}")
+        else:
+            self.note("scheduler", "pacing", "ordinary scheduler: SCHED_FIFO not permitted")
 
     def _with_sensor_fault_events(self) -> list[EventRecord]:
         """The event log plus what the parts did by themselves: a sensor fault with a

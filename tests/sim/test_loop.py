@@ -90,3 +90,17 @@ def test_a_real_time_run_is_paced_by_the_wall_clock_and_logs_its_lateness() -> N
     assert time.perf_counter() - wall >= 0.95  # 1 s of simulation took 1 s of wall time
     lateness = result.log["sim.lateness_ms"].to_numpy()[1:]
     assert (lateness >= 0).all() and np.isfinite(lateness).all()
+
+
+def test_a_real_time_run_asked_for_priority_notes_its_scheduler_and_restores_it() -> None:
+    import os
+
+    from hilbench.protocol.pacing import RealTimePacer
+
+    before = os.sched_getscheduler(0)
+    sim = simulation(duration=0.3)
+    sim.pacer = RealTimePacer(0.1, priority=5)
+    result = sim.run()
+    [note] = [e for e in result.events if e.kind == "pacing"]
+    assert note.detail in ("SCHED_FIFO priority 5", "ordinary scheduler: SCHED_FIFO not permitted")
+    assert os.sched_getscheduler(0) == before  # only the paced loop ran in the real-time class
