@@ -19,10 +19,11 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     import pytest
 
-    from hilbench.runner.invoke import program_argv
+    from hilbench.runner.invoke import parallel_problem, program_argv
     from hilbench.runner.results import default_run_dir
 
-    problems = _validation_problems(args.paths)
+    parallel = parallel_problem(args.n)
+    problems = [parallel] if parallel else _validation_problems(args.paths)
     if problems:
         for p in problems:
             print(p, file=sys.stderr)

@@ -78,6 +78,12 @@ def qualify_main(argv: list[str]) -> int:
     except KeyError as exc:
         print(f"hilbench qualify: {exc.args[0]}", file=sys.stderr)
         return EXIT_USAGE
+    from hilbench.runner.invoke import parallel_problem
+
+    problem = parallel_problem(args.n)
+    if problem:
+        print(f"hilbench qualify: {problem}", file=sys.stderr)
+        return EXIT_USAGE
     out = Path(args.out)
     print("hilbench qualify: the unmodified reference system first")
     baseline = _run_program(args.paths, out / "baseline", args, None, stop_first=False)

@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
+
+
+def parallel_problem(n: str | None) -> str | None:
+    """Why `-n` cannot run here (pytest-xdist missing from a hand-made install), or None."""
+    if n and importlib.util.find_spec("xdist") is None:
+        return "-n needs pytest-xdist, a dependency of hilbench: pip install pytest-xdist"
+    return None
 
 
 def program_argv(

@@ -123,6 +123,21 @@ def test_validation_errors_exit_2_with_file_and_line_and_nothing_runs(
     assert main(["validate", str(tmp_path / "missing.yaml")]) == 2
 
 
+def test_parallel_workers_without_xdist_is_a_usage_error_not_a_pytest_one(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "xdist" else real(name, *a)
+    )
+    out = tmp_path / "out"
+    assert run([str(write_case(tmp_path, "ok")), "-n", "2", "--out", str(out)]) == 2
+    assert "-n needs pytest-xdist" in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_two_workers_give_the_same_verdicts_and_logs_as_one(tmp_path: Path) -> None:
     cases = tmp_path / "cases"
     cases.mkdir()
