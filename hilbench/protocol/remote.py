@@ -70,8 +70,6 @@ class RemoteControlSystem:
         self._status = ControlStatus()
         self._held: ControlOutput | None = None
         self.counters = {"telegrams": 0, "bad_telegrams": 0, "stale_telegrams": 0, "timeouts": 0}
-        if config.control_command:
-            self._spawn(config.control_command)
 
     @property
     def pty_master(self) -> int | None:
@@ -99,6 +97,10 @@ class RemoteControlSystem:
     # --- connection ---------------------------------------------------------------------
 
     def connect(self, resume: bool = False) -> None:
+        if self.cfg.control_command and self._process is None:
+            # started on the first connect, not when built: `hilbench validate` builds every
+            # item without running it, and must not start anybody's control system
+            self._spawn(self.cfg.control_command)
         deadline = time.monotonic() + self.cfg.connect_timeout
         sock = accept(self._server, deadline, "operator channel")
         operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)

@@ -168,6 +168,9 @@ def link_config(
     options: dict[str, Any] = dict(link.options)
     if utc_epoch is not None:
         options.setdefault("utc_epoch", utc_epoch)  # NMEA dates: the scenario's day, not 1970
+    if c.command is not None and "control_command" in options:
+        message = "the control process is given twice: keep control.command or this, not both"
+        raise InputError([case.problem(("link", "options", "control_command"), message)])
     if link.kind != "inprocess" and "control_command" not in options:
         if c.command is not None:
             options["control_command"] = list(c.command)

@@ -248,3 +248,18 @@ def test_load_system_finds_a_module_in_the_current_folder(tmp_path, monkeypatch)
     assert type(load_system("my_cs_module:Mine")).__name__ == "Mine"
     with pytest.raises(ValueError, match="has no class"):
         load_system("my_cs_module:Other")
+
+
+def test_the_control_process_starts_on_connect_not_when_the_link_is_built(tmp_path: Path):
+    """`hilbench validate` builds every item without running it: nobody's process starts."""
+    marker = tmp_path / "started"
+    argv = [sys.executable, "-c", f"open({str(marker)!r}, 'w')"]
+    cfg = LinkConfig(kind="tcp", control_command=argv, connect_timeout=2)
+    link = make_link(cfg, None, np.random.default_rng(0))
+    link.close()
+    assert not marker.exists()
+    link = make_link(cfg, None, np.random.default_rng(0))
+    with pytest.raises(LinkError):
+        link.reset(control_config())  # starts it; it writes the marker and never connects
+    link.close()
+    assert marker.exists()

@@ -150,3 +150,15 @@ def test_two_workers_give_the_same_verdicts_and_logs_as_one(tmp_path: Path) -> N
     assert {k: v["status"] for k, v in a.items()} == {k: v["status"] for k, v in b.items()}
     for item in a:
         assert _log_hash(serial, item) == _log_hash(parallel, item)
+
+
+def test_a_control_process_given_twice_is_refused_at_its_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    case = tmp_path / "twice.yaml"
+    case.write_text(
+        "id: twice\ntitle: t\nvessel: minerva-kirkeby-master\nduration: 1 s\n"
+        "link: {kind: tcp, options: {control_command: [a, b]}}\ncontrol: {command: [c, d]}\n"
+    )
+    assert main(["validate", str(case)]) == 2
+    assert f"{case}:5:" in capsys.readouterr().err
