@@ -39,6 +39,18 @@ class Outcome:
     sim_time: float = 0.0
     wall_time: float = 0.0
     log_file: str | None = None
+    traceback: str = ""
+
+
+MAX_TRACEBACK = 16_384  # characters kept, from the end (the raise is at the bottom)
+
+
+def traceback_text(exc: BaseException | None) -> str:
+    """The exception's traceback as Python prints it, bounded: "" for none."""
+    if exc is None:
+        return ""
+    text = "".join(traceback.format_exception(exc))
+    return text if len(text) <= MAX_TRACEBACK else "...\n" + text[-MAX_TRACEBACK:]
 
 
 @contextlib.contextmanager
@@ -83,7 +95,9 @@ def simulate(
     except WallClockTimeout as exc:
         return Outcome("error", f"timeout: {exc} (control system hung?)", seed=seed)
     except Exception as exc:  # a bench fault: ERROR with the reason and where it arose
-        return Outcome("error", f"bench error: {_where(exc)}", seed=seed)
+        error = Outcome("error", f"bench error: {_where(exc)}", seed=seed)
+        error.traceback = traceback_text(exc)
+        return error
     outcome = Outcome(
         None,
         log=result.log,
@@ -98,6 +112,7 @@ def simulate(
     if result.error is not None:
         outcome.status = "error"
         outcome.reason = str(result.error)
+        outcome.traceback = traceback_text(result.error.__cause__)  # what the system raised
     return outcome
 
 
@@ -149,6 +164,7 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         source=str(getattr(case, "source", "")),
         status=status,
         reason=reason,
+        traceback=outcome.traceback,
         seed=outcome.seed,
         setup=outcome.setup,
         events=outcome.events,

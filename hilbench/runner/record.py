@@ -58,6 +58,9 @@ class ItemRecord(BaseModel):
     source: str = Field("", description="path of the YAML test case")
     status: Status
     reason: str = Field("", description="why it failed, errored or was skipped")
+    traceback: str = Field(
+        "", description="an ERROR's Python traceback (the control system's, or the bench's)"
+    )
     seed: int = 0
     setup: dict[str, Any] = Field(
         default_factory=dict,

@@ -74,6 +74,9 @@ def test_pass_fail_and_error_are_distinct_and_the_run_goes_on(tmp_path: Path) ->
         "e-pass-after-errors": "passed",
     }
     assert "RuntimeError: observer matrix not positive definite" in items["c-crash"]["reason"]
+    trace = items["c-crash"]["traceback"]  # the system's own frames, for its developer
+    assert trace.startswith("Traceback") and "runner_cs_samples.py" in trace
+    assert items["a-pass"]["traceback"] == ""
     assert "not ControlOutput" in items["d-garbage"]["reason"]
     (crit,) = items["b-fail"]["criteria"]
     assert crit["verdict"] == "fail" and crit["limit"] == pytest.approx(1e-6)
@@ -83,6 +86,7 @@ def test_pass_fail_and_error_are_distinct_and_the_run_goes_on(tmp_path: Path) ->
     assert cases_xml["c-crash"].find("error") is not None
     assert cases_xml["a-pass"].find("failure") is None and cases_xml["a-pass"].find("error") is None
     assert (out / "index.html").is_file() and (out / "logs" / "a-pass.parquet").is_file()
+    assert "runner_cs_samples.py" in (out / "index.html").read_text()
 
 
 def test_a_hanging_control_system_is_stopped_by_the_wall_clock_limit(tmp_path: Path) -> None:
