@@ -34,7 +34,7 @@ from hilbench.report.verdicts import (
     counts_by_category,
     findings,
     fmt,
-    sense_of,
+    op_of,
     worst_criterion,
 )
 from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord, RunRecord
@@ -181,7 +181,7 @@ def _noteworthy(a: AlarmRecord, it: ItemRecord) -> bool:
 
 
 def _worst_text(c: CriterionResult) -> str:
-    op = "≤" if sense_of(c) == "at_most" else "≥"
+    op = op_of(c)
     unit = f" {c.unit}" if c.unit else ""
     return f"{c.name}: {fmt(c.measured)}{unit} vs {op} {fmt(c.limit)}{unit} ({c.verdict})"
 

@@ -39,8 +39,21 @@ STATUS_RANK = {"passed": 0, "skipped": 1, "failed": 2, "error": 2}
 VERDICT_RANK = {"pass": 0, "marginal": 1, "fail": 2, "error": 2}
 
 
+SHOWN_OP = {"<": "<", "<=": "≤", ">": ">", ">=": "≥"}
+
+
+def op_of(c: CriterionResult) -> str:
+    """The limit's comparison as the report prints it: the criterion's own when recorded."""
+    if c.sense in SHOWN_OP:
+        return SHOWN_OP[c.sense]
+    return "≤" if sense_of(c) == "at_most" else "≥"
+
+
 def sense_of(c: CriterionResult) -> Sense:
-    """Whether the criterion bounds its value from above or below (rules 1-4 above)."""
+    """Whether the criterion bounds its value from above or below: the recorded sense, or
+    for a record without it (rules 1-4 above)."""
+    if c.sense:
+        return "at_most" if c.sense.startswith("<") else "at_least"
     m, lim = c.measured, c.limit
     if lim is not None and c.marginal is not None and c.marginal != lim:
         return "at_most" if c.marginal < lim else "at_least"
@@ -153,7 +166,7 @@ def observed(c: CriterionResult) -> str:
     if c.measured is None:
         text = f"{c.verdict}: no measured value"
     else:
-        op = "≤" if sense_of(c) == "at_most" else "≥"
+        op = op_of(c)
         lim = "undefined" if c.limit is None else f"{fmt(c.limit)} {c.unit}".strip()
         text = f"{c.verdict}: measured {fmt(c.measured)} {c.unit}".rstrip() + f", limit {op} {lim}"
     return f"{text}; {c.detail}" if c.detail else text

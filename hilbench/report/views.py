@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from hilbench.report.verdicts import fmt, sense_of
+from hilbench.report.verdicts import fmt, op_of
 from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord
 
 MAX_TEXT = 400  # characters of one value shown; the record keeps the rest
@@ -99,7 +99,7 @@ class CriterionRow:
 
 
 def criterion_row(c: CriterionResult) -> CriterionRow:
-    op = "≤" if sense_of(c) == "at_most" else "≥"
+    op = op_of(c)
     unit = f" {c.unit}" if c.unit else ""
     return CriterionRow(
         name=c.name,

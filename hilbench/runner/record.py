@@ -25,6 +25,9 @@ class CriterionResult(BaseModel):
     measured: float | None = Field(None, description="the measured value (None if undefined)")
     limit: float | None = None
     marginal: float | None = Field(None, description="start of the marginal band, if any")
+    sense: str = Field(
+        "", description="<, <=, > or >=: a passing value satisfies measured <sense> limit"
+    )
     unit: str = ""
     verdict: Verdict
     first_violation: float | None = Field(None, description="s, time of first violation")

@@ -3,7 +3,7 @@
 Generated from the pydantic models, so it cannot drift from what the loader accepts; the
 descriptions carry the units. Added by hand: an event's "exactly one trigger, exactly one
 action" as oneOf; the `vessel: name` shorthand; that a file with `extends:` needs no required
-keys (its base has them); and that a `${name}` matrix placeholder may stand for any number or
+keys (its base has them, a vessel's fixture too); and that a `${name}` matrix placeholder may stand for any number or
 boolean.
 """
 
@@ -31,11 +31,17 @@ def testcase_json_schema() -> dict[str, Any]:
     schema["if"] = {"required": ["extends"]}
     schema["then"] = {}
     schema["else"] = {"required": schema.pop("required")}
+    defs = schema["$defs"]
     for key in ("vessel", "sensors"):  # the shorthand `vessel: minerva`
         prop = schema["properties"][key]
         ref = prop.pop("$ref")
-        prop["anyOf"] = [{"type": "string", "description": "fixture name"}, {"$ref": ref}]
-    defs = schema["$defs"]
+        name = {"type": "string", "description": "fixture name"}
+        prop["anyOf"] = [name, {"$ref": ref}]
+        # an extending file may give only overrides: the fixture is its base's
+        loose = {k: v for k, v in defs[ref.rsplit("/", 1)[-1]].items() if k != "required"}
+        schema["then"].setdefault("properties", {})[key] = {"anyOf": [name, loose]}
+        schema["properties"][key] = {k: v for k, v in prop.items() if k != "anyOf"}
+        schema["else"].setdefault("properties", {})[key] = {"anyOf": prop["anyOf"]}
     defs["Event"]["allOf"] = [
         {"oneOf": [{"required": ["at"]}, {"required": ["when"]}]},
         {"oneOf": [{"required": [a]} for a in ACTIONS]},

@@ -229,6 +229,7 @@ def _result(crit: Criterion, outcome: Outcome, base: dict[str, str]) -> Criterio
         measured=shown(outcome.measured),
         limit=shown(outcome.limit),
         marginal=shown(marginal),
+        sense=sense or "",
         unit=unit,
         verdict=verdict,
         first_violation=outcome.first_violation,
