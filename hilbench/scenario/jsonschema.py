@@ -3,8 +3,8 @@
 Generated from the pydantic models, so it cannot drift from what the loader accepts; the
 descriptions carry the units. Added by hand: an event's "exactly one trigger, exactly one
 action" as oneOf; the `vessel: name` shorthand; that a file with `extends:` needs no required
-keys (its base has them, a vessel's fixture too); and that a `${name}` matrix placeholder may stand for any number or
-boolean.
+keys (its base has them, a vessel's fixture too); and that a `${name}` matrix placeholder
+may stand for any number or boolean.
 """
 
 from __future__ import annotations
