@@ -18,6 +18,7 @@ import numpy as np
 
 from hilbench.runner.record import EventRecord
 from hilbench.scenario import functions
+from hilbench.scenario.dimensions import check_dimensions
 from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate, truth
 from hilbench.scenario.syntax import Node, parse
 from hilbench.scenario.tokens import ExpressionError
@@ -99,6 +100,7 @@ def parse_expression(text: str) -> Expression:
         raise ExpressionError("an expression must be a string")
     node = parse(text)
     functions.check(node)
+    check_dimensions(node)
     return Expression(text, node)
 
 
