@@ -10,10 +10,12 @@ what was expected, e.g.
 
 from __future__ import annotations
 
+import difflib
+import types
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, Union, get_args, get_origin
 
 import yaml
 from pydantic import BaseModel, ValidationError
@@ -179,8 +181,39 @@ def format_loc(loc: Iterable[int | str]) -> str:
     return out
 
 
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models a field's type can hold (through Optional, unions, lists...)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    origin = get_origin(annotation)
+    if origin in (Union, types.UnionType) or origin is not None:
+        return [m for arg in get_args(annotation) for m in _models_in(arg)]
+    return []
+
+
+def keys_at(model: type[BaseModel], loc: Loc) -> list[str]:
+    """The keys the models at `loc` (a mapping's location in the data) accept."""
+    models = [model]
+    for part in loc:
+        if isinstance(part, int):
+            continue  # a list's item: the same models as the list's
+        fields = [m.model_fields[part] for m in models if part in m.model_fields]
+        models = [sub for f in fields for sub in _models_in(f.annotation)]
+    names = [n for m in models for n in m.model_fields]
+    names += [f.alias for m in models for f in m.model_fields.values() if f.alias]
+    return list(dict.fromkeys(names))
+
+
+def unknown_key_message(key: Any, known: Sequence[str]) -> str:
+    close = difflib.get_close_matches(str(key), list(known), n=2) if isinstance(key, str) else []
+    return f"unknown key; did you mean {' or '.join(close)}?" if close else "unknown key"
+
+
 def problems_from_validation(
-    exc: ValidationError, loaded: LoadedYaml, prefix: Loc = ()
+    exc: ValidationError,
+    loaded: LoadedYaml,
+    prefix: Loc = (),
+    model: type[BaseModel] | None = None,
 ) -> list[Problem]:
     """Turn a pydantic ValidationError into positioned problems.
 
@@ -194,7 +227,9 @@ def problems_from_validation(
         message = err["msg"]
         if err["type"] == "extra_forbidden":
             mark = loaded.key_marks.get(full) or loaded.mark_for(full)
-            problems.append(Problem(loaded.file, mark, format_loc(full), "unknown key"))
+            known = keys_at(model, loc[:-1]) if model is not None and loc else []
+            message = unknown_key_message(loc[-1] if loc else None, known)
+            problems.append(Problem(loaded.file, mark, format_loc(full), message))
             continue
         if err["type"] == "missing":
             message = "required field missing"
@@ -208,7 +243,7 @@ def validate(model: type[M], loaded: LoadedYaml, data: Any = None, prefix: Loc =
     try:
         return model.model_validate(payload)
     except ValidationError as exc:
-        raise InputError(problems_from_validation(exc, loaded, prefix)) from None
+        raise InputError(problems_from_validation(exc, loaded, prefix, model)) from None
 
 
 def load_model(model: type[M], path: str | Path) -> M:

@@ -7,21 +7,16 @@ must be known when the caller knows them (`validate_signals`).
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import TIME_REF_WORDS, time_ref_events
 from hilbench.scenario.functions import measures_time, walk_names
+from hilbench.scenario.suggest import did_you_mean
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.units import UNITS, quantity_unit
 from hilbench.scenario.verdict import limit_of
 from hilbench.yamlload import Loc, Problem
-
-
-def _suggest(name: str, known: Iterable[str]) -> str:
-    close = difflib.get_close_matches(name, list(known), n=3)
-    return f"; did you mean {', '.join(close)}?" if close else ""
 
 
 def check_case(case: TestCase) -> list[Problem]:
@@ -84,7 +79,7 @@ def _event_refs(case: TestCase, i: int, events: set[str]) -> list[Problem]:
 def _unknown_event(name: str, events: set[str]) -> str:
     known = ", ".join(sorted(events)) if events else "none"
     return f"unknown event {name!r}; the test case's events are {known}" + (
-        _suggest(name, events) if events else ""
+        did_you_mean(name, events) if events else ""
     )
 
 
@@ -147,7 +142,7 @@ def validate_signals(case: TestCase, known: set[str]) -> list[Problem]:
     for loc, text in texts:
         for node, is_event in walk_names(parse_expression(text).node):
             if not is_event and node.name not in names:
-                message = f"unknown signal {node.name!r}" + _suggest(node.name, names)
+                message = f"unknown signal {node.name!r}" + did_you_mean(node.name, names)
                 out.append(case.problem(loc, message, node.pos))
     return out
 
@@ -177,7 +172,7 @@ def validate_references(
         if name not in names:
             listed = ", ".join(names) if names else "none"
             message = f"unknown {what} {name!r}; known {what}s are {listed}"
-            out.append(case.problem(loc, message + _suggest(name, names)))
+            out.append(case.problem(loc, message + did_you_mean(name, names)))
 
     check(("vessel", "fixture"), case.vessel.fixture, vessels, "vessel")
     check(("sensors", "fixture"), case.sensors.fixture, sensor_suites, "sensor suite")

@@ -7,10 +7,10 @@ value: "expected a number or text".
 
 from __future__ import annotations
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from hilbench.scenario.sources import Doc, data_loc
-from hilbench.yamlload import Loc, Problem
+from hilbench.yamlload import Loc, Problem, keys_at, unknown_key_message
 
 
 def _member_word(tag: str) -> str:
@@ -38,7 +38,9 @@ def _expected(words: list[str]) -> str:
     return "expected " + ", ".join(unique[:-1]) + " or " + unique[-1]
 
 
-def problems_from_validation(exc: ValidationError, doc: Doc) -> list[Problem]:
+def problems_from_validation(
+    exc: ValidationError, doc: Doc, model: type[BaseModel] | None = None
+) -> list[Problem]:
     problems: list[Problem] = []
     unions: dict[Loc, list[str]] = {}
     for err in exc.errors(include_url=False):
@@ -47,7 +49,9 @@ def problems_from_validation(exc: ValidationError, doc: Doc) -> list[Problem]:
         loc = data_loc(doc.data, raw, keep_last=kind == "missing")
         message = str(err["msg"]).removeprefix("Value error, ")
         if kind == "extra_forbidden":
-            problems.append(doc.problem(loc, "unknown key", key=True))
+            known = keys_at(model, loc[:-1]) if model is not None and loc else []
+            message = unknown_key_message(loc[-1] if loc else None, known)
+            problems.append(doc.problem(loc, message, key=True))
         elif kind == "missing":
             problems.append(doc.problem(loc, "required field missing"))
         elif kind == "expression":

@@ -12,7 +12,6 @@ sample is false.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from hilbench.scenario.functions import bind, resolve
+from hilbench.scenario.suggest import did_you_mean
 from hilbench.scenario.syntax import Binary, Bool, Call, Compare, Name, Node, Num, Str, Unary
 from hilbench.scenario.tokens import ExpressionError
 
@@ -92,8 +92,7 @@ class WindowContext:
             return self.t
         if name not in self._cache:
             if name not in self.log.columns:
-                close = difflib.get_close_matches(name, [str(c) for c in self.log.columns], 3)
-                hint = f"; did you mean {', '.join(close)}?" if close else ""
+                hint = did_you_mean(name, [str(c) for c in self.log.columns])
                 raise ExpressionError(f"unknown signal {name!r}: not in the log{hint}", pos)
             column = self.log[name].to_numpy()[self.mask]
             if column.dtype.kind in "biuf":

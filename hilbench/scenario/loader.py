@@ -74,7 +74,7 @@ def _validate(doc: Doc, problems: list[Problem]) -> TestCase | None:
     try:
         return TestCase.model_validate(doc.data)
     except ValidationError as exc:
-        problems += problems_from_validation(exc, doc)
+        problems += problems_from_validation(exc, doc, TestCase)
         return None
 
 
