@@ -9,8 +9,10 @@ the test case's file, line and field.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -186,6 +188,14 @@ def link_config(
         raise InputError([case.problem(("link", "options"), str(exc))]) from None
 
 
+def _import_user_module(case: TestCase, module_name: str) -> Any:
+    """The user's module: importable as installed, or from the current folder or the test
+    case's own (searched last, so that no file there shadows an installed module)."""
+    folders = [os.getcwd(), *([str(Path(case.source).resolve().parent)] if case.source else [])]
+    sys.path.extend(f for f in dict.fromkeys(folders) if f not in sys.path)
+    return importlib.import_module(module_name)
+
+
 def make_control_system(
     case: TestCase, mutant: str | None = None
 ) -> tuple[ControlSystem | None, dict[str, Any]]:
@@ -213,7 +223,7 @@ def make_control_system(
     if c.module is not None:
         module_name, _, class_name = c.module.partition(":")
         try:
-            cls = getattr(importlib.import_module(module_name), class_name)
+            cls = getattr(_import_user_module(case, module_name), class_name)
         except (ImportError, AttributeError) as exc:
             raise InputError(
                 [case.problem(("control", "module"), f"cannot import: {exc}")]

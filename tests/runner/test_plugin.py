@@ -166,3 +166,19 @@ def test_a_control_process_given_twice_is_refused_at_its_line(
     )
     assert main(["validate", str(case)]) == 2
     assert f"{case}:5:" in capsys.readouterr().err
+
+
+def test_a_control_system_beside_its_test_case_imports_without_pythonpath(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "beside_the_yaml_dp.py").write_text(
+        "from hilbench.control.example import MinimalDP as Mine\n"
+    )
+    case = write_case(folder, "own", control="{module: 'beside_the_yaml_dp:Mine'}")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    monkeypatch.setattr("sys.path", list(__import__("sys").path))  # undone after the test
+    assert main(["validate", str(case)]) == 0
