@@ -93,6 +93,11 @@ class WindowContext:
         if name not in self._cache:
             if name not in self.log.columns:
                 hint = did_you_mean(name, [str(c) for c in self.log.columns])
+                if name.startswith("cs.alarm.") and not hint:
+                    hint = (
+                        "; the control system publishes no such alarm (the shipped test "
+                        "program asserts the alarm names listed in docs/control.md)"
+                    )
                 raise ExpressionError(f"unknown signal {name!r}: not in the log{hint}", pos)
             column = self.log[name].to_numpy()[self.mask]
             if column.dtype.kind in "biuf":

@@ -85,6 +85,9 @@ def test_a_missing_event_fails_and_an_unknown_signal_is_an_error(frame: pd.DataF
     )
     r = judge(frame, expect="max(ramp) < 100", during=[30, 40])
     assert r.verdict == "error" and "no samples" in r.detail
+    r = judge(frame, expect="raised(cs.alarm.hipap_lost, within=5 s)")  # another system's names
+    assert r.verdict == "error" and "publishes no such alarm" in r.detail
+    assert "docs/control.md" in r.detail
 
 
 def test_undefined_measurement_fails(frame: pd.DataFrame) -> None:
