@@ -23,7 +23,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     from hilbench.runner.results import default_run_dir
 
     parallel = parallel_problem(args.n)
-    problems = [parallel] if parallel else _validation_problems(args.paths)
+    problems = [parallel] if parallel else _program_problems(args.program)
+    problems = problems or _validation_problems(args.paths)
     if problems:
         for p in problems:
             print(p, file=sys.stderr)
@@ -37,6 +38,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--hilbench-seed", str(args.seed)]
     if args.fmea:
         pytest_args += ["--hilbench-report-fmea", args.fmea]
+    if args.program:
+        pytest_args += ["--hilbench-program", str(Path(args.program).resolve())]
     if args.x:
         pytest_args.append("-x")
     code = int(pytest.main(pytest_args + extra))
@@ -51,6 +54,19 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return code
     print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
     return EXIT_FAILED if code == 3 else EXIT_USAGE
+
+
+def _program_problems(program: str | None) -> list[str]:
+    if not program:
+        return []
+    from hilbench.runner.program import load_program
+    from hilbench.yamlload import InputError
+
+    try:
+        load_program(program)
+    except InputError as exc:
+        return [str(p) for p in exc.problems]
+    return []
 
 
 def _validation_problems(paths: list[str]) -> list[str]:
@@ -197,6 +213,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
     run.add_argument("--timeout", type=float, help="wall-clock limit per item, s (default 600)")
     run.add_argument("--fmea", help="FMEA worksheet for the report's traceability")
+    run.add_argument(
+        "--program",
+        help="program file for the record's header: title, revision, phase (FAT...), "
+        "the system under test's version and commit, the parties",
+    )
     run.set_defaults(func=_cmd_run)
 
     validate = sub.add_parser("validate", help="check test cases without running them")

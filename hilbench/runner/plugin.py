@@ -43,6 +43,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="run the reference system's cases against this mutant (hilbench qualify)",
     )
     group.addoption("--hilbench-report-fmea", default=None, help="FMEA worksheet for the report")
+    group.addoption(
+        "--hilbench-program", default=None, help="program file: title, revision, phase, SUT"
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -216,7 +219,10 @@ class RecordCollector:
         if not self.records:
             return
         run_dir = self.config.stash[_out_key]
-        results.write_run_record(run_dir, list(self.records.values()), started=self.started)
+        program = self.config.getoption("--hilbench-program")
+        results.write_run_record(
+            run_dir, list(self.records.values()), started=self.started, program=program
+        )
         if not self.config.getoption("--hilbench-no-report"):
             results.write_report_quietly(run_dir, self._worksheet())
 

@@ -64,6 +64,11 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         system_under_test={"name": ", ".join(s for s in systems if s)},
         items=sorted(items, key=lambda r: r.id),
     )
+    program = fields.pop("program", None)
+    if program:  # checked by `hilbench run` before anything ran
+        from hilbench.runner.program import load_program
+
+        fields.update(load_program(str(program)).record_fields(record.system_under_test["name"]))
     record = record.model_copy(update=fields)
     path = run_dir / "record.json"
     path.write_text(record.model_dump_json(indent=2), encoding="utf-8")

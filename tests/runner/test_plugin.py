@@ -182,3 +182,31 @@ def test_a_control_system_beside_its_test_case_imports_without_pythonpath(
     monkeypatch.chdir(elsewhere)
     monkeypatch.setattr("sys.path", list(__import__("sys").path))  # undone after the test
     assert main(["validate", str(case)]) == 0
+
+
+def test_a_program_file_names_the_phase_the_system_and_the_witnesses(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    program = tmp_path / "program.yaml"
+    program.write_text(
+        "title: Minerva DP FAT\nrevision: '2'\nphase: FAT\nsystem_under_test:\n"
+        "  version: 4.2.1\n  commit: 3f9c2ab\n"
+        "  parties: [{role: witness, name: B. Surveyor, organisation: class society}]\n"
+    )
+    out = tmp_path / "out"
+    case = write_case(tmp_path, "ok")
+    assert run([str(case), "--out", str(out), "--program", str(program)], report=True) == 0
+    head = json.loads((out / "record.json").read_text())
+    assert (head["program_title"], head["program_revision"], head["phase"]) == (
+        "Minerva DP FAT",
+        "2",
+        "FAT",
+    )
+    sut = head["system_under_test"]
+    assert sut["name"] == "hilbench reference DP" and sut["commit"] == "3f9c2ab"
+    page = (out / "index.html").read_text()
+    assert "4.2.1" in page and "B. Surveyor" in page and "Minerva DP FAT" in page
+
+    program.write_text("title: t\nphase: factory\n")
+    assert run([str(case), "--out", str(tmp_path / "o2"), "--program", str(program)]) == 2
+    assert f"{program}:2:" in capsys.readouterr().err and not (tmp_path / "o2").exists()
