@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import contextlib
 import os
+import socket
 import subprocess
+import threading
 import time
 from typing import Any
 
@@ -48,8 +50,8 @@ class RemoteControlSystem:
         if config.kind not in ("tcp", "serial"):
             raise ValueError(f"RemoteControlSystem serves links tcp and serial, not {config.kind}")
         self.cfg = config
-        self._server = listen(config.host, config.port)
-        self._data_server = listen(config.host, config.data_port) if config.kind == "tcp" else None
+        self._servers: tuple[socket.socket, socket.socket | None] | None = None
+        self._listening = threading.Lock()  # a peer thread may ask the address meanwhile
         self._serial: Stream | None = None
         self._pty_master: int | None = None  # the control system's end of a bench-made pty
         if config.kind == "serial":
@@ -76,10 +78,20 @@ class RemoteControlSystem:
         """With serial_device 'pty': the file descriptor of the control system's end."""
         return self._pty_master
 
+    def _listen(self) -> tuple[socket.socket, socket.socket | None]:
+        """The operator channel's and the data link's listening sockets, opened when first
+        needed: `hilbench validate` builds every item, and must not take anybody's port."""
+        with self._listening:
+            if self._servers is None:
+                cfg = self.cfg
+                data = listen(cfg.host, cfg.data_port) if cfg.kind == "tcp" else None
+                self._servers = listen(cfg.host, cfg.port), data
+            return self._servers
+
     @property
     def address(self) -> tuple[str, int]:
         """Where the control system connects its operator channel (port 0 resolved)."""
-        host, port = self._server.getsockname()[:2]
+        host, port = self._listen()[0].getsockname()[:2]
         return str(host), int(port)
 
     def _spawn(self, command: list[str]) -> None:
@@ -102,7 +114,8 @@ class RemoteControlSystem:
             # item without running it, and must not start anybody's control system
             self._spawn(self.cfg.control_command)
         deadline = time.monotonic() + self.cfg.connect_timeout
-        sock = accept(self._server, deadline, "operator channel")
+        server, data_server = self._listen()
+        sock = accept(server, deadline, "operator channel")
         operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)
         session = Session(operator)
         hello = self._first_message(session, deadline)
@@ -112,12 +125,12 @@ class RemoteControlSystem:
                 "garbage", f"expected hello with protocol {PROTOCOL_VERSION}, got {str(hello)[:80]}"
             )
         link: dict[str, Any] = {"type": "link", "kind": self.cfg.kind, "resume": resume}
-        if self._data_server is not None:
-            link["host"], link["port"] = self._data_server.getsockname()[:2]
+        if data_server is not None:
+            link["host"], link["port"] = data_server.getsockname()[:2]
         operator.write(encode_line(link))
-        if self._data_server is not None:
+        if data_server is not None:
             data: Stream = SocketStream(
-                accept(self._data_server, deadline, "data link"),
+                accept(data_server, deadline, "data link"),
                 "data link",
                 self.cfg.write_timeout,
             )
@@ -279,9 +292,9 @@ class RemoteControlSystem:
         if self._pty_master is not None:
             with contextlib.suppress(OSError):
                 os.close(self._pty_master)
-        self._server.close()
-        if self._data_server is not None:
-            self._data_server.close()
+        for server in self._servers or ():
+            if server is not None:
+                server.close()
         if self._process is not None:
             try:
                 self._process.wait(timeout=5.0)

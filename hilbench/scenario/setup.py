@@ -19,7 +19,7 @@ from hilbench.scenario.base import (
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
-CONTROL_KINDS = ("reference", "module", "command", "ardupilot")
+CONTROL_KINDS = ("reference", "module", "command", "external", "ardupilot")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
 
 
@@ -201,9 +201,16 @@ class ArdupilotSetup(Strict):
         return self
 
 
+class ExternalControl(Strict):
+    """A control system the user starts, which connects to the bench (link tcp or serial)."""
+
+    name: str = Field("external control system", description="for the record")
+    version: str = Field("", description="for the record")
+
+
 class ControlSetup(Strict):
-    """The control system under test: exactly one of reference, module, command or
-    ardupilot."""
+    """The control system under test: exactly one of reference, module, command, external
+    or ardupilot."""
 
     reference: dict[str, Any] | None = Field(
         None, description="the reference DP control system, with these parameters"
@@ -213,6 +220,11 @@ class ControlSetup(Strict):
     )
     command: list[str] | None = Field(
         None, min_length=1, description="argv of an external process reached over the link"
+    )
+    external: ExternalControl | None = Field(
+        None,
+        description="started by you: the bench listens (link tcp: options.port, or serial) "
+        "and waits options.connect_timeout s for it to connect",
     )
     ardupilot: ArdupilotSetup | None = Field(
         None, description="ArduSub's SITL, with the bench as its physics, ground station and DVL"
@@ -229,6 +241,8 @@ class ControlSetup(Strict):
             raise ValueError(f"give exactly one of {', '.join(CONTROL_KINDS)} (found {found})")
         if self.reference is not None and self.parameters:
             raise ValueError("the reference system takes its parameters under reference:")
+        if self.external is not None and self.parameters:
+            raise ValueError("an external system takes no parameters from the bench")
         if self.ardupilot is not None and self.parameters:
             raise ValueError("ArduSub takes its parameters under ardupilot: parameters:")
         return self

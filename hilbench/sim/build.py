@@ -173,7 +173,11 @@ def link_config(
     if c.command is not None and "control_command" in options:
         message = "the control process is given twice: keep control.command or this, not both"
         raise InputError([case.problem(("link", "options", "control_command"), message)])
-    if link.kind != "inprocess" and "control_command" not in options:
+    if c.external is not None:
+        if "control_command" in options:
+            message = "an external control system is started by you, not by control_command"
+            raise InputError([case.problem(("link", "options", "control_command"), message)])
+    elif link.kind != "inprocess" and "control_command" not in options:
         if c.command is not None:
             options["control_command"] = list(c.command)
         else:
@@ -202,6 +206,9 @@ def make_control_system(
     """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
     if case.link.kind != "inprocess":
+        if c.external is not None:
+            identity = {"name": c.external.name, "kind": "external", "link": case.link.kind}
+            return None, {**identity, "version": c.external.version, "parameters": {}}
         name = c.module or (" ".join(c.command) if c.command else "hilbench reference DP")
         kind = "reference" if c.reference is not None else "module" if c.module else "command"
         params = dict(c.reference) if c.reference is not None else dict(c.parameters)
@@ -243,5 +250,6 @@ def make_control_system(
             "version": str(version),
             "parameters": dict(c.parameters),
         }
-    message = "an external control-system command needs link kind tcp or serial"
-    raise InputError([case.problem(("control", "command"), message)])
+    kind = c.kind  # command or external: a process at the far end of a link
+    message = f"an external control system ({kind}) needs link kind tcp or serial"
+    raise InputError([case.problem(("control", kind), message)])

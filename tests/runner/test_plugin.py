@@ -210,3 +210,42 @@ def test_a_program_file_names_the_phase_the_system_and_the_witnesses(
     program.write_text("title: t\nphase: factory\n")
     assert run([str(case), "--out", str(tmp_path / "o2"), "--program", str(program)]) == 2
     assert f"{program}:2:" in capsys.readouterr().err and not (tmp_path / "o2").exists()
+
+
+def test_an_external_system_started_by_hand_connects_and_validate_takes_no_port(
+    tmp_path: Path,
+) -> None:
+    import io
+    import socket
+    import threading
+
+    from hilbench.control.reference import ReferenceDP
+    from hilbench.protocol.serve import serve_control_system
+
+    with socket.create_server(("127.0.0.1", 0)) as probe:
+        port = probe.getsockname()[1]
+    control = "{external: {name: My DP, version: 4.2.1}}"
+    case = write_case(tmp_path, "mine", control=control)
+    case.write_text(
+        case.read_text() + f"link: {{kind: tcp, options: {{port: {port}, connect_timeout: 30}}}}\n"
+    )
+    assert main(["validate", str(case)]) == 0
+    with socket.create_server(("127.0.0.1", port)):
+        pass  # validate built the item without listening: the port is free
+    served: list[int] = []
+    user = threading.Thread(
+        target=lambda: served.append(
+            serve_control_system(
+                ReferenceDP(), "127.0.0.1", port, connect_timeout=30, log=io.StringIO()
+            )
+        )
+    )
+    user.start()  # the user's system first: it waits for the bench
+    out = tmp_path / "out"
+    try:
+        assert run([str(case), "--out", str(out)]) == 0
+    finally:
+        user.join(timeout=30)
+    assert served == [0]
+    setup = record(out)["mine"]["setup"]["control_system"]
+    assert (setup["kind"], setup["name"], setup["version"]) == ("external", "My DP", "4.2.1")
