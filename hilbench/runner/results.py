@@ -115,8 +115,8 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
                 r.id,
                 r.status.upper(),
                 w.name if w else (r.reason[:40] if r.reason else "-"),
-                _fmt(w.measured) if w else "-",
-                _fmt(w.limit) if w else "-",
+                f"{_fmt(w.measured)} {w.unit}".rstrip() if w else "-",
+                f"{_fmt(w.limit)} {w.unit}".rstrip() if w else "-",
                 f"{r.sim_time:.1f}",
                 f"{r.wall_time:.2f}",
             )
