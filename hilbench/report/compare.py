@@ -93,6 +93,11 @@ class Comparison:
     items: list[ItemChange] = field(default_factory=list)
     criteria: list[CriterionChange] = field(default_factory=list)  # worst first
 
+    def reseeded(self) -> list[str]:
+        """Items run with another seed in B: their changes are partly the noise's."""
+        seeds_a = {it.id: it.seed for it in self.run_a.items}
+        return [it.id for it in self.run_b.items if seeds_a.get(it.id, it.seed) != it.seed]
+
     @property
     def regressions(self) -> int:
         items = sum(c.kind in ("regression", "removed") for c in self.items)
@@ -106,6 +111,13 @@ class Comparison:
             f"{self.regressions} regression(s); items: {kinds['regression']} worse, "
             f"{kinds['improvement']} better, {kinds['added']} added, {kinds['removed']} removed"
         ]
+        reseeded = self.reseeded()
+        if reseeded:
+            named = ", ".join(reseeded[:5]) + (", ..." if len(reseeded) > 5 else "")
+            lines.append(
+                f"  NOTE: {len(reseeded)} item(s) ran with another seed than in "
+                f"{self.run_a.run_id} ({named}): their changes include another draw of the noise"
+            )
         for i in self.items:
             if i.kind != "unchanged":
                 was, now = i.status_a or "—", i.status_b or "—"

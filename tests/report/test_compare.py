@@ -148,3 +148,14 @@ def test_the_hilbench_command_delegates_report_and_compare(tmp_path: Path) -> No
     assert main(["compare", str(a), str(b), "--fail-on-regression"]) == 1
     assert main(["compare", str(a), str(a), "--fail-on-regression"]) == 0
     assert main(["report", str(tmp_path / "missing")]) == 2
+
+
+def test_items_run_with_another_seed_are_named(tmp_path: Path) -> None:
+    crit = [criterion("position error", 1.0, 2.0, "pass")]
+    a = write_run(tmp_path / "a", [item("hold", "passed", crit, log_file=None)], run_id="run-a")
+    b = write_run(
+        tmp_path / "b", [item("hold", "passed", crit, log_file=None, seed=8)], run_id="run-b"
+    )
+    lines = compare_runs(a, b).summary_lines()
+    assert any("NOTE: 1 item(s) ran with another seed than in run-a (hold)" in x for x in lines)
+    assert not any("NOTE" in x for x in compare_runs(a, a).summary_lines())
