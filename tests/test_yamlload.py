@@ -31,7 +31,7 @@ def test_unknown_key_points_at_the_key(tmp_path: Path) -> None:
     f.write_text("title: x\nitems: []\ntitel: y\n")
     with pytest.raises(InputError) as err:
         load_model(Outer, f)
-    assert str(err.value) == f"{f}:3:1: titel: unknown key"
+    assert str(err.value) == f"{f}:3:1: titel: unknown key; did you mean title or items?"
 
 
 def test_missing_field_and_syntax_error_are_positioned(tmp_path: Path) -> None:
