@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import re
 
-from hilbench.scenario.functions import bind, children, resolve
+from hilbench.scenario.functions import bind, children
 from hilbench.scenario.syntax import Binary, Call, Compare, Name, Node, Num, Unary
 from hilbench.scenario.tokens import ExpressionError
 from hilbench.scenario.units import UNITS
@@ -66,13 +66,12 @@ def dimension_of(node: Node) -> str | None:
             return left or right
         return left if left == right else None
     if isinstance(node, Call):
-        fn = resolve(node)
         args = list(bind(node).values())
         if node.func == "wrap":
             return "angle"
         if node.func == "settling_time":
             return "time"
-        if node.func in TRANSPARENT and fn.kind in ("pointwise", "reduction"):
+        if node.func in TRANSPARENT:
             dims = {dimension_of(a) for a in args}
             return dims.pop() if len(dims) == 1 else None
     return None
