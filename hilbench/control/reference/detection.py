@@ -22,6 +22,14 @@ the thruster was commanded enough, alpha_i exceeds `failure_ratio`, it explains 
 half of the residual's energy and clearly more than any rival. A joint fit of all alphas is
 not identifiable with redundant thrusters (SF 30k: T_1 + T_2 = T_3 + T_4); two thrusters with
 the same column (Minerva's vertical pair, in the 4 controlled DOFs) cannot be told apart.
+
+The residual is only as good as the velocity it runs on. No evidence is taken, and the slow
+part tracks fast again (SETTLE_TIME), while the model at speed is poor (manoeuvring), while
+the loop is open (idle, manual: the current may turn unseen by the 60 s slow part), and while
+no DVL aids the velocity (nu_hat is then the model's own, propagated on the commanded
+thrust). When the velocity changes source (bottom track lost or back, water track) the
+momentum starts again: the observer's nu_hat and bias jump as it re-converges, and that jump
+is no missing thrust.
 """
 
 from __future__ import annotations
@@ -38,12 +46,16 @@ from hilbench.control.reference.observer import KalmanObserver
 
 K_OBSERVER = 1.0  # 1/s, residual bandwidth
 SLOW_TIME_CONSTANT = 60.0  # s, the environment's force as seen by the residual
-SETTLE_TIME = 20.0  # s after start: the slow part tracks fast, no decisions
+SETTLE_TIME = 20.0  # s after start or a hold: the slow part tracks fast, no decisions
 SETTLE_TIME_CONSTANT = 2.0  # s
 MIN_EXPLAINED = 0.5  # fraction of the residual's energy the failure hypothesis must explain
 MIN_MARGIN = 0.2  # ... and by how much more than the next-best hypothesis
 MAX_MISSING = 1.5  # alpha above this is no loss (noise, or another fault) and no rival
 MOMENT_ARM = 1.0  # m, weights a yaw moment against a force in the fit
+
+# what the residual's velocity is: DVL bottom track fused into nu_hat, the DVL's water track
+# nu_r, or nu_hat without any velocity measurement (the model's prediction)
+BOTTOM_TRACK, WATER_TRACK, MODEL_ONLY = "bottom_track", "water_track", "model_only"
 
 
 _FIT_WEIGHTS = np.array([1.0, 1.0, 1.0, 1.0 / MOMENT_ARM**2])  # force vs moment in the fit
@@ -72,7 +84,7 @@ class ThrusterMonitor:
     b_slow: np.ndarray | None = None  # NED, the environment's force as the detector assumes it
     c_lag: dict[str, float] = field(default_factory=dict)  # the commands as the shafts follow
     _elapsed: float = 0.0
-    _relative: bool = False  # the residual runs on the water-relative velocity
+    source: str = BOTTOM_TRACK  # the velocity the residual runs on
     _missing_names: tuple[list[str], list[str]] | None = None  # ids, their signal names
 
     def _size(self) -> None:
@@ -100,10 +112,14 @@ class ThrusterMonitor:
         observer: KalmanObserver,
         manoeuvring: bool = False,
         nu_r: np.ndarray | None = None,
+        velocity_aided: bool = True,
+        engaged: bool = True,
     ) -> None:
         """One period. While manoeuvring (a path, a setpoint change under way) the nominal
         model's errors at speed are as large as a thruster's share: no evidence is taken,
-        and the residual settles again afterwards.
+        and the residual settles again for SETTLE_TIME afterwards. The same while not
+        `engaged` (idle, manual: no closed loop) and while the observer's velocity has no
+        aiding (`velocity_aided` false: no DVL).
 
         `nu_r` is the water-relative velocity (DVL water track) when no bottom-track aided
         velocity exists: the residual then runs on the relative-velocity model
@@ -113,14 +129,18 @@ class ThrusterMonitor:
         self._size()
         if dt <= 0:
             return
-        relative = nu_r is not None
-        if relative != self._relative:  # another velocity, another momentum: start again
-            self._relative = relative
+        source = WATER_TRACK if nu_r is not None else BOTTOM_TRACK if velocity_aided else MODEL_ONLY
+        if source != self.source:
+            # another velocity, another momentum: start again. Back on bottom track, nu_hat
+            # jumps to the measured velocity and the bias re-converges: M (nu_hat+ - nu_hat-)
+            # read as an impulse, and a bias the 60 s slow part has not followed, would be a
+            # "missing" force that one thruster's column explains (a false loss).
+            self.source = source
             self.p0, self.integral = None, np.zeros(4)
             self.r, self.r_slow = np.zeros(4), np.zeros(4)
-            self.restart()
-        if manoeuvring and self._elapsed >= SETTLE_TIME:
-            self.restart()
+            self.b_slow = None
+        if manoeuvring or not engaged or source == MODEL_ONLY or self.p0 is None:
+            self.restart()  # hold: the settling time runs from the end of the hold
         thrust = self.allocator.thrust_of_command(self.delivered(dt, commands))
         if self.b_slow is None:
             self.b_slow = observer.bias

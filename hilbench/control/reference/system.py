@@ -108,6 +108,8 @@ class ReferenceDP:
         self.wild_point_event = False
         self.tau_cmd = np.zeros(4)
         self.water_velocity: np.ndarray | None = None  # nu_r, BODY, without bottom lock
+        # arrival of the last DVL message fused (bottom or water track), and its timeout
+        self.last_velocity_fix: tuple[float, float] | None = None
         self.desired = Desired(np.zeros(4), np.zeros(4), np.zeros(4))
         self.observer = KalmanObserver(self.plant, self.cfg.observer)
         self.build_blocks()
@@ -196,8 +198,16 @@ class ReferenceDP:
         thrust_cmd = self.control(dt)
         commands = self.allocator.command(thrust_cmd)
         known_failures = len(self.monitor.detected)
+        aided = self.velocity_aided(inp.t)
         self.monitor.update(
-            inp.t, dt, commands, self.observer, self.manoeuvring(), self.relative_velocity()
+            inp.t,
+            dt,
+            commands,
+            self.observer,
+            self.manoeuvring(),
+            self.relative_velocity() if aided else None,
+            velocity_aided=aided,
+            engaged=self.mode not in ("idle", "manual"),
         )
         newly_failed = len(self.monitor.detected) > known_failures
         if newly_failed and self.cfg.allocation.reallocate_on_failure:
@@ -213,6 +223,15 @@ class ReferenceDP:
         if self.water_velocity is None:
             return None
         return np.array([*self.water_velocity, float(self.observer.nu4[3])])
+
+    def velocity_aided(self, t: float) -> bool:
+        """A DVL message (bottom or water track) was fused within the DVL's timeout: else the
+        observer's velocity is only its model's, and a last water track is stale. Kept apart
+        from the sensor_lost alarm, which `signal.timeout_detection` may switch off."""
+        if self.last_velocity_fix is None:
+            return False
+        arrival, timeout = self.last_velocity_fix
+        return t - arrival <= timeout
 
     def manoeuvring(self) -> bool:
         """On a path, or the reference model still moving the setpoint."""
@@ -410,6 +429,9 @@ class ReferenceDP:
         return dvl_body_velocity(v, np.asarray(mount.orientation), self.r_of(mount), self.omega)
 
     def fuse_dvl(self, m: DvlReading, mount: SensorMounting | None) -> None:
+        known = m.sensor in self.mountings  # a sensor the configuration names has a timeout
+        timeout = self.health.timeout_of(m.sensor) if known else self.cfg.signal.timeout_min
+        self.last_velocity_fix = (m.t_arrival, timeout)
         if not m.bottom_lock:
             self.water_velocity = self.dvl_water_velocity(m, mount)
             return

@@ -1,0 +1,40 @@
+extends: _minerva-dp.yaml
+id: fmea-dvl-lost-during-move
+title: DVL lost during a 20 m move north in a 0.3 m/s current
+fmea: [FMEA-DVL-LOST]
+tags: [fmea, minerva, dvl, thruster]
+purpose: >
+  The DVL drops out for 60 s while the vehicle moves 20 m north across a 0.3 m/s current.
+  Without velocity aiding the observer's velocity is its model's and its bias absorbs the
+  model's error at speed; when the DVL returns, nu_hat and the bias jump back. Thruster
+  failure detection must take no evidence while the velocity is unaided and must start its
+  residual again when bottom track returns: that jump is no missing thrust (before the fix,
+  thruster 5 was declared failed at 103.6 s and the vehicle drifted 15 m off in 80 s).
+  Dead reckoning on HiPAP alone overshoots the end of the move by about 2.3 m.
+environment:
+  current: {model: constant, speed: 0.3, direction: 90}
+duration: 3 min
+seed: 7
+events:
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
+  - name: move
+    at: 30 s
+    command: {setpoint: {north: 20}}
+  - name: dvl_out
+    at: 40 s
+    sensor_fault: {sensor: dvl, kind: dropout, duration: 60 s}
+criteria:
+  - name: DVL lost alarm within 5 s
+    expect: raised(cs.alarm.sensor_lost_dvl, within=5 s, after=dvl_out)
+  - name: no false failure of the aft thrusters
+    expect: always(not cs.alarm.thruster_failure_4 and not cs.alarm.thruster_failure_5)
+  - name: no false failure of the lateral thruster
+    expect: always(not cs.alarm.thruster_failure_1)
+  - name: within 3 m of the target from 60 s after the move (HiPAP alone)
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 3 m
+    after: move + 60 s
+  - name: within 1 m of the target from 30 s after the DVL is back
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
+    after: dvl_out + 90 s
