@@ -18,3 +18,5 @@ criteria:
   - name: thrust finite and saturated, never beyond the bollard limit
     expect: always(abs(thruster.4.thrust) < 360)
     after: current_on
+  - name: no thruster declared failed (the shortfall is the current's, not a thruster's)
+    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))

@@ -204,7 +204,7 @@ class ReferenceDP:
             dt,
             commands,
             self.observer,
-            self.manoeuvring(),
+            self.manoeuvring() or self.beyond_capability(),
             self.relative_velocity() if aided else None,
             velocity_aided=aided,
             engaged=self.mode not in ("idle", "manual"),
@@ -232,6 +232,13 @@ class ReferenceDP:
             return False
         arrival, timeout = self.last_velocity_fix
         return t - arrival <= timeout
+
+    def beyond_capability(self) -> bool:
+        """The allocation could not meet the horizontal demand last period: the vehicle is
+        pushed off (a current beyond its thrust) and moves through the water fast, where
+        the thrust the allocation assumes (bollard, no inflow loss) is most wrong. That
+        shortfall is no thruster loss, so the monitor takes no evidence meanwhile."""
+        return bool(np.any(self.controller.saturated[:2]))
 
     def manoeuvring(self) -> bool:
         """On a path, or the reference model still moving the setpoint."""
