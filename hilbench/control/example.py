@@ -1,7 +1,7 @@
 """A complete, minimal user control system: what `module:Class` in a test case can name.
 
     control:
-      system: hilbench.control.example:MinimalDP
+      module: "hilbench.control.example:MinimalDP"
 
 It holds the position and heading it has when it starts, with a PD law on the raw HiPAP,
 pressure, compass and DVL readings and a least-squares thrust allocation. No observer, no
