@@ -64,6 +64,11 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         system_under_test={"name": ", ".join(s for s in systems if s)},
         items=sorted(items, key=lambda r: r.id),
     )
+    program = fields.pop("program", None)
+    if program:  # checked by `hilbench run` before anything ran
+        from hilbench.runner.program import load_program
+
+        fields.update(load_program(str(program)).record_fields(record.system_under_test["name"]))
     record = record.model_copy(update=fields)
     path = run_dir / "record.json"
     path.write_text(record.model_dump_json(indent=2), encoding="utf-8")
@@ -110,8 +115,8 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
                 r.id,
                 r.status.upper(),
                 w.name if w else (r.reason[:40] if r.reason else "-"),
-                _fmt(w.measured) if w else "-",
-                _fmt(w.limit) if w else "-",
+                f"{_fmt(w.measured)} {w.unit}".rstrip() if w else "-",
+                f"{_fmt(w.limit)} {w.unit}".rstrip() if w else "-",
                 f"{r.sim_time:.1f}",
                 f"{r.wall_time:.2f}",
             )

@@ -9,8 +9,10 @@ the test case's file, line and field.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -171,7 +173,11 @@ def link_config(
     if c.command is not None and "control_command" in options:
         message = "the control process is given twice: keep control.command or this, not both"
         raise InputError([case.problem(("link", "options", "control_command"), message)])
-    if link.kind != "inprocess" and "control_command" not in options:
+    if c.external is not None:
+        if "control_command" in options:
+            message = "an external control system is started by you, not by control_command"
+            raise InputError([case.problem(("link", "options", "control_command"), message)])
+    elif link.kind != "inprocess" and "control_command" not in options:
         if c.command is not None:
             options["control_command"] = list(c.command)
         else:
@@ -186,12 +192,23 @@ def link_config(
         raise InputError([case.problem(("link", "options"), str(exc))]) from None
 
 
+def _import_user_module(case: TestCase, module_name: str) -> Any:
+    """The user's module: importable as installed, or from the current folder or the test
+    case's own (searched last, so that no file there shadows an installed module)."""
+    folders = [os.getcwd(), *([str(Path(case.source).resolve().parent)] if case.source else [])]
+    sys.path.extend(f for f in dict.fromkeys(folders) if f not in sys.path)
+    return importlib.import_module(module_name)
+
+
 def make_control_system(
     case: TestCase, mutant: str | None = None
 ) -> tuple[ControlSystem | None, dict[str, Any]]:
     """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
     if case.link.kind != "inprocess":
+        if c.external is not None:
+            identity = {"name": c.external.name, "kind": "external", "link": case.link.kind}
+            return None, {**identity, "version": c.external.version, "parameters": {}}
         name = c.module or (" ".join(c.command) if c.command else "hilbench reference DP")
         kind = "reference" if c.reference is not None else "module" if c.module else "command"
         params = dict(c.reference) if c.reference is not None else dict(c.parameters)
@@ -213,7 +230,7 @@ def make_control_system(
     if c.module is not None:
         module_name, _, class_name = c.module.partition(":")
         try:
-            cls = getattr(importlib.import_module(module_name), class_name)
+            cls = getattr(_import_user_module(case, module_name), class_name)
         except (ImportError, AttributeError) as exc:
             raise InputError(
                 [case.problem(("control", "module"), f"cannot import: {exc}")]
@@ -233,5 +250,6 @@ def make_control_system(
             "version": str(version),
             "parameters": dict(c.parameters),
         }
-    message = "an external control-system command needs link kind tcp or serial"
-    raise InputError([case.problem(("control", "command"), message)])
+    kind = c.kind  # command or external: a process at the far end of a link
+    message = f"an external control system ({kind}) needs link kind tcp or serial"
+    raise InputError([case.problem(("control", kind), message)])

@@ -166,3 +166,86 @@ def test_a_control_process_given_twice_is_refused_at_its_line(
     )
     assert main(["validate", str(case)]) == 2
     assert f"{case}:5:" in capsys.readouterr().err
+
+
+def test_a_control_system_beside_its_test_case_imports_without_pythonpath(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "beside_the_yaml_dp.py").write_text(
+        "from hilbench.control.example import MinimalDP as Mine\n"
+    )
+    case = write_case(folder, "own", control="{module: 'beside_the_yaml_dp:Mine'}")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    monkeypatch.setattr("sys.path", list(__import__("sys").path))  # undone after the test
+    assert main(["validate", str(case)]) == 0
+
+
+def test_a_program_file_names_the_phase_the_system_and_the_witnesses(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    program = tmp_path / "program.yaml"
+    program.write_text(
+        "title: Minerva DP FAT\nrevision: '2'\nphase: FAT\nsystem_under_test:\n"
+        "  version: 4.2.1\n  commit: 3f9c2ab\n"
+        "  parties: [{role: witness, name: B. Surveyor, organisation: class society}]\n"
+    )
+    out = tmp_path / "out"
+    case = write_case(tmp_path, "ok")
+    assert run([str(case), "--out", str(out), "--program", str(program)], report=True) == 0
+    head = json.loads((out / "record.json").read_text())
+    assert (head["program_title"], head["program_revision"], head["phase"]) == (
+        "Minerva DP FAT",
+        "2",
+        "FAT",
+    )
+    sut = head["system_under_test"]
+    assert sut["name"] == "hilbench reference DP" and sut["commit"] == "3f9c2ab"
+    page = (out / "index.html").read_text()
+    assert "4.2.1" in page and "B. Surveyor" in page and "Minerva DP FAT" in page
+
+    program.write_text("title: t\nphase: factory\n")
+    assert run([str(case), "--out", str(tmp_path / "o2"), "--program", str(program)]) == 2
+    assert f"{program}:2:" in capsys.readouterr().err and not (tmp_path / "o2").exists()
+
+
+def test_an_external_system_started_by_hand_connects_and_validate_takes_no_port(
+    tmp_path: Path,
+) -> None:
+    import io
+    import socket
+    import threading
+
+    from hilbench.control.reference import ReferenceDP
+    from hilbench.protocol.serve import serve_control_system
+
+    with socket.create_server(("127.0.0.1", 0)) as probe:
+        port = probe.getsockname()[1]
+    control = "{external: {name: My DP, version: 4.2.1}}"
+    case = write_case(tmp_path, "mine", control=control)
+    case.write_text(
+        case.read_text() + f"link: {{kind: tcp, options: {{port: {port}, connect_timeout: 30}}}}\n"
+    )
+    assert main(["validate", str(case)]) == 0
+    with socket.create_server(("127.0.0.1", port)):
+        pass  # validate built the item without listening: the port is free
+    served: list[int] = []
+    user = threading.Thread(
+        target=lambda: served.append(
+            serve_control_system(
+                ReferenceDP(), "127.0.0.1", port, connect_timeout=30, log=io.StringIO()
+            )
+        )
+    )
+    user.start()  # the user's system first: it waits for the bench
+    out = tmp_path / "out"
+    try:
+        assert run([str(case), "--out", str(out)]) == 0
+    finally:
+        user.join(timeout=30)
+    assert served == [0]
+    setup = record(out)["mine"]["setup"]["control_system"]
+    assert (setup["kind"], setup["name"], setup["version"]) == ("external", "My DP", "4.2.1")
