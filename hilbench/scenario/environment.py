@@ -67,7 +67,7 @@ class JonswapWaves(Strict):
     model: Literal["jonswap"] = Field(description="JONSWAP spectrum")
     hs: Annotated[Meters, Field(gt=0, le=30)] = Field(description="m, significant wave height")
     tp: Annotated[Seconds, Field(gt=0, le=40)] = Field(description="s, peak period")
-    gamma: float = Field(3.3, ge=1, le=10, description="peak enhancement factor (3.3 typical)")
+    gamma: float = Field(3.3, ge=1, le=7, description="peak enhancement factor (3.3 typical)")
     direction: Degrees = Field(0.0, description="deg from north toward which the waves travel")
     components: int = Field(100, ge=1, le=2000, description="number of frequency components summed")
 
