@@ -10,6 +10,7 @@ import pytest
 
 from hilbench.report.external import Mapping
 from hilbench.report.traceability import Worksheet, load_worksheets
+from hilbench.runner.program import Program
 from hilbench.yamlload import parse_yaml, validate
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -20,8 +21,10 @@ def yaml_blocks() -> list[str]:
     return re.findall(r"```yaml\n(.*?)```", text, flags=re.S)
 
 
-def test_the_worksheet_and_mapping_examples_validate() -> None:
-    sheet_text, mapping_text = yaml_blocks()
+def test_the_program_worksheet_and_mapping_examples_validate() -> None:
+    program_text, sheet_text, mapping_text = yaml_blocks()
+    program = validate(Program, parse_yaml(program_text, "docs/report.md"))
+    assert program.phase == "FAT" and program.system_under_test.commit == "3f9c2ab"
     sheet = validate(Worksheet, parse_yaml(sheet_text, "docs/report.md"))
     assert [e.id for e in sheet.items] == ["FMEA-HIPAP-FREEZE"]
     mapping = validate(Mapping, parse_yaml(mapping_text, "docs/report.md"))
