@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from thruster_geometry import allocation
 
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
 from hilbench.frames import G
@@ -19,15 +20,6 @@ PROPULSION = ROOT / "fixtures" / "propulsion" / "bluerov2-heavy.yaml"
 @pytest.fixture(scope="module")
 def propulsion() -> PropulsionParams:
     return load_model(PropulsionParams, PROPULSION)
-
-
-def _allocation(p: PropulsionParams) -> np.ndarray:
-    """B with tau = B f: column i is [d_i; r_i x d_i] (unit force along each thruster)."""
-    cols = []
-    for t in p.thrusters:
-        d = np.array(t.direction) / np.linalg.norm(t.direction)
-        cols.append(np.concatenate([d, np.cross(np.array(t.position), d)]))
-    return np.array(cols).T
 
 
 def test_propulsion_fixture_validates_with_eight_t200s(propulsion: PropulsionParams) -> None:
@@ -60,7 +52,7 @@ def test_each_ardusub_demand_makes_its_own_generalised_force(
     propulsion: PropulsionParams, demand: str, dof: int, sign: int
 ) -> None:
     # ArduSub sets motor i's thrust to factor_i * demand; the plant turns that into B c.
-    B = _allocation(propulsion)
+    B = allocation(propulsion)
     c = np.array([getattr(f, demand) for f in SUB_FRAMES["vectored_6dof"]])
     tau = B @ c
     assert np.sign(tau[dof]) == sign

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from thruster_geometry import allocation
 
 from hilbench.ardupilot.pwm import SUB_FRAMES, FrameMap
 from hilbench.frames import RHO_SEAWATER, G
@@ -21,15 +22,6 @@ def propulsion() -> PropulsionParams:
     return load_propulsion("bluerov2")
 
 
-def _allocation(p: PropulsionParams) -> np.ndarray:
-    """B with tau = B f: column i is [d_i; r_i x d_i] (unit force along each thruster)."""
-    cols = []
-    for t in p.thrusters:
-        d = np.array(t.direction) / np.linalg.norm(t.direction)
-        cols.append(np.concatenate([d, np.cross(np.array(t.position), d)]))
-    return np.array(cols).T
-
-
 def _tau_for_demand(p: PropulsionParams, demand: str, amount: float) -> np.ndarray:
     """tau at steady state when ArduSub mixes one demand: motor n gets thrust factor_n *
     amount, written as pwm = 1500 + 400 thrust, read back by the FrameMap, through the T200."""
@@ -41,7 +33,7 @@ def _tau_for_demand(p: PropulsionParams, demand: str, amount: float) -> np.ndarr
     u = np.array([commands[tid] for tid in bank.ids])
     for _ in range(400):  # 1 s at 400 Hz: ten time constants of 0.1 s
         thrust = bank.step(0.0025, u, np.zeros(6), powered=True)
-    return _allocation(p) @ thrust
+    return allocation(p) @ thrust
 
 
 def test_propulsion_fixture_is_six_t200s_in_motor_order(propulsion: PropulsionParams) -> None:
@@ -105,7 +97,7 @@ def test_roll_demand_rolls_and_the_frame_has_no_pitch_authority(
     tau = _tau_for_demand(propulsion, "roll", 1.0)
     assert tau[3] == pytest.approx(0.111 * (T_FORWARD + T_REVERSE), rel=2e-3)
     assert all(f.pitch == 0 for f in SUB_FRAMES["vectored"])
-    B = _allocation(propulsion)
+    B = allocation(propulsion)
     # no combination of the six thrusters pitches without heave or surge: the pitch row is
     # z = 0.085 times the surge row (horizontals) and x = 0 for the verticals
     np.testing.assert_allclose(B[4], 0.085 * B[0], atol=1e-9)
