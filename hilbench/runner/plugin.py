@@ -59,6 +59,7 @@ def pytest_configure(config: pytest.Config) -> None:
         out = config.getoption("--hilbench-out") or str(results.default_run_dir())
     config.stash[_out_key] = Path(out)
     if workerinput is None:
+        _check_program(config.getoption("--hilbench-program"))
         config.pluginmanager.register(RecordCollector(config), "hilbench-records")
 
 
@@ -197,6 +198,18 @@ class TestCaseItem(pytest.Item):
 
     def reportinfo(self) -> tuple[Path, int, str]:
         return self.path, 0, f"{self.case.category}: {self.name}"
+
+
+def _check_program(path: str | None) -> None:
+    """A bad program file stops the run before it starts, at its line (plain pytest too)."""
+    if path:
+        from hilbench.runner.program import load_program
+        from hilbench.yamlload import InputError
+
+        try:
+            load_program(path)
+        except InputError as exc:
+            raise pytest.UsageError(str(exc)) from None
 
 
 class RecordCollector:
