@@ -22,6 +22,7 @@ CASES = [
     ("functional/dp-after-slack-water.yaml", "dp-after-slack-water", "integrator-not-reset"),
     ("functional/heading-change.yaml", "heading-change", "heading-error-not-wrapped"),
     ("functional/tms-line-speed.yaml", "tms-line-speed", "no-damping-feedforward"),
+    ("functional/depth-change.yaml", "depth-change", "reference-model-too-fast"),
 ]
 
 
