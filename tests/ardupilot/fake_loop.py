@@ -4,6 +4,7 @@ with the fake answering in lockstep from its own thread."""
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -117,3 +118,20 @@ def fake_loop(
     initial = plant.initial_state([0.0, 0.0, START_DEPTH, 0.0, 0.0, 0.0])
     sim_box.append(Simulation(parts, timing, initial, events=list(events)))
     return FakeLoop(sim_box[0], sut, physics, vessel, propulsion, sensors, duration)
+
+
+def heave_terminal_velocity(loop: FakeLoop, verticals: int, command: float) -> float:
+    """w at steady state, level, no current, with `verticals` T200s at `command` (a shaft
+    speed fraction) pushing down (eq. 3.18, heave row, g(eta) of eq. 3.12; thrust with inflow
+    loss T = rho D^3 n (K_T D n - a w)):
+
+        D_L,33 w + d_NL,3 w^2 = verticals T(w) - net_buoyancy
+    """
+    t200, vessel = loop.propulsion.thrusters[4], loop.vessel
+    rho, D, K_T, a = 1025.0, t200.diameter, t200.K_T_forward, t200.inflow_slope
+    n = command * t200.max_speed
+    thrust0 = verticals * rho * D**4 * K_T * n**2  # N, the bollard thrusts at this command
+    loss = verticals * rho * D**3 * n * a  # N s/m, their inflow loss
+    d_l, d_nl = vessel.damping.D_L[2][2], vessel.damping.D_NL[2]
+    b, c = d_l + loss, -(thrust0 - vessel.net_buoyancy)
+    return (-b + math.sqrt(b * b - 4 * d_nl * c)) / (2 * d_nl)

@@ -4,10 +4,8 @@ The fake holds the four vertical thrusters of the BlueROV2 Heavy at 1600 us; the
 must then sink at the heave terminal velocity fixed by the thrust and damping balance.
 """
 
-import math
-
 import pytest
-from fake_loop import fake_loop
+from fake_loop import fake_loop, heave_terminal_velocity
 
 from hilbench.ardupilot.system import ArduSubConfig
 
@@ -26,20 +24,7 @@ def test_vertical_thrust_from_ardusub_pwm_sinks_the_heavy_at_its_terminal_veloci
     # motors 5-8, the verticals: command +0.25, thrust down
     result, replies = loop.run({4: 1600, 5: 1600, 6: 1600, 7: 1600})
     assert result.error is None
-    vessel, propulsion = loop.vessel, loop.propulsion
-
-    # Heave balance at steady state, level, no current (eq. 3.18 with g(eta) of eq. 3.12,
-    # heave row -(W - B); thrust with inflow loss T = rho D^3 n (K_T D n - a w),
-    # n = 0.25 n_max, the command being a shaft speed):
-    #   D_L,33 w + d_NL,3 w^2 = 4 T(w) + (W - B) = 4 T(w) - net_buoyancy
-    t200 = propulsion.thrusters[4]
-    rho, D, K_T, a = 1025.0, t200.diameter, t200.K_T_forward, t200.inflow_slope
-    n = 0.25 * t200.max_speed
-    thrust0 = 4 * rho * D**4 * K_T * n**2  # N, four bollard thrusts at command 0.25
-    loss = 4 * rho * D**3 * n * a  # N s/m, inflow loss of the four
-    d_l, d_nl = vessel.damping.D_L[2][2], vessel.damping.D_NL[2]
-    b, c = d_l + loss, -(thrust0 - vessel.net_buoyancy)
-    w_terminal = (-b + math.sqrt(b * b - 4 * d_nl * c)) / (2 * d_nl)
+    w_terminal = heave_terminal_velocity(loop, verticals=4, command=0.25)
     # 4 x 51.4 N / 16 = 12.85 N less 2.3 N of net buoyancy drives the sink: w = 0.151 m/s
     assert w_terminal == pytest.approx(0.151, abs=2e-3)
 
