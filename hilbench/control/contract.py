@@ -116,3 +116,28 @@ class ControlSystem(Protocol):
     def reset(self, config: ControlConfig) -> None: ...
 
     def step(self, inp: ControlInput) -> ControlOutput: ...
+
+
+@runtime_checkable
+class TwoPhaseStep(Protocol):
+    """Optional, for speed over a wire link: a step in two phases, the thruster commands
+    first, then the rest of the period's work (monitoring, alarms, the status). The far end
+    of a TCP or serial link sends the telegram between the two, so the bench steps its
+    plant while the system finishes. step(inp) must give what the two give in turn."""
+
+    def step_commands(self, inp: ControlInput) -> dict[str, float]: ...
+
+    def step_status(self) -> ControlStatus: ...
+
+
+def two_phase(cs: object) -> TwoPhaseStep | None:
+    """`cs` as a TwoPhaseStep, or None: also None when a subclass overrides step() below
+    the class that split it (the override changed what a step does; it runs in one piece)."""
+    if not isinstance(cs, TwoPhaseStep):
+        return None
+    mro = type(cs).__mro__
+
+    def depth(name: str) -> int:
+        return next((i for i, c in enumerate(mro) if name in vars(c)), len(mro))
+
+    return cs if depth("step") >= depth("step_commands") else None

@@ -17,6 +17,7 @@ values the loop logs as `link.*` (link.watchdog is 1.0 while tripped).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
@@ -122,6 +123,7 @@ class Link:
         self.watchdog_tripped = False
         self.counts = dict.fromkeys(COUNTS, 0)
         self._columns: dict[str, str] = {}  # signal -> "link.<signal>", built once
+        self._meanwhile: Callable[[], None] | None = None  # the caller's work of this step
 
     # --- faults ---------------------------------------------------------------------------
 
@@ -166,7 +168,22 @@ class Link:
         self._period, self._t_stepped, self._deferred = config.control_period, None, []
         self.peer.reset(config)
 
-    def step(self, inp: ControlInput) -> ControlOutput:
+    @property
+    def overlaps(self) -> bool:
+        """The control system steps in its own process, in lockstep: the bench can do its own
+        work while it computes (step's `meanwhile`) and take its status after its telegram
+        (`status_later`, then settle()). Neither changes a value: only the wall time."""
+        return isinstance(self.peer, RemoteControlSystem) and self.cfg.pacing == "lockstep"
+
+    def step(
+        self,
+        inp: ControlInput,
+        meanwhile: Callable[[], None] | None = None,
+        status_later: bool = False,
+    ) -> ControlOutput:
+        """The output the plant applies at inp.t. `meanwhile` (called once) is the caller's
+        work that needs no answer; with `status_later` the output's status is the last one,
+        and settle() gives this step's (only where `overlaps`)."""
         t = inp.t
         self._t0 = t if self._t0 is None else self._t0
         self._t_last = t
@@ -180,12 +197,27 @@ class Link:
             self.peer.reconnect()
             self.counts["reconnects"] += 1
         self._dropped = dropped
+        self._meanwhile = meanwhile
         if not dropped:
-            self._send(inp)
+            self._send(inp, status_later and self.overlaps)
+        self._run_meanwhile()  # not sent (dropped, overrunning): the caller's work all the same
         self._deliver_outputs(t)
         return self._apply_watchdog(t)
 
-    def _send(self, inp: ControlInput) -> None:
+    def _run_meanwhile(self) -> None:
+        meanwhile, self._meanwhile = self._meanwhile, None
+        if meanwhile is not None:
+            meanwhile()
+
+    def settle(self) -> ControlStatus:
+        """The status of the last step (waited for, if step left it to come later)."""
+        settle = getattr(self.peer, "settle", None)
+        status = settle() if settle is not None else None
+        if status is not None:
+            self._status = status
+        return self._status
+
+    def _send(self, inp: ControlInput, status_later: bool) -> None:
         t = inp.t
         for m in inp.measurements:
             if self._lost(t):
@@ -201,9 +233,11 @@ class Link:
         ready = self._pop(self._inbound, t)
         measurements: tuple[AnyMeasurement, ...] = tuple(ready)  # type: ignore[arg-type]
         commands, self._deferred = (*self._deferred, *inp.commands), []
-        out = self.peer.exchange(
-            dataclasses.replace(inp, measurements=measurements, commands=commands)
-        )
+        inp = dataclasses.replace(inp, measurements=measurements, commands=commands)
+        if isinstance(self.peer, RemoteControlSystem):
+            out = self.peer.exchange(inp, self._run_meanwhile, status_later)
+        else:
+            out = self.peer.exchange(inp)
         if out is not None:
             self._receive(out, t)
 

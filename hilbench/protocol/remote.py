@@ -14,8 +14,9 @@ channel and a data link (docs/protocol.md):
                                                     data link, {"type":"status","step":k,...}
   bench {"type":"bye"} at the end.
 
-Lockstep: step() waits for the telegram and status of tick k until `step_timeout`; real
-time: step() sends and takes whatever telegram has arrived, without waiting. A peer that
+Lockstep: step() waits for the telegram and status of tick k until `step_timeout` (the
+simulation loop may take the status later, with settle(), and step its plant meanwhile);
+real time: step() sends and takes whatever telegram has arrived, without waiting. A peer that
 stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkError.
 """
 
@@ -27,6 +28,7 @@ import socket
 import subprocess
 import threading
 import time
+from collections.abc import Callable
 from typing import Any
 
 from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, ControlStatus
@@ -71,6 +73,7 @@ class RemoteControlSystem:
         self._last_valid_wall = time.monotonic()
         self._status = ControlStatus()
         self._held: ControlOutput | None = None
+        self._owed: tuple[int, float] | None = None  # (tick, deadline) whose status is unread
         self.counters = {"telegrams": 0, "bad_telegrams": 0, "stale_telegrams": 0, "timeouts": 0}
 
     @property
@@ -159,6 +162,7 @@ class RemoteControlSystem:
         if self._session is not None:
             self._session.close(data_too=self._serial is None)
             self._session = None
+        self._owed = None  # lost with the connection
 
     def reconnect(self) -> None:
         self.connect(resume=True)
@@ -175,7 +179,7 @@ class RemoteControlSystem:
             self.connect()
         session = self._require()
         self._config, self._ids = config, [t.id for t in config.thrusters]
-        self._step, self._held = 0, None
+        self._step, self._held, self._owed = 0, None, None
         reset = {"type": "reset", "config": config_to_json(config), "utc_epoch": self.cfg.utc_epoch}
         session.send_json(reset)
         deadline = time.monotonic() + self.cfg.connect_timeout
@@ -196,10 +200,21 @@ class RemoteControlSystem:
             self._held = out
         return self._held if self._held is not None else ControlOutput({}, ControlStatus())
 
-    def exchange(self, inp: ControlInput) -> ControlOutput | None:
+    def exchange(
+        self,
+        inp: ControlInput,
+        meanwhile: Callable[[], None] | None = None,
+        status_later: bool = False,
+    ) -> ControlOutput | None:
         """Send tick k with its measurements; the output for tick k (lockstep), the newest
-        that has arrived (real time), or None."""
+        that has arrived (real time), or None.
+
+        `meanwhile` runs once tick k is on its way, while the control system steps (the
+        bench's own work that does not need the answer). With `status_later` (lockstep) the
+        telegram alone is awaited: the output carries the last status, and settle() collects
+        tick k's, which the control system sends after its telegram."""
         session = self._require()
+        self.settle()  # a status still owed is read before the next tick goes out
         k = self._step
         self._step += 1
         epoch = self.cfg.utc_epoch
@@ -207,9 +222,14 @@ class RemoteControlSystem:
         tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
         tick["commands"] = [command_to_json(c) for c in inp.commands]
         session.send_json(tick)
+        if meanwhile is not None:
+            meanwhile()
         lockstep = self.cfg.pacing == "lockstep"
         deadline = time.monotonic() + (self.cfg.step_timeout if lockstep else 0.0)
-        commands = self._collect(session, k, deadline, lockstep)
+        wait_status = lockstep and not status_later
+        commands, have_status = self._collect(session, k, deadline, lockstep, wait_status)
+        if status_later and lockstep and not have_status:
+            self._owed = (k, deadline)
         if commands is None:
             self.counters["timeouts"] += lockstep
             silent = time.monotonic() - self._last_valid_wall
@@ -223,19 +243,38 @@ class RemoteControlSystem:
         self._last_valid_wall = time.monotonic()
         return ControlOutput(thruster_commands=commands, status=self._status)
 
+    def settle(self) -> ControlStatus | None:
+        """The status of the last tick, when exchange() left it owed (status_later, or a
+        timeout): waited for until that tick's step_timeout; None when nothing was owed.
+        Without it by then the last status stands, as a lockstep step without one does."""
+        if self._owed is None:
+            return None
+        k, deadline = self._owed
+        self._owed = None
+        self._collect(self._require(), k, deadline, lockstep=True, wait_status=True, telegram=False)
+        return self._status
+
     def poll(self) -> ControlOutput | None:
         """Real time: the newest telegram that arrived since the last call, without waiting."""
         session = self._require()
-        commands = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
+        commands, _ = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
         if commands is None:
             return None
         self._last_valid_wall = time.monotonic()
         return ControlOutput(thruster_commands=commands, status=self._status)
 
     def _collect(
-        self, session: Session, k: int, deadline: float, lockstep: bool
-    ) -> dict[str, float] | None:
-        """Read telegrams and status until tick k's have both arrived or `deadline`."""
+        self,
+        session: Session,
+        k: int,
+        deadline: float,
+        lockstep: bool,
+        wait_status: bool = True,
+        telegram: bool = True,
+    ) -> tuple[dict[str, float] | None, bool]:
+        """Read telegrams and status until tick k's telegram (if `telegram`) and status (if
+        `wait_status`) have arrived, or `deadline`: (commands or None, whether the status
+        came). A telegram read while only the status is awaited is stale."""
         commands: dict[str, float] | None = None
         have_status, received = False, 0
         while True:
@@ -248,19 +287,10 @@ class RemoteControlSystem:
                     f"from the control system in one step",
                 )
             for frame in frames:
-                try:
-                    telegram = decode_telegram(frame)
-                    got = commands_from_telegram(telegram, self._ids)
-                except ProtocolError as exc:
-                    self.counters["bad_telegrams"] += 1
-                    self._bad_run += 1  # counted across steps: "in a row" of telegrams
-                    if self._bad_run >= self.cfg.max_bad_telegrams:
-                        raise LinkError(
-                            "garbage", f"{self._bad_run} malformed telegrams in a row, last: {exc}"
-                        ) from None
+                got, sequence = self._telegram(frame)
+                if got is None:
                     continue
-                self._bad_run = 0
-                if lockstep and telegram.sequence != k % 65536:
+                if not telegram or (lockstep and sequence != k % 65536):
                     self.counters["stale_telegrams"] += 1
                     continue
                 commands = got
@@ -271,8 +301,26 @@ class RemoteControlSystem:
                     have_status = True
                 elif m["type"] != "status":
                     self._unexpected(m)
-            if (commands is not None and have_status) or time.monotonic() >= deadline:
-                return commands
+            done = (commands is not None or not telegram) and (have_status or not wait_status)
+            if done or time.monotonic() >= deadline:
+                return commands, have_status
+
+    def _telegram(self, frame: bytes) -> tuple[dict[str, float] | None, int]:
+        """A frame's commands and sequence; (None, -1) for a malformed one, which is counted,
+        and raises LinkError after max_bad_telegrams in a row (across steps)."""
+        try:
+            telegram = decode_telegram(frame)
+            got = commands_from_telegram(telegram, self._ids)
+        except ProtocolError as exc:
+            self.counters["bad_telegrams"] += 1
+            self._bad_run += 1
+            if self._bad_run >= self.cfg.max_bad_telegrams:
+                raise LinkError(
+                    "garbage", f"{self._bad_run} malformed telegrams in a row, last: {exc}"
+                ) from None
+            return None, -1
+        self._bad_run = 0
+        return got, telegram.sequence
 
     def _unexpected(self, m: dict[str, Any]) -> None:
         if m["type"] == "error":

@@ -12,14 +12,16 @@ dropped connection it reconnects for up to `reconnect_timeout` and carries on wi
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import re
 import sys
 import time
+from collections.abc import Iterator
 from typing import Any, TextIO
 
-from hilbench.control.contract import ControlInput, ControlSystem
+from hilbench.control.contract import ControlInput, ControlSystem, two_phase
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.measurement_frames import decode_measurement
 from hilbench.protocol.operator import (
@@ -129,6 +131,7 @@ def _open(host: str, port: int, serial_stream: Stream | None, deadline: float) -
 class _Server:
     def __init__(self, cs: ControlSystem, idle_timeout: float, log: TextIO) -> None:
         self.cs, self.idle_timeout, self.log = cs, idle_timeout, log
+        self.two_phase = two_phase(cs)  # checked once
         self.ids: list[str] | None = None
         self.utc_epoch = 0.0
         self.received: list[AnyMeasurement | None] = []  # None: a frame that did not decode
@@ -201,14 +204,31 @@ class _Server:
         arrived = self.received[:n_frames]
         del self.received[:n_frames]
         inp = ControlInput(t, tuple(m for m in arrived if m is not None), commands)
+        with self._reporting_failure(session):
+            if self.two_phase is not None:  # the telegram leaves before the bookkeeping
+                thruster_commands = self.two_phase.step_commands(inp)
+                session.send_frame(
+                    telegram_from_commands(step % 65536, self.ids, thruster_commands)
+                )
+                status = self.two_phase.step_status()
+            else:
+                out = self.cs.step(inp)
+                session.send_frame(
+                    telegram_from_commands(step % 65536, self.ids, out.thruster_commands)
+                )
+                status = out.status
+            session.send_json(status_to_json(step, status))
+
+    @contextlib.contextmanager
+    def _reporting_failure(self, session: Session) -> Iterator[None]:
+        """The system under test raised: tell the bench, then stop."""
         try:
-            out = self.cs.step(inp)
-            payload = telegram_from_commands(step % 65536, self.ids, out.thruster_commands)
-        except Exception as exc:  # the system under test failed: tell the bench, then stop
+            yield
+        except LinkError:
+            raise
+        except Exception as exc:
             session.send_json({"type": "error", "message": f"{type(exc).__name__}: {exc}"})
             raise LinkError("peer_error", f"control system raised {type(exc).__name__}") from exc
-        session.send_frame(payload)
-        session.send_json(status_to_json(step, out.status))
 
 
 _SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")

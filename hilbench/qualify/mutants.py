@@ -20,7 +20,6 @@ import numpy as np
 from hilbench.control.contract import (
     ControlConfig,
     ControlInput,
-    ControlOutput,
     OperatorCommand,
     ThrusterInfo,
 )
@@ -118,13 +117,11 @@ class DepthInFeetAsMetres(ReferenceDP):
 class StaleOutput(ReferenceDP):
     """Thruster commands computed but the previous period's sent (an off-by-one buffer)."""
 
-    def step(self, inp: ControlInput) -> ControlOutput:
-        out = super().step(inp)
+    def step_commands(self, inp: ControlInput) -> dict[str, float]:
+        commands = super().step_commands(inp)
         previous = getattr(self, "_previous", None)
-        self._previous = dict(out.thruster_commands)
-        if previous is not None:
-            out.thruster_commands = previous
-        return out
+        self._previous = dict(commands)
+        return previous if previous is not None else commands
 
 
 @dataclass(frozen=True)

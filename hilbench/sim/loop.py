@@ -169,6 +169,10 @@ class Simulation:
         ended_by = "duration"
         self.lateness = math.nan
         scheduling = contextlib.ExitStack()
+        self._overlap = bool(getattr(parts.control, "overlaps", False))
+        # the status may follow the telegram unless a `when:` trigger reads each row at once
+        self._status_later = self._overlap and all(ev.trigger.when is None for ev in self.events)
+        self._unsettled: tuple[float, dict[str, float] | None] | None = None
         try:
             self._reset_control()
             if self.pacer is not None:
@@ -181,10 +185,13 @@ class Simulation:
                 self._fire_time_events(eps)
                 truth = self._truth()
                 parts.sensors.sample(truth)
+                log_now = k % steps_per_log == 0
                 if k % steps_per_control == 0:
-                    self._control_tick()
-                if k % steps_per_log == 0:
+                    self._control_tick(truth, log_now)
+                elif log_now:
+                    self._settle()
                     self._log_row(truth)
+                if log_now:
                     self._fire_condition_events(eps)
                 if self.end_requested is not None:
                     ended_by = f"event:{self.end_requested}"
@@ -192,8 +199,12 @@ class Simulation:
                 if k == n_steps:
                     break
                 self._plant_step(h)
+            self._settle()
         except SimulationError as exc:
             error = exc
+            if exc.kind == "diverged":  # the row before the plant left its bounds, as logged
+                with contextlib.suppress(SimulationError):
+                    self._settle()
         finally:
             scheduling.close()
             close = getattr(parts.control, "close", None)
@@ -279,26 +290,71 @@ class Simulation:
             seabed_slope=seabed.slope,
         )
 
-    def _control_tick(self) -> None:
+    def _control_tick(self, truth: VehicleTruth, log_now: bool) -> None:
+        """One control period: the measurements that arrived go to the control system, its
+        commands to the thrusters, and (log_now) the row is logged.
+
+        A control system in its own process (lockstep) works in parallel with the bench:
+        the row's own columns are built while it steps, and its status, sent after its
+        telegram, is taken (`_settle`) once the plant has stepped on. The log is the same."""
+        self._settle()
         measurements = tuple(self.parts.sensors.deliver(self.t))
         inp = ControlInput(
             t=self.t, measurements=measurements, commands=tuple(self.pending_commands)
         )
         self.pending_commands = []
+        built: dict[str, float] = {}
+
+        def build_row() -> None:
+            built.update(self._state_columns(truth))
+
         try:
-            out = self.parts.control.step(inp)
+            if self._overlap:
+                meanwhile = build_row if log_now else None
+                out = self.parts.control.step(inp, meanwhile, self._status_later)  # type: ignore[call-arg]
+            else:
+                out = self.parts.control.step(inp)
         except SimulationError:
             raise
         except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
-            name = type(exc).__name__
-            if name == "LinkError":
-                raise SimulationError("link", str(exc), self.t) from exc
-            raise SimulationError(
-                "control", f"control system raised {name}: {exc}", self.t
-            ) from exc
+            raise self._control_error(exc, self.t) from exc
         self.commands = self._thruster_commands(out)
         self.output = out
-        self._track_alarms(out)
+        row = None
+        if log_now:
+            row = built or self._state_columns(truth)  # not built meanwhile: now
+            row.update(self._command_columns())
+            row.update(self._link_columns())  # the link as this period left it
+        if self._status_later:
+            self._unsettled = (self.t, row)
+            return
+        self._track_alarms(out, self.t)
+        if row is not None:
+            self._record_row(row, out)
+
+    def _settle(self) -> None:
+        """The status of the last control period, when it comes after its telegram: its
+        alarms are tracked and its row (built at its time) logged, at its time."""
+        if self._unsettled is None:
+            return
+        t, row = self._unsettled
+        self._unsettled = None
+        assert self.output is not None
+        try:
+            status = self.parts.control.settle()  # type: ignore[attr-defined]
+        except Exception as exc:
+            raise self._control_error(exc, t) from exc
+        self.output = ControlOutput(self.output.thruster_commands, status)
+        self._track_alarms(self.output, t)
+        if row is not None:
+            self._record_row(row, self.output)
+
+    @staticmethod
+    def _control_error(exc: Exception, t: float) -> SimulationError:
+        name = type(exc).__name__
+        if name == "LinkError":
+            return SimulationError("link", str(exc), t)
+        return SimulationError("control", f"control system raised {name}: {exc}", t)
 
     def _thruster_commands(self, out: Any) -> np.ndarray:
         if not isinstance(out, ControlOutput):
@@ -318,7 +374,7 @@ class Simulation:
             commands[i] = min(1.0, max(-1.0, v))
         return commands
 
-    def _track_alarms(self, out: ControlOutput) -> None:
+    def _track_alarms(self, out: ControlOutput, t: float) -> None:
         tracks = self.alarm_tracks
         for name, active in out.status.alarms.items():
             track = tracks.get(name)
@@ -327,9 +383,9 @@ class Simulation:
             if active and not track.active:
                 track.episodes += 1
                 if track.raised is None:
-                    track.raised = self.t
+                    track.raised = t
             if not active and track.active:
-                track.cleared = self.t
+                track.cleared = t
             track.active = bool(active)
 
     def _alarm_records(self) -> list[AlarmRecord]:
@@ -368,6 +424,14 @@ class Simulation:
         parts.current.step(h)
 
     def _log_row(self, truth: VehicleTruth) -> None:
+        row = self._state_columns(truth)
+        row.update(self._command_columns())
+        row.update(self._link_columns())
+        self._record_row(row, self.output)
+
+    def _state_columns(self, truth: VehicleTruth) -> dict[str, float]:
+        """The row's columns the control system's answer does not change: truth, the
+        environment, thrusters, power, setpoints, path, forces and sensors."""
         parts = self.parts
         row: dict[str, float] = {"t": self.t}
         if self.pacer is not None:
@@ -381,10 +445,9 @@ class Simulation:
         row["ship.heading"] = truth.ship.heading
         thrusters = parts.thrusters
         failures = thrusters.active_failures()
-        commands = self.commands.tolist()
         speed, thrust = thrusters.speed.tolist(), thrusters.thrust.tolist()
-        for i, (tid, cmd, n, f, failed) in enumerate(self._thruster_columns):
-            row[cmd], row[n], row[f] = commands[i], speed[i], thrust[i]
+        for i, (tid, _, n, f, failed) in enumerate(self._thruster_columns):
+            row[n], row[f] = speed[i], thrust[i]
             row[failed] = 1.0 if tid in failures else 0.0
         row["power.total"] = float(parts.supply.total_power)
         row["power.tripped"] = 1.0 if parts.supply.tripped else 0.0
@@ -400,11 +463,21 @@ class Simulation:
         if self.log_forces:
             self._log_forces(row)
         row.update(parts.sensors.log_row())
+        return row
+
+    def _command_columns(self) -> dict[str, float]:
+        commands = self.commands.tolist()
+        return {cmd: commands[i] for i, (_, cmd, *_) in enumerate(self._thruster_columns)}
+
+    def _link_columns(self) -> dict[str, float]:
+        link = self.parts.link
+        return link.log_row() if link is not None else {}  # type: ignore[no-any-return]
+
+    def _record_row(self, row: dict[str, float], output: ControlOutput | None) -> None:
+        """Add the control system's status to the row and record it."""
         text: dict[str, str] = {}
-        if self.output is not None:
-            self._log_status(self.output, row, text)
-        if parts.link is not None:
-            row.update(parts.link.log_row())
+        if output is not None:
+            self._log_status(output, row, text)
         self.recorder.record(row, text)
 
     def _log_forces(self, row: dict[str, float]) -> None:

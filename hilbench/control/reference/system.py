@@ -112,6 +112,8 @@ class ReferenceDP:
         self.last_velocity_fix: tuple[float, float] | None = None
         self.desired = Desired(np.zeros(4), np.zeros(4), np.zeros(4))
         self.observer = KalmanObserver(self.plant, self.cfg.observer)
+        self._unfinished: tuple[float, float, dict[str, float]] | None = None  # (t, dt, commands)
+        self._last_status = ControlStatus()
         self.build_blocks()
         for name in self.alarm_names():
             self.alarms.declare(name)
@@ -182,6 +184,12 @@ class ReferenceDP:
     # --- the control period ----------------------------------------------------------------
 
     def step(self, inp: ControlInput) -> ControlOutput:
+        return ControlOutput(self.step_commands(inp), self.step_status())
+
+    def step_commands(self, inp: ControlInput) -> dict[str, float]:
+        """The period's first phase (TwoPhaseStep): commands, fusion, guidance, control and
+        allocation, up to the thruster commands."""
+        self.step_status()  # a first phase not followed by its second: finish it now
         dt = self.period(inp.t)
         for cmd in inp.commands:
             self.handle_command(cmd, inp.t)
@@ -197,10 +205,20 @@ class ReferenceDP:
         self.update_mode(inp.t)
         thrust_cmd = self.control(dt)
         commands = self.allocator.command(thrust_cmd)
+        self._unfinished = (inp.t, dt, commands)
+        return commands
+
+    def step_status(self) -> ControlStatus:
+        """The period's second phase: thruster-failure monitoring and alarms on what the first
+        commanded, then the status. Without a first phase pending, the last status again."""
+        if self._unfinished is None:
+            return self._last_status
+        t, dt, commands = self._unfinished
+        self._unfinished = None
         known_failures = len(self.monitor.detected)
-        aided = self.velocity_aided(inp.t)
+        aided = self.velocity_aided(t)
         self.monitor.update(
-            inp.t,
+            t,
             dt,
             commands,
             self.observer,
@@ -212,9 +230,10 @@ class ReferenceDP:
         newly_failed = len(self.monitor.detected) > known_failures
         if newly_failed and self.cfg.allocation.reallocate_on_failure:
             self.controller.rewind_integral()  # to before the loss: the window of evidence
-        self.controller.remember(inp.t, self.cfg.alarms.failure_window)
-        self.update_alarms(inp.t, commands)
-        return ControlOutput(commands, self.status())
+        self.controller.remember(t, self.cfg.alarms.failure_window)
+        self.update_alarms(t, commands)
+        self._last_status = self.status()
+        return self._last_status
 
     def relative_velocity(self) -> np.ndarray | None:
         """nu_r (surge, sway, heave, yaw) from the DVL's water track when it has no bottom
