@@ -179,3 +179,35 @@ def measurements_at(k: int, dt: float = 0.1) -> tuple:
             )
         )
     return tuple(out)
+
+
+class TwoPhaseController(ProportionalController):
+    """The same controller with its step split (TwoPhaseStep): commands, then the status.
+    `events` records each phase, and the tick it belongs to; phase two can fail on request."""
+
+    def __init__(self, fail_status_at: float | None = None) -> None:
+        self.fail_status_at = fail_status_at
+        self.events: list[str] = []
+
+    def step_commands(self, inp: ControlInput) -> dict[str, float]:
+        self._out = super().step(inp)
+        self._t = inp.t
+        self.events.append(f"commands {self.steps}")
+        return self._out.thruster_commands
+
+    def step_status(self) -> ControlStatus:
+        self.events.append(f"status {self.steps}")
+        if self.fail_status_at is not None and self._t >= self.fail_status_at:
+            raise RuntimeError("monitoring fell over")
+        return self._out.status
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        return ControlOutput(self.step_commands(inp), self.step_status())
+
+
+class OverridesStep(TwoPhaseController):
+    """A subclass that changes what step() does: it must run in one piece."""
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        out = super().step(inp)
+        return ControlOutput({i: 0.0 for i in out.thruster_commands}, out.status)

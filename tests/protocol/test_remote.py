@@ -12,12 +12,14 @@ import numpy as np
 import pytest
 from protocol_test_controller import (
     CrashingController,
+    OverridesStep,
     ProportionalController,
+    TwoPhaseController,
     control_config,
     measurements_at,
 )
 
-from hilbench.control.contract import ControlInput, OperatorCommand
+from hilbench.control.contract import ControlInput, ControlOutput, OperatorCommand, two_phase
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.errors import LinkError
 from hilbench.protocol.link import Link, make_link
@@ -119,6 +121,56 @@ def test_crashing_control_system_is_a_link_error():
         _run(link, 10)
     assert info.value.reason == "peer_error"
     link.close()
+
+
+def test_a_two_phase_system_answers_with_its_telegram_and_its_status_follows():
+    n = 30
+    local = _run(make_link(LinkConfig(), ProportionalController(), np.random.default_rng(1)), n)
+    link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
+    cs = TwoPhaseController()
+    thread = _serve_in_thread(link, cs)
+    assert link.overlaps
+    link.reset(control_config())
+    remote, built = [], []
+    for k, inp in enumerate(_inputs(n)):
+        out = link.step(inp, meanwhile=lambda k=k: built.append(k), status_later=True)
+        assert out.status.signals.get("steps", 0.0) == k  # the last step's, until settled
+        remote.append(ControlOutput(out.thruster_commands, link.settle()))
+        assert link.settle().signals["steps"] == k + 1  # settled once: nothing more owed
+    link.close()
+    thread.join(timeout=5)
+    _assert_same_outputs(local, remote)
+    assert built == list(range(n))  # the bench's own work, once per step
+    assert cs.events[:4] == ["commands 1", "status 1", "commands 2", "status 2"]
+
+
+def test_a_failing_second_phase_is_a_peer_error_when_the_status_is_settled():
+    link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
+    _serve_in_thread(link, TwoPhaseController(fail_status_at=0.3))
+    link.reset(control_config())
+    inputs = _inputs(10)
+    for inp in inputs[:3]:
+        link.step(inp, status_later=True)
+        link.settle()
+    out = link.step(inputs[3], status_later=True)  # its telegram came: phase one ran
+    assert out.thruster_commands["1"] != 0.0
+    with pytest.raises(LinkError, match="monitoring fell over") as info:
+        link.settle()
+    assert info.value.reason == "peer_error"
+    link.close()
+
+
+def test_a_subclass_that_overrides_step_is_served_in_one_piece():
+    assert two_phase(TwoPhaseController()) is not None
+    assert two_phase(OverridesStep()) is None
+    assert two_phase(ProportionalController()) is None
+    link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
+    cs = OverridesStep()
+    _serve_in_thread(link, cs)
+    outputs = _run(link, 5)
+    link.close()
+    assert all(v == 0.0 for out in outputs[1:] for v in out.thruster_commands.values())
+    assert cs.events[:2] == ["commands 1", "status 1"]  # via its step(), in one piece
 
 
 def test_control_main_runs_a_separate_process(monkeypatch):

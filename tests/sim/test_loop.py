@@ -1,8 +1,9 @@
 import numpy as np
+import pandas as pd
 import pytest
 from sim_fakes import ConstantSurge, parts
 
-from hilbench.control.contract import OperatorCommand
+from hilbench.control.contract import ControlOutput, ControlStatus, OperatorCommand
 from hilbench.sim.events import ScheduledEvent, Trigger
 from hilbench.sim.loop import Simulation, Timing
 
@@ -104,3 +105,72 @@ def test_a_real_time_run_asked_for_priority_notes_its_scheduler_and_restores_it(
     [note] = [e for e in result.events if e.kind == "pacing"]
     assert note.detail in ("SCHED_FIFO priority 5", "ordinary scheduler: SCHED_FIFO not permitted")
     assert os.sched_getscheduler(0) == before  # only the paced loop ran in the real-time class
+
+
+class OverlappingControl:
+    """A control system whose link `overlaps` (as a remote lockstep one's does): the loop
+    hands it `meanwhile` and, without `when:` triggers, takes its status with settle(). Here
+    in-process, recording what happened in which order."""
+
+    overlaps = True
+
+    def __init__(self, cs: ConstantSurge) -> None:
+        self.cs, self.calls = cs, []  # type: list[tuple[str, float]]
+        self._status, self._owed = None, None  # type: ignore[var-annotated]
+
+    def reset(self, config) -> None:  # type: ignore[no-untyped-def]
+        self.cs.reset(config)
+
+    def step(self, inp, meanwhile=None, status_later=False):  # type: ignore[no-untyped-def]
+        self.calls.append(("step", inp.t))
+        if meanwhile is not None:
+            meanwhile()
+            self.calls.append(("meanwhile", inp.t))
+        out = self.cs.step(inp)
+        if status_later:
+            self._owed = (inp.t, out.status)
+            return ControlOutput(out.thruster_commands, self._status or ControlStatus())
+        self._status = out.status
+        return out
+
+    def settle(self) -> ControlStatus:
+        if self._owed is not None:
+            self.calls.append(("settle", self._owed[0]))
+            self._status, self._owed = self._owed[1], None
+        return self._status or ControlStatus()
+
+
+def _every_period(duration: float = 4.0, events=None) -> Simulation:  # type: ignore[no-untyped-def]
+    timing = Timing(step=0.05, control_period=0.1, log_period=0.05, duration=duration)
+    return Simulation(parts(), timing, np.zeros(12), events or [])
+
+
+def test_an_overlapping_control_system_gives_the_same_log_and_alarm_times() -> None:
+    plain = _every_period()
+    expected = plain.run()
+    overlapped = _every_period()
+    control = OverlappingControl(ConstantSurge())
+    overlapped.parts.control = control
+    got = overlapped.run()
+    pd.testing.assert_frame_equal(got.log, expected.log, check_exact=True)
+    assert got.alarms == expected.alarms and got.alarms[0].raised == pytest.approx(2.0)
+    # the row's own columns while it steps; its status after the plant stepped on: each
+    # period's settle comes before the next step (and the log row between them, at 0.05)
+    steps = [c for c in control.calls if c[0] != "meanwhile"]
+    assert steps[:4] == [("step", 0.0), ("settle", 0.0), ("step", 0.1), ("settle", 0.1)]
+    assert ("meanwhile", 0.0) in control.calls and ("settle", 4.0) in control.calls
+
+
+def test_a_when_trigger_makes_the_status_come_with_its_telegram() -> None:
+    ev = ScheduledEvent(
+        "alarmed",
+        "end",
+        Trigger(when=lambda v, t: v["cs.alarm.late"] > 0.5),
+        lambda sim, t: sim.request_end("alarmed") or "",
+    )
+    sim = _every_period(events=[ev])
+    control = OverlappingControl(ConstantSurge())
+    sim.parts.control = control
+    result = sim.run()
+    assert not any(kind == "settle" for kind, _ in control.calls)
+    assert result.ended_by == "event:alarmed" and result.end_time == pytest.approx(2.0)
