@@ -214,7 +214,6 @@ class RemoteControlSystem:
         telegram alone is awaited: the output carries the last status, and settle() collects
         tick k's, which the control system sends after its telegram."""
         session = self._require()
-        self.settle()  # a status still owed is read before the next tick goes out
         k = self._step
         self._step += 1
         epoch = self.cfg.utc_epoch
@@ -223,7 +222,8 @@ class RemoteControlSystem:
         tick["commands"] = [command_to_json(c) for c in inp.commands]
         session.send_json(tick)
         if meanwhile is not None:
-            meanwhile()
+            meanwhile()  # may settle() the last tick's status, arrived while the plant stepped
+        self.settle()  # else now: tick k's answer is looked for only after that one
         lockstep = self.cfg.pacing == "lockstep"
         deadline = time.monotonic() + (self.cfg.step_timeout if lockstep else 0.0)
         wait_status = lockstep and not status_later
@@ -274,9 +274,10 @@ class RemoteControlSystem:
     ) -> tuple[dict[str, float] | None, bool]:
         """Read telegrams and status until tick k's telegram (if `telegram`) and status (if
         `wait_status`) have arrived, or `deadline`: (commands or None, whether the status
-        came). A telegram read while only the status is awaited is stale."""
+        came). Frames read while only the status is awaited are left for the next tick."""
         commands: dict[str, float] | None = None
         have_status, received = False, 0
+        ahead: list[bytes] = []  # frames of the next tick, read while settling this one's status
         while True:
             messages, frames = session.poll(deadline)
             received += len(messages) + len(frames)
@@ -286,11 +287,14 @@ class RemoteControlSystem:
                     f"more than {self.cfg.max_frames_per_step} messages "
                     f"from the control system in one step",
                 )
+            if not telegram:
+                ahead += frames
+                frames = []
             for frame in frames:
                 got, sequence = self._telegram(frame)
                 if got is None:
                     continue
-                if not telegram or (lockstep and sequence != k % 65536):
+                if lockstep and sequence != k % 65536:
                     self.counters["stale_telegrams"] += 1
                     continue
                 commands = got
@@ -303,6 +307,7 @@ class RemoteControlSystem:
                     self._unexpected(m)
             done = (commands is not None or not telegram) and (have_status or not wait_status)
             if done or time.monotonic() >= deadline:
+                session.unread([], ahead)
                 return commands, have_status
 
     def _telegram(self, frame: bytes) -> tuple[dict[str, float] | None, int]:

@@ -19,18 +19,21 @@ MAX_READ_PER_POLL = 4 * 65_536  # bytes taken from one stream in one poll (bound
 
 class Session:
     """Starts with the operator channel alone (the hello/link handshake); attach() the data
-    link once it is open. Messages read ahead of their turn can be put back with unread()."""
+    link once it is open. Messages and frames read ahead of their turn can be put back with
+    unread()."""
 
     def __init__(self, operator: Stream, data: Stream | None = None) -> None:
         self.operator, self.data = operator, data
         self._lines, self._frames = LineDecoder(), FrameDecoder()
         self._unread: list[dict[str, Any]] = []
+        self._unread_frames: list[bytes] = []
 
     def attach(self, data: Stream) -> None:
         self.data = data
 
-    def unread(self, messages: list[dict[str, Any]]) -> None:
+    def unread(self, messages: list[dict[str, Any]], frames: list[bytes] | None = None) -> None:
         self._unread = messages + self._unread
+        self._unread_frames = (frames or []) + self._unread_frames
 
     def send_json(self, message: dict[str, Any]) -> None:
         self.operator.write(encode_line(message))
@@ -53,8 +56,8 @@ class Session:
         A channel whose bytes do not decode is out of step for good: LinkError("garbage").
         """
         messages, self._unread = self._unread, []
-        frames: list[bytes] = []
-        if messages:
+        frames, self._unread_frames = self._unread_frames, []
+        if messages or frames:
             deadline = time.monotonic()  # hand those over now, with whatever else is waiting
         streams = [self.operator] if self.data is None else [self.operator, self.data]
         closed: LinkError | None = None

@@ -296,8 +296,7 @@ class Simulation:
 
         A control system in its own process (lockstep) works in parallel with the bench:
         the row's own columns are built while it steps, and its status, sent after its
-        telegram, is taken (`_settle`) once the plant has stepped on. The log is the same."""
-        self._settle()
+        telegram, is taken (`_settle`) while it steps the next period. The log is the same."""
         measurements = tuple(self.parts.sensors.deliver(self.t))
         inp = ControlInput(
             t=self.t, measurements=measurements, commands=tuple(self.pending_commands)
@@ -305,12 +304,13 @@ class Simulation:
         self.pending_commands = []
         built: dict[str, float] = {}
 
-        def build_row() -> None:
-            built.update(self._state_columns(truth))
+        def meanwhile() -> None:
+            self._settle()
+            if log_now:
+                built.update(self._state_columns(truth))
 
         try:
             if self._overlap:
-                meanwhile = build_row if log_now else None
                 out = self.parts.control.step(inp, meanwhile, self._status_later)  # type: ignore[call-arg]
             else:
                 out = self.parts.control.step(inp)

@@ -134,7 +134,7 @@ def test_a_two_phase_system_answers_with_its_telegram_and_its_status_follows():
     remote, built = [], []
     for k, inp in enumerate(_inputs(n)):
         out = link.step(inp, meanwhile=lambda k=k: built.append(k), status_later=True)
-        assert out.status.signals.get("steps", 0.0) == k  # the last step's, until settled
+        assert out.status.signals.get("steps", 0.0) in (k, k + 1)  # the last, or come along
         remote.append(ControlOutput(out.thruster_commands, link.settle()))
         assert link.settle().signals["steps"] == k + 1  # settled once: nothing more owed
     link.close()
@@ -152,11 +152,11 @@ def test_a_failing_second_phase_is_a_peer_error_when_the_status_is_settled():
     for inp in inputs[:3]:
         link.step(inp, status_later=True)
         link.settle()
-    out = link.step(inputs[3], status_later=True)  # its telegram came: phase one ran
-    assert out.thruster_commands["1"] != 0.0
     with pytest.raises(LinkError, match="monitoring fell over") as info:
-        link.settle()
+        link.step(inputs[3], status_later=True)  # the error may come with the telegram,
+        link.settle()  # or after it: at the latest here
     assert info.value.reason == "peer_error"
+    assert link.signals()["telegrams"] == 4  # step 3's came: its first phase ran
     link.close()
 
 
