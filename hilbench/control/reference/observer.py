@@ -12,6 +12,10 @@ to t and updates. A message that arrives late (HiPAP's acoustic and processing d
 is fused at its t by rolling back to the posterior just before t and replaying every later
 observation (an exact out-of-sequence update within `history_window`). Without a position
 reference, the same filter dead-reckons on DVL and compass.
+
+The sums of the time and measurement updates run compiled (`observer_kernels.py`); the numpy
+versions here (`f_readable`, `F_readable`, `_predict_readable`, `_update_readable`, all
+selected by `readable=True`) are their oracles, which the tests hold them to.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hilbench.control.reference import observer_kernels as kernels
 from hilbench.control.reference.config import ObserverConfig
 from hilbench.control.reference.model import R4, ControlPlant4
 from hilbench.control.reference.signal_processing import mahalanobis_squared
@@ -76,13 +81,14 @@ class KalmanObserver:
     _base: tuple[float, np.ndarray, np.ndarray] | None = None
     last_innovation: dict[str, Innovation] = field(default_factory=dict)
     attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
-    _Qc: tuple[ObserverConfig, np.ndarray] | None = None
+    readable: bool = False  # the numpy oracle instead of the compiled kernels (for tests)
+    _Qc: tuple[ObserverConfig, np.ndarray, np.ndarray] | None = None  # cfg, Qc, its diagonal
     # the last rotation (roll, pitch, psi) -> R: f and F of one sub-step ask for the same one
     _rotation: tuple[tuple[float, float, float], np.ndarray] | None = None
-    _plant_lists: tuple[ControlPlant4, tuple[list[float], ...]] | None = None
-    _index: dict[tuple[int, ...], tuple[list[int], tuple[np.ndarray, ...]]] = field(
+    _plant_array: tuple[ControlPlant4, np.ndarray] | None = None  # kernels.pack_plant
+    _index: dict[tuple[int, ...], tuple[np.ndarray, tuple[np.ndarray, ...]]] = field(
         default_factory=dict
-    )  # rows -> (rows as a list, np.ix_(rows, rows)): the few row sets, built once
+    )  # rows -> (rows as an int array, np.ix_(rows, rows)): the few row sets, built once
 
     def start(self, t: float, x0: np.ndarray, P0_diag: np.ndarray) -> None:
         self.t, self.x, self.P = t, x0.astype(float).copy(), np.diag(P0_diag.astype(float))
@@ -102,29 +108,30 @@ class KalmanObserver:
         return self._rotation[1]
 
     def f(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """x_dot of the control plant (model.py), biases constant.
+        """x_dot of the control plant (model.py), biases constant: `kernels.x_dot`."""
+        out = np.empty(NX)
+        kernels.x_dot(_vec(x), _vec(tau), self._plant(), self._kernel_rotation(x), out)
+        return out
 
-        `f_readable` with the 4-vector terms on floats: the same operations in the same order
-        (tests/control/test_observer.py checks them bit for bit)."""
-        psi = x[PSI]
-        nu = x[U : R + 1].tolist()
-        d_l, d_nl, m, g = self._plant_floats()
-        t = np.asarray(tau, dtype=float).tolist()
-        b_body = (R4(psi).T @ x[BN:]).tolist()
-        accel = [
-            (t[j] - (d_l[j] * nu[j] + d_nl[j] * abs(nu[j]) * nu[j]) + b_body[j] + g[j]) / m[j]
-            for j in range(4)
-        ]
-        position_rate = (self.rotation(psi) @ x[U : W + 1]).tolist()
-        return np.array([*position_rate, nu[3], *accel, 0.0, 0.0, 0.0, 0.0])
+    def F(self, x: np.ndarray) -> np.ndarray:
+        """Jacobian df/dx of `f`: `kernels.jacobian`."""
+        out = np.empty((NX, NX))
+        kernels.jacobian(_vec(x), self._plant(), self._kernel_rotation(x), out)
+        return out
 
-    def _plant_floats(self) -> tuple[list[float], ...]:
-        """d_l, d_nl, m and the restoring force as floats, kept while the plant is."""
-        if self._plant_lists is None or self._plant_lists[0] is not self.plant:
-            p = self.plant
-            lists = tuple(np.asarray(a, dtype=float).tolist() for a in (p.d_l, p.d_nl, p.m))
-            self._plant_lists = (p, (*lists, p.restoring().tolist()))
-        return self._plant_lists[1]
+    def _kernel_rotation(self, x: np.ndarray) -> np.ndarray:
+        R = np.empty((3, 3))
+        kernels.rotation(*self._roll_pitch(), float(x[PSI]), R)
+        return R
+
+    def _roll_pitch(self) -> tuple[float, float]:
+        return float(self.attitude[0]), float(self.attitude[1])
+
+    def _plant(self) -> np.ndarray:
+        """The plant as the kernels' flat array, kept while the plant is."""
+        if self._plant_array is None or self._plant_array[0] is not self.plant:
+            self._plant_array = (self.plant, kernels.pack_plant(self.plant))
+        return self._plant_array[1]
 
     def f_readable(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """x_dot of the control plant (model.py), biases constant: the oracle of `f`."""
@@ -138,8 +145,8 @@ class KalmanObserver:
         ) / self.plant.m
         return dx
 
-    def F(self, x: np.ndarray) -> np.ndarray:
-        """Jacobian df/dx of `f`."""
+    def F_readable(self, x: np.ndarray) -> np.ndarray:
+        """Jacobian df/dx of `f_readable`: the oracle of `F`."""
         psi = float(x[PSI])
         c, s = math.cos(psi), math.sin(psi)
         bn, be = float(x[BN]), float(x[BE])
@@ -163,9 +170,13 @@ class KalmanObserver:
 
     def Q_rate(self) -> np.ndarray:
         """Continuous process-noise intensity (per second), kept while the config is."""
+        return self._Q_rates()[1]
+
+    def _Q_rates(self) -> tuple[ObserverConfig, np.ndarray, np.ndarray]:
         if self._Qc is None or self._Qc[0] is not self.cfg:
-            self._Qc = (self.cfg, self._Q_rate())
-        return self._Qc[1]
+            Qc = self._Q_rate()
+            self._Qc = (self.cfg, Qc, np.diag(Qc).copy())  # diagonal: what the kernel adds
+        return self._Qc
 
     def _Q_rate(self) -> np.ndarray:
         q = np.zeros(NX)
@@ -189,30 +200,65 @@ class KalmanObserver:
         return self._taus[k][1], t_next
 
     def predict_to(self, t_target: float) -> None:
-        """Propagate x and P to t_target (Euler sub-steps; Phi = I + F dt)."""
-        Qc = self.Q_rate()
+        """Propagate x and P to t_target (Euler sub-steps; Phi = I + F dt), one stretch of
+        constant force at a time."""
         while self.t < t_target - 1e-12:
             tau, t_change = self._tau_at(self.t)
-            dt = min(self.cfg.max_prediction_step, t_target - self.t, t_change - self.t)
-            if dt <= 1e-12:  # exactly on a change: take the new force
-                dt = min(self.cfg.max_prediction_step, t_target - self.t)
-            Phi = _EYE + self.F(self.x) * dt
-            self.x = self.x + self.f(self.x, tau) * dt
-            self.P = Phi @ self.P @ Phi.T + Qc * dt
-            self.t += dt
+            if self.readable:
+                self._predict_readable(t_target, t_change, tau)
+                continue
+            # new arrays, as the readable x + ... and Phi P Phi^T: entries keep their own
+            x, P = self.x.copy(), self.P.copy()
+            self.t = kernels.predict(
+                x, P, self.t, t_target, t_change, tau, self._plant(), *self._roll_pitch(),
+                self.cfg.max_prediction_step, self._Q_rates()[2],
+            )  # fmt: skip
+            self.x, self.P = x, P
         if not self.cfg.bias_estimation:
             self.x[BN:] = 0.0
 
+    def _predict_readable(self, t_target: float, t_change: float, tau: np.ndarray) -> None:
+        """`kernels.predict` in numpy: sub-steps towards t_target while tau holds."""
+        Qc = self.Q_rate()
+        while self.t < t_target - 1e-12:
+            dt = min(self.cfg.max_prediction_step, t_target - self.t, t_change - self.t)
+            if dt <= 1e-12:  # within round-off of the change: a whole step
+                dt = min(self.cfg.max_prediction_step, t_target - self.t)
+            Phi = _EYE + self.F_readable(self.x) * dt
+            self.x = self.x + self.f_readable(self.x, tau) * dt
+            self.P = Phi @ self.P @ Phi.T + Qc * dt
+            self.t += dt
+            if self.t >= t_change:
+                return
+
     # --- measurement update ----------------------------------------------------------------
 
-    def _rows(self, rows: tuple[int, ...]) -> tuple[list[int], tuple[np.ndarray, ...]]:
+    def _rows(self, rows: tuple[int, ...]) -> tuple[np.ndarray, tuple[np.ndarray, ...]]:
         index = self._index.get(rows)
         if index is None:
-            index = (list(rows), np.ix_(rows, rows))
+            index = (np.array(rows, dtype=np.int64), np.ix_(rows, rows))
             self._index[rows] = index
         return index
 
     def _update(self, obs: Observation) -> bool:
+        """Gate and fuse obs at the filter's time (kernels.innovation, kernels.update)."""
+        if self.readable:
+            return self._update_readable(obs)
+        rows = self._rows(obs.rows)[0]
+        z, R_z = _vec(obs.z), _vec(obs.R_z)
+        innov = np.empty(len(rows))
+        d2 = kernels.innovation(self.x, self.P, rows, z, R_z, innov)
+        accepted = obs.gate is None or d2 <= obs.gate
+        self.last_innovation[obs.kind] = Innovation(innov, d2, accepted)
+        if not accepted:
+            return False
+        x, P = self.x.copy(), self.P.copy()
+        kernels.update(x, P, rows, innov, R_z)
+        self.x, self.P = x, P
+        return True
+
+    def _update_readable(self, obs: Observation) -> bool:
+        """`_update` in numpy."""
         rows, block = self._rows(obs.rows)
         innov = obs.z - self.x[rows]
         S = self.P[block] + obs.R_z
@@ -293,3 +339,9 @@ class KalmanObserver:
 
     def position_std(self) -> float:
         return float(math.sqrt(self.P[N, N] + self.P[E, E]))
+
+
+def _vec(a: np.ndarray) -> np.ndarray:
+    """a as C-contiguous float64, the one layout the kernels are compiled for (no copy when
+    it already is)."""
+    return np.ascontiguousarray(a, dtype=np.float64)
