@@ -23,6 +23,7 @@ from __future__ import annotations
 import bisect
 import math
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
 
@@ -40,6 +41,7 @@ LINEAR_VELOCITY = (U, V, W)
 _EYE = np.eye(NX)
 _EYE.flags.writeable = False
 _SKEW_Z = skew(np.array([0.0, 0.0, 1.0]))  # dR/dpsi = S(e_z) R
+_first = itemgetter(0)  # (t, tau) -> t: bisect the force schedule without a list of times
 
 
 @dataclass(frozen=True)
@@ -194,10 +196,10 @@ class KalmanObserver:
 
     def _tau_at(self, t: float) -> tuple[np.ndarray, float]:
         """The force in effect at t and the time it is next changed (inf if never)."""
-        times = [ti for ti, _ in self._taus]
-        k = max(bisect.bisect_right(times, t) - 1, 0)
-        t_next = times[k + 1] if k + 1 < len(times) else math.inf
-        return self._taus[k][1], t_next
+        taus = self._taus
+        k = max(bisect.bisect_right(taus, t, key=_first) - 1, 0)
+        t_next = taus[k + 1][0] if k + 1 < len(taus) else math.inf
+        return taus[k][1], t_next
 
     def predict_to(self, t_target: float) -> None:
         """Propagate x and P to t_target (Euler sub-steps; Phi = I + F dt), one stretch of
