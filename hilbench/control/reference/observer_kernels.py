@@ -8,6 +8,11 @@ force schedule, the gate, the history of posteriors and the out-of-sequence repl
 
 State x = [N, E, D, psi, u, v, w, r, b_N, b_E, b_D, b_psi] as in observer.py. The plant
 travels as one flat float64 array (offsets below) so a call carries no Python objects.
+
+The kernels are compiled for the argument types below when this module is imported (loaded
+from numba's cache after the first time; the first load costs a process ~0.3 s): a control
+system in its own process pays that at start-up, not in its first step. Arrays are
+C-contiguous float64 (rows int64); read-only where a kernel only reads them.
 """
 
 from __future__ import annotations
@@ -22,6 +27,12 @@ from hilbench.control.reference.model import ControlPlant4
 
 Vec = npt.NDArray[np.float64]
 Rows = npt.NDArray[np.int64]
+
+_f8, _void = numba.float64, numba.void
+_vec_in = numba.types.Array(_f8, 1, "C", readonly=True)
+_mat_in = numba.types.Array(_f8, 2, "C", readonly=True)
+_rows_in = numba.types.Array(numba.int64, 1, "C", readonly=True)
+_vec_out, _mat_out = _f8[::1], _f8[:, ::1]
 
 NX = 12
 _PSI, _U, _BN = 3, 4, 8
@@ -133,7 +144,9 @@ def _AB(A: Vec, B: Vec, out: Vec) -> None:
             out[i, j] = acc
 
 
-@numba.njit(cache=True)
+@numba.njit(
+    _f8(_vec_out, _mat_out, _f8, _f8, _f8, _vec_in, _vec_in, _f8, _f8, _f8, _vec_in), cache=True
+)
 def predict(
     x: Vec,
     P: Vec,
@@ -224,7 +237,7 @@ def _innovation_covariance(P: Vec, rows: Rows, R_z: Vec) -> Vec:
     return S
 
 
-@numba.njit(cache=True)
+@numba.njit(_f8(_vec_in, _mat_in, _rows_in, _vec_in, _mat_in, _vec_out), cache=True)
 def innovation(x: Vec, P: Vec, rows: Rows, z: Vec, R_z: Vec, e: Vec) -> float:
     """The innovation e = z - H x (into e) and its squared Mahalanobis distance
     d2 = e^T S^-1 e, S = H P H^T + R_z (H selecting `rows`)."""
@@ -238,7 +251,7 @@ def innovation(x: Vec, P: Vec, rows: Rows, z: Vec, R_z: Vec, e: Vec) -> float:
     return d2
 
 
-@numba.njit(cache=True)
+@numba.njit(_void(_vec_out, _mat_out, _rows_in, _vec_in, _mat_in), cache=True)
 def update(x: Vec, P: Vec, rows: Rows, e: Vec, R_z: Vec) -> None:
     """The measurement update of x and P in place with innovation e: K = P H^T S^-1,
     x+ = x + K e, and P in Joseph form, P+ = (I - K H) P (I - K H)^T + K R_z K^T, which
