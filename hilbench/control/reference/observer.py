@@ -85,7 +85,8 @@ class KalmanObserver:
     attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
     readable: bool = False  # the numpy oracle instead of the compiled kernels (for tests)
     _Qc: tuple[ObserverConfig, np.ndarray, np.ndarray] | None = None  # cfg, Qc, its diagonal
-    # the last rotation (roll, pitch, psi) -> R: f and F of one sub-step ask for the same one
+    # the last rotation (roll, pitch, psi) -> R: f_readable and F_readable of one sub-step
+    # ask for the same one
     _rotation: tuple[tuple[float, float, float], np.ndarray] | None = None
     _plant_array: tuple[ControlPlant4, np.ndarray] | None = None  # kernels.pack_plant
     _index: dict[tuple[int, ...], tuple[np.ndarray, tuple[np.ndarray, ...]]] = field(
@@ -209,7 +210,8 @@ class KalmanObserver:
             if self.readable:
                 self._predict_readable(t_target, t_change, tau)
                 continue
-            # new arrays, as the readable x + ... and Phi P Phi^T: entries keep their own
+            # the kernel works in place: on copies, so that no array handed out before (a
+            # posterior kept for replay, a caller's) changes, as with the readable version
             x, P = self.x.copy(), self.P.copy()
             self.t = kernels.predict(
                 x, P, self.t, t_target, t_change, tau, self._plant(), *self._roll_pitch(),
@@ -249,12 +251,12 @@ class KalmanObserver:
         rows = self._rows(obs.rows)[0]
         z, R_z = _vec(obs.z), _vec(obs.R_z)
         innov = np.empty(len(rows))
-        d2 = kernels.innovation(self.x, self.P, rows, z, R_z, innov)
+        d2 = kernels.innovation(_vec(self.x), _vec(self.P), rows, z, R_z, innov)
         accepted = obs.gate is None or d2 <= obs.gate
         self.last_innovation[obs.kind] = Innovation(innov, d2, accepted)
         if not accepted:
             return False
-        x, P = self.x.copy(), self.P.copy()
+        x, P = self.x.copy(), self.P.copy()  # in place on copies, as in predict_to
         kernels.update(x, P, rows, innov, R_z)
         self.x, self.P = x, P
         return True
