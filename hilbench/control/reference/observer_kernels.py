@@ -9,10 +9,12 @@ force schedule, the gate, the history of posteriors and the out-of-sequence repl
 State x = [N, E, D, psi, u, v, w, r, b_N, b_E, b_D, b_psi] as in observer.py. The plant
 travels as one flat float64 array (offsets below) so a call carries no Python objects.
 
-The kernels are compiled for the argument types below when this module is imported (loaded
-from numba's cache after the first time; the first load costs a process ~0.3 s): a control
-system in its own process pays that at start-up, not in its first step. Arrays are
-C-contiguous float64 (rows int64); read-only where a kernel only reads them.
+The three the filter calls (predict, innovation, update) are compiled for the argument types
+below when this module is imported (from numba's cache after the first time, ~4 s; the first
+load costs a process ~0.3 s): a control system in its own process pays that at start-up, not
+in its first step, where the lockstep step timeout runs. Arrays are C-contiguous float64
+(rows int64), read-only where a kernel only reads them. The other kernels are compiled into
+those three, and on their own at a first direct call (KalmanObserver.f and F, the tests).
 """
 
 from __future__ import annotations
@@ -197,8 +199,9 @@ def predict(
 
 @numba.njit(cache=True)
 def _solve(S: Vec, B: Vec) -> Vec:
-    """X with S X = B: Gaussian elimination with partial pivoting (as LAPACK gesv, which
-    numpy.linalg.solve calls); S is n x n, B n x m, neither changed."""
+    """X with S X = B: Gaussian elimination with partial pivoting, the method of LAPACK's
+    gesv that numpy.linalg.solve calls (equal to round-off); S is n x n, B n x m, neither
+    changed."""
     n, m = B.shape
     LU, X = S.copy(), B.copy()
     for k in range(n):
