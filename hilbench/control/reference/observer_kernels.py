@@ -265,24 +265,28 @@ def update(x: Vec, P: Vec, rows: Rows, e: Vec, R_z: Vec) -> None:
         for j in range(NX):
             HP[a, j] = P[rows[a], j]
     Kt = _solve(_innovation_covariance(P, rows, R_z), HP)  # K^T = S^-1 H P (S, P symmetric)
-    K = Kt.T.copy()
     for i in range(NX):
         Ke = 0.0
         for a in range(n):
-            Ke += K[i, a] * e[a]
+            Ke += Kt[a, i] * e[a]
         x[i] += Ke
-    I_KH = np.eye(NX)
+    I_KH = np.zeros((NX, NX))
+    for i in range(NX):
+        I_KH[i, i] = 1.0
     for a in range(n):  # H selects rows: K H puts K's column a into column rows[a]
         for i in range(NX):
-            I_KH[i, rows[a]] -= K[i, a]
+            I_KH[i, rows[a]] -= Kt[a, i]
     A = np.empty((NX, NX))
     _AB(I_KH, P, A)
     _ABt(A, I_KH, P)
-    KR = np.empty((NX, n))
-    _AB(K, R_z, KR)
+    KR = np.zeros((NX, n))  # K R_z
+    for i in range(NX):
+        for a in range(n):
+            for b in range(n):
+                KR[i, a] += Kt[b, i] * R_z[b, a]
     for i in range(NX):
         for j in range(NX):
             acc = 0.0
             for a in range(n):
-                acc += KR[i, a] * K[j, a]
+                acc += KR[i, a] * Kt[a, j]
             P[i, j] += acc
