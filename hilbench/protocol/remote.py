@@ -278,6 +278,7 @@ class RemoteControlSystem:
         commands: dict[str, float] | None = None
         have_status, received = False, 0
         ahead: list[bytes] = []  # frames of the next tick, read while settling this one's status
+        later: list[dict[str, Any]] = []  # and its status
         while True:
             messages, frames = session.poll(deadline)
             received += len(messages) + len(frames)
@@ -300,14 +301,16 @@ class RemoteControlSystem:
                 commands = got
                 self.counters["telegrams"] += 1
             for m in messages:
-                if m["type"] == "status" and (not lockstep or m.get("step") == k):
+                if m["type"] != "status":
+                    self._unexpected(m)
+                elif not lockstep or m.get("step") == k:
                     self._status = status_from_json_or_link_error(m)
                     have_status = True
-                elif m["type"] != "status":
-                    self._unexpected(m)
+                elif _is_after(m.get("step"), k):
+                    later.append(m)  # the next tick's, read with this one's: keep it
             done = (commands is not None or not telegram) and (have_status or not wait_status)
             if done or time.monotonic() >= deadline:
-                session.unread([], ahead)
+                session.unread(later, ahead)
                 return commands, have_status
 
     def _telegram(self, frame: bytes) -> tuple[dict[str, float] | None, int]:
@@ -354,6 +357,10 @@ class RemoteControlSystem:
             except subprocess.TimeoutExpired:
                 self._process.kill()
                 self._process.wait()
+
+
+def _is_after(step: object, k: int) -> bool:
+    return isinstance(step, int) and not isinstance(step, bool) and step > k
 
 
 def status_from_json_or_link_error(m: dict[str, Any]) -> ControlStatus:

@@ -230,3 +230,41 @@ def test_control_system_side_refuses_a_flooding_bench():
     assert "link flood: more than 4096 measurement frames" in log.getvalue()
     for s in (op, data, op_server, data_server):
         s.close()
+
+
+def test_a_status_read_ahead_of_its_tick_is_kept_for_it():
+    """A peer that answers in bursts: tick j even gets its telegram alone; tick j + 1 gets
+    the status of j and its own telegram and status at once. Settling j's status (the bench
+    does it while tick j + 1 is computed) reads j + 1's too, which must not be lost."""
+    from hilbench.control.contract import ControlStatus
+    from hilbench.protocol.framing import encode_line
+    from hilbench.protocol.operator import status_to_json
+
+    def status(j: int) -> bytes:
+        return encode_line(status_to_json(j, ControlStatus(signals={"tick": float(j)})))
+
+    def behaviour() -> None:
+        with contextlib.suppress(OSError):
+            op, data = _handshake(link.peer.address)  # type: ignore[attr-defined]
+            while (tick := _read_line(op))["type"] == "tick":  # until bye
+                j = tick["step"]
+                if j % 2 == 1:
+                    op.sendall(status(j - 1) + status(j))
+                data.sendall(encode_frame(encode_telegram(Telegram(j, (0.1,)))))
+
+    config = LinkConfig(kind="tcp", connect_timeout=2, step_timeout=1.0)
+    link = make_link(config, None, np.random.default_rng(0))
+    threading.Thread(target=behaviour, daemon=True).start()
+    link.reset(control_config(1))
+    settled: list[float | None] = []
+
+    def settle() -> None:  # as the simulation loop does, while the next tick is computed
+        settled.append(link.settle().signals.get("tick"))
+
+    try:
+        for k in range(12):
+            link.step(ControlInput(0.1 * k, ()), meanwhile=settle, status_later=True)
+        settle()
+    finally:
+        link.close()
+    assert settled == [None] + [float(k) for k in range(12)]
