@@ -13,13 +13,14 @@ figures time the same loop). The same case in-process is timed too, for comparis
 prints `lockstep_tcp_rtf <value>`, `inprocess_rtf <value>` and the largest difference of
 truth.north between the two runs (the wire formats' round-off, propagated by the loop).
 
-Lockstep is serial: the wall time is the CPU time of the two processes added (the two
-wake-ups per step cost about 16 us). Where it went on the 2-core shared machine, in ms of CPU
-per simulated second (10 control steps, 20 plant steps, 10 log rows): bench loop 3.0 (plant,
-sensors, log rows, recorder, link), bench side of the wire 4.3 (frames out, tick, status and
-telegram in, select/recv/send), reference DP step 5.4 (6.5-7 in its own process, whose caches
-the bench's work cools), control-system side of the wire 3 (frames in, status JSON out).
-The same loop against hilbench.control.example:MinimalDP runs at rtf 129.
+The two processes overlap where the physics lets them (docs/protocol.md, section 4): while
+the control system computes step k the bench builds that row's own columns and reads step
+k-1's status; the system's monitoring, alarms and status (TwoPhaseStep) run while the plant
+steps on. Where it went on the 2-core machine (load ~1), in ms of wall time per simulated
+second (10 control steps, 20 plant steps, 10 log rows), cycle ~10: control-system side,
+frames decoded 0.95, first phase (fusion, guidance, control, allocation) 2.6, second phase
+1.4, status JSON 0.7, waiting for the bench 2.0; bench side, plant 0.85, sensors 1.0,
+measurement frames encoded 0.65, row columns 0.65 (overlapped), waiting for the telegram 3.7.
 """
 
 from __future__ import annotations
