@@ -211,6 +211,10 @@ def make_control_system(
             return None, {**identity, "version": c.external.version, "parameters": {}}
         name = c.module or (" ".join(c.command) if c.command else "hilbench reference DP")
         kind = "reference" if c.reference is not None else "module" if c.module else "command"
+        if c.reference is not None:
+            # a first import compiles its filter (~5 s, then cached): pay it here, not within
+            # the connect_timeout of the process the link starts
+            import hilbench.control.reference  # noqa: F401
         params = dict(c.reference) if c.reference is not None else dict(c.parameters)
         return None, {"name": name, "kind": kind, "link": case.link.kind, "parameters": params}
     if c.reference is not None and mutant is not None:
