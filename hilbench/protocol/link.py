@@ -190,14 +190,16 @@ class Link:
         if self.udp is not None:
             for m in inp.measurements:
                 self.udp.send(m)
+        self._meanwhile = meanwhile
         dropped = bool(self._now("disconnect", t))
         if dropped and not self._dropped:
+            self._run_meanwhile()  # it reads the last step's status: before the line goes
             self.peer.disconnect()
         elif self._dropped and not dropped:
+            self._run_meanwhile()  # before the reconnect, which may fail
             self.peer.reconnect()
             self.counts["reconnects"] += 1
         self._dropped = dropped
-        self._meanwhile = meanwhile
         if not dropped:
             self._send(inp, status_later and self.overlaps)
         self._run_meanwhile()  # not sent (dropped, overrunning): the caller's work all the same
@@ -211,10 +213,8 @@ class Link:
 
     def settle(self) -> ControlStatus:
         """The status of the last step (waited for, if step left it to come later)."""
-        settle = getattr(self.peer, "settle", None)
-        status = settle() if settle is not None else None
-        if status is not None:
-            self._status = status
+        if isinstance(self.peer, RemoteControlSystem):
+            self._status = self.peer.settle()
         return self._status
 
     def _send(self, inp: ControlInput, status_later: bool) -> None:

@@ -217,10 +217,15 @@ class RemoteControlSystem:
         k = self._step
         self._step += 1
         epoch = self.cfg.utc_epoch
-        session.send_frames([encode_measurement(m, epoch) for m in inp.measurements])
         tick = {"type": "tick", "step": k, "t": inp.t, "frames": len(inp.measurements)}
         tick["commands"] = [command_to_json(c) for c in inp.commands]
-        session.send_json(tick)
+        try:
+            session.send_frames([encode_measurement(m, epoch) for m in inp.measurements])
+            session.send_json(tick)
+        except LinkError:
+            with contextlib.suppress(LinkError):
+                self.settle()  # what the last tick's status left in the buffer, if it came
+            raise
         if meanwhile is not None:
             meanwhile()  # may settle() the last tick's status, arrived while the plant stepped
         self.settle()  # else now: tick k's answer is looked for only after that one
@@ -228,8 +233,8 @@ class RemoteControlSystem:
         deadline = time.monotonic() + (self.cfg.step_timeout if lockstep else 0.0)
         wait_status = lockstep and not status_later
         commands, have_status = self._collect(session, k, deadline, lockstep, wait_status)
-        if status_later and lockstep and not have_status:
-            self._owed = (k, deadline)
+        if status_later and lockstep and commands is not None and not have_status:
+            self._owed = (k, deadline)  # (a tick timed out is answered by neither, as before)
         if commands is None:
             self.counters["timeouts"] += lockstep
             silent = time.monotonic() - self._last_valid_wall
@@ -243,15 +248,15 @@ class RemoteControlSystem:
         self._last_valid_wall = time.monotonic()
         return ControlOutput(thruster_commands=commands, status=self._status)
 
-    def settle(self) -> ControlStatus | None:
-        """The status of the last tick, when exchange() left it owed (status_later, or a
-        timeout): waited for until that tick's step_timeout; None when nothing was owed.
-        Without it by then the last status stands, as a lockstep step without one does."""
-        if self._owed is None:
-            return None
-        k, deadline = self._owed
-        self._owed = None
-        self._collect(self._require(), k, deadline, lockstep=True, wait_status=True, telegram=False)
+    def settle(self) -> ControlStatus:
+        """The last tick's status: waited for, until that tick's step_timeout, when exchange()
+        left it owed (status_later). Without it by then the last status stands, as a lockstep
+        step without one does."""
+        if self._owed is not None:
+            k, deadline = self._owed
+            self._owed = None
+            session = self._require()
+            self._collect(session, k, deadline, lockstep=True, wait_status=True, telegram=False)
         return self._status
 
     def poll(self) -> ControlOutput | None:
@@ -281,6 +286,9 @@ class RemoteControlSystem:
         later: list[dict[str, Any]] = []  # and its status
         while True:
             messages, frames = session.poll(deadline)
+            if not telegram:  # settling: the next tick's telegram waits for it, and is counted then
+                ahead += frames
+                frames = []
             received += len(messages) + len(frames)
             if received > self.cfg.max_frames_per_step:
                 raise LinkError(
@@ -288,9 +296,6 @@ class RemoteControlSystem:
                     f"more than {self.cfg.max_frames_per_step} messages "
                     f"from the control system in one step",
                 )
-            if not telegram:
-                ahead += frames
-                frames = []
             for frame in frames:
                 got, sequence = self._telegram(frame)
                 if got is None:
@@ -306,8 +311,9 @@ class RemoteControlSystem:
                 elif not lockstep or m.get("step") == k:
                     self._status = status_from_json_or_link_error(m)
                     have_status = True
-                elif _is_after(m.get("step"), k):
-                    later.append(m)  # the next tick's, read with this one's: keep it
+                elif not telegram and m.get("step") == k + 1:
+                    later.append(m)  # settling: the tick sent since, answered already
+                    received -= 1  # counted with that tick
             done = (commands is not None or not telegram) and (have_status or not wait_status)
             if done or time.monotonic() >= deadline:
                 session.unread(later, ahead)
@@ -357,10 +363,6 @@ class RemoteControlSystem:
             except subprocess.TimeoutExpired:
                 self._process.kill()
                 self._process.wait()
-
-
-def _is_after(step: object, k: int) -> bool:
-    return isinstance(step, int) and not isinstance(step, bool) and step > k
 
 
 def status_from_json_or_link_error(m: dict[str, Any]) -> ControlStatus:

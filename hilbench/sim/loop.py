@@ -63,6 +63,15 @@ class SimulationError(Exception):
         super().__init__(f"{kind} error at t={t:.3f} s: {message}")
 
 
+class _BenchBugError(Exception):
+    """The bench's own code failed while a control system stepped (Link.step's meanwhile):
+    a bench bug, passed on as the exception it is, never blamed on the system under test."""
+
+    def __init__(self, error: Exception) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+
 @dataclass
 class Parts:
     plant: PlantPart
@@ -202,9 +211,7 @@ class Simulation:
             self._settle()
         except SimulationError as exc:
             error = exc
-            if exc.kind == "diverged":  # the row before the plant left its bounds, as logged
-                with contextlib.suppress(SimulationError):
-                    self._settle()
+            self._settle(after_error=True)  # the last row is logged, as without the overlap
         finally:
             scheduling.close()
             close = getattr(parts.control, "close", None)
@@ -305,9 +312,14 @@ class Simulation:
         built: dict[str, float] = {}
 
         def meanwhile() -> None:
-            self._settle()
-            if log_now:
-                built.update(self._state_columns(truth))
+            try:
+                self._settle()
+                if log_now:
+                    built.update(self._state_columns(truth))
+            except SimulationError:
+                raise
+            except Exception as exc:  # the bench's own, not the control system's
+                raise _BenchBugError(exc) from exc
 
         try:
             if self._overlap:
@@ -316,6 +328,8 @@ class Simulation:
                 out = self.parts.control.step(inp)
         except SimulationError:
             raise
+        except _BenchBugError as bug:
+            raise bug.error from None
         except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
             raise self._control_error(exc, self.t) from exc
         self.commands = self._thruster_commands(out)
@@ -332,18 +346,21 @@ class Simulation:
         if row is not None:
             self._record_row(row, out)
 
-    def _settle(self) -> None:
+    def _settle(self, after_error: bool = False) -> None:
         """The status of the last control period, when it comes after its telegram: its
-        alarms are tracked and its row (built at its time) logged, at its time."""
+        alarms are tracked and its row (built at its time) logged, at its time. After an
+        error the row is logged all the same, with the last status if this one is lost."""
         if self._unsettled is None:
             return
         t, row = self._unsettled
-        self._unsettled = None
         assert self.output is not None
         try:
             status = self.parts.control.settle()  # type: ignore[attr-defined]
         except Exception as exc:
-            raise self._control_error(exc, t) from exc
+            if not after_error:  # kept: the run's end logs it
+                raise self._control_error(exc, t) from exc
+            status = self.output.status
+        self._unsettled = None
         self.output = ControlOutput(self.output.thruster_commands, status)
         self._track_alarms(self.output, t)
         if row is not None:

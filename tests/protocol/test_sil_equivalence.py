@@ -55,3 +55,40 @@ def test_tcp_log_equals_inprocess_through_the_wire_formats(tmp_path: Path):
     # the plain in-process run differs only by the formats' round-off (mm, 1e-5 command)
     assert np.max(np.abs(plain["truth.north"] - tcp["truth.north"])) < 0.01
     assert np.max(np.abs(plain["cmd.thruster.1"] - tcp["cmd.thruster.1"])) < 0.01
+
+
+FAULTS = """\
+  - {name: slow, at: 2 s, link_fault: {kind: latency, params: {extra: 0.25 s}}}
+  - {name: lossy, at: 3 s, link_fault: {kind: packet_loss, params: {probability: 0.2}}}
+  - {name: noisy, at: 3 s, link_fault: {kind: corrupt, params: {probability: 0.2}}}
+  - {name: cut, at: 6 s, link_fault: {kind: disconnect}}
+  - {name: mended, at: 7 s, clear_link_fault: {kind: disconnect}}
+  - {name: quiet, at: 9 s, link_fault: {kind: silent}}
+  - {name: clear, at: 10 s, clear_link_fault: {}}
+"""
+
+
+def _run_tcp(tmp_path: Path, monkeypatch, overlap: bool):  # type: ignore[no-untyped-def]
+    from hilbench.protocol.link import Link
+
+    monkeypatch.setattr(
+        Link, "overlaps", property(lambda self: overlap and self.cfg.pacing == "lockstep")
+    )
+    path = tmp_path / f"faults-{overlap}.yaml"
+    text = CASE.format(kind="tcp", options="{connect_timeout: 30}")
+    path.write_text(text.replace("criteria:", FAULTS + "criteria:"))
+    (case,) = load_testcases(path)
+    return build_simulation(case, seed=1).simulation.run()
+
+
+def test_the_overlapped_loop_logs_what_the_plain_one_does_through_link_faults(
+    tmp_path: Path, monkeypatch
+):
+    plain = _run_tcp(tmp_path, monkeypatch, overlap=False)
+    overlapped = _run_tcp(tmp_path, monkeypatch, overlap=True)
+    assert plain.error is None and overlapped.error is None
+    pd.testing.assert_frame_equal(overlapped.log, plain.log, check_exact=True)  # link.* too
+    assert overlapped.alarms == plain.alarms and overlapped.events == plain.events
+    log = plain.log
+    assert log["link.disconnected"].sum() == 10 and log["link.reconnects"].iloc[-1] == 1
+    assert log["link.measurements_lost"].iloc[-1] > 0 and log["link.corrupted"].iloc[-1] > 0

@@ -140,25 +140,60 @@ class OverlappingControl:
         return self._status or ControlStatus()
 
 
-def _every_period(duration: float = 4.0, events=None) -> Simulation:  # type: ignore[no-untyped-def]
-    timing = Timing(step=0.05, control_period=0.1, log_period=0.05, duration=duration)
+def _every_period(  # type: ignore[no-untyped-def]
+    duration: float = 4.0, events=None, log_period: float = 0.05
+) -> Simulation:
+    timing = Timing(step=0.05, control_period=0.1, log_period=log_period, duration=duration)
     return Simulation(parts(), timing, np.zeros(12), events or [])
 
 
-def test_an_overlapping_control_system_gives_the_same_log_and_alarm_times() -> None:
-    plain = _every_period()
-    expected = plain.run()
-    overlapped = _every_period()
+@pytest.mark.parametrize("log_period", [0.05, 0.1, 0.3])
+def test_an_overlapping_control_system_gives_the_same_log_and_alarm_times(
+    log_period: float,
+) -> None:
+    expected = _every_period(log_period=log_period).run()
+    overlapped = _every_period(log_period=log_period)
     control = OverlappingControl(ConstantSurge())
     overlapped.parts.control = control
     got = overlapped.run()
     pd.testing.assert_frame_equal(got.log, expected.log, check_exact=True)
     assert got.alarms == expected.alarms and got.alarms[0].raised == pytest.approx(2.0)
-    # the row's own columns while it steps; its status after the plant stepped on: each
-    # period's settle comes before the next step (and the log row between them, at 0.05)
-    steps = [c for c in control.calls if c[0] != "meanwhile"]
-    assert steps[:4] == [("step", 0.0), ("settle", 0.0), ("step", 0.1), ("settle", 0.1)]
+    # each period's status is settled before the next period's step returns: in a log row
+    # between them (0.05) or in that step's meanwhile (while the control system computes)
+    order = [c for c in control.calls if c[0] != "meanwhile"]
+    if log_period == 0.05:
+        assert order[:4] == [("step", 0.0), ("settle", 0.0), ("step", 0.1), ("settle", 0.1)]
+    else:
+        assert order[:4] == [("step", 0.0), ("step", 0.1), ("settle", 0.0), ("step", 0.2)]
     assert ("meanwhile", 0.0) in control.calls and ("settle", 4.0) in control.calls
+
+
+def test_a_bench_fault_while_the_control_system_steps_is_not_blamed_on_it() -> None:
+    sim = _every_period(log_period=0.1)
+    sim.parts.control = OverlappingControl(ConstantSurge())
+
+    def broken_log_row() -> dict:  # type: ignore[type-arg]
+        raise KeyError("sensor.pressure.depth")
+
+    sim.parts.sensors.log_row = broken_log_row  # type: ignore[method-assign]
+    with pytest.raises(KeyError, match=r"sensor\.pressure\.depth"):
+        sim.run()
+
+
+def test_after_an_error_the_pending_row_is_logged_with_the_last_status() -> None:
+    class FailsToSettle(OverlappingControl):
+        def settle(self) -> ControlStatus:
+            if self._owed is not None and self._owed[0] >= 1.0:
+                raise ConnectionResetError("peer gone")
+            return super().settle()
+
+    sim = _every_period(log_period=0.1)
+    sim.parts.control = FailsToSettle(ConstantSurge())
+    result = sim.run()
+    assert result.error is not None and result.error.kind == "control"
+    assert result.error.t == pytest.approx(1.0)  # the period whose status was lost
+    assert result.log["t"].iloc[-1] == pytest.approx(1.0)  # its row logged all the same
+    assert result.log["cs.alarm.late"].iloc[-1] == 0.0  # with the status of 0.9
 
 
 def test_a_when_trigger_makes_the_status_come_with_its_telegram() -> None:
