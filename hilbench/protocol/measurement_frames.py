@@ -27,6 +27,7 @@ import math
 import re
 from typing import Any
 
+from hilbench.protocol import frame_fastpath
 from hilbench.protocol.errors import ProtocolError
 from hilbench.protocol.fields import ascii_text, format_float, parse_float, parse_int
 from hilbench.protocol.navipac import NavipacString, decode_navipac, encode_navipac
@@ -103,6 +104,13 @@ def encode_measurement(m: AnyMeasurement, utc_epoch: float = 0.0) -> bytes:
     `utc_epoch` (s since 1970-01-01T00:00:00Z) is the scenario's UTC at its time zero: the
     sentences carry real dates and times, utc_epoch + utc_seconds.
     """
+    fast = _encode_fast(m)
+    return fast if fast is not None else encode_measurement_by_field(m, utc_epoch)
+
+
+def encode_measurement_by_field(m: AnyMeasurement, utc_epoch: float = 0.0) -> bytes:
+    """encode_measurement the readable way, each sentence by its module's codec field by
+    field: the oracle of the fast path, and the path every frame outside it takes."""
     if isinstance(m, GpsFix | HipapFix):
         m = dataclasses.replace(m, utc_seconds=m.utc_seconds + utc_epoch)
     if isinstance(m, GpsFix):
@@ -138,6 +146,31 @@ def encode_measurement(m: AnyMeasurement, utc_epoch: float = 0.0) -> bytes:
     return (head + "".join(lines)).encode("ascii")
 
 
+def _encode_fast(m: AnyMeasurement) -> bytes | None:
+    """The frequent frames in their common form (frame_fastpath); None for all else."""
+    if isinstance(m, ImuReading):
+        return frame_fastpath.encode_imu(m)
+    if isinstance(m, DvlReading):
+        return frame_fastpath.encode_dvl(m)
+    if isinstance(m, DepthReading):
+        return frame_fastpath.encode_pressure(m)
+    return None
+
+
+def _decode_fast(payload: bytes) -> AnyMeasurement | None:
+    """The frequent frames in their common form (frame_fastpath); None for all else, which
+    the readable path decodes or rejects with its precise message."""
+    if not isinstance(payload, bytes):
+        return None
+    if payload.startswith(b"#imu,"):
+        return frame_fastpath.decode_imu(payload)
+    if payload.startswith(b"#dvl,"):
+        return frame_fastpath.decode_dvl(payload)
+    if payload.startswith(b"#pressure,"):
+        return frame_fastpath.decode_pressure(payload)
+    return None
+
+
 def _need(value: float | None, what: str) -> float:
     """An empty field of the thesis strings is "no value" (a DVL without bottom lock): NaN."""
     return math.nan if value is None else float(value)
@@ -151,6 +184,13 @@ def _only(s: NavipacString | RovString, allowed: set[str], what: str) -> None:
 
 def decode_measurement(payload: bytes, utc_epoch: float = 0.0) -> AnyMeasurement:
     """The measurement back; utc_seconds relative to `utc_epoch` as encode_measurement's."""
+    fast = _decode_fast(payload)
+    return fast if fast is not None else decode_measurement_by_field(payload, utc_epoch)
+
+
+def decode_measurement_by_field(payload: bytes, utc_epoch: float = 0.0) -> AnyMeasurement:
+    """decode_measurement the readable way (the oracle of the fast path): every malformed
+    frame is rejected here, with the message naming its sentence and field."""
     m = _decode(payload)
     if isinstance(m, GpsFix | HipapFix):
         m = dataclasses.replace(m, utc_seconds=m.utc_seconds - utc_epoch)
