@@ -26,7 +26,7 @@ _SENSOR = re.compile(r"[A-Za-z0-9_.-]{1,32}")  # as measurement_frames._SENSOR
 _NEGATIVE_ZERO = re.compile(r"-(0\.0+)(?![0-9])")
 
 
-def _finite(*values: float) -> bool:
+def finite(*values: float) -> bool:
     """Every value a finite number: one NaN or infinity makes the sum NaN or infinite (a sum
     that overflows only sends a finite frame down the readable path)."""
     try:
@@ -35,43 +35,51 @@ def _finite(*values: float) -> bool:
         return False
 
 
-def _numbers(template: str, values: tuple[object, ...]) -> str:
+def numbers(template: str, values: tuple[object, ...]) -> str:
     """`template` (number conversions only) filled as format_float would write each field."""
     text = template % values
-    return _NEGATIVE_ZERO.sub(r"\1", text) if "-0." in text else text
+    return _NEGATIVE_ZERO.sub(r"\1", text) if _NEGATIVE_ZERO.search(text) else text
 
 
-def _envelope(kind: str, sensor: str) -> str | None:
+def envelope(kind: str, sensor: str) -> str | None:
     """`#kind,sensor,`; the numbers follow. None for a name the readable path rejects."""
     if not isinstance(sensor, str) or not _SENSOR.fullmatch(sensor):
         return None
     return f"#{kind},{sensor},"
 
 
+def heading_text(degrees: float) -> str:
+    """A finite heading in [0, 360] as $HEHDT and Navipac psi_s write it (3 decimals)."""
+    text = f"{degrees:.3f}"  # degrees is a float (a modulo), for which this is "%.3f"
+    return "0.000" if text == "360.000" else text  # just below 360 rounds to the next turn
+
+
+def sentence(body: str) -> str:
+    """`$body*HH` CR LF, as nmea.build_sentence; `body` holds numbers and codes only."""
+    return f"${body}*{nmea_checksum(body):02X}\r\n"
+
+
 # --- encoders ----------------------------------------------------------------------------
 
 # envelope numbers and valid flag; ROV string n_turns..q (d, alt empty); $HEHDT body
 _IMU = "%.6f,%.6f,%s\r\n,,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\r\n"
-_HDT = "HEHDT,%.3f,T"
 
 
 def encode_imu(m: ImuReading) -> bytes | None:
-    head = _envelope("imu", m.sensor)
+    head = envelope("imu", m.sensor)
     raw = (m.t, m.t_arrival, m.heading, m.phi_c, m.r, m.roll, m.pitch, m.p, m.q)
-    if head is None or type(m.n_turns) is not int or not _finite(*raw):
+    if head is None or type(m.n_turns) is not int or not finite(*raw):
         return None
     phi, r = math.degrees(m.phi_c), math.degrees(m.r)
     roll, pitch = math.degrees(m.roll), math.degrees(m.pitch)
     p, q = math.degrees(m.p), math.degrees(m.q)
-    heading = math.degrees(m.heading) % 360.0
-    if not 0.0 <= phi <= 360.0 or not _finite(r, roll, pitch, p, q, heading):
+    heading = math.degrees(m.heading) % 360.0  # as encode_hdt
+    if not 0.0 <= phi <= 360.0 or not finite(r, roll, pitch, p, q, heading):
         return None  # out of range, or so large in radians that degrees overflow
     valid = "1" if m.valid else "0"
-    body = _numbers(_IMU, (m.t, m.t_arrival, valid, m.n_turns, phi, r, roll, pitch, p, q))
-    hdt = _numbers(_HDT, (heading,))
-    if hdt == "HEHDT,360.000,T":  # a heading just below 360 rounds up to the next turn's 0
-        hdt = "HEHDT,0.000,T"
-    return f"{head}{body}${hdt}*{nmea_checksum(hdt):02X}\r\n".encode("ascii")
+    body = numbers(_IMU, (m.t, m.t_arrival, valid, m.n_turns, phi, r, roll, pitch, p, q))
+    hdt = sentence(f"HEHDT,{heading_text(heading)},T")
+    return (head + body + hdt).encode("ascii")
 
 
 # envelope numbers, valid flag and bottom lock; Navipac u_b..w_w (4 decimals), a1..a4 (3),
@@ -84,12 +92,12 @@ _DVL = (
 
 def encode_dvl(m: DvlReading) -> bytes | None:
     a1, a2, a3, a4 = m.altitudes  # first, as the readable path (a wrong length: ValueError)
-    head = _envelope("dvl", m.sensor)
+    head = envelope("dvl", m.sensor)
     speeds = (m.u_b, m.v_b, m.w_b, m.u_w, m.v_w, m.w_w)
-    if head is None or not _finite(m.t, m.t_arrival, *speeds, a1, a2, a3, a4, m.altitude):
+    if head is None or not finite(m.t, m.t_arrival, *speeds, a1, a2, a3, a4, m.altitude):
         return None
     flags = ("1" if m.valid else "0", "1" if m.bottom_lock else "0")
-    body = _numbers(_DVL, (m.t, m.t_arrival, *flags, *speeds, a1, a2, a3, a4, m.altitude))
+    body = numbers(_DVL, (m.t, m.t_arrival, *flags, *speeds, a1, a2, a3, a4, m.altitude))
     return (head + body).encode("ascii")
 
 
@@ -97,11 +105,11 @@ _PRESSURE = "%.6f,%.6f,%s,%.1f\r\n%.3f,,,,,,,,\r\n"  # envelope with pressure; R
 
 
 def encode_pressure(m: DepthReading) -> bytes | None:
-    head = _envelope("pressure", m.sensor)
-    if head is None or not _finite(m.t, m.t_arrival, m.pressure, m.depth):
+    head = envelope("pressure", m.sensor)
+    if head is None or not finite(m.t, m.t_arrival, m.pressure, m.depth):
         return None
     valid = "1" if m.valid else "0"
-    body = _numbers(_PRESSURE, (m.t, m.t_arrival, valid, m.pressure, m.depth))
+    body = numbers(_PRESSURE, (m.t, m.t_arrival, valid, m.pressure, m.depth))
     return (head + body).encode("ascii")
 
 
@@ -109,23 +117,25 @@ def encode_pressure(m: DepthReading) -> bytes | None:
 
 # A number the readable parse_float accepts, at most 32 characters; ".5" and other rarer
 # forms it also accepts do not match and go down the readable path.
-_DEC = rb"([+-]?\d{1,20}(?:\.\d{0,10})?)"
-_HEAD = rb"([A-Za-z0-9_.-]{1,32})," + _DEC + rb"," + _DEC + rb",([01])"
+DECIMAL = rb"([+-]?\d{1,20}(?:\.\d{0,10})?)"
+ENVELOPE = rb"([A-Za-z0-9_.-]{1,32})," + DECIMAL + rb"," + DECIMAL + rb",([01])"
 
 # envelope; ROV string with d and alt empty, n_turns as rov_string accepts it; $HEHDT
 _IMU_FRAME = re.compile(
-    rb"#imu," + _HEAD + rb"\r\n"
-    rb",,(-?\d{1,9})" + rb"," + rb",".join([_DEC] * 6) + rb"\r\n"
-    rb"\$(HEHDT," + _DEC + rb",T)\*([0-9A-F]{2})\r\n"
+    rb"#imu," + ENVELOPE + rb"\r\n"
+    rb",,(-?\d{1,9})" + rb"," + rb",".join([DECIMAL] * 6) + rb"\r\n"
+    rb"\$(HEHDT," + DECIMAL + rb",T)\*([0-9A-F]{2})\r\n"
 )
 # envelope with bottom lock; Navipac u_b..a4 (N, E, Z and N_s, E_s, psi_s empty); ROV alt
 _DVL_FRAME = re.compile(
-    rb"#dvl," + _HEAD + rb",([01])\r\n"
-    rb"!init;;;;" + rb";".join([_DEC] * 10) + rb";;;\r\n"
-    rb"," + _DEC + rb",,,,,,,\r\n"
+    rb"#dvl," + ENVELOPE + rb",([01])\r\n"
+    rb"!init;;;;" + rb";".join([DECIMAL] * 10) + rb";;;\r\n"
+    rb"," + DECIMAL + rb",,,,,,,\r\n"
 )
 # envelope with pressure; ROV string d only
-_PRESSURE_FRAME = re.compile(rb"#pressure," + _HEAD + rb"," + _DEC + rb"\r\n" + _DEC + rb",{8}\r\n")
+_PRESSURE_FRAME = re.compile(
+    rb"#pressure," + ENVELOPE + rb"," + DECIMAL + rb"\r\n" + DECIMAL + rb",{8}\r\n"
+)
 
 
 def decode_imu(payload: bytes) -> ImuReading | None:
