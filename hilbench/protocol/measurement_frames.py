@@ -27,7 +27,7 @@ import math
 import re
 from typing import Any
 
-from hilbench.protocol import frame_fastpath
+from hilbench.protocol import fix_fastpath, frame_fastpath
 from hilbench.protocol.errors import ProtocolError
 from hilbench.protocol.fields import ascii_text, format_float, parse_float, parse_int
 from hilbench.protocol.navipac import NavipacString, decode_navipac, encode_navipac
@@ -104,7 +104,7 @@ def encode_measurement(m: AnyMeasurement, utc_epoch: float = 0.0) -> bytes:
     `utc_epoch` (s since 1970-01-01T00:00:00Z) is the scenario's UTC at its time zero: the
     sentences carry real dates and times, utc_epoch + utc_seconds.
     """
-    fast = _encode_fast(m)
+    fast = _encode_fast(m, utc_epoch)
     return fast if fast is not None else encode_measurement_by_field(m, utc_epoch)
 
 
@@ -146,19 +146,23 @@ def encode_measurement_by_field(m: AnyMeasurement, utc_epoch: float = 0.0) -> by
     return (head + "".join(lines)).encode("ascii")
 
 
-def _encode_fast(m: AnyMeasurement) -> bytes | None:
-    """The frequent frames in their common form (frame_fastpath); None for all else."""
+def _encode_fast(m: AnyMeasurement, utc_epoch: float) -> bytes | None:
+    """Frames in their common form (frame_fastpath, fix_fastpath); None for all else."""
     if isinstance(m, ImuReading):
         return frame_fastpath.encode_imu(m)
     if isinstance(m, DvlReading):
         return frame_fastpath.encode_dvl(m)
     if isinstance(m, DepthReading):
         return frame_fastpath.encode_pressure(m)
+    if isinstance(m, GpsFix):
+        return fix_fastpath.encode_gps(m, utc_epoch)
+    if isinstance(m, HipapFix):
+        return fix_fastpath.encode_hipap(m, utc_epoch)
     return None
 
 
-def _decode_fast(payload: bytes) -> AnyMeasurement | None:
-    """The frequent frames in their common form (frame_fastpath); None for all else, which
+def _decode_fast(payload: bytes, utc_epoch: float) -> AnyMeasurement | None:
+    """Frames in their common form (frame_fastpath, fix_fastpath); None for all else, which
     the readable path decodes or rejects with its precise message."""
     if not isinstance(payload, bytes):
         return None
@@ -168,6 +172,10 @@ def _decode_fast(payload: bytes) -> AnyMeasurement | None:
         return frame_fastpath.decode_dvl(payload)
     if payload.startswith(b"#pressure,"):
         return frame_fastpath.decode_pressure(payload)
+    if payload.startswith(b"#gps,"):
+        return fix_fastpath.decode_gps(payload, utc_epoch)
+    if payload.startswith(b"#hipap,"):
+        return fix_fastpath.decode_hipap(payload, utc_epoch)
     return None
 
 
@@ -184,7 +192,7 @@ def _only(s: NavipacString | RovString, allowed: set[str], what: str) -> None:
 
 def decode_measurement(payload: bytes, utc_epoch: float = 0.0) -> AnyMeasurement:
     """The measurement back; utc_seconds relative to `utc_epoch` as encode_measurement's."""
-    fast = _decode_fast(payload)
+    fast = _decode_fast(payload, utc_epoch)
     return fast if fast is not None else decode_measurement_by_field(payload, utc_epoch)
 
 
