@@ -31,8 +31,8 @@ def finite(*values: float) -> bool:
     that overflows only sends a finite frame down the readable path)."""
     try:
         return math.isfinite(sum(values))
-    except TypeError:  # None, or not a number: the readable path decides what that is
-        return False
+    except (TypeError, ValueError, OverflowError):  # None, not a number, an int beyond a
+        return False  # float: the readable path decides what that is, in its own order
 
 
 def numbers(template: str, values: tuple[object, ...]) -> str:

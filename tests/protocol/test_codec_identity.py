@@ -90,7 +90,7 @@ def _outcome(call, *args) -> tuple[str, object]:  # type: ignore[no-untyped-def]
     repr compares NaN with NaN and tells -0.0 from 0.0, as the wire must."""
     try:
         return "ok", repr(call(*args))
-    except (ProtocolError, ValueError, TypeError, OverflowError) as exc:
+    except (ProtocolError, ValueError, TypeError, ArithmeticError) as exc:
         return type(exc).__name__, str(exc)
 
 
@@ -160,6 +160,8 @@ EDGES: list[AnyMeasurement] = [
     ImuReading("imu", 2.0, 2.01, True, 1.0, 0, -0.1, 0, 0, 0, 0, 0),
     ImuReading("imu", 2.0, 2.01, True, 1e307, 0, 1.0, 0, 0, 0, 0, 0),  # degrees overflow
     ImuReading("imu", 2.0, 2.01, True, nan, 0, 1.0, nan, 0, 0, 0, inf),
+    ImuReading("imu", nan, 2.01, True, 1.0, 0, 1.0, 0, 0, 0, 0, 10**400),  # t is named first
+    ImuReading("imu", 2.0, 2.01, True, 1.0, 0, 1.0, 0, 0, 0, 0, 10**400),
     ImuReading("imu", 2.0, 2.01, True, 1.0, None, 1.0, 0, 0, 0, 0, 0),  # type: ignore[arg-type]
     ImuReading("imu", 2.0, 2.01, True, 1.0, True, 1.0, 0, 0, 0, 0, 0),
     ImuReading("bad name", 2.0, 2.01, True, 1.0, 0, 1.0, 0, 0, 0, 0, 0),
