@@ -84,8 +84,9 @@ def encode_gps(m: GpsFix, utc_epoch: float) -> bytes | None:
     except ProtocolError:  # a latitude beyond 90 degrees: the readable path names it
         return None
     gga = numbers(_GGA, (clock[0], *position, m.fix_quality, m.satellites, m.hdop))
-    ship = numbers(_SHIP, (m.north, m.east, heading_text(heading)))
-    hdt = sentence(f"HEHDT,{heading_text(heading)},T")
+    psi = heading_text(heading)  # the ship's heading twice: $HEHDT and Navipac psi_s
+    ship = numbers(_SHIP, (m.north, m.east, psi))
+    hdt = sentence(f"HEHDT,{psi},T")
     valid = "1" if m.valid else "0"
     frame = head + numbers("%.6f,%.6f,%s\r\n", (m.t, m.t_arrival, valid))
     return (frame + sentence(gga) + zda + hdt + ship).encode("ascii")

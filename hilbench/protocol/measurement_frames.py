@@ -18,6 +18,12 @@ with an envelope line and then carries the values in the NMEA and thesis formats
 A decoder demands exactly these lines; anything else is a ProtocolError naming the line.
 A value that is not a finite number (a DVL without bottom lock gives NaN velocities) travels
 as an empty field of the Navipac or ROV string and decodes as NaN.
+
+Speed: the lockstep link encodes and decodes every frame on its critical path, so a frame in
+its common form (all values finite, all fields filled) takes a template and a regex
+(frame_fastpath, fix_fastpath); everything else, and every error, takes the readable codecs
+here (encode_measurement_by_field, decode_measurement_by_field), which give the same bytes
+and values (test_codec_identity.py).
 """
 
 from __future__ import annotations
