@@ -17,10 +17,11 @@ The two processes overlap where the physics lets them (docs/protocol.md, section
 the control system computes step k the bench builds that row's own columns and reads step
 k-1's status; the system's monitoring, alarms and status (TwoPhaseStep) run while the plant
 steps on. Where it went on the 2-core machine (load ~1), in ms of wall time per simulated
-second (10 control steps, 20 plant steps, 10 log rows), cycle ~10: control-system side,
-frames decoded 0.95, first phase (fusion, guidance, control, allocation) 2.6, second phase
-1.4, status JSON 0.7, waiting for the bench 2.0; bench side, plant 0.85, sensors 1.0,
-measurement frames encoded 0.65, row columns 0.65 (overlapped), waiting for the telegram 3.7.
+second (10 control steps, 20 plant steps, 10 log rows), cycle ~8.5 (rtf ~118): control-system
+side, frames decoded 0.35, first phase (fusion, guidance, control, allocation) 2.4, second
+phase 1.3, status JSON 0.7, waiting for the bench 1.5; bench side, plant 0.8, sensors 1.0,
+frames encoded 0.3, row columns 0.6 and the last status settled 1.3 (both while the control
+system steps), waiting for the telegram 2.8.
 """
 
 from __future__ import annotations

@@ -98,7 +98,8 @@ def _nan_if_empty(text: str, what: str) -> float:
 
 def _utc_parts(utc_seconds: float) -> tuple[datetime, int]:
     """The UTC date-time rounded to the millisecond, and its milliseconds."""
-    if not math.isfinite(utc_seconds) or not 0 <= utc_seconds < 253402300800:
+    # the bound is on the rounded time: the last half millisecond of 9999 rounds into 10000
+    if not math.isfinite(utc_seconds) or not 0 <= utc_seconds < 253402300800 - 0.0005:
         raise ProtocolError(f"NMEA time: utc_seconds {utc_seconds!r} outside years 1970-9999")
     ms = round(utc_seconds * 1000)
     return _EPOCH + timedelta(milliseconds=ms), ms % 1000

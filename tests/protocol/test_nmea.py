@@ -113,3 +113,14 @@ def test_bad_date_is_a_protocol_error():
     body = "GPZDA,000000.00,31,02,2014,00,00"
     with pytest.raises(ProtocolError, match="no date"):
         decode_zda(f"${body}*{nmea_checksum(body):02X}")
+
+
+def test_a_time_that_rounds_into_the_year_10000_is_refused_as_a_protocol_error():
+    from hilbench.protocol.nmea import format_time
+
+    year_10000 = 253402300800.0  # 10000-01-01T00:00:00Z
+    assert format_time(year_10000 - 0.0006) == "235959.999"
+    with pytest.raises(ProtocolError, match="outside years 1970-9999"):
+        format_time(
+            year_10000 - 0.0004
+        )  # rounds to the millisecond of 10000 (not an OverflowError)
