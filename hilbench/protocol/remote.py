@@ -290,7 +290,7 @@ class RemoteControlSystem:
                 ahead += frames
                 frames = []
             received += len(messages) + len(frames)
-            if received > self.cfg.max_frames_per_step:
+            if received + len(ahead) > self.cfg.max_frames_per_step:  # bounded, ahead too
                 raise LinkError(
                     "flood",
                     f"more than {self.cfg.max_frames_per_step} messages "
@@ -311,7 +311,7 @@ class RemoteControlSystem:
                 elif not lockstep or m.get("step") == k:
                     self._status = status_from_json_or_link_error(m)
                     have_status = True
-                elif not telegram and m.get("step") == k + 1:
+                elif not telegram and m.get("step") == k + 1 and not later:
                     later.append(m)  # settling: the tick sent since, answered already
                     received -= 1  # counted with that tick
             done = (commands is not None or not telegram) and (have_status or not wait_status)

@@ -6,6 +6,7 @@ import contextlib
 import json
 import socket
 import threading
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -268,3 +269,30 @@ def test_a_status_read_ahead_of_its_tick_is_kept_for_it():
     finally:
         link.close()
     assert settled == [None] + [float(k) for k in range(12)]
+
+
+def test_a_flood_while_the_status_is_settled_is_bounded():
+    """Telegrams poured out after the telegram, before the status: the bench reads them
+    while it settles the status (they would be the next tick's) and stops at the bound."""
+    from hilbench.control.contract import ControlInput as Input
+
+    def behaviour() -> None:
+        with contextlib.suppress(OSError):
+            op, data = _handshake(link.peer.address)  # type: ignore[attr-defined]
+            _read_line(op)
+            data.sendall(encode_frame(encode_telegram(Telegram(0, (0.1,)))))
+            time.sleep(0.2)  # step() has returned with telegram 0: the flood meets settle()
+            data.sendall(encode_frame(encode_telegram(Telegram(1, (0.1,)))) * 500)
+            _until_closed(op)
+
+    config = LinkConfig(kind="tcp", connect_timeout=2, step_timeout=1.0)
+    link = make_link(config, None, np.random.default_rng(0))
+    threading.Thread(target=behaviour, daemon=True).start()
+    link.reset(control_config(1))
+    try:
+        link.step(Input(0.0, ()), status_later=True)
+        with pytest.raises(LinkError, match="more than 64 messages") as info:
+            link.settle()
+        assert info.value.reason == "flood"
+    finally:
+        link.close()
