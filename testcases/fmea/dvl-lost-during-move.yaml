@@ -10,7 +10,10 @@ purpose: >
   failure detection must take no evidence while the velocity is unaided and must start its
   residual again when bottom track returns: that jump is no missing thrust (before the fix,
   thruster 5 was declared failed at 103.6 s and the vehicle drifted 15 m off in 80 s).
-  Dead reckoning on HiPAP alone overshoots the end of the move by about 2.3 m.
+  Dead reckoning on HiPAP alone overshoots the end of the move by about 2.3 m. The
+  position fixes stay trusted: with the velocity unaided the filter's velocity noise must
+  grow, or the honest HiPAP fixes of the move fall outside its gate as wild points (the
+  reference system did so for 15 s, its estimate 2.7 m off, before q_force_unaided).
 environment:
   current: {model: constant, speed: 0.3, direction: 90}
 duration: 3 min
@@ -32,6 +35,10 @@ criteria:
     expect: always(not cs.alarm.thruster_failure_4 and not cs.alarm.thruster_failure_5)
   - name: no false failure of the lateral thruster
     expect: always(not cs.alarm.thruster_failure_1)
+  - name: the HiPAP fixes are not refused as wild points
+    expect: always(not cs.alarm.hipap_wild_point)
+  - name: the estimate within 1.5 m of the truth throughout
+    expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 1.5 m
   - name: within 3 m of the target from 60 s after the move (HiPAP alone)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 3 m
     after: move + 60 s

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from harness import minerva_nominal
 
 from hilbench.control.reference.config import ObserverConfig
@@ -13,6 +14,7 @@ from hilbench.control.reference.observer import (
     POSITION,
     KalmanObserver,
     Observation,
+    U,
 )
 
 SIGMA = 0.3
@@ -105,3 +107,21 @@ def test_jacobian_matches_finite_differences() -> None:
             [(f(x + h * e, tau) - f(x - h * e, tau)) / (2 * h) for e in np.eye(12)]
         )
         np.testing.assert_allclose(F(x), numeric, atol=1e-6)
+
+
+def test_without_velocity_aiding_the_velocity_noise_is_q_force_unaided() -> None:
+    # from P = 0 a short prediction adds Qc dt: (q / m)^2 dt on u, so the ratio of the two
+    # is (q_force_unaided / q_force)^2 in surge, (60 / 20)^2 = 9 by default
+    grown = []
+    for aided in (True, False):
+        kf = observer()
+        kf.start(0.0, np.zeros(12), np.zeros(12))
+        kf.velocity_aided = aided
+        kf.predict_to(0.01)
+        grown.append(kf.P[U, U])
+    cfg = ObserverConfig()
+    expected = (cfg.q_force_unaided[0] / cfg.q_force[0]) ** 2
+    assert expected == 9.0
+    assert grown[1] / grown[0] == pytest.approx(expected, rel=1e-3)
+    m_u = float(observer().plant.m[0])
+    assert grown[0] == pytest.approx((cfg.q_force[0] / m_u) ** 2 * 0.01, rel=1e-3)

@@ -81,6 +81,13 @@ class ObserverConfig(_Section):
         default=(20.0, 20.0, 20.0, 3.0),
         description="N or N m per sqrt(Hz): unmodelled force noise, surge/sway/heave/yaw",
     )
+    q_force_unaided: Vec4 = Field(
+        default=(60.0, 60.0, 40.0, 6.0),
+        description="N or N m per sqrt(Hz): q_force while no DVL aids the velocity. The "
+        "model's error at speed (thrust lost to inflow, damping) is then seen only through "
+        "the position fixes; with q_force's 20 N the filter trusts its velocity so far that a "
+        "move's honest HiPAP fixes are gated as wild points (fmea dvl-lost-during-move)",
+    )
     q_bias: Vec4 = Field(
         default=(1.0, 1.0, 1.0, 0.2),
         description="N/sqrt(s) or N m/sqrt(s): bias random walk, north/east/down/yaw",

@@ -84,7 +84,9 @@ class KalmanObserver:
     last_innovation: dict[str, Innovation] = field(default_factory=dict)
     attitude: tuple[float, float] = (0.0, 0.0)  # roll, pitch: measured, an input to the model
     readable: bool = False  # the numpy oracle instead of the compiled kernels (for tests)
-    _Qc: tuple[ObserverConfig, np.ndarray, np.ndarray] | None = None  # cfg, Qc, its diagonal
+    # the velocity's process noise while a DVL aids it, or not (set by the system each period)
+    velocity_aided: bool = True
+    _Qc: tuple[ObserverConfig, bool, np.ndarray, np.ndarray] | None = None  # cfg, aided, Qc, diag
     # the last rotation (roll, pitch, psi) -> R: f_readable and F_readable of one sub-step
     # ask for the same one
     _rotation: tuple[tuple[float, float, float], np.ndarray] | None = None
@@ -173,18 +175,20 @@ class KalmanObserver:
 
     def Q_rate(self) -> np.ndarray:
         """Continuous process-noise intensity (per second), kept while the config is."""
-        return self._Q_rates()[1]
+        return self._Q_rates()[2]
 
-    def _Q_rates(self) -> tuple[ObserverConfig, np.ndarray, np.ndarray]:
-        if self._Qc is None or self._Qc[0] is not self.cfg:
+    def _Q_rates(self) -> tuple[ObserverConfig, bool, np.ndarray, np.ndarray]:
+        if self._Qc is None or self._Qc[0] is not self.cfg or self._Qc[1] != self.velocity_aided:
             Qc = self._Q_rate()
-            self._Qc = (self.cfg, Qc, np.diag(Qc).copy())  # diagonal: what the kernel adds
+            diagonal = np.diag(Qc).copy()  # what the kernel adds
+            self._Qc = (self.cfg, self.velocity_aided, Qc, diagonal)
         return self._Qc
 
     def _Q_rate(self) -> np.ndarray:
         q = np.zeros(NX)
         q[N : PSI + 1] = 1e-6
-        q[U : R + 1] = (np.asarray(self.cfg.q_force) / self.plant.m) ** 2
+        q_force = self.cfg.q_force if self.velocity_aided else self.cfg.q_force_unaided
+        q[U : R + 1] = (np.asarray(q_force) / self.plant.m) ** 2
         if self.cfg.bias_estimation:
             q[BN:] = np.asarray(self.cfg.q_bias) ** 2
         return np.diag(q)
@@ -215,7 +219,7 @@ class KalmanObserver:
             x, P = self.x.copy(), self.P.copy()
             self.t = kernels.predict(
                 x, P, self.t, t_target, t_change, tau, self._plant(), *self._roll_pitch(),
-                self.cfg.max_prediction_step, self._Q_rates()[2],
+                self.cfg.max_prediction_step, self._Q_rates()[3],
             )  # fmt: skip
             self.x, self.P = x, P
         if not self.cfg.bias_estimation:

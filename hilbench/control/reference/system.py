@@ -198,6 +198,7 @@ class ReferenceDP:
             self.observer.start(t0, np.zeros(12), self.initial_variance())
             self.health.start(inp.t)
         self.wild_point_event = False
+        self.observer.velocity_aided = self.velocity_aided(inp.t)
         for m in inp.measurements:
             self.process(m)
         self.observer.predict_to(inp.t)
