@@ -13,6 +13,7 @@ from hilbench.protocol.errors import ProtocolError
 
 _DECIMAL = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)")
 _INTEGER = re.compile(r"[+-]?\d+")
+SENSOR_NAME = re.compile(r"[A-Za-z0-9_.-]{1,32}")  # a sensor's name in a measurement frame
 _CONTROL = re.compile(r"[\x00-\x09\x0b\x0c\x0e-\x1f\x7f]")  # all but CR and LF
 MAX_FIELD_CHARS = 32  # no honest number on these links is longer
 _FIXED = tuple(f"%.{d}f" for d in range(13))  # printf formats of the encoders' decimals

@@ -22,10 +22,10 @@ from hilbench.protocol.frame_fastpath import (
     finite,
     heading_text,
     numbers,
-    sentence,
 )
 from hilbench.protocol.nmea import (
     format_angle,
+    framed_sentence,
     nmea_checksum,
     parse_angle,
     parse_time,
@@ -58,7 +58,7 @@ def _zda(utc_seconds: float) -> str | None:
     if clock is None:
         return None
     time, day = clock
-    return sentence(f"GPZDA,{time},{day.day:02d},{day.month:02d},{day.year:04d},00,00")
+    return framed_sentence(f"GPZDA,{time},{day.day:02d},{day.month:02d},{day.year:04d},00,00")
 
 
 # --- encoders ----------------------------------------------------------------------------
@@ -86,10 +86,10 @@ def encode_gps(m: GpsFix, utc_epoch: float) -> bytes | None:
     gga = numbers(_GGA, (clock[0], *position, m.fix_quality, m.satellites, m.hdop))
     psi = heading_text(heading)  # the ship's heading twice: $HEHDT and Navipac psi_s
     ship = numbers(_SHIP, (m.north, m.east, psi))
-    hdt = sentence(f"HEHDT,{psi},T")
+    hdt = framed_sentence(f"HEHDT,{psi},T")
     valid = "1" if m.valid else "0"
     frame = head + numbers("%.6f,%.6f,%s\r\n", (m.t, m.t_arrival, valid))
-    return (frame + sentence(gga) + zda + hdt + ship).encode("ascii")
+    return (frame + framed_sentence(gga) + zda + hdt + ship).encode("ascii")
 
 
 def _counts_fit(fix_quality: int, satellites: int) -> bool:
@@ -123,7 +123,9 @@ def encode_hipap(m: HipapFix, utc_epoch: float) -> bytes | None:
     rov = numbers(_ROV, (m.north, m.east, m.depth))
     valid = "1" if m.valid else "0"
     frame = head + numbers("%.6f,%.6f,%s\r\n", (m.t, m.t_arrival, valid))
-    return (frame + sentence(heading_up) + sentence(north_up) + zda + rov).encode("ascii")
+    return (frame + framed_sentence(heading_up) + framed_sentence(north_up) + zda + rov).encode(
+        "ascii"
+    )
 
 
 # --- decoders ----------------------------------------------------------------------------

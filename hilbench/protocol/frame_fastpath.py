@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 import re
 
-from hilbench.protocol.nmea import nmea_checksum
+from hilbench.protocol.fields import SENSOR_NAME
+from hilbench.protocol.nmea import framed_sentence, nmea_checksum
 from hilbench.sensors.messages import DepthReading, DvlReading, ImuReading
 
-_SENSOR = re.compile(r"[A-Za-z0-9_.-]{1,32}")  # as measurement_frames._SENSOR
 # format_float writes a value that rounds to zero as 0.000, never -0.000: a minus, a zero
 # and only zero decimals up to the end of the number is such a field.
 _NEGATIVE_ZERO = re.compile(r"-(0\.0+)(?![0-9])")
@@ -43,7 +43,7 @@ def numbers(template: str, values: tuple[object, ...]) -> str:
 
 def envelope(kind: str, sensor: str) -> str | None:
     """`#kind,sensor,`; the numbers follow. None for a name the readable path rejects."""
-    if not isinstance(sensor, str) or not _SENSOR.fullmatch(sensor):
+    if not isinstance(sensor, str) or not SENSOR_NAME.fullmatch(sensor):
         return None
     return f"#{kind},{sensor},"
 
@@ -52,11 +52,6 @@ def heading_text(degrees: float) -> str:
     """A finite heading in [0, 360] as $HEHDT and Navipac psi_s write it (3 decimals)."""
     text = f"{degrees:.3f}"  # degrees is a float (a modulo), for which this is "%.3f"
     return "0.000" if text == "360.000" else text  # just below 360 rounds to the next turn
-
-
-def sentence(body: str) -> str:
-    """`$body*HH` CR LF, as nmea.build_sentence; `body` holds numbers and codes only."""
-    return f"${body}*{nmea_checksum(body):02X}\r\n"
 
 
 # --- encoders ----------------------------------------------------------------------------
@@ -78,7 +73,7 @@ def encode_imu(m: ImuReading) -> bytes | None:
         return None  # out of range, or so large in radians that degrees overflow
     valid = "1" if m.valid else "0"
     body = numbers(_IMU, (m.t, m.t_arrival, valid, m.n_turns, phi, r, roll, pitch, p, q))
-    hdt = sentence(f"HEHDT,{heading_text(heading)},T")
+    hdt = framed_sentence(f"HEHDT,{heading_text(heading)},T")
     return (head + body + hdt).encode("ascii")
 
 

@@ -30,12 +30,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from typing import Any
 
 from hilbench.protocol import fix_fastpath, frame_fastpath
 from hilbench.protocol.errors import ProtocolError
-from hilbench.protocol.fields import ascii_text, format_float, parse_float, parse_int
+from hilbench.protocol.fields import SENSOR_NAME, ascii_text, format_float, parse_float, parse_int
 from hilbench.protocol.navipac import NavipacString, decode_navipac, encode_navipac
 from hilbench.protocol.nmea import (
     Gga,
@@ -57,13 +56,12 @@ from hilbench.sensors.messages import (
     ImuReading,
 )
 
-_SENSOR = re.compile(r"[A-Za-z0-9_.-]{1,32}")
 _LINES = {"gps": 4, "hipap": 4, "pressure": 1, "imu": 2, "dvl": 2}
 _EXTRA = {"pressure", "dvl"}
 
 
 def _envelope(kind: str, m: AnyMeasurement, extra: str | None) -> str:
-    if not _SENSOR.fullmatch(m.sensor):
+    if not SENSOR_NAME.fullmatch(m.sensor):
         raise ProtocolError(f"frame: sensor name {m.sensor[:40]!r} is not [A-Za-z0-9_.-]{{1,32}}")
     parts = [f"#{kind}", m.sensor, format_float(m.t, 6, "frame t")]
     parts += [format_float(m.t_arrival, 6, "frame t_arrival"), "1" if m.valid else "0"]
@@ -225,7 +223,7 @@ def _decode(payload: bytes) -> AnyMeasurement:
             f"frame: {kind} needs {5 + (kind in _EXTRA)} envelope fields and "
             f"{_LINES[kind]} sentences, got {len(head)} and {len(lines) - 1}"
         )
-    if not _SENSOR.fullmatch(head[1]) or head[4] not in ("0", "1"):
+    if not SENSOR_NAME.fullmatch(head[1]) or head[4] not in ("0", "1"):
         raise ProtocolError("frame: envelope sensor name or valid flag malformed")
     base: dict[str, Any] = {
         "sensor": head[1],

@@ -46,6 +46,11 @@ def build_sentence(fields: list[str]) -> str:
     body = ",".join(fields)
     if any(c in body for c in "$*\r\n!"):
         raise ProtocolError(f"${fields[0]}: a field contains a reserved character")
+    return framed_sentence(body)
+
+
+def framed_sentence(body: str) -> str:
+    """`$body*HH` CR LF; `body` already free of reserved characters (numbers and codes)."""
     return f"${body}*{nmea_checksum(body):02X}\r\n"
 
 

@@ -18,10 +18,10 @@ import os
 import re
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-from hilbench.control.contract import ControlInput, ControlSystem, two_phase
+from hilbench.control.contract import ControlInput, ControlStatus, ControlSystem, two_phase
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.measurement_frames import decode_measurement
 from hilbench.protocol.operator import (
@@ -205,19 +205,15 @@ class _Server:
         del self.received[:n_frames]
         inp = ControlInput(t, tuple(m for m in arrived if m is not None), commands)
         with self._reporting_failure(session):
+            finish: Callable[[], ControlStatus]
             if self.two_phase is not None:  # the telegram leaves before the bookkeeping
                 thruster_commands = self.two_phase.step_commands(inp)
-                session.send_frame(
-                    telegram_from_commands(step % 65536, self.ids, thruster_commands)
-                )
-                status = self.two_phase.step_status()
+                finish = self.two_phase.step_status
             else:
                 out = self.cs.step(inp)
-                session.send_frame(
-                    telegram_from_commands(step % 65536, self.ids, out.thruster_commands)
-                )
-                status = out.status
-            session.send_json(status_to_json(step, status))
+                thruster_commands, finish = out.thruster_commands, lambda: out.status
+            session.send_frame(telegram_from_commands(step % 65536, self.ids, thruster_commands))
+            session.send_json(status_to_json(step, finish()))
 
     @contextlib.contextmanager
     def _reporting_failure(self, session: Session) -> Iterator[None]:

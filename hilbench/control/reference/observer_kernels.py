@@ -125,19 +125,8 @@ def jacobian(x: Vec, plant: Vec, R: Vec, F: Vec) -> None:
 
 
 @numba.njit(cache=True)
-def _ABt(A: Vec, B: Vec, out: Vec) -> None:
-    """out = A B^T (A n x k, B m x k)."""
-    for i in range(A.shape[0]):
-        for j in range(B.shape[0]):
-            acc = 0.0
-            for k in range(A.shape[1]):
-                acc += A[i, k] * B[j, k]
-            out[i, j] = acc
-
-
-@numba.njit(cache=True)
 def _AB(A: Vec, B: Vec, out: Vec) -> None:
-    """out = A B (A n x k, B k x m)."""
+    """out = A B (A n x k, B k x m); B may be a transposed view (A B^T, as in Phi P Phi^T)."""
     for i in range(A.shape[0]):
         for j in range(B.shape[1]):
             acc = 0.0
@@ -186,7 +175,7 @@ def predict(
             Phi[i, i] += 1.0
             x[i] += dx[i] * dt
         _AB(Phi, P, A)
-        _ABt(A, Phi, P_next)
+        _AB(A, Phi.T, P_next)
         for i in range(NX):
             for j in range(NX):
                 P[i, j] = P_next[i, j]
@@ -278,7 +267,7 @@ def update(x: Vec, P: Vec, rows: Rows, e: Vec, R_z: Vec) -> None:
             I_KH[i, rows[a]] -= Kt[a, i]
     A = np.empty((NX, NX))
     _AB(I_KH, P, A)
-    _ABt(A, I_KH, P)
+    _AB(A, I_KH.T, P)
     KR = np.zeros((NX, n))  # K R_z
     for i in range(NX):
         for a in range(n):
