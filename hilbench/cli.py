@@ -10,6 +10,7 @@ import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from hilbench import __version__
 
@@ -19,19 +20,25 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     import pytest
 
-    from hilbench.runner.invoke import parallel_problem, program_argv
+    from hilbench.runner.invoke import parallel_problem, program_argv, substitution_argv
     from hilbench.runner.results import default_run_dir
 
     parallel = parallel_problem(args.n)
     problems = [parallel] if parallel else _program_problems(args.program)
-    problems = problems or _validation_problems(args.paths)
+    paths, sub, found = _program_and_substitution(args)
+    problems = problems or found or _validation_problems(paths, sub)
     if problems:
         for p in problems:
             print(p, file=sys.stderr)
         print(f"hilbench: {len(problems)} problem(s); nothing was run", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.out) if args.out else default_run_dir()
-    pytest_args = program_argv(args.paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
+    pytest_args = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
+    pytest_args += substitution_argv(
+        args.control, args.control_command, args.link, verbose=bool(args.verbose)
+    )
+    if not args.fmea and paths != args.paths and not (Path("fixtures") / "fmea").is_dir():
+        args.fmea = _shipped_worksheet()  # hilbench:fmea traces to the shipped worksheet
     if args.junitxml:
         pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
@@ -44,7 +51,7 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args.append("-x")
     code = int(pytest.main(pytest_args + extra))
     if code == 5:
-        print("hilbench: no test cases found in " + " ".join(args.paths), file=sys.stderr)
+        print("hilbench: no test cases found in " + " ".join(paths), file=sys.stderr)
         return EXIT_USAGE
     if code in (0, 1):
         report = out / "index.html"
@@ -54,6 +61,35 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return code
     print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
     return EXIT_FAILED if code == 3 else EXIT_USAGE
+
+
+def _program_and_substitution(args: argparse.Namespace) -> tuple[list[str], Any, list[str]]:
+    """(paths with `hilbench:NAME` resolved, the substitution, problems with either)."""
+    from hilbench.runner.substitute import (
+        Substitution,
+        SubstitutionError,
+        check_substitution,
+        parse_substitution,
+        resolve_program_paths,
+    )
+
+    try:
+        paths = resolve_program_paths(args.paths)
+        sub = parse_substitution(
+            getattr(args, "control", None),
+            getattr(args, "control_command", None),
+            getattr(args, "link", None),
+        )
+    except SubstitutionError as exc:
+        return args.paths, Substitution(), [str(exc)]
+    return paths, sub, check_substitution(sub)
+
+
+def _shipped_worksheet() -> str | None:
+    from hilbench.runner.substitute import shipped_worksheet
+
+    sheet = shipped_worksheet()
+    return str(sheet) if sheet else None
 
 
 def _program_problems(program: str | None) -> list[str]:
@@ -69,26 +105,30 @@ def _program_problems(program: str | None) -> list[str]:
     return []
 
 
-def _validation_problems(paths: list[str]) -> list[str]:
+def _validation_problems(paths: list[str], sub: Any = None) -> list[str]:
     from hilbench.scenario import validate_paths
 
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
         return [f"{p}: no such file or directory" for p in missing]
     problems = [str(p) for p in validate_paths([Path(p) for p in paths])]
-    return problems or _setup_problems(paths)
+    return problems or _setup_problems(paths, sub)
 
 
-def _setup_problems(paths: list[str]) -> list[str]:
+def _setup_problems(paths: list[str], sub: Any = None) -> list[str]:
     """Build (without running) every item, so unknown fixtures, thrusters and sensors are
-    found before anything runs."""
+    found before anything runs; with --control/--link, every item as it will run."""
+    from hilbench.runner.substitute import Substitution, substitute_case
     from hilbench.scenario import load_testcases
     from hilbench.sim.build import BuildSkipped, build_simulation
     from hilbench.yamlload import InputError
 
     problems: list[str] = []
     for path in paths:
-        for case in load_testcases(Path(path)):
+        for original in load_testcases(Path(path)):
+            case, _, skip = substitute_case(original, sub or Substitution())
+            if skip:
+                continue
             try:
                 built = build_simulation(case, case.seed)
             except InputError as exc:
@@ -142,7 +182,8 @@ def _worksheet_problems() -> list[str]:
 
 
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
-    problems = _validation_problems(args.paths) + _worksheet_problems()
+    paths, sub, problems = _program_and_substitution(args)
+    problems = problems or _validation_problems(paths, sub) + _worksheet_problems()
     for p in problems:
         print(p, file=sys.stderr)
     if problems:
@@ -152,12 +193,18 @@ def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
 
 
 def _cmd_list(args: argparse.Namespace, extra: list[str]) -> int:
+    from hilbench.runner.substitute import SubstitutionError, resolve_program_paths
     from hilbench.scenario import load_testcases
     from hilbench.yamlload import InputError
 
     rows = [("id", "category", "tags", "fmea")]
     try:
-        for path in args.paths:
+        paths = resolve_program_paths(args.paths)
+    except SubstitutionError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        for path in paths:
             for case in load_testcases(Path(path)):
                 rows.append((str(case.id), case.category, ",".join(case.tags), ",".join(case.fmea)))
     except InputError as exc:
@@ -197,13 +244,78 @@ def _delegate(module: str, func: str) -> Callable[[argparse.Namespace, list[str]
     return run
 
 
+RUN_EPILOG = """\
+substitution (docs/control.md, "Running a program against your system"):
+  --control, --control-command and --link replace every case's control system and link.
+  A case on ArduSub's SITL (control: ardupilot), or one written for a tcp or serial link
+  when --link names another, is SKIPPED with the reason. The record and the report say
+  which system ran and what it replaced.
+
+pytest options pass through unchanged, for example:
+  --lf, --ff            rerun the items that failed last time (first)
+  --maxfail N           stop after N failures or errors
+  -r fEs                short summary of failures, errors, skips (-rA: all)
+  --tb=long|short|no    traceback style of an ERROR that is the bench's own
+  -p no:cacheprovider   write no .pytest_cache
+  --co                  list the items that would run, run nothing
+  --durations N         the N slowest items
+
+exit codes:
+  0  every item passed (or was skipped)
+  1  a criterion failed, or an item ended in ERROR (the system under test crashed,
+     hung or broke the protocol)
+  2  usage or validation error: nothing was run (bad option, unknown file or fixture,
+     a --control module that cannot be imported)
+"""
+
+
+def _add_substitution_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--control",
+        metavar="MODULE:CLASS",
+        help="run every case against this system in-process (or over --link): "
+        "package.module:Class (installed, on PYTHONPATH or in the current folder) or "
+        "path/to/file.py:Class",
+    )
+    parser.add_argument(
+        "--control-command",
+        metavar="COMMAND",
+        help='run every case against this process, e.g. "./mydp --port {port}" (split as '
+        "a shell would, run without one); over --link tcp (default) or serial",
+    )
+    parser.add_argument(
+        "--link",
+        choices=("tcp", "serial", "inprocess"),
+        help="every case's link to the control system (cases written for another "
+        "tcp/serial link are skipped)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hilbench", description="ROV control HIL/SIL test bench")
     parser.add_argument("--version", action="version", version=f"hilbench {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    run = sub.add_parser("run", help="run YAML test cases and write a report")
-    run.add_argument("paths", nargs="+", metavar="PATH")
+    run = sub.add_parser(
+        "run",
+        help="run YAML test cases and write a report",
+        description="Run YAML test cases (files, folders, or a shipped program such as "
+        "hilbench:fmea) and write a run directory: record.json, logs, index.html.",
+        epilog=RUN_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    run.add_argument(
+        "paths",
+        nargs="+",
+        metavar="PATH",
+        help="test-case files or folders, or hilbench:fmea | functional | performance | "
+        "integration | all (the shipped program)",
+    )
+    run.add_argument(
+        "-v", "--verbose", action="count", default=0, help="one line per item as it ends: "
+        "status, worst criterion with its comparison, wall time"
+    )  # fmt: skip
+    _add_substitution_options(run)
     run.add_argument("-k", help="only items whose id matches this pytest -k expression")
     run.add_argument("-m", help="only items with these tags/categories (pytest -m expression)")
     run.add_argument("-n", help="parallel workers (pytest-xdist), e.g. 2 or auto")
@@ -221,11 +333,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_cmd_run)
 
     validate = sub.add_parser("validate", help="check test cases without running them")
-    validate.add_argument("paths", nargs="+", metavar="PATH")
+    validate.add_argument("paths", nargs="+", metavar="PATH", help="as for run (hilbench:fmea)")
+    _add_substitution_options(validate)
     validate.set_defaults(func=_cmd_validate)
 
     lst = sub.add_parser("list", help="print ids, categories, tags and FMEA references")
-    lst.add_argument("paths", nargs="+", metavar="PATH")
+    lst.add_argument("paths", nargs="+", metavar="PATH", help="as for run (hilbench:fmea)")
     lst.set_defaults(func=_cmd_list)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of the test-case language")

@@ -215,6 +215,44 @@ def front_matter(record: RunRecord, sheet: Worksheet | None) -> dict[str, Any]:
         "parties": views.parties(sut.get("parties")),
         "independence": views.short(sut.get("independence", "")),
         "worksheet": len(sheet.items) if sheet else None,
+        **configuration_control(record),
+    }
+
+
+def _system_row(cs: dict[str, Any]) -> dict[str, str]:
+    version = cs.get("distribution") or cs.get("version") or cs.get("module_version") or ""
+    return {
+        "name": views.short(str(cs.get("name", ""))),
+        "kind": views.short(str(cs.get("kind", ""))),
+        "link": views.short(str(cs.get("link", "inprocess"))),
+        "version": views.short(str(version)),
+    }
+
+
+def configuration_control(record: RunRecord) -> dict[str, Any]:
+    """What pins the run (runner/provenance.py): hilbench's commit, the substitution, the
+    control systems and every file's digest, formatted for the front matter."""
+    prov, sub = record.provenance, record.substitution
+    bench = prov.get("hilbench", {})
+    if bench.get("commit"):
+        local = " with local changes" if bench.get("dirty") else ""
+        commit = f"git {bench['commit']}{local}"
+    else:
+        commit = f"installed {bench['installed']}" if bench.get("installed") else ""
+    files = [*prov.get("files", [])]
+    files += [prov["program"]] if prov.get("program") else []
+    files += prov.get("fmea_worksheet", [])
+    substitution = ""
+    if sub:
+        skipped = sub.get("not_substitutable") or []
+        system = sub.get("system") or "each case's own system"
+        substitution = f"{sub.get('options', '')}: {system} ran every item; "
+        substitution += f"{len(skipped)} not substitutable (skipped)"
+    return {
+        "bench_commit": commit,
+        "substitution": views.short(substitution),
+        "control_systems": [_system_row(cs) for cs in prov.get("control_systems", [])],
+        "files": [(f.get("role", ""), f.get("path", ""), f.get("sha256", "")) for f in files],
     }
 
 

@@ -17,7 +17,16 @@ from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord
 
 MAX_TEXT = 400  # characters of one value shown; the record keeps the rest
 MAX_ROWS = 200  # rows of one flattened setup section
-SETUP_ORDER = ("vessel", "uncertainty", "sensors", "environment", "link", "control_system")
+SETUP_ORDER = (
+    "vessel",
+    "overrides",
+    "uncertainty",
+    "sensors",
+    "environment",
+    "link",
+    "control_system",
+    "substitution",
+)
 
 
 class Anchors:

@@ -34,3 +34,20 @@ def program_argv(
     if timeout is not None:
         argv += ["--hilbench-timeout", str(timeout)]
     return argv
+
+
+def substitution_argv(
+    control: str | None, control_command: str | None, link: str | None, *, verbose: bool = False
+) -> list[str]:
+    """The plugin's options for `hilbench run --control/--control-command/--link/-v`."""
+    argv: list[str] = []
+    for flag, value in (
+        ("--hilbench-control", control),
+        ("--hilbench-control-command", control_command),
+        ("--hilbench-link", link),
+    ):
+        if value is not None:
+            argv.append(f"{flag}={value}")  # one token: a command may start with '-'
+    if verbose:  # hilbench's item lines instead of pytest's letters and percentages
+        argv += ["--hilbench-verbose", "-o", "console_output_style=classic"]
+    return argv

@@ -19,7 +19,16 @@ from typing import Any
 import pytest
 
 from hilbench.runner import results
+from hilbench.runner.console import ItemLines, item_sort_key
+from hilbench.runner.provenance import pin_item
 from hilbench.runner.record import ItemRecord
+from hilbench.runner.substitute import (
+    Substitution,
+    SubstitutionError,
+    check_substitution,
+    substitute_case,
+    substitution_from_options,
+)
 
 OUT_KEY = "hilbench_out"
 
@@ -46,6 +55,20 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     group.addoption(
         "--hilbench-program", default=None, help="program file: title, revision, phase, SUT"
     )
+    group.addoption(
+        "--hilbench-control",
+        default=None,
+        help="run every case against this system: package.module:Class or path/file.py:Class",
+    )
+    group.addoption(
+        "--hilbench-control-command",
+        default=None,
+        help="run every case against this process (one string, split as a shell would)",
+    )
+    group.addoption(
+        "--hilbench-link", default=None, help="tcp | serial | inprocess: every case's link"
+    )
+    group.addoption("--hilbench-verbose", action="store_true", help="one line per item as it ends")
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -58,9 +81,12 @@ def pytest_configure(config: pytest.Config) -> None:
     else:
         out = config.getoption("--hilbench-out") or str(results.default_run_dir())
     config.stash[_out_key] = Path(out)
+    config.stash[_substitution_key] = _substitution(config)
     if workerinput is None:
         _check_program(config.getoption("--hilbench-program"))
         config.pluginmanager.register(RecordCollector(config), "hilbench-records")
+        if config.getoption("--hilbench-verbose"):
+            config.pluginmanager.register(ItemLines(config), "hilbench-lines")
 
 
 @pytest.hookimpl(optionalhook=True)  # pytest-xdist's hook; without xdist it never fires
@@ -69,6 +95,19 @@ def pytest_configure_node(node: Any) -> None:  # every worker writes into one ru
 
 
 _out_key = pytest.StashKey[Path]()
+_substitution_key = pytest.StashKey[Substitution]()
+
+
+def _substitution(config: pytest.Config) -> Substitution:
+    """--hilbench-control/-command/-link, checked (a bad one stops the run before it starts)."""
+    try:
+        sub = substitution_from_options(config.getoption)
+    except SubstitutionError as exc:
+        raise pytest.UsageError(str(exc)) from None
+    problems = check_substitution(sub)
+    if problems:
+        raise pytest.UsageError("\n".join(problems))
+    return sub
 
 
 def _is_testcase_file(path: Path, config: pytest.Config) -> bool:
@@ -95,8 +134,16 @@ class YamlTestFile(pytest.File):
         except InputError as exc:
             yield InvalidTestCase.from_parent(self, name=self.path.stem, problems=str(exc))
             return
-        for case in cases:
-            item = TestCaseItem.from_parent(self, name=case.id, case=case)
+        substitution = self.config.stash[_substitution_key]
+        for original in cases:
+            case, note, skip = substitute_case(original, substitution)
+            if skip:
+                item: TestCaseItem = NotSubstitutable.from_parent(
+                    self, name=case.id, case=case, reason=skip
+                )
+            else:
+                item = TestCaseItem.from_parent(self, name=case.id, case=case)
+            item.substitution = note
             item.add_marker("hilbench")
             item.add_marker(case.category)
             for tag in case.tags:
@@ -145,6 +192,7 @@ class TestCaseItem(pytest.Item):
         self.case = case
         self.outcome: Any = None
         self.record: ItemRecord | None = None
+        self.substitution: dict[str, Any] | None = None  # hilbench run --control, for the record
 
     def setup(self) -> None:
         from hilbench.runner import execute
@@ -172,6 +220,7 @@ class TestCaseItem(pytest.Item):
             raise CriteriaFailedError(results.failure_text(record))
 
     def _finish(self, record: ItemRecord) -> None:
+        record = pin_item(record, self.case, self.substitution)  # digests, overrides
         self.record = record
         self.user_properties.append(("hilbench_record", record.model_dump_json()))
         results.save_item(self.config.stash[_out_key], record)
@@ -198,6 +247,24 @@ class TestCaseItem(pytest.Item):
 
     def reportinfo(self) -> tuple[Path, int, str]:
         return self.path, 0, f"{self.case.category}: {self.name}"
+
+
+class NotSubstitutable(TestCaseItem):
+    """A case whose system --control/--link cannot replace: SKIPPED with the rule's reason
+    (hilbench.runner.substitute), recorded like any other item."""
+
+    def __init__(self, *, reason: str, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.reason = reason
+
+    def setup(self) -> None:
+        from hilbench.runner import execute
+
+        seed = self.config.getoption("--hilbench-seed")
+        seed = self.case.seed if seed is None else seed
+        outcome = execute.Outcome("skipped", self.reason, seed=seed)
+        self._finish(execute.judge(self.case, outcome))
+        pytest.skip(self.reason)
 
 
 def _check_program(path: str | None) -> None:
@@ -234,7 +301,11 @@ class RecordCollector:
         run_dir = self.config.stash[_out_key]
         program = self.config.getoption("--hilbench-program")
         results.write_run_record(
-            run_dir, list(self.records.values()), started=self.started, program=program
+            run_dir,
+            list(self.records.values()),
+            started=self.started,
+            program=program,
+            fmea=self._worksheet(),
         )
         if not self.config.getoption("--hilbench-no-report"):
             results.write_report_quietly(run_dir, self._worksheet())
@@ -252,6 +323,7 @@ class RecordCollector:
             return
         tr = terminalreporter
         tr.section("hilbench summary")
-        for line in results.summary_lines(sorted(self.records.values(), key=lambda r: r.id)):
+        records = sorted(self.records.values(), key=lambda r: item_sort_key(r.id))
+        for line in results.summary_lines(records):
             tr.write_line(line)
         tr.write_line(f"run directory: {self.config.stash[_out_key]}")

@@ -49,6 +49,18 @@ class AlarmRecord(BaseModel):
     episodes: int = Field(0, ge=0, description="how many times it became active")
 
 
+class FileDigest(BaseModel):
+    """One file a run used, pinned by its content (configuration control)."""
+
+    role: str = Field(
+        description="test case | base | vessel | propulsion | sensors | control system | "
+        "control command | program | fmea worksheet"
+    )
+    path: str = Field(description="relative to the run's working folder when under it")
+    sha256: str = Field(description="hex SHA-256 of the file's bytes; empty: the file is gone")
+    size: int = Field(0, ge=0, description="bytes")
+
+
 class ItemRecord(BaseModel):
     id: str
     title: str = ""
@@ -75,6 +87,11 @@ class ItemRecord(BaseModel):
     sim_time: float = 0.0
     wall_time: float = 0.0
     log_file: str | None = Field(None, description="relative to the run directory")
+    files: list[FileDigest] = Field(
+        default_factory=list,
+        description="every file the item used: test case and its bases, fixtures, the control "
+        "system's module or command (runner/provenance.py)",
+    )
 
 
 class RunRecord(BaseModel):
@@ -90,5 +107,15 @@ class RunRecord(BaseModel):
     )
     system_under_test: dict[str, Any] = Field(
         default_factory=dict, description="name, version, commit or checksum, configuration"
+    )
+    provenance: dict[str, Any] = Field(
+        default_factory=dict,
+        description="configuration control: hilbench version and commit, the program file, "
+        "the FMEA worksheet, the control systems and every file's digest",
+    )
+    substitution: dict[str, Any] = Field(
+        default_factory=dict,
+        description="hilbench run --control/--control-command/--link: what replaced every "
+        "case's system, and how many items were not substitutable",
     )
     items: list[ItemRecord] = Field(default_factory=list)

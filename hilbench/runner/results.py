@@ -10,6 +10,7 @@ from importlib import metadata
 from pathlib import Path
 
 from hilbench import __version__
+from hilbench.runner.console import item_sort_key, shorten_words
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
@@ -53,8 +54,12 @@ def environment() -> dict[str, str]:
 
 
 def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -> Path:
+    from hilbench.runner import provenance
+
     run_dir.mkdir(parents=True, exist_ok=True)
     systems = sorted({str(i.setup.get("control_system", {}).get("name", "")) for i in items})
+    program = fields.pop("program", None)
+    fmea = fields.pop("fmea", None)
     record = RunRecord(
         run_id=run_dir.name,
         started=str(fields.pop("started", "")) or now_utc(),
@@ -62,9 +67,12 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         hilbench_version=__version__,
         environment=environment(),
         system_under_test={"name": ", ".join(s for s in systems if s)},
-        items=sorted(items, key=lambda r: r.id),
+        provenance=provenance.run_provenance(
+            items, str(program) if program else None, str(fmea) if fmea else None
+        ),
+        substitution=provenance.run_substitution(items),
+        items=sorted(items, key=lambda r: item_sort_key(r.id)),  # matrix values: 2 before 10
     )
-    program = fields.pop("program", None)
     if program:  # checked by `hilbench run` before anything ran
         from hilbench.runner.program import load_program
 
@@ -114,7 +122,7 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
             (
                 r.id,
                 r.status.upper(),
-                w.name if w else (r.reason[:40] if r.reason else "-"),
+                w.name if w else (shorten_words(r.reason, 60) if r.reason else "-"),
                 f"{_fmt(w.measured)} {w.unit}".rstrip() if w else "-",
                 f"{_fmt(w.limit)} {w.unit}".rstrip() if w else "-",
                 f"{r.sim_time:.1f}",
