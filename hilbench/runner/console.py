@@ -47,6 +47,8 @@ def comparison(c: CriterionResult) -> str:
     """`67.6 m ≥ 63.8 m` for a criterion that holds; `1.2 m, not < 1 m` for one that fails."""
     name = f"{c.name}: " if c.name else ""
     measured = _number(c.measured, c.unit)
+    if c.verdict == "error" and c.detail:
+        return f"{name}{measured} ({shorten_words(c.detail, REASON_WIDTH // 2)})"
     if c.limit is None or c.sense not in SHOWN_SENSE:
         return f"{name}{measured} ({c.verdict})"
     op, limit = SHOWN_SENSE[c.sense], _number(c.limit, c.unit)

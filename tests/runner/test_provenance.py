@@ -28,7 +28,9 @@ vessel: {overrides: {net_buoyancy: -35}}
 sensors: {overrides: {hipap: {behaviour: []}}}
 control: {module: "hilbench.control.example:MinimalDP"}
 events:
-  - {name: dp_on, at: 0 s, command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}}
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
 criteria:
   - name: depth kept
     expect: max(abs(truth.down - 100)) < 2 m

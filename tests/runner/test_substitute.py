@@ -29,7 +29,9 @@ initial: {north: 0, east: 0, depth: 100, heading: 0}
 duration: 5 s
 seed: 1
 events:
-  - {name: dp_on, at: 0 s, command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}}
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
 criteria:
   - name: depth kept
     expect: max(abs(truth.down - 100)) < 2 m
@@ -136,6 +138,8 @@ def test_a_bad_substitution_is_a_usage_error_before_anything_runs(
     assert message in err and "nothing was run" in err
     assert err.count("\n") == 2  # one problem, once: not one per item
     assert not out.exists()
+    assert main(["validate", str(case), *options]) == 2  # validate takes the same options
+    assert message in capsys.readouterr().err
 
 
 def test_shipped_program_by_name_from_another_folder(
