@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 import textwrap
+import time
 from typing import Any
 
 import pytest
@@ -74,6 +75,7 @@ class ItemLines:
         self.config = config
         self.done = 0
         self.session: pytest.Session | None = None
+        self.started = time.monotonic()
 
     @pytest.hookimpl(tryfirst=True)
     def pytest_report_teststatus(self, report: pytest.TestReport) -> tuple[str, str, str] | None:
@@ -96,12 +98,25 @@ class ItemLines:
         self.done += 1
         total = self.session.testscollected if self.session else 0
         count = f"[{self.done}/{total}] " if total else ""
+        left = time_left(time.monotonic() - self.started, self.done, total)
         reporter = self.config.pluginmanager.get_plugin("terminalreporter")
         if reporter is not None:
-            reporter.write_line(count + item_line(record, worst_criterion(record)))
+            reporter.write_line(count + item_line(record, worst_criterion(record)) + left)
 
     def pytest_sessionstart(self, session: pytest.Session) -> None:
         self.session = session
+        self.started = time.monotonic()
+
+
+def time_left(elapsed: float, done: int, total: int) -> str:
+    """`, about 4 min left` from the mean time per item so far (throughput, so it holds with
+    parallel workers too); nothing for short runs or once all are done."""
+    if done <= 0 or total <= done:
+        return ""
+    seconds = elapsed / done * (total - done)
+    if seconds < 60:
+        return ""
+    return f", about {seconds / 60:.0f} min left"
 
 
 def _record_of(report: pytest.TestReport) -> ItemRecord | None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shlex
 import sys
 import textwrap
@@ -70,8 +71,12 @@ def test_module_substitution_runs_that_system_in_process(tmp_path: Path) -> None
     assert run_sub["system"] == MINIMAL and run_sub["not_substitutable"] == []
 
 
-def test_path_form_over_tcp_reaches_the_control_process(tmp_path: Path) -> None:
+def test_path_form_over_tcp_reaches_the_control_process(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """path/to/file.py:Class: found in-process and by the link's own control process."""
+    monkeypatch.setattr(sys, "path", list(sys.path))  # the run puts the file's folder on both
+    monkeypatch.setenv("PYTHONPATH", os.environ.get("PYTHONPATH", ""))
     mine = tmp_path / "elsewhere"
     mine.mkdir()
     (mine / "mydp_sub.py").write_text(

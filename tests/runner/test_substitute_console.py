@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from hilbench.runner.console import comparison, item_line, item_sort_key, shorten_words
+from hilbench.runner.console import (
+    comparison,
+    item_line,
+    item_sort_key,
+    shorten_words,
+    time_left,
+)
 from hilbench.runner.record import CriterionResult, ItemRecord
 
 
@@ -61,3 +67,9 @@ def test_reasons_are_cut_between_words() -> None:
     assert reason.startswith(short[: -len(" …")])
     assert reason[len(short) - 2] == " "  # the cut falls on a space
     assert shorten_words("one line\nsecond line", 80) == "one line …"
+
+
+def test_time_left_is_the_mean_time_per_item_times_the_items_left() -> None:
+    assert time_left(elapsed=300.0, done=5, total=25) == ", about 20 min left"  # 60 s x 20
+    assert time_left(elapsed=30.0, done=5, total=10) == ""  # under a minute: not worth a word
+    assert time_left(elapsed=300.0, done=25, total=25) == ""
