@@ -255,16 +255,16 @@ class NotSubstitutable(TestCaseItem):
 
     def __init__(self, *, reason: str, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        self.reason = reason
+        self.skip_reason = reason
 
     def setup(self) -> None:
         from hilbench.runner import execute
 
         seed = self.config.getoption("--hilbench-seed")
         seed = self.case.seed if seed is None else seed
-        outcome = execute.Outcome("skipped", self.reason, seed=seed)
+        outcome = execute.Outcome("skipped", self.skip_reason, seed=seed)
         self._finish(execute.judge(self.case, outcome))
-        pytest.skip(self.reason)
+        pytest.skip(self.skip_reason)
 
 
 def _check_program(path: str | None) -> None:

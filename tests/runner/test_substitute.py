@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shlex
 import sys
 import textwrap
@@ -54,10 +55,17 @@ def items(out: Path) -> dict[str, dict[str, Any]]:
     return {item["id"]: item for item in data["items"]}
 
 
-def test_module_substitution_runs_that_system_in_process(tmp_path: Path) -> None:
+def test_module_substitution_runs_that_system_in_process(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     case, out = write_case(tmp_path), tmp_path / "out"
-    assert run([str(case), "--control", MINIMAL, "--out", str(out)]) == 0
+    assert run([str(case), "--control", MINIMAL, "--out", str(out), "-v"]) == 0
+    line = re.search(
+        r"^\[1/1\] PASSED  hold-short  depth kept: (\S+) m < 2 m  \(", capsys.readouterr().out, re.M
+    )
+    assert line is not None  # -v: one line per item, its worst criterion's comparison
     item = items(out)["hold-short"]
+    assert float(line[1]) == pytest.approx(item["criteria"][0]["measured"], rel=1e-3)
     system = item["setup"]["control_system"]
     assert (system["name"], system["kind"]) == (MINIMAL, "module")
     assert item["setup"]["link"]["kind"] == "inprocess"
