@@ -124,6 +124,58 @@ class StaleOutput(ReferenceDP):
         return previous if previous is not None else commands
 
 
+class HipapLatencyIgnored(ReferenceDP):
+    """HiPAP fixes fused as if measured when they arrived: the acoustic and processing
+    delay ignored, so at speed the fix is taken for a position the vehicle has left."""
+
+    def fuse_hipap(self, m: HipapFix, mount: Any) -> None:
+        super().fuse_hipap(dataclasses.replace(m, t=m.t_arrival), mount)
+
+
+class AlarmSelfClearing(ReferenceDP):
+    """A thruster-failure alarm that clears itself 2 s after it rose (an auto-acknowledge
+    wired to the alarm's state), although the thruster is still failed."""
+
+    def update_alarms(self, t: float, commands: dict[str, float]) -> None:
+        super().update_alarms(t, commands)
+        board = self.alarms
+        cleared: set[str] = self.__dict__.setdefault("_auto_cleared", set())
+        for name, on in board.active.items():
+            if not name.startswith("thruster_failure_"):
+                continue
+            if on and name not in cleared and t - board.raised_at.get(name, t) > 2.0:
+                cleared.add(name)
+            if name in cleared:
+                board.active[name] = False
+
+
+class AlarmNeverClears(ReferenceDP):
+    """Sensor-loss alarms latched: once raised they stay on after the sensor is back (a
+    latch meant for the operator's acknowledge, left set)."""
+
+    def update_alarms(self, t: float, commands: dict[str, float]) -> None:
+        latched: set[str] = self.__dict__.setdefault("_latched", set())
+        super().update_alarms(t, commands)
+        board = self.alarms
+        for name, on in board.active.items():
+            if on and (name == "hipap_lost" or name.startswith("sensor_lost_")):
+                latched.add(name)
+        for name in latched:
+            board.active[name] = True
+
+
+class ModeNeverDegrades(ReferenceDP):
+    """The alarms are raised but the mode never changes: with the position reference and
+    velocity aiding gone the system goes on claiming full DP."""
+
+    def update_mode(self, t: float) -> None:
+        super().update_mode(t)
+        if self.mode in ("dp_degraded", "heading_depth_hold"):
+            self.mode = "dp"
+        elif self.mode == "path_degraded":
+            self.mode = "path"
+
+
 @dataclass(frozen=True)
 class Mutant:
     id: str
@@ -255,6 +307,14 @@ _CODED: list[tuple[str, str, type[ReferenceDP]]] = [
     ("dvl-sway-inverted", "DVL sway read with the wrong sign", DvlSwayInverted),
     ("depth-in-feet", "pressure gauge in feet read as metres", DepthInFeetAsMetres),
     ("stale-output", "the previous period's thruster commands sent", StaleOutput),
+    ("hipap-latency-ignored", "HiPAP fixes fused at their arrival time", HipapLatencyIgnored),
+    (
+        "alarm-self-clearing",
+        "a thruster-failure alarm clears itself 2 s after it rose",
+        AlarmSelfClearing,
+    ),
+    ("alarm-never-clears", "sensor-loss alarms stay on after the sensor is back", AlarmNeverClears),
+    ("mode-never-degrades", "alarms raised but the mode never degraded", ModeNeverDegrades),
 ]
 
 

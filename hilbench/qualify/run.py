@@ -2,10 +2,13 @@
 
 1. the unmodified reference system runs the program; anything short of all-pass aborts
    (a test that fails the known-good system cannot tell a bug from itself);
-2. each mutant runs the program (`--fast`: stop at its first failing item);
+2. each mutant runs the program (`--fast`: stop at its first failing item), once per seed
+   with `--seeds N` (each case's own seed, then 101, 202, ...: a mutant counts as caught
+   only when it is caught at every seed);
 3. the mutant-by-test matrix, the score, the mutants no test catches (gaps in the
-   program) and the tests that catch nothing (weak tests) are printed and written to
-   `<out>/qualify.json` and `<out>/qualify.html`; the last line is
+   program), the marginal catches (every failing value within 10 % of its limit) and the
+   tests that catch nothing (weak tests) are printed and written to `<out>/qualify.json`
+   and `<out>/qualify.html`; the last lines are `qualify_marginal <n>/<caught>` and
    `qualify_score <caught>/<total>`.
 """
 
@@ -18,6 +21,8 @@ from pathlib import Path
 
 from hilbench.qualify.mutants import MUTANTS, Mutant, mutant_by_id
 from hilbench.qualify.table import Qualification, write_html
+
+SEED_STEP = 101  # the k-th extra seed is k * SEED_STEP (the first run keeps the cases' own)
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -33,11 +38,52 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--fast", action="store_true", help="stop each mutant at its first catch")
     p.add_argument("--out", default="reports/qualify", help="folder for runs and the summary")
     p.add_argument("--timeout", type=float, default=300.0, help="wall-clock limit per item, s")
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=1,
+        help="run every mutant at N seeds: the cases' own, then 101, 202, ... (default 1)",
+    )
     return p
 
 
+def seed_list(n: int) -> list[int | None]:
+    """None: each case's own seed; then k * SEED_STEP for k = 1 .. n - 1."""
+    return [None] + [k * SEED_STEP for k in range(1, max(n, 1))]
+
+
+def catch_margins(run_dir: Path) -> dict[str, float | None]:
+    """Item -> how far past its limit its most decisive failing criterion is, as a share of
+    the limit; None where a failing criterion has no value against a limit (an alarm never
+    raised, a condition never true): such a catch is never marginal."""
+    record = run_dir / "record.json"
+    if not record.is_file():
+        return {}
+    out: dict[str, float | None] = {}
+    for item in json.loads(record.read_text(encoding="utf-8"))["items"]:
+        if item["status"] != "failed":
+            continue
+        shares: list[float | None] = []
+        for c in item.get("criteria", []):
+            if c.get("verdict") != "fail":
+                continue
+            measured, limit = c.get("measured"), c.get("limit")
+            if measured is None or limit is None or limit == 0:
+                shares.append(None)
+            else:
+                shares.append(abs(float(measured) - float(limit)) / abs(float(limit)))
+        known = [x for x in shares if x is not None]
+        out[item["id"]] = None if (None in shares or not known) else max(known)
+    return out
+
+
 def _run_program(
-    paths: list[str], out: Path, args: argparse.Namespace, mutant: str | None, stop_first: bool
+    paths: list[str],
+    out: Path,
+    args: argparse.Namespace,
+    mutant: str | None,
+    stop_first: bool,
+    seed: int | None = None,
 ) -> dict[str, str]:
     """Item id -> status for one pass over the program (pytest in this process)."""
     import pytest
@@ -46,6 +92,8 @@ def _run_program(
 
     argv = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
     argv += ["--hilbench-no-report", "-p", "no:cacheprovider"]
+    if seed is not None:
+        argv += ["--hilbench-seed", str(seed)]
     if mutant is not None:
         argv += ["--hilbench-mutant", mutant]
     if stop_first:
@@ -85,11 +133,18 @@ def qualify_main(argv: list[str]) -> int:
         print(f"hilbench qualify: {problem}", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.out)
+    seeds = seed_list(args.seeds)
     print("hilbench qualify: the unmodified reference system first")
-    baseline = _run_program(args.paths, out / "baseline", args, None, stop_first=False)
-    if not baseline:
-        print("hilbench qualify: no test items ran", file=sys.stderr)
-        return EXIT_USAGE
+    baseline: dict[str, str] = {}
+    for seed in seeds:
+        label = "baseline" if seed is None else f"baseline-seed{seed}"
+        statuses = _run_program(args.paths, out / label, args, None, False, seed)
+        if not statuses:
+            print("hilbench qualify: no test items ran", file=sys.stderr)
+            return EXIT_USAGE
+        for item, status in statuses.items():  # the worst status over the seeds counts
+            if baseline.get(item) in (None, "passed", "skipped"):
+                baseline[item] = status
     skipped = sorted(i for i, s in baseline.items() if s == "skipped")
     if skipped:  # e.g. ArduSub cases without a SITL binary: nothing to qualify them against
         print(f"hilbench qualify: left out, skipped here: {', '.join(skipped)}")
@@ -104,11 +159,15 @@ def qualify_main(argv: list[str]) -> int:
     q = Qualification(items=sorted(set(baseline) - set(skipped)), fast=args.fast)
     for m in mutants:
         print(f"hilbench qualify: mutant {m.id}: {m.description}")
-        statuses = _run_program(args.paths, out / m.id, args, m.id, stop_first=args.fast)
-        q.add(m.id, m.description, statuses)
+        for seed in seeds:
+            run_dir = out / (m.id if seed is None else f"{m.id}-seed{seed}")
+            statuses = _run_program(args.paths, run_dir, args, m.id, args.fast, seed)
+            label = "case" if seed is None else str(seed)
+            q.add(m.id, m.description, statuses, seed=label, margins=catch_margins(run_dir))
     for line in q.lines():
         print(line)
     (out / "qualify.json").write_text(json.dumps(q.to_dict(), indent=2), encoding="utf-8")
     write_html(q, out / "qualify.html")
+    print(f"qualify_marginal {len(q.marginal())}/{q.caught}")
     print(f"qualify_score {q.caught}/{q.total}")
     return EXIT_OK if q.caught == q.total else EXIT_FAILED

@@ -23,6 +23,11 @@ CASES = [
     ("functional/heading-change.yaml", "heading-change", "heading-error-not-wrapped"),
     ("functional/tms-line-speed.yaml", "tms-line-speed", "no-damping-feedforward"),
     ("functional/depth-change.yaml", "depth-change", "reference-model-too-fast"),
+    ("fmea/hipap-latency.yaml", "fmea-hipap-latency", "hipap-latency-ignored"),
+    ("fmea/thruster-alarm-held.yaml", "fmea-thruster-alarm-held", "alarm-self-clearing"),
+    ("fmea/sensor-alarms-clear.yaml", "fmea-sensor-alarms-clear", "alarm-never-clears"),
+    ("fmea/hipap-and-dvl-lost.yaml", "fmea-hipap-and-dvl-lost", "mode-never-degrades"),
+    ("functional/buoyancy-feedforward.yaml", "buoyancy-feedforward", "no-buoyancy-feedforward"),
 ]
 
 

@@ -28,3 +28,25 @@ def test_score_gaps_and_weak_tests_follow_the_matrix(tmp_path: Path) -> None:
     assert q.uncaught() == ["m3"] and q.weak_tests() == ["c"]
     html = write_html(q, tmp_path / "q.html").read_text()
     assert "<script>alert" not in html and "&lt;script&gt;" in html
+
+
+def test_a_mutant_caught_at_one_seed_only_is_a_gap_not_a_catch() -> None:
+    q = Qualification(items=["a", "b"])
+    q.add("m1", "lucky", {"a": "failed", "b": "passed"}, seed="case")
+    q.add("m1", "lucky", {"a": "passed", "b": "passed"}, seed="101")
+    q.add("m2", "solid", {"a": "failed", "b": "passed"}, seed="case")
+    q.add("m2", "solid", {"a": "passed", "b": "error"}, seed="101")
+    assert (q.caught, q.total) == (1, 2)
+    assert q.uncaught() == ["m1"] and q.seed_dependent() == ["m1"]
+    assert q.catchers("m2") == ["a", "b"] and q.seeds == ["case", "101"]
+
+
+def test_a_catch_within_ten_percent_of_every_limit_is_marginal() -> None:
+    q = Qualification(items=["a", "b"])
+    # 3.06 m against 3 m: 2 % past the limit
+    q.add("near", "", {"a": "failed", "b": "passed"}, margins={"a": 0.02})
+    q.add("far", "", {"a": "failed", "b": "failed"}, margins={"a": 0.02, "b": 0.5})
+    q.add("decisive", "", {"a": "failed", "b": "passed"}, margins={"a": None})
+    q.add("crash", "", {"a": "error", "b": "passed"})
+    assert q.marginal() == ["near"]
+    assert q.to_dict()["score"] == {"caught": 4, "total": 4, "marginal": 1, "marginal_share": 0.10}

@@ -11,7 +11,7 @@ from hilbench.qualify import run
 
 
 def _fake_program(baseline: dict[str, str], per_mutant: dict[str, str]):
-    def program(paths, out: Path, args, mutant, stop_first):
+    def program(paths, out: Path, args, mutant, stop_first, seed=None):
         return dict(baseline if mutant is None else per_mutant)
 
     return program
@@ -41,3 +41,36 @@ def test_a_failing_reference_aborts_with_the_items_named(
     monkeypatch.setattr(run, "_run_program", _fake_program(baseline, {}))
     assert run.qualify_main(["testcases", "--out", str(tmp_path)]) == 2
     assert "does not pass 2 item(s): b, c" in capsys.readouterr().err
+
+
+def test_catch_margins_read_the_failing_criteria_of_a_record(tmp_path: Path) -> None:
+    import json
+
+    items = [
+        {
+            "id": "near",
+            "status": "failed",
+            "criteria": [
+                {"verdict": "fail", "measured": 3.06, "limit": 3.0},
+                {"verdict": "pass", "measured": 0.1, "limit": 3.0},
+            ],
+        },
+        {
+            "id": "never",
+            "status": "failed",
+            "criteria": [
+                {"verdict": "fail", "measured": None, "limit": 10.0},
+                {"verdict": "fail", "measured": 4.0, "limit": 3.0},
+            ],
+        },
+        {"id": "ok", "status": "passed", "criteria": []},
+    ]
+    (tmp_path / "record.json").write_text(json.dumps({"items": items}), encoding="utf-8")
+    margins = run.catch_margins(tmp_path)
+    assert margins["near"] == pytest.approx(0.02)
+    assert margins["never"] is None and "ok" not in margins
+
+
+def test_seeds_are_the_cases_own_then_multiples_of_101() -> None:
+    assert run.seed_list(1) == [None]
+    assert run.seed_list(3) == [None, 101, 202]
