@@ -111,7 +111,17 @@ class LinkConfig(_Strict):
     silent_timeout: PositiveFloat = Field(
         10.0, description="s wall-clock without any valid telegram before a LinkError"
     )
-    connect_timeout: PositiveFloat = Field(10.0, description="s wall-clock to connect/reset")
+    connect_timeout: PositiveFloat = Field(
+        10.0,
+        description="s wall-clock to connect, say hello and answer reset; for a process the "
+        "bench starts, counted from its connection",
+    )
+    start_timeout: PositiveFloat = Field(
+        120.0,
+        description="s wall-clock a control process the bench starts (control_command) has "
+        "to connect while it runs (imports and compilation are slow under load); one that "
+        "exits first is reported at once",
+    )
     write_timeout: PositiveFloat = Field(5.0, description="s wall-clock a send may block")
     max_frames_per_step: PositiveInt = Field(64, description="more in one step is a flood")
     max_bad_telegrams: PositiveInt = Field(8, description="malformed telegrams in a row = garbage")

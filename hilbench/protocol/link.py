@@ -29,6 +29,7 @@ from hilbench.control.contract import (
     ControlStatus,
     ControlSystem,
     OperatorCommand,
+    checked_output,
 )
 from hilbench.protocol.config import FaultKind, LinkConfig, LinkFaultSpec
 from hilbench.protocol.errors import ProtocolError
@@ -70,15 +71,16 @@ class Peer(Protocol):
 class InProcessPeer:
     def __init__(self, cs: ControlSystem) -> None:
         self.cs = cs
+        self.ids: dict[str, int] = {}
 
     def reset(self, config: ControlConfig) -> None:
+        self.ids = {t.id: i for i, t in enumerate(config.thrusters)}
         self.cs.reset(config)
 
     def exchange(self, inp: ControlInput) -> ControlOutput | None:
-        out = self.cs.step(inp)
-        if not isinstance(out, ControlOutput):  # the contract's boundary: refuse, never guess
-            raise TypeError(f"step() returned {type(out).__name__}, not ControlOutput")
-        return out
+        # the contract's boundary, checked as the far end of a wire checks it: refuse, never
+        # guess (an unknown id dropped here would leave the thrusters at 0 and the item pass)
+        return checked_output(self.cs.step(inp), self.ids)
 
     def disconnect(self) -> None:
         """Nothing to close: while dropped the Link simply stops calling."""

@@ -14,12 +14,14 @@ from typing import Any
 import numpy as np
 
 from hilbench.control.contract import (
+    ContractError,
     ControlConfig,
     ControlStatus,
     NominalModel,
     OperatorCommand,
     SensorMounting,
     ThrusterInfo,
+    checked_status,
 )
 from hilbench.protocol.errors import ProtocolError
 
@@ -168,40 +170,40 @@ def command_from_json(d: dict[str, Any], where: str) -> OperatorCommand:
     )
 
 
+def _nullable(a: np.ndarray) -> list[Any]:
+    """A checked vector as JSON: NaN ('not available') as null, which JSON can carry."""
+    values = _list(a)
+    return values if all(map(math.isfinite, values)) else [v if v == v else None for v in values]
+
+
 def status_to_json(step: int, s: ControlStatus) -> dict[str, Any]:
+    """A status the contract's checks passed (checked_status): NaN goes as null."""
     return {
         "type": "status",
         "step": step,
         "mode": s.mode,
-        "eta_hat": _list(s.eta_hat),
-        "nu_hat": _list(s.nu_hat),
+        "eta_hat": _nullable(s.eta_hat),
+        "nu_hat": _nullable(s.nu_hat),
         "alarms": {str(k): bool(v) for k, v in s.alarms.items()},
-        "signals": {str(k): float(v) for k, v in s.signals.items()},
+        "signals": {str(k): float(v) if v == v else None for k, v in s.signals.items()},
     }
 
 
+class StatusContractError(ProtocolError, ContractError):
+    """A status line whose values break the contract: a decoding error of this package, and
+    the control system's fault, worded as checked_status words it in-process."""
+
+
 def status_from_json(d: dict[str, Any]) -> ControlStatus:
+    """A status line, checked by the contract's own rules (null: 'not available')."""
     w = "status"
-    alarms = _get(d, "alarms", dict, w)
-    signals = _get(d, "signals", dict, w)
-    if not all(isinstance(v, bool) for v in alarms.values()):
-        raise ProtocolError("status.alarms: every value must be true or false")
-    return ControlStatus(
-        mode=text(d, "mode", w),
-        eta_hat=array(d, "eta_hat", (6,), w),
-        nu_hat=array(d, "nu_hat", (6,), w),
-        alarms=dict(alarms),
-        signals=_signals(signals),
-    )
-
-
-def _signals(signals: dict[str, Any]) -> dict[str, float]:
-    """Every value a finite number, as float. A status carries dozens each step and JSON
-    gives them as floats: those pass in one sweep; anything else goes through `number`,
-    which names what is wrong."""
-    values = list(signals.values())
-    if all(type(v) is float for v in values) and all(map(math.isfinite, values)):
-        return dict(signals)
-    if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
-        raise ProtocolError("status.signals: every value must be a number")
-    return {k: number(signals, k, "status.signals") for k in signals}
+    if not isinstance(d, dict):
+        raise ProtocolError(f"{w}: not a JSON object")
+    for key in ("mode", "eta_hat", "nu_hat", "alarms", "signals"):
+        if key not in d:
+            raise ProtocolError(f"{w}: missing key '{key}'")
+    raw = ControlStatus(d["mode"], d["eta_hat"], d["nu_hat"], d["alarms"], d["signals"])
+    try:
+        return checked_status(raw)
+    except ContractError as exc:
+        raise StatusContractError(str(exc)) from None

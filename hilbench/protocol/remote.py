@@ -24,14 +24,23 @@ from __future__ import annotations
 
 import contextlib
 import os
+import select
 import socket
-import subprocess
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
-from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, ControlStatus
+from hilbench.control.contract import (
+    MAX_MESSAGE,
+    ContractError,
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlStatus,
+    ControlSystemError,
+)
+from hilbench.protocol.child import ControlProcess
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.framing import encode_line
@@ -43,8 +52,19 @@ from hilbench.protocol.operator import (
     status_from_json,
 )
 from hilbench.protocol.session import Session
-from hilbench.protocol.streams import SerialStream, SocketStream, Stream, accept, listen
+from hilbench.protocol.streams import SerialStream, SocketStream, Stream, listen
 from hilbench.protocol.telegram import commands_from_telegram, decode_telegram
+
+CHILD_POLL = 0.05  # s between looks at a started control process while waiting for it
+MAX_REMOTE_TRACEBACK = 16_384  # characters of a remote system's traceback kept
+
+
+class RemoteTraceback(Exception):  # noqa: N818 (a traceback's text, not an error of its own)
+    """The traceback a control system in its own process sent with its error: the cause
+    of the ControlSystemError, so the item's traceback shows the system's own frames."""
+
+    def __str__(self) -> str:
+        return "\n" + str(self.args[0] if self.args else "")
 
 
 class RemoteControlSystem:
@@ -65,7 +85,8 @@ class RemoteControlSystem:
                 os.close(slave)  # pyserial opens it again by name
             self._serial = SerialStream(device, config.baud)
         self._session: Session | None = None
-        self._process: subprocess.Popen[bytes] | None = None
+        self._process: ControlProcess | None = None
+        self._connected_once = False  # a started process that never connected is killed at close
         self._config: ControlConfig | None = None
         self._ids: list[str] = []
         self._step = 0
@@ -107,18 +128,28 @@ class RemoteControlSystem:
             for a in command
         ]
         fds = (self._pty_master,) if self._pty_master is not None else ()
-        self._process = subprocess.Popen(argv, stdin=subprocess.DEVNULL, pass_fds=fds)
+        self._process = ControlProcess(argv, pass_fds=fds)
 
     # --- connection ---------------------------------------------------------------------
 
     def connect(self, resume: bool = False) -> None:
-        if self.cfg.control_command and self._process is None:
+        with self._watching("before it connected"):
+            self._connect(resume)
+
+    def _connect(self, resume: bool) -> None:
+        starting = bool(self.cfg.control_command) and self._process is None
+        if starting:
             # started on the first connect, not when built: `hilbench validate` builds every
             # item without running it, and must not start anybody's control system
-            self._spawn(self.cfg.control_command)
-        deadline = time.monotonic() + self.cfg.connect_timeout
+            self._spawn(self.cfg.control_command or [])
         server, data_server = self._listen()
-        sock = accept(server, deadline, "operator channel")
+        # a process of ours has start_timeout to get going (imports, compilation: slow under
+        # load, and no failure of the system); connect_timeout counts from its connection
+        sock = self._accept(
+            server, self.cfg.start_timeout if starting else None, "operator channel"
+        )
+        self._connected_once = True
+        deadline = time.monotonic() + self.cfg.connect_timeout
         operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)
         session = Session(operator)
         hello = self._first_message(session, deadline)
@@ -133,7 +164,7 @@ class RemoteControlSystem:
         operator.write(encode_line(link))
         if data_server is not None:
             data: Stream = SocketStream(
-                accept(data_server, deadline, "data link"),
+                self._accept(data_server, max(0.0, deadline - time.monotonic()), "data link"),
                 "data link",
                 self.cfg.write_timeout,
             )
@@ -143,6 +174,42 @@ class RemoteControlSystem:
         session.attach(data)
         self._session = session
         self._last_valid_wall = time.monotonic()
+
+    def _accept(self, server: socket.socket, start: float | None, what: str) -> socket.socket:
+        """The next connection to `server`: within `start` s of a process's start, else
+        connect_timeout. A process of ours that ends meanwhile is reported at once."""
+        timeout = self.cfg.connect_timeout if start is None else start
+        deadline = time.monotonic() + timeout
+        child = self._process
+        while True:
+            wait = max(0.0, deadline - time.monotonic())
+            ready, _, _ = select.select([server], [], [], min(wait, CHILD_POLL) if child else wait)
+            if ready:
+                conn, _ = server.accept()
+                return conn
+            if child is not None and child.exit_status() is not None:
+                raise ControlSystemError(child.failure("before it connected"))
+            if time.monotonic() >= deadline:
+                break
+        if start is not None and child is not None:
+            raise ControlSystemError(
+                f"control system process did not connect within {start:.1f} s of its start "
+                "(link option start_timeout) and is still running"
+            )
+        raise LinkError("silent", f"{what}: no control system connected within {timeout:.1f} s")
+
+    @contextlib.contextmanager
+    def _watching(self, when: str) -> Iterator[None]:
+        """A link that failed because the control process died is that process's failure:
+        its exit status and its last stderr say why, in the item's reason."""
+        try:
+            yield
+        except LinkError as exc:
+            child = self._process
+            wait = 0.5 if exc.reason == "closed" else 0.0  # a closed socket comes before the exit
+            if child is None or child.exit_status(wait) is None:
+                raise
+            raise ControlSystemError(child.failure(when)) from None
 
     def _first_message(self, session: Session, deadline: float) -> dict[str, Any]:
         while time.monotonic() < deadline:
@@ -177,6 +244,10 @@ class RemoteControlSystem:
     def reset(self, config: ControlConfig) -> None:
         if self._session is None:
             self.connect()
+        with self._watching("before it answered reset"):
+            self._reset(config)
+
+    def _reset(self, config: ControlConfig) -> None:
         session = self._require()
         self._config, self._ids = config, [t.id for t in config.thrusters]
         self._step, self._held, self._owed = 0, None, None
@@ -213,6 +284,15 @@ class RemoteControlSystem:
         bench's own work that does not need the answer). With `status_later` (lockstep) the
         telegram alone is awaited: the output carries the last status, and settle() collects
         tick k's, which the control system sends after its telegram."""
+        with self._watching("during the run"):
+            return self._exchange(inp, meanwhile, status_later)
+
+    def _exchange(
+        self,
+        inp: ControlInput,
+        meanwhile: Callable[[], None] | None,
+        status_later: bool,
+    ) -> ControlOutput | None:
         session = self._require()
         k = self._step
         self._step += 1
@@ -252,12 +332,16 @@ class RemoteControlSystem:
         """The last tick's status: waited for, until that tick's step_timeout, when exchange()
         left it owed (status_later). Without it by then the last status stands, as a lockstep
         step without one does."""
+        with self._watching("during the run"):
+            self._settle_owed()
+        return self._status
+
+    def _settle_owed(self) -> None:
         if self._owed is not None:
             k, deadline = self._owed
             self._owed = None
             session = self._require()
             self._collect(session, k, deadline, lockstep=True, wait_status=True, telegram=False)
-        return self._status
 
     def poll(self) -> ControlOutput | None:
         """Real time: the newest telegram that arrived since the last call, without waiting."""
@@ -305,7 +389,11 @@ class RemoteControlSystem:
                     continue
                 commands = got
                 self.counters["telegrams"] += 1
-            for m in messages:
+            for i, m in enumerate(messages):
+                if not telegram and have_status:  # settled: the rest is the next tick's (an
+                    later += messages[i:]  # error of that tick is raised at that tick's time)
+                    received -= len(messages) - i
+                    break
                 if m["type"] != "status":
                     self._unexpected(m)
                 elif not lockstep or m.get("step") == k:
@@ -338,9 +426,7 @@ class RemoteControlSystem:
 
     def _unexpected(self, m: dict[str, Any]) -> None:
         if m["type"] == "error":
-            raise LinkError(
-                "peer_error", f"the control system reported: {str(m.get('message'))[:200]}"
-            )
+            raise _reported_failure(m)
         raise LinkError("garbage", f"unexpected operator message type {m['type'][:40]!r}")
 
     def close(self) -> None:
@@ -357,16 +443,30 @@ class RemoteControlSystem:
         for server in self._servers or ():
             if server is not None:
                 server.close()
-        if self._process is not None:
-            try:
-                self._process.wait(timeout=5.0)
-            except subprocess.TimeoutExpired:
-                self._process.kill()
-                self._process.wait()
+        if self._process is not None:  # told bye: it ends by itself; one that never came, now
+            self._process.stop(timeout=5.0 if self._connected_once else 0.0)
+
+
+def _reported_failure(m: dict[str, Any]) -> ControlSystemError:
+    """An `error` message: the control system's failure in its own words. `hilbench
+    control` words it as the bench would in-process (`"fault": "control"`), with its
+    traceback; any other system's message is quoted."""
+    message = str(m.get("message"))[: 2 * MAX_MESSAGE]
+    if m.get("fault") != "control":
+        message = f"control system reported: {message}"
+    error = ControlSystemError(message)
+    trace = m.get("traceback")
+    if isinstance(trace, str) and trace:
+        error.__cause__ = RemoteTraceback(trace[-MAX_REMOTE_TRACEBACK:])
+    return error
 
 
 def status_from_json_or_link_error(m: dict[str, Any]) -> ControlStatus:
+    """A status line; values the contract refuses are the control system's fault (as
+    in-process), a malformed line the link's."""
     try:
         return status_from_json(m)
+    except ContractError:
+        raise
     except ProtocolError as exc:
         raise LinkError("garbage", f"malformed status: {exc}") from None

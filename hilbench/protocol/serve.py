@@ -18,10 +18,22 @@ import os
 import re
 import sys
 import time
+import traceback
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-from hilbench.control.contract import ControlInput, ControlStatus, ControlSystem, two_phase
+from hilbench.control.contract import (
+    ControlInput,
+    ControlStatus,
+    ControlSystem,
+    ControlSystemError,
+    checked_commands,
+    checked_output,
+    checked_status,
+    passes_through,
+    raised_text,
+    two_phase,
+)
 from hilbench.protocol.errors import LinkError, ProtocolError
 from hilbench.protocol.measurement_frames import decode_measurement
 from hilbench.protocol.operator import (
@@ -45,6 +57,7 @@ from hilbench.protocol.telegram import telegram_from_commands
 from hilbench.sensors.messages import AnyMeasurement
 
 FRAME_WAIT = 2.0  # s wall-clock a tick waits for the measurement frames it announces
+MAX_TRACEBACK = 8192  # characters of the system's traceback sent to the bench, from the end
 MAX_PENDING = 4096  # measurement frames or operator messages held before a tick takes them
 
 
@@ -181,7 +194,8 @@ class _Server:
             raise LinkError("garbage", "reset.utc_epoch must be a non-negative number")
         self.utc_epoch = float(epoch)
         self.ids = [t.id for t in config.thrusters]
-        self.cs.reset(config)
+        with self._reporting_failure(session, "reset()"):
+            self.cs.reset(config)
         session.send_json({"type": "ready"})
 
     def tick(self, session: Session, message: dict[str, Any], queue: list[dict[str, Any]]) -> None:
@@ -204,27 +218,40 @@ class _Server:
         arrived = self.received[:n_frames]
         del self.received[:n_frames]
         inp = ControlInput(t, tuple(m for m in arrived if m is not None), commands)
+        ids = self.ids
         with self._reporting_failure(session):
+            # checked here, by the rules the bench applies in-process, before anything is
+            # encoded: the same system gets the same verdict and text on every link
             finish: Callable[[], ControlStatus]
             if self.two_phase is not None:  # the telegram leaves before the bookkeeping
-                thruster_commands = self.two_phase.step_commands(inp)
-                finish = self.two_phase.step_status
+                thruster_commands = checked_commands(self.two_phase.step_commands(inp), ids)
+                status = self.two_phase.step_status
+                finish = lambda: checked_status(status())  # noqa: E731
             else:
-                out = self.cs.step(inp)
+                out = checked_output(self.cs.step(inp), ids)
                 thruster_commands, finish = out.thruster_commands, lambda: out.status
-            session.send_frame(telegram_from_commands(step % 65536, self.ids, thruster_commands))
+            session.send_frame(telegram_from_commands(step % 65536, ids, thruster_commands))
             session.send_json(status_to_json(step, finish()))
 
     @contextlib.contextmanager
-    def _reporting_failure(self, session: Session) -> Iterator[None]:
-        """The system under test raised: tell the bench, then stop."""
+    def _reporting_failure(self, session: Session, during: str = "") -> Iterator[None]:
+        """The system under test failed (raised, SystemExit too, or broke the contract):
+        tell the bench in the words it uses in-process, with the traceback, then stop."""
         try:
             yield
         except LinkError:
             raise
-        except Exception as exc:
-            session.send_json({"type": "error", "message": f"{type(exc).__name__}: {exc}"})
-            raise LinkError("peer_error", f"control system raised {type(exc).__name__}") from exc
+        except ControlSystemError as exc:
+            session.send_json({"type": "error", "fault": "control", "message": str(exc)})
+            raise LinkError("peer_error", str(exc)) from None
+        except BaseException as exc:
+            if passes_through(exc):
+                raise
+            text = raised_text(exc, during)
+            trace = "".join(traceback.format_exception(exc))[-MAX_TRACEBACK:]
+            message = {"type": "error", "fault": "control", "message": text, "traceback": trace}
+            session.send_json(message)
+            raise LinkError("peer_error", text) from exc
 
 
 _SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")

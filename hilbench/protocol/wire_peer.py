@@ -12,7 +12,13 @@ from __future__ import annotations
 import dataclasses
 import json
 
-from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, ControlSystem
+from hilbench.control.contract import (
+    ControlConfig,
+    ControlInput,
+    ControlOutput,
+    ControlSystem,
+    checked_output,
+)
 from hilbench.protocol.measurement_frames import decode_measurement, encode_measurement
 from hilbench.protocol.operator import (
     config_from_json,
@@ -43,9 +49,9 @@ class WireFormatPeer:
         measurements = tuple(
             decode_measurement(encode_measurement(m, e), e) for m in inp.measurements
         )
-        out = self.cs.step(dataclasses.replace(inp, measurements=measurements))
-        if not isinstance(out, ControlOutput):
-            raise TypeError(f"step() returned {type(out).__name__}, not ControlOutput")
+        out = checked_output(
+            self.cs.step(dataclasses.replace(inp, measurements=measurements)), self.ids
+        )
         k = self.step_number % 65536
         self.step_number += 1
         telegram = decode_telegram(telegram_from_commands(k, self.ids, out.thruster_commands))

@@ -22,7 +22,12 @@ from hilbench.control.contract import (
     ControlInput,
     ControlOutput,
     ControlSystem,
+    ControlSystemError,
     OperatorCommand,
+    checked_output,
+    checked_status,
+    passes_through,
+    raised_text,
 )
 from hilbench.frames import Rzyx, wrap_2pi
 from hilbench.runner.record import AlarmRecord, EventRecord
@@ -61,6 +66,12 @@ class SimulationError(Exception):
         self.kind = kind
         self.t = t
         super().__init__(f"{kind} error at t={t:.3f} s: {message}")
+
+
+def _cause(exc: BaseException) -> BaseException | None:
+    """What an item's traceback shows: the system's own exception; for a ControlSystemError,
+    what it carries (a remote system's traceback), not the bench's frames that found it."""
+    return exc.__cause__ if isinstance(exc, ControlSystemError) else exc
 
 
 class _BenchBugError(Exception):
@@ -261,9 +272,10 @@ class Simulation:
             self.parts.control.reset(self.parts.control_config)
         except SimulationError:
             raise
-        except Exception as exc:
-            message = f"control system reset() raised {type(exc).__name__}: {exc}"
-            raise SimulationError("control", message, 0.0) from exc
+        except BaseException as exc:  # SystemExit too: the system's ERROR, not the run's end
+            if passes_through(exc):
+                raise
+            raise self._control_error(exc, 0.0, "reset()") from _cause(exc)
 
     def _fire_time_events(self, eps: float) -> None:
         for ev in self.events:
@@ -326,13 +338,18 @@ class Simulation:
                 out = self.parts.control.step(inp, meanwhile, self._status_later)  # type: ignore[call-arg]
             else:
                 out = self.parts.control.step(inp)
+            # inside the try: a broken output is the system's ERROR at this step, and the
+            # log up to the last step is kept
+            out = checked_output(out, self._thruster_index)
         except SimulationError:
             raise
         except _BenchBugError as bug:
             raise bug.error from None
-        except Exception as exc:  # the system under test crashed: ERROR, not a bench crash
-            raise self._control_error(exc, self.t) from exc
-        self.commands = self._thruster_commands(out)
+        except BaseException as exc:  # the system under test failed: ERROR, not a bench crash
+            if passes_through(exc):
+                raise
+            raise self._control_error(exc, self.t) from _cause(exc)
+        self.commands = self._command_array(out)
         self.output = out
         row = None
         if log_now:
@@ -355,10 +372,14 @@ class Simulation:
         t, row = self._unsettled
         assert self.output is not None
         try:
-            status = self.parts.control.settle()  # type: ignore[attr-defined]
-        except Exception as exc:
+            status = checked_status(self.parts.control.settle())  # type: ignore[attr-defined]
+        except BaseException as exc:
+            if passes_through(exc):
+                raise
             if not after_error:  # kept: the run's end logs it
-                raise self._control_error(exc, t) from exc
+                if isinstance(exc, ControlSystemError):
+                    self._unsettled = None  # its status is broken: the row goes, as in-process
+                raise self._control_error(exc, t) from _cause(exc)
             status = self.output.status
         self._unsettled = None
         self.output = ControlOutput(self.output.thruster_commands, status)
@@ -367,28 +388,22 @@ class Simulation:
             self._record_row(row, self.output)
 
     @staticmethod
-    def _control_error(exc: Exception, t: float) -> SimulationError:
-        name = type(exc).__name__
-        if name == "LinkError":
+    def _control_error(exc: BaseException, t: float, during: str = "") -> SimulationError:
+        """The item's ERROR for what the control system (or its link) did, worded the same
+        on every link: a broken contract or a failed process says so itself."""
+        if type(exc).__name__ == "LinkError":
             return SimulationError("link", str(exc), t)
-        return SimulationError("control", f"control system raised {name}: {exc}", t)
+        if isinstance(exc, ControlSystemError):
+            return SimulationError("control", str(exc), t)
+        return SimulationError("control", raised_text(exc, during), t)
 
-    def _thruster_commands(self, out: Any) -> np.ndarray:
-        if not isinstance(out, ControlOutput):
-            got = type(out).__name__
-            raise SimulationError("control", f"step() returned {got}, not ControlOutput", self.t)
+    def _command_array(self, out: ControlOutput) -> np.ndarray:
+        """The checked commands in thruster order, saturated to [-1, 1]; a thruster without
+        a command gets 0."""
         commands = np.zeros(len(self._thruster_index))
+        index = self._thruster_index
         for tid, value in out.thruster_commands.items():
-            i = self._thruster_index.get(str(tid))
-            if i is None:
-                known = ", ".join(self._thruster_index)
-                raise SimulationError(
-                    "control", f"command for unknown thruster {tid!r} (known: {known})", self.t
-                )
-            v = float(value)
-            if not math.isfinite(v):
-                raise SimulationError("control", f"non-finite command {v} for {tid!r}", self.t)
-            commands[i] = min(1.0, max(-1.0, v))
+            commands[index[tid]] = min(1.0, max(-1.0, value))
         return commands
 
     def _track_alarms(self, out: ControlOutput, t: float) -> None:
@@ -508,10 +523,8 @@ class Simulation:
 
     def _log_status(self, out: ControlOutput, row: dict[str, float], text: dict[str, str]) -> None:
         status = out.status
-        text["cs.mode"] = str(status.mode)
-        eta_hat, nu_hat = np.asarray(status.eta_hat), np.asarray(status.nu_hat)
-        estimate = np.asarray(eta_hat[:6], dtype=float).tolist()
-        estimate += np.asarray(nu_hat[:6], dtype=float).tolist()
+        text["cs.mode"] = status.mode
+        estimate = status.eta_hat.tolist() + status.nu_hat.tolist()  # checked: six floats each
         row.update(zip(ESTIMATE_COLUMNS, estimate, strict=True))
         alarm_columns, signal_columns = self._alarm_columns, self._signal_columns
         for name, active in status.alarms.items():
@@ -519,11 +532,8 @@ class Simulation:
             if column is None:
                 column = alarm_columns[name] = f"cs.alarm.{name}"
             row[column] = 1.0 if active else 0.0
-        for name, value in status.signals.items():
+        for name, value in status.signals.items():  # checked: floats, NaN if not available
             column = signal_columns.get(name)
             if column is None:
                 column = signal_columns[name] = f"cs.signal.{name}"
-            try:
-                row[column] = float(value)
-            except (TypeError, ValueError):
-                text[column] = str(value)[:200]
+            row[column] = value

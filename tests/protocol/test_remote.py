@@ -19,9 +19,14 @@ from protocol_test_controller import (
     measurements_at,
 )
 
-from hilbench.control.contract import ControlInput, ControlOutput, OperatorCommand, two_phase
+from hilbench.control.contract import (
+    ControlInput,
+    ControlOutput,
+    ControlSystemError,
+    OperatorCommand,
+    two_phase,
+)
 from hilbench.protocol.config import LinkConfig
-from hilbench.protocol.errors import LinkError
 from hilbench.protocol.link import Link, make_link
 from hilbench.protocol.serve import control_main, serve_control_system
 from hilbench.protocol.streams import FdStream
@@ -114,12 +119,14 @@ def test_dropped_connection_reconnects_and_the_watchdog_trips_meanwhile():
     assert cs.steps == 40 - 15  # no ticks while dropped (k = 10..24)
 
 
-def test_crashing_control_system_is_a_link_error():
+def test_a_crashing_control_system_is_its_own_failure_with_its_traceback():
     link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
     _serve_in_thread(link, CrashingController())
-    with pytest.raises(LinkError, match="controller fell over") as info:
+    with pytest.raises(ControlSystemError) as info:
         _run(link, 10)
-    assert info.value.reason == "peer_error"
+    # worded as in-process (sim/loop.py), so the item's reason is the same on every link
+    assert str(info.value) == "control system raised RuntimeError: controller fell over"
+    assert 'raise RuntimeError("controller fell over")' in str(info.value.__cause__)
     link.close()
 
 
@@ -144,7 +151,7 @@ def test_a_two_phase_system_answers_with_its_telegram_and_its_status_follows():
     assert cs.events[:4] == ["commands 1", "status 1", "commands 2", "status 2"]
 
 
-def test_a_failing_second_phase_is_a_peer_error_when_the_status_is_settled():
+def test_a_failing_second_phase_is_the_systems_failure_when_the_status_is_settled():
     link = make_link(LinkConfig(kind="tcp", connect_timeout=5), None, np.random.default_rng(1))
     _serve_in_thread(link, TwoPhaseController(fail_status_at=0.3))
     link.reset(control_config())
@@ -152,10 +159,9 @@ def test_a_failing_second_phase_is_a_peer_error_when_the_status_is_settled():
     for inp in inputs[:3]:
         link.step(inp, status_later=True)
         link.settle()
-    with pytest.raises(LinkError, match="monitoring fell over") as info:
+    with pytest.raises(ControlSystemError, match="raised RuntimeError: monitoring fell over"):
         link.step(inputs[3], status_later=True)  # the error may come with the telegram,
         link.settle()  # or after it: at the latest here
-    assert info.value.reason == "peer_error"
     assert link.signals()["telegrams"] == 4  # step 3's came: its first phase ran
     link.close()
 
@@ -311,7 +317,7 @@ def test_the_control_process_starts_on_connect_not_when_the_link_is_built(tmp_pa
     link.close()
     assert not marker.exists()
     link = make_link(cfg, None, np.random.default_rng(0))
-    with pytest.raises(LinkError):
+    with pytest.raises(ControlSystemError, match="exited with status 0 before it connected"):
         link.reset(control_config())  # starts it; it writes the marker and never connects
     link.close()
     assert marker.exists()

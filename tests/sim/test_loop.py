@@ -71,7 +71,44 @@ def test_unknown_thruster_and_nan_commands_are_contract_errors() -> None:
             return out
 
     result = simulation(Bad()).run()
-    assert result.error is not None and "unknown thruster '9'" in str(result.error)
+    assert str(result.error) == (
+        "control error at t=0.000 s: control system sent commands for unknown thrusters '9' "
+        "(the vessel's thrusters are '1')"
+    )
+    assert result.error is not None and result.error.kind == "control"
+
+
+def test_a_broken_output_keeps_the_log_up_to_its_step() -> None:
+    class NanAt1(ConstantSurge):
+        def step(self, inp):  # type: ignore[no-untyped-def]
+            out = super().step(inp)
+            if inp.t >= 1.0 - 1e-9:
+                out.thruster_commands = {"1": float("nan")}
+            return out
+
+    result = simulation(NanAt1()).run()
+    assert result.error is not None and result.error.t == pytest.approx(1.0)
+    assert str(result.error).endswith("thruster '1' command nan (float), not a finite number")
+    assert result.log["t"].tolist() == [0.0, 0.5]  # the rows before it are kept
+
+
+def test_system_exit_in_step_is_the_systems_error_keyboard_interrupt_is_not() -> None:
+    class Exits(ConstantSurge):
+        def step(self, inp):  # type: ignore[no-untyped-def]
+            if inp.t >= 0.5:
+                raise SystemExit(4)
+            return super().step(inp)
+
+    result = simulation(Exits()).run()
+    assert str(result.error) == "control error at t=0.500 s: control system raised SystemExit: 4"
+    assert isinstance(result.error.__cause__, SystemExit)  # its traceback goes to the record
+
+    class Interrupted(ConstantSurge):
+        def step(self, inp):  # type: ignore[no-untyped-def]
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        simulation(Interrupted()).run()
 
 
 def test_same_parts_give_the_same_log() -> None:
