@@ -256,7 +256,7 @@ def checked_commands(commands: object, ids: Collection[str]) -> dict[str, float]
 def _vector(value: object, name: str) -> np.ndarray:
     """Six numbers; NaN or None is 'not available' (NaN), infinity is refused."""
     if isinstance(value, np.ndarray) and value.dtype.kind in "fiu" and value.shape == (6,):
-        vector = value.astype(float)
+        vector = value.astype(float)  # a copy: the system may reuse its array
     elif (isinstance(value, list | tuple) and len(value) == 6) or (
         isinstance(value, np.ndarray) and value.shape == (6,)
     ):
@@ -270,13 +270,16 @@ def _vector(value: object, name: str) -> np.ndarray:
             vector[i] = v
     else:
         raise ContractError(f"control system sent status.{name} {_show(value)}, not 6 numbers")
-    if np.isinf(vector).any():
+    if any(map(math.isinf, vector.tolist())):
         i = int(np.flatnonzero(np.isinf(vector))[0])
         raise ContractError(
             f"control system sent status.{name}[{i}] {_show(float(vector[i]))}, "
             f"{_not_finite(float(vector[i]))}"
         )
     return vector
+
+
+_STR, _BOOL, _FLOAT = {str}, {bool}, {float}
 
 
 def _names(value: object, name: str) -> dict[Any, Any]:
@@ -286,6 +289,8 @@ def _names(value: object, name: str) -> dict[Any, Any]:
         raise ContractError(
             f"control system sent {len(value)} status.{name}, more than {MAX_NAMES}"
         )
+    if set(map(type, value)) <= _STR and max(map(len, value), default=0) <= MAX_TEXT:
+        return value  # the common case, in one sweep (C loops: a status is checked each step)
     for key in value:
         if not isinstance(key, str) or len(key) > MAX_TEXT:
             raise ContractError(
@@ -297,6 +302,8 @@ def _names(value: object, name: str) -> dict[Any, Any]:
 
 def _alarms(value: object) -> dict[str, bool]:
     alarms = _names(value, "alarms")
+    if set(map(type, alarms.values())) <= _BOOL:
+        return dict(alarms)
     for key, active in alarms.items():
         if type(active) is not bool and not isinstance(active, np.bool_):
             raise ContractError(
@@ -308,7 +315,7 @@ def _alarms(value: object) -> dict[str, bool]:
 def _signals(value: object) -> dict[str, float]:
     signals = _names(value, "signals")
     values = list(signals.values())
-    if all(type(v) is float for v in values) and not any(map(math.isinf, values)):
+    if set(map(type, values)) <= _FLOAT and not any(map(math.isinf, values)):
         return dict(signals)  # the common case, in one sweep
     checked: dict[str, float] = {}
     for key, item in signals.items():
@@ -325,12 +332,19 @@ def _signals(value: object) -> dict[str, float]:
     return checked
 
 
+class _CheckedStatus(ControlStatus):
+    """A status these checks made (a copy: the system's own objects are not kept). The bench
+    does not mutate it, so passing it again through checked_status costs nothing."""
+
+
 def checked_status(status: object) -> ControlStatus:
     """The status with numbers as floats (NaN where 'not available'), or a ContractError.
 
     mode: text; eta_hat, nu_hat: six numbers each; alarms: name -> True/False; signals:
     name -> number. A number may be NaN or None ('not available', logged as undefined);
     infinity, text, bools as numbers and other types are refused."""
+    if type(status) is _CheckedStatus:
+        return status
     if not isinstance(status, ControlStatus):
         raise ContractError(f"control system sent status {_show(status)}, not a ControlStatus")
     mode = status.mode
@@ -339,7 +353,7 @@ def checked_status(status: object) -> ControlStatus:
             f"control system sent status.mode {_show(mode)}, "
             f"not text of at most {MAX_TEXT} characters"
         )
-    return ControlStatus(
+    return _CheckedStatus(
         mode=mode,
         eta_hat=_vector(status.eta_hat, "eta_hat"),
         nu_hat=_vector(status.nu_hat, "nu_hat"),
