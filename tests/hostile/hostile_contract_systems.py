@@ -109,3 +109,20 @@ def two_thruster_config() -> ControlConfig:
         ThrusterInfo(i, np.zeros(3), np.array([1.0, 0.0, 0.0]), 300.0, 250.0) for i in "12"
     )
     return ControlConfig(vessel, thrusters, (), 0.1)
+
+
+class TwoPhaseBadAlarm(Quiet):
+    """Its telegram first, then its status (TwoPhaseStep): the status breaks the contract,
+    after the telegram of that step has left."""
+
+    def step_commands(self, inp: ControlInput) -> dict[str, float]:
+        self.t = inp.t
+        return dict.fromkeys(self.ids, 0.0)
+
+    def step_status(self) -> ControlStatus:
+        alarms = {"lost": 1} if self.t >= FAIL_AT - 1e-9 else {"lost": False}
+        return ControlStatus("dp", alarms=alarms)  # type: ignore[dict-item]
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        commands = self.step_commands(inp)
+        return ControlOutput(commands, self.step_status())

@@ -18,11 +18,12 @@ from hilbench.scenario import load_testcases
 HERE = Path(__file__).parent
 LINKS = {
     "inprocess": "{kind: inprocess}",
+    "wire formats": "{kind: inprocess, options: {wire_formats: true}}",
     "tcp": "{kind: tcp}",
     "serial": "{kind: serial, options: {serial_device: pty}}",
 }
 CASE = """
-id: {name}-{link}
+id: {name}-{tag}
 vessel: minerva-kirkeby-master
 environment: {{seabed: {{depth: 150}}}}
 initial: {{north: 0, east: 0, depth: 100, heading: 0}}
@@ -46,6 +47,7 @@ EXPECTED = {
     "InfiniteEstimate": f"{AT} sent status.eta_hat[2] inf (float), not a finite number "
     "(NaN or None says 'not available')",
     "ExitInStep": f"{AT} raised SystemExit: the controller gave up",
+    "TwoPhaseBadAlarm": f"{AT} sent status.alarms['lost'] 1 (int), not True or False",
     "RaiseInReset": "control error at t=0.000 s: control system reset() raised RuntimeError: "
     "no tuning for vessel minerva-kirkeby-master",
 }
@@ -59,10 +61,11 @@ def _importable(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def _run(tmp_path: Path, name: str, link: str) -> tuple[Outcome, str, str]:
-    path = tmp_path / f"{name}-{link}.yaml"
-    path.write_text(textwrap.dedent(CASE.format(name=name, link=link, spec=LINKS[link])))
+    tag = link.replace(" ", "-")
+    path = tmp_path / f"{name}-{tag}.yaml"
+    path.write_text(textwrap.dedent(CASE.format(name=name, tag=tag, spec=LINKS[link])))
     (case,) = load_testcases(path)
-    outcome = simulate(case, tmp_path / link, seed=None, timeout=120.0)
+    outcome = simulate(case, tmp_path / tag, seed=None, timeout=120.0)
     record = judge(case, outcome)
     return outcome, record.status, record.reason
 
@@ -78,7 +81,7 @@ def test_a_wrong_system_is_the_same_error_on_every_link(tmp_path: Path, name: st
     # the simulated part is kept: every row before the failing step (none if reset failed)
     before = [] if name == "RaiseInReset" else pytest.approx([0.0, 0.1, 0.2])
     assert logged["inprocess"] == before
-    assert logged["tcp"] == logged["serial"] == logged["inprocess"]
+    assert logged["tcp"] == logged["serial"] == logged["wire formats"] == logged["inprocess"]
 
 
 def test_an_estimate_not_available_yet_passes_on_every_link_logged_as_undefined(
