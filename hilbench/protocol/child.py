@@ -58,7 +58,7 @@ class ControlProcess:
         self._drain.join(timeout=0.5)  # to its end, unless a grandchild holds the pipe
         with self._lock:
             text = self._tail.decode("utf-8", errors="replace")
-        lines = [line.rstrip() for line in text.splitlines() if line.strip()]
+        lines = [_printable(line.rstrip()) for line in text.splitlines() if line.strip()]
         return "\n".join(lines[-TAIL_LINES:])
 
     def failure(self, when: str) -> str:
@@ -87,3 +87,16 @@ class ControlProcess:
         self._drain.join(timeout=1.0)
         if self.process.stderr is not None and not self._drain.is_alive():
             self.process.stderr.close()  # (while a grandchild holds the pipe it stays open)
+
+
+def _printable(line: str) -> str:
+    """A line of a process's stderr as a reason may quote it: control characters (colour
+    escapes, NUL, a right-to-left override) shown as escapes, not passed on raw."""
+    return line if line.isprintable() else "".join(map(_escaped, line))
+
+
+def _escaped(c: str) -> str:
+    if c.isprintable():
+        return c
+    code = ord(c)
+    return f"\\x{code:02x}" if code < 256 else f"\\u{code:04x}"

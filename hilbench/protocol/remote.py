@@ -145,9 +145,8 @@ class RemoteControlSystem:
         server, data_server = self._listen()
         # a process of ours has start_timeout to get going (imports, compilation: slow under
         # load, and no failure of the system); connect_timeout counts from its connection
-        sock = self._accept(
-            server, self.cfg.start_timeout if starting else None, "operator channel"
-        )
+        timeout = self.cfg.start_timeout if starting else self.cfg.connect_timeout
+        sock = self._accept(server, timeout, "operator channel", starting)
         self._connected_once = True
         deadline = time.monotonic() + self.cfg.connect_timeout
         operator = SocketStream(sock, "operator channel", self.cfg.write_timeout)
@@ -175,10 +174,11 @@ class RemoteControlSystem:
         self._session = session
         self._last_valid_wall = time.monotonic()
 
-    def _accept(self, server: socket.socket, start: float | None, what: str) -> socket.socket:
-        """The next connection to `server`: within `start` s of a process's start, else
-        connect_timeout. A process of ours that ends meanwhile is reported at once."""
-        timeout = self.cfg.connect_timeout if start is None else start
+    def _accept(
+        self, server: socket.socket, timeout: float, what: str, starting: bool = False
+    ) -> socket.socket:
+        """The next connection to `server` within `timeout` s (`starting`: of the start of
+        a process of ours). A process of ours that ends meanwhile is reported at once."""
         deadline = time.monotonic() + timeout
         child = self._process
         while True:
@@ -191,9 +191,9 @@ class RemoteControlSystem:
                 raise ControlSystemError(child.failure("before it connected"))
             if time.monotonic() >= deadline:
                 break
-        if start is not None and child is not None:
+        if starting and child is not None:
             raise ControlSystemError(
-                f"control system process did not connect within {start:.1f} s of its start "
+                f"control system process did not connect within {timeout:.1f} s of its start "
                 "(link option start_timeout) and is still running"
             )
         raise LinkError("silent", f"{what}: no control system connected within {timeout:.1f} s")
@@ -346,7 +346,8 @@ class RemoteControlSystem:
     def poll(self) -> ControlOutput | None:
         """Real time: the newest telegram that arrived since the last call, without waiting."""
         session = self._require()
-        commands, _ = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
+        with self._watching("during the run"):
+            commands, _ = self._collect(session, self._step - 1, time.monotonic(), lockstep=False)
         if commands is None:
             return None
         self._last_valid_wall = time.monotonic()

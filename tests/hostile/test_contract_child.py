@@ -65,11 +65,15 @@ def test_a_process_that_exits_at_once_is_reported_at_once_with_its_status_and_st
     assert elapsed < 3.0  # not the 30 s connect timeout (Python starts in ~0.1 s; 2 busy cores)
 
 
-def test_a_process_killed_by_a_signal_says_which() -> None:
-    script = "import os, signal; os.kill(os.getpid(), signal.SIGKILL)"
+def test_a_process_killed_by_a_signal_says_which_and_its_stderr_is_quoted_escaped() -> None:
+    script = "import os, signal, sys; sys.stderr.write('\\x1b[31mpanic\\x1b[0m\\n'); "
+    script += "sys.stderr.flush(); os.kill(os.getpid(), signal.SIGKILL)"
     elapsed, error = _reset([sys.executable, "-c", script], connect_timeout=30)
     assert isinstance(error, ControlSystemError)
-    assert "was killed by SIGKILL before it connected; its stderr was empty" in str(error)
+    assert str(error).endswith(
+        "was killed by SIGKILL before it connected; the last lines of its stderr:\n"
+        "\\x1b[31mpanic\\x1b[0m"  # a colour escape shown, not passed on to a report raw
+    )
     assert elapsed < 3.0
 
 
