@@ -279,7 +279,7 @@ def _vector(value: object, name: str) -> np.ndarray:
     return vector
 
 
-_STR, _BOOL, _FLOAT = {str}, {bool}, {float}
+_STR, _BOOL, _FLOAT = {str}, {bool, np.bool_}, {float}
 
 
 def _names(value: object, name: str) -> dict[Any, Any]:
@@ -303,7 +303,7 @@ def _names(value: object, name: str) -> dict[Any, Any]:
 def _alarms(value: object) -> dict[str, bool]:
     alarms = _names(value, "alarms")
     if set(map(type, alarms.values())) <= _BOOL:
-        return dict(alarms)
+        return dict(alarms)  # (numpy's bools as they are: they log and encode as bools)
     for key, active in alarms.items():
         if type(active) is not bool and not isinstance(active, np.bool_):
             raise ContractError(

@@ -60,24 +60,28 @@ def _importable(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("PYTHONPATH", path)
 
 
-def _run(tmp_path: Path, name: str, link: str) -> tuple[Outcome, str, str]:
+def _run(tmp_path: Path, name: str, link: str) -> tuple[Outcome, str, str, str]:
     tag = link.replace(" ", "-")
     path = tmp_path / f"{name}-{tag}.yaml"
     path.write_text(textwrap.dedent(CASE.format(name=name, tag=tag, spec=LINKS[link])))
     (case,) = load_testcases(path)
     outcome = simulate(case, tmp_path / tag, seed=None, timeout=120.0)
     record = judge(case, outcome)
-    return outcome, record.status, record.reason
+    return outcome, record.status, record.reason, record.traceback
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_a_wrong_system_is_the_same_error_on_every_link(tmp_path: Path, name: str) -> None:
     logged = {}
     for link in LINKS:
-        outcome, status, reason = _run(tmp_path, name, link)
+        outcome, status, reason, trace = _run(tmp_path, name, link)
         assert (link, status, reason) == (link, "error", EXPECTED[name])
         assert outcome.log is not None and outcome.log_file is not None
-        logged[link] = outcome.log["t"].tolist()
+        # a raise carries the system's own traceback (also from its own process); a broken
+        # contract is no raise of the system's: no traceback of the bench's frames instead
+        raised = name in ("ExitInStep", "RaiseInReset")
+        assert ("hostile_contract_systems.py" in trace) == raised and bool(trace) == raised
+        logged[link] = outcome.log["t"].tolist() if len(outcome.log) else []
     # the simulated part is kept: every row before the failing step (none if reset failed)
     before = [] if name == "RaiseInReset" else pytest.approx([0.0, 0.1, 0.2])
     assert logged["inprocess"] == before
@@ -88,7 +92,7 @@ def test_an_estimate_not_available_yet_passes_on_every_link_logged_as_undefined(
     tmp_path: Path,
 ) -> None:
     for link in LINKS:
-        outcome, status, reason = _run(tmp_path, "NotAvailableUntilFirstFix", link)
+        outcome, status, reason, _ = _run(tmp_path, "NotAvailableUntilFirstFix", link)
         assert (link, status, reason) == (link, "passed", "")
         assert outcome.log is not None
         first, fixed = outcome.log.iloc[0], outcome.log.iloc[3]  # t = 0 and t = FAIL_AT
