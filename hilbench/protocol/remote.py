@@ -17,7 +17,10 @@ channel and a data link (docs/protocol.md):
 Lockstep: step() waits for the telegram and status of tick k until `step_timeout` (the
 simulation loop may take the status later, with settle(), and step its plant meanwhile);
 real time: step() sends and takes whatever telegram has arrived, without waiting. A peer that
-stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkError.
+stays silent past `silent_timeout`, closes, floods or sends garbage raises LinkError. The
+control system's own failures raise ControlSystemError, worded as in-process: an `error`
+message, a status the contract refuses, or the end of the process the bench started for it
+(its exit status and last stderr; one that ends before connecting is seen at once).
 """
 
 from __future__ import annotations

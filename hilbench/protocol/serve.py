@@ -224,9 +224,11 @@ class _Server:
             # encoded: the same system gets the same verdict and text on every link
             finish: Callable[[], ControlStatus]
             if self.two_phase is not None:  # the telegram leaves before the bookkeeping
-                thruster_commands = checked_commands(self.two_phase.step_commands(inp), ids)
-                status = self.two_phase.step_status
-                finish = lambda: checked_status(status())  # noqa: E731
+                second = self.two_phase
+                thruster_commands = checked_commands(second.step_commands(inp), ids)
+
+                def finish() -> ControlStatus:
+                    return checked_status(second.step_status())
             else:
                 out = checked_output(self.cs.step(inp), ids)
                 thruster_commands, finish = out.thruster_commands, lambda: out.status
