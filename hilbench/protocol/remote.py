@@ -131,7 +131,10 @@ class RemoteControlSystem:
             for a in command
         ]
         fds = (self._pty_master,) if self._pty_master is not None else ()
-        self._process = ControlProcess(argv, pass_fds=fds)
+        try:
+            self._process = ControlProcess(argv, pass_fds=fds)
+        except OSError as exc:  # no such program, not executable
+            raise ControlSystemError(f"control system process could not start: {exc}") from None
 
     # --- connection ---------------------------------------------------------------------
 

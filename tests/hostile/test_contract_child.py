@@ -77,6 +77,13 @@ def test_a_process_killed_by_a_signal_says_which_and_its_stderr_is_quoted_escape
     assert elapsed < 3.0
 
 
+def test_a_program_that_does_not_exist_is_named() -> None:
+    _, error = _reset(["/nonexistent/mydp", "{host}:{port}"])
+    assert isinstance(error, ControlSystemError)
+    assert str(error).startswith("control system process could not start: [Errno 2]")
+    assert "/nonexistent/mydp" in str(error)
+
+
 def test_a_slow_start_is_not_a_failure_the_connect_timeout_counts_from_the_connection() -> None:
     # 1.5 s of "imports" before it connects, three times the connect timeout: fine
     slow = "import runpy, sys, time; time.sleep(1.5); sys.argv[0] = 'hilbench'; "
