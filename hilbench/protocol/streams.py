@@ -118,15 +118,6 @@ def listen(host: str, port: int) -> socket.socket:
     return server
 
 
-def accept(server: socket.socket, deadline: float, what: str) -> socket.socket:
-    timeout = max(0.0, deadline - time.monotonic())
-    ready, _, _ = select.select([server], [], [], timeout)
-    if not ready:
-        raise LinkError("silent", f"{what}: no control system connected within {timeout:.1f} s")
-    conn, _ = server.accept()
-    return conn
-
-
 def connect(host: str, port: int, deadline: float, what: str) -> socket.socket:
     """Connect, retrying until `deadline` (the bench may not be listening yet)."""
     while True:
