@@ -54,9 +54,12 @@ def _reset(argv: list[str], **options: float) -> tuple[float, Exception | None]:
     return elapsed, error
 
 
-def test_a_process_that_exits_at_once_is_reported_at_once_with_its_status_and_stderr() -> None:
+def test_a_process_that_exits_at_once_is_reported_at_once_with_its_status_and_stderr(
+    capfd: pytest.CaptureFixture[str],
+) -> None:
     script = "import sys; sys.stderr.write('step 1\\nstep 2\\nno licence for mydp\\n'); sys.exit(3)"
     elapsed, error = _reset([sys.executable, "-c", script], connect_timeout=30)
+    assert "no licence for mydp" in capfd.readouterr().err  # passed on, as if inherited
     assert isinstance(error, ControlSystemError)
     assert str(error) == (
         f"control system process ({Path(sys.executable).name}) exited with status 3 before it "
