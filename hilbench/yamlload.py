@@ -11,6 +11,7 @@ what was expected, e.g.
 from __future__ import annotations
 
 import difflib
+import stat
 import types
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -19,6 +20,8 @@ from typing import Any, TypeVar, Union, get_args, get_origin
 
 import yaml
 from pydantic import BaseModel, ValidationError
+
+from hilbench.printable import visible
 
 MAX_YAML_BYTES = 2_000_000
 MAX_YAML_VALUES = 200_000  # aliases can make a small file expand to billions of values
@@ -43,7 +46,8 @@ class Problem:
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.mark.line}:{self.mark.column}" if self.mark else self.file
-        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+        text = f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+        return visible(text)  # a key or value echoed from a file may hold control characters
 
 
 class InputError(Exception):
@@ -140,6 +144,9 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
         raise InputError([Problem(file, None, "", f"YAML syntax: {exc}")]) from None
     except RecursionError:  # PyYAML composes recursively
         raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
+    except ValueError:  # an integer of more digits than Python converts (4300)
+        message = "a number too long to read (an integer of thousands of digits)"
+        raise InputError([Problem(file, None, "", message)]) from None
     marks: dict[Loc, Mark] = {}
     key_marks: dict[Loc, Mark] = {}
     if node is not None:
@@ -156,13 +163,18 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
 def read_yaml(path: str | Path) -> LoadedYaml:
     """Read and parse a YAML file (bounded size); errors name the file."""
     p = Path(path)
+    too_large = InputError([Problem(str(p), None, "", f"file larger than {MAX_YAML_BYTES} bytes")])
     try:
-        size = p.stat().st_size
-        if size > MAX_YAML_BYTES:
-            raise InputError(
-                [Problem(str(p), None, "", f"file larger than {MAX_YAML_BYTES} bytes")]
-            )
-        text = p.read_text(encoding="utf-8")
+        info = p.stat()
+        if not stat.S_ISREG(info.st_mode):  # a pipe or a device would block or never end
+            raise InputError([Problem(str(p), None, "", "not a regular file")])
+        if info.st_size > MAX_YAML_BYTES:
+            raise too_large
+        with p.open("rb") as f:
+            raw = f.read(MAX_YAML_BYTES + 1)  # bounded: a file may grow, /proc files say 0
+        if len(raw) > MAX_YAML_BYTES:
+            raise too_large
+        text = raw.decode("utf-8")
     except OSError as exc:
         raise InputError([Problem(str(p), None, "", f"cannot read: {exc.strerror}")]) from None
     except UnicodeDecodeError:

@@ -22,6 +22,7 @@ Verdict = Literal["pass", "fail", "marginal", "error"]
 class CriterionResult(BaseModel):
     name: str
     expression: str = Field(description="the criterion as written in the test case")
+    description: str = Field("", description="the criterion's free text for the report")
     measured: float | None = Field(None, description="the measured value (None if undefined)")
     limit: float | None = None
     marginal: float | None = Field(None, description="start of the marginal band, if any")

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+from hilbench.printable import first_unsafe
 from hilbench.scenario.units import quantity
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -27,3 +28,18 @@ DegreesPerSecond = Annotated[float, *quantity("deg/s")]
 PositiveSeconds = Annotated[Seconds, Field(gt=0)]
 NonNegativeSeconds = Annotated[Seconds, Field(ge=0)]
 Identifier = Annotated[str, Field(pattern=IDENTIFIER)]
+
+
+def plain_text(text: str) -> str:
+    """An id or a name: no control character or bidirectional override (they would make
+    the report and the console show other text than the file holds)."""
+    found = first_unsafe(text)
+    if found is not None:
+        raise ValueError(
+            f"holds the control or bidirectional character {found}; ids and names may not "
+            "(write it without)"
+        )
+    return text
+
+
+PlainText = Annotated[str, AfterValidator(plain_text)]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
+from hilbench.scenario.bounds import check_timing
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import TIME_REF_WORDS, time_ref_events
 from hilbench.scenario.functions import measures_time, walk_names
@@ -20,7 +21,7 @@ from hilbench.yamlload import Loc, Problem
 
 
 def check_case(case: TestCase) -> list[Problem]:
-    problems: list[Problem] = []
+    problems: list[Problem] = check_timing(case)
     problems += _unique(case, "events", [ev.name for ev in case.events], "event")
     problems += _unique(case, "criteria", [c.name for c in case.criteria], "criterion")
     events = set(case.event_names)

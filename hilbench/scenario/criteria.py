@@ -15,7 +15,7 @@ from typing import Annotated
 
 from pydantic import Field, field_validator, model_validator
 
-from hilbench.scenario.base import PositiveSeconds, Strict
+from hilbench.scenario.base import PlainText, PositiveSeconds, Strict
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import CriterionText, TimeRef
 from hilbench.scenario.functions import measures_time, written_unit
@@ -28,7 +28,7 @@ MarginalValue = Annotated[
 
 
 class Criterion(Strict):
-    name: str = Field(min_length=1, description="shown in reports; unique within the test")
+    name: PlainText = Field(min_length=1, description="shown in reports; unique within the test")
     expect: CriterionText = Field(description="the criterion in the criteria language")
     marginal: MarginalValue | None = Field(
         None, description="start of the marginal band, on the passing side of the limit"

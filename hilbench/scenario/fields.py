@@ -12,6 +12,7 @@ from pydantic import AfterValidator, BeforeValidator, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from hilbench.scenario.expression import Expression, parse_expression
+from hilbench.scenario.finite import check_finite
 from hilbench.scenario.functions import signals
 from hilbench.scenario.syntax import Node, Num
 from hilbench.scenario.tokens import ExpressionError
@@ -27,10 +28,13 @@ def _error(exc: ExpressionError) -> PydanticCustomError:
 
 
 def _parsed(text: str) -> Expression:
+    """The parsed expression of a test case's field; its constants must be finite."""
     try:
-        return parse_expression(text)
+        expr = parse_expression(text)
+        check_finite(expr.node)
     except ExpressionError as exc:
         raise _error(exc) from None
+    return expr
 
 
 def _criterion(text: str) -> str:

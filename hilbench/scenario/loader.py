@@ -16,7 +16,7 @@ from pydantic import ValidationError
 from hilbench.scenario.checks import check_case
 from hilbench.scenario.errors import problems_from_validation
 from hilbench.scenario.matrix import item_suffix, matrix_combinations, substitute
-from hilbench.scenario.merge import resolve_extends
+from hilbench.scenario.merge import inside, project_root, resolve_extends
 from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
 from hilbench.yamlload import InputError, Problem
@@ -35,10 +35,10 @@ def testcase_files(path: str | Path) -> list[Path]:
     return [p]
 
 
-def _items(path: Path) -> tuple[list[TestCase], list[Problem]]:
-    """The test items of one file."""
+def _items(path: Path, root: Path) -> tuple[list[TestCase], list[Problem]]:
+    """The test items of one file (its `extends:` chain from under root)."""
     try:
-        doc = resolve_extends(path)
+        doc = resolve_extends(path, root=root)
     except InputError as exc:
         return [], exc.problems
     combos, problems = matrix_combinations(doc)
@@ -112,8 +112,13 @@ def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
             problems.append(Problem(str(p), None, "", "no such file or directory"))
             continue
         for f in testcase_files(p):
+            root = project_root(f, given=p)
+            if p.is_dir() and not inside(f, root):  # a symlink in the tree leading out
+                message = "a link to a file outside the project; not read"
+                problems.append(Problem(str(f), None, "", message))
+                continue
             try:
-                items, found = _items(f)
+                items, found = _items(f, root)
             except RecursionError:  # a walk over data nested deeper than the stack allows
                 items, found = [], [Problem(str(f), None, "", "nested too deeply")]
             cases += items

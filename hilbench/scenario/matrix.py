@@ -15,12 +15,14 @@ import itertools
 import re
 from typing import Any
 
+from hilbench.printable import first_unsafe
+from hilbench.scenario.bounds import MAX_MATRIX_ITEMS
 from hilbench.scenario.sources import Doc
 from hilbench.yamlload import Loc, Problem
 
 PLACEHOLDER = re.compile(r"\$\$\{|\$\{([^}]*)\}")
 PARAMETER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-MAX_ITEMS = 10_000
+MAX_ITEMS = MAX_MATRIX_ITEMS
 Scalar = str | int | float | bool
 
 
@@ -56,6 +58,12 @@ def matrix_combinations(doc: Doc) -> tuple[list[dict[str, Scalar]], list[Problem
             for i, v in enumerate(values):
                 if not isinstance(v, str | int | float | bool):
                     problems.append(doc.problem((*loc, i), "a matrix value is a number or text"))
+                elif isinstance(v, str) and first_unsafe(v) is not None:
+                    message = (
+                        f"holds the control or bidirectional character {first_unsafe(v)}; "
+                        "a matrix value goes into the item's id, which may not"
+                    )
+                    problems.append(doc.problem((*loc, i), message))
             texts = [value_text(v) for v in values]
             if len(set(texts)) != len(texts):
                 problems.append(doc.problem(loc, "values repeat: items would share an id"))
@@ -65,7 +73,8 @@ def matrix_combinations(doc: Doc) -> tuple[list[dict[str, Scalar]], list[Problem
     for values in m.values():
         count *= len(values)
     if count > MAX_ITEMS:
-        return [], [doc.problem(("matrix",), f"{count} items; at most {MAX_ITEMS}")]
+        message = f"{count} items; one file may expand into at most {MAX_ITEMS}"
+        return [], [doc.problem(("matrix",), message)]
     names = list(m)
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*m.values())], []
 

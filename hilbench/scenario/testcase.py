@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, PrivateAttr, model_validator
+from pydantic import Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
-from hilbench.scenario.base import PositiveSeconds, Strict
+from hilbench.scenario import bounds
+from hilbench.scenario.base import PlainText, PositiveSeconds, Strict
 from hilbench.scenario.criteria import Criterion
 from hilbench.scenario.environment import Environment
 from hilbench.scenario.events import Event
@@ -43,8 +44,10 @@ class TestCase(Strict):
     tags: list[Annotated[str, Field(pattern=TAG)]] = Field(
         default_factory=list, description="pytest markers (select with -m)"
     )
-    requirements: list[str] = Field(default_factory=list, description="requirement ids covered")
-    fmea: list[str] = Field(default_factory=list, description="FMEA item ids covered")
+    requirements: list[PlainText] = Field(
+        default_factory=list, description="requirement ids covered"
+    )
+    fmea: list[PlainText] = Field(default_factory=list, description="FMEA item ids covered")
     purpose: str = Field("", description="what the test shows")
     preconditions: list[str] = Field(default_factory=list, description="stated before the run")
     extends: str | None = Field(
@@ -76,7 +79,9 @@ class TestCase(Strict):
         default_factory=InitialState, description="vehicle state at t = 0 (m, deg, m/s, deg/s)"
     )
     duration: PositiveSeconds = Field(description="s of simulated time")
-    seed: int = Field(0, ge=0, description="seeds every random generator of the run")
+    seed: int = Field(
+        0, ge=0, le=bounds.MAX_SEED, description="seeds every random generator of the run"
+    )
     step: PositiveSeconds | None = Field(None, description="s, plant step; default: the bench's")
     control_period: PositiveSeconds | None = Field(
         None, description="s between control-system calls; default: the bench's"
@@ -90,6 +95,35 @@ class TestCase(Strict):
     _source: str = PrivateAttr("")
     _doc: Doc = PrivateAttr(default_factory=lambda: Doc({}))
     _parameters: dict[str, Any] = PrivateAttr(default_factory=dict)
+
+    @field_validator("duration")
+    @classmethod
+    def _duration_bound(cls, v: float) -> float:
+        message = bounds.duration_message(v)
+        if message:
+            raise ValueError(message)
+        return v
+
+    @field_validator("step", "control_period", "log_period")
+    @classmethod
+    def _period_bound(cls, v: float | None) -> float | None:
+        message = None if v is None else bounds.period_message(v)
+        if message:
+            raise ValueError(message)
+        return v
+
+    @field_validator("events", "criteria", mode="before")
+    @classmethod
+    def _count_bound(cls, v: Any, info: ValidationInfo) -> Any:
+        most = bounds.MAX_EVENTS if info.field_name == "events" else bounds.MAX_CRITERIA
+        message = (
+            bounds.count_message(str(info.field_name), len(v), most)
+            if isinstance(v, list)
+            else None
+        )
+        if message:
+            raise ValueError(message)
+        return v
 
     @model_validator(mode="after")
     def _name_events(self) -> TestCase:

@@ -7,6 +7,7 @@ Tokens: numbers with an optional unit (`10 s`, `0.3 m`, `5 deg`, `1e-3`), dotted
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -82,7 +83,7 @@ def tokenize(text: str) -> list[Token]:
 
 def _number_with_unit(text: str, m: re.Match[str]) -> Token:
     """A number, and the unit right after it if there is one (`10 s`, `2 deg/s`)."""
-    start, value = m.start(), float(m.group())
+    start, value = m.start(), _finite(float(m.group()), m.group(), m.start())
     j = _SPACE.match(text, m.end())
     k = j.end() if j else m.end()
     w = _WORD.match(text, k)
@@ -96,4 +97,16 @@ def _number_with_unit(text: str, m: re.Match[str]) -> Token:
         end = w.end()
     if name not in UNITS:
         raise ExpressionError(f"unknown unit {name!r}; known units are {UNIT_NAMES}", k)
-    return Token("number", text[start:end], start, value * UNITS[name].factor, name)
+    si = _finite(value * UNITS[name].factor, text[start:end], start)
+    return Token("number", text[start:end], start, si, name)
+
+
+def _finite(value: float, written: str, pos: int) -> float:
+    """A number too large for a float is infinite, and an infinite limit always passes."""
+    if not math.isfinite(value):
+        raise ExpressionError(
+            f"{written} is not a finite number (too large for a float); numbers must be "
+            "finite (an infinite limit always passes)",
+            pos,
+        )
+    return value

@@ -80,7 +80,7 @@ def convert(value: Any, target: str) -> float:
     if isinstance(value, bool):
         raise UnitError(f"expected a number in {target}, got a boolean")
     if isinstance(value, int | float):
-        return float(value)
+        return _finite(value, value)
     if not isinstance(value, str):
         raise UnitError(f"expected a number in {target} or a string like '10 {target}'")
     m = _QUANTITY.match(value)
@@ -88,7 +88,7 @@ def convert(value: Any, target: str) -> float:
         raise UnitError(
             f"expected a number with an optional unit, like '10 {target}'; got {value!r}"
         )
-    number = float(m.group(1))
+    number = _finite(float(m.group(1)), value)
     if m.group(2) is None:
         return number
     given, wanted = unit(m.group(2)), unit(target)
@@ -96,7 +96,21 @@ def convert(value: Any, target: str) -> float:
         raise UnitError(
             f"unit {given.name!r} is {_a(given.dimension)}; expected {_a(wanted.dimension)}"
         )
-    return number * given.factor / wanted.factor
+    return _finite(number * given.factor / wanted.factor, value)
+
+
+def _finite(number: float, written: Any) -> float:
+    """number as a float, refused when it is infinite or NaN (or too large for a float)."""
+    try:
+        x = float(number)
+    except OverflowError:
+        x = math.inf
+    if not math.isfinite(x):
+        text = repr(written) if isinstance(written, str) else str(written)
+        if isinstance(written, int):
+            text = f"a number of {len(str(abs(written)))} digits"
+        raise UnitError(f"{text} is not a finite number")
+    return x
 
 
 def _a(noun: str) -> str:
@@ -126,8 +140,8 @@ def parse_si(text: str) -> float:
     m = _QUANTITY.match(text)
     if m is None:
         raise UnitError(f"expected a number with an optional unit, like '0.25 m'; got {text!r}")
-    number = float(m.group(1))
-    return number if m.group(2) is None else number * unit(m.group(2)).factor
+    number = _finite(float(m.group(1)), text)
+    return number if m.group(2) is None else _finite(number * unit(m.group(2)).factor, text)
 
 
 def quantity_unit(text: str) -> str | None:

@@ -115,6 +115,8 @@ def _judge_compare(node: Compare, ctx: WindowContext) -> Outcome:
     measured_side, limit_side, op = sides
     measured = float(np.asarray(evaluate(measured_side, ctx), dtype=float))
     limit = float(np.asarray(evaluate(limit_side, ctx), dtype=float))
+    if not math.isfinite(limit):  # validation refuses such limits; never let one pass
+        raise ExpressionError(f"the limit is {limit}, not a finite number", limit_side.pos)
     passed = compare(op, measured, limit)
     out = Outcome(passed, None if math.isnan(measured) else measured, limit, op)
     if math.isnan(measured):
@@ -189,7 +191,7 @@ def window_of(
 def evaluate_criterion(
     crit: Criterion, log: pd.DataFrame, events: Mapping[str, float]
 ) -> CriterionResult:
-    base = {"name": crit.name, "expression": crit.expect}
+    base = {"name": crit.name, "expression": crit.expect, "description": crit.description}
     if "t" not in log.columns or len(log) == 0:
         return CriterionResult(**base, verdict="error", detail="the log is empty")
     t = log["t"].to_numpy(dtype=float)
