@@ -1,8 +1,11 @@
 """The jinja2 environment of the report pages: templates folder, autoescaping always on.
 
 Every string a page shows may come from a test case or a control system, so autoescaping is
-on for every template (whatever its file name) and no template marks user data `|safe`.
-The style sheet is our own template text, pulled in with `{% include %}`.
+on for every template (whatever its file name) and no template marks user data `|safe`; and
+every value a template prints first has its control characters and bidirectional overrides
+written as escapes (`\u202e`, hilbench.printable), so that a title or an alarm name cannot
+show other text than it holds. The style sheet is our own template text, pulled in with
+`{% include %}`.
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+import markupsafe
+
+from hilbench.printable import visible
 
 TEMPLATES = Path(__file__).parent / "templates"
 
@@ -21,11 +27,23 @@ def environment() -> jinja2.Environment:
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(TEMPLATES),
         autoescape=True,
+        finalize=shown,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
     )
     return env
+
+
+def shown(value: Any) -> Any:
+    """A value as a template prints it: text with its unsafe characters escaped."""
+    if isinstance(value, markupsafe.Markup):  # made by a filter from escaped text
+        return markupsafe.Markup(visible(str(value)))
+    if isinstance(value, str):
+        return visible(value)
+    if value is None or isinstance(value, bool | int | float) or hasattr(value, "__html__"):
+        return value
+    return visible(str(value))
 
 
 def render(template: str, **context: Any) -> str:

@@ -96,6 +96,7 @@ class CriterionRow:
     verdict: str
     first_violation: str
     detail: str
+    description: str = ""  # the test case's free text for the report
 
 
 def criterion_row(c: CriterionResult) -> CriterionRow:
@@ -110,6 +111,7 @@ def criterion_row(c: CriterionResult) -> CriterionRow:
         verdict=c.verdict,
         first_violation=seconds(c.first_violation),
         detail=c.detail,
+        description=c.description,
     )
 
 

@@ -10,6 +10,7 @@ from importlib import metadata
 from pathlib import Path
 
 from hilbench import __version__
+from hilbench.printable import visible
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
@@ -121,8 +122,9 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
                 f"{r.wall_time:.2f}",
             )
         )
-    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
-    lines = ["  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row)) for row in rows]
+    shown = [[visible(cell) for cell in row] for row in rows]  # titles, reasons: escaped
+    widths = [max(len(row[i]) for row in shown) for i in range(len(shown[0]))]
+    lines = ["  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row)) for row in shown]
     counts: dict[str, int] = {}
     for r in records:
         counts[r.status] = counts.get(r.status, 0) + 1
@@ -146,4 +148,4 @@ def failure_text(record: ItemRecord) -> str:
         )
         if c.detail:
             lines.append(f"    {c.detail}")
-    return "\n".join(lines)
+    return visible("\n".join(lines))
