@@ -12,9 +12,11 @@ from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, mo
 
 from hilbench.scenario.base import (
     Degrees,
-    Meters,
+    Depth,
+    Distance,
     MetersPerSecond,
     NonNegativeSeconds,
+    Position,
     PositiveSeconds,
     Strict,
 )
@@ -90,9 +92,9 @@ Params = dict[str, float | int | bool | str]
 
 
 class Setpoint(Strict):
-    north: Meters | None = Field(None, description="m, NED")
-    east: Meters | None = Field(None, description="m, NED")
-    depth: Meters | None = Field(None, description="m, positive down")
+    north: Position | None = Field(None, description="m, NED")
+    east: Position | None = Field(None, description="m, NED")
+    depth: Depth | None = Field(None, description="m, positive down")
     heading: Degrees | None = Field(None, description="deg from north")
 
     @model_validator(mode="after")
@@ -110,7 +112,7 @@ class Setpoint(Strict):
 
 
 class Waypoints(Strict):
-    points: list[tuple[Meters, Meters, Meters]] = Field(
+    points: list[tuple[Position, Position, Depth]] = Field(
         min_length=1, description="m, [[north, east, depth], ...]"
     )
     speed: Annotated[MetersPerSecond, Field(gt=0, le=5)] = Field(description="m/s along the track")
@@ -121,12 +123,12 @@ class PathPattern(Strict):
 
     pattern: Literal["lawnmower"] = Field(description="parallel legs joined by short steps")
     legs: int = Field(ge=1, le=1000, description="number of parallel legs")
-    spacing: Annotated[Meters, Field(gt=0)] = Field(description="m between neighbouring legs")
-    length: Annotated[Meters, Field(gt=0)] = Field(description="m, length of each leg")
+    spacing: Distance = Field(description="m between neighbouring legs")
+    length: Distance = Field(description="m, length of each leg")
     speed: Annotated[MetersPerSecond, Field(gt=0, le=5)] = Field(description="m/s")
     heading: Degrees = Field(0.0, description="deg from north, direction of the first leg")
     turn: Literal["right", "left"] = Field("right", description="side the next leg lies on")
-    depth: Meters | None = Field(None, description="m; none: the depth when the path starts")
+    depth: Depth | None = Field(None, description="m; none: the depth when the path starts")
 
     def lawnmower_points(self, north: float, east: float, depth: float) -> list[list[float]]:
         """Waypoints [north, east, depth] in m, starting at (north, east)."""

@@ -7,6 +7,7 @@ from typing import Annotated
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
 from hilbench.printable import first_unsafe
+from hilbench.scenario import bounds
 from hilbench.scenario.units import quantity
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -24,6 +25,13 @@ Meters = Annotated[float, *quantity("m")]
 Degrees = Annotated[float, *quantity("deg")]
 MetersPerSecond = Annotated[float, *quantity("m/s")]
 DegreesPerSecond = Annotated[float, *quantity("deg/s")]
+
+# where a vehicle, a setpoint or the ship may be, and how fast the vehicle may start
+Position = Annotated[Meters, Field(ge=-bounds.MAX_DISTANCE, le=bounds.MAX_DISTANCE)]
+Depth = Annotated[Meters, Field(ge=-bounds.MAX_DEPTH, le=bounds.MAX_DEPTH)]
+Distance = Annotated[Meters, Field(gt=0, le=bounds.MAX_DISTANCE)]
+Speed = Annotated[MetersPerSecond, Field(ge=-bounds.MAX_SPEED, le=bounds.MAX_SPEED)]
+Rate = Annotated[DegreesPerSecond, Field(ge=-bounds.MAX_RATE, le=bounds.MAX_RATE)]
 
 PositiveSeconds = Annotated[Seconds, Field(gt=0)]
 NonNegativeSeconds = Annotated[Seconds, Field(ge=0)]

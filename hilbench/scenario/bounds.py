@@ -16,6 +16,11 @@ anything runs. The reasons (docs/testcases.md, *Limits*):
   criterion is a pass over the whole log; hand-written and generated test cases stay far
   below these.
 - MAX_MATRIX_ITEMS: one file expands into at most this many items.
+- MAX_DISTANCE, 1000 km from the NED origin (positions, setpoints, waypoints, the ship):
+  the sensors convert NED to latitude and longitude on a flat earth around the origin,
+  which is wrong long before that; MAX_DEPTH, 12 km, the deepest ocean (the seabed's
+  bound too); MAX_SPEED 10 m/s and MAX_RATE 360 deg/s for the initial velocities, beyond any
+  ROV. A number past these makes the plant overflow to NaN instead of testing anything.
 
 The bounds are constants of this module; a project that needs others changes them here
 (there is no option: a test case cannot lift its own bound).
@@ -38,6 +43,10 @@ MAX_LOG_ROWS = 1_000_000  # rows of the log of one item
 MAX_EVENTS = 10_000
 MAX_CRITERIA = 1_000
 MAX_MATRIX_ITEMS = 10_000
+MAX_DISTANCE = 1e6  # m from the NED origin, north or east
+MAX_DEPTH = 12_000.0  # m
+MAX_SPEED = 10.0  # m/s, initial u, v, w
+MAX_RATE = 360.0  # deg/s, initial p, q, r
 MAX_SEED = 2**63 - 1  # the record and Parquet readers hold it as a signed 64-bit integer
 
 # the bench's defaults when a test case gives no step or control period (hilbench.vessel.plant
@@ -92,6 +101,10 @@ def check_timing(case: TestCase) -> list[Problem]:
         if value is not None and value > case.duration:
             message = f"{value:g} s is longer than the test ({case.duration:g} s)"
             problems.append(case.problem((key,), message))
+    for i, ev in enumerate(case.events):
+        if ev.when is not None and ev.delay > case.duration:  # `at:` events: checks.py
+            message = f"{ev.delay:g} s is longer than the test ({case.duration:g} s)"
+            problems.append(case.problem(("events", i, "delay"), message))
     if problems:
         return problems
     step, _, log_period = effective_timing(case)

@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from hilbench.scenario.base import Degrees, Meters, MetersPerSecond, Seconds, Strict
+from hilbench.scenario.base import Degrees, Meters, MetersPerSecond, Position, Seconds, Strict
 
 
 class ConstantCurrent(Strict):
@@ -88,13 +88,13 @@ class Seabed(Strict):
 class Ship(Strict):
     """The surface vessel: the HiPAP and GPS sit on it, the umbilical hangs from it."""
 
-    north: Meters = Field(0.0, description="m, NED")
-    east: Meters = Field(0.0, description="m, NED")
+    north: Position = Field(0.0, description="m, NED")
+    east: Position = Field(0.0, description="m, NED")
     heading: Degrees = Field(0.0, description="deg from north")
     speed: Annotated[MetersPerSecond, Field(ge=0, le=10)] = Field(
         0.0, description="m/s along the path (0: station keeping)"
     )
-    path: list[tuple[Meters, Meters]] = Field(
+    path: list[tuple[Position, Position]] = Field(
         default_factory=list, description="m, [[north, east], ...] waypoints it follows"
     )
 

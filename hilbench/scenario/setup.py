@@ -9,13 +9,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, Field, field_validator, model_validator
 
-from hilbench.scenario.base import (
-    Degrees,
-    DegreesPerSecond,
-    Meters,
-    MetersPerSecond,
-    Strict,
-)
+from hilbench.scenario.base import Degrees, Depth, Position, Rate, Speed, Strict
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
@@ -66,8 +60,8 @@ class Uncertainty(Strict):
     @field_validator("spread")
     @classmethod
     def _around_one(cls, v: tuple[float, float]) -> tuple[float, float]:
-        if not 0 < v[0] <= 1 <= v[1]:
-            raise ValueError("needs 0 < low <= 1 <= high")
+        if not 0 < v[0] <= 1 <= v[1] <= 10:
+            raise ValueError("needs 0 < low <= 1 <= high <= 10 (a factor of the model)")
         return v
 
 
@@ -253,18 +247,18 @@ class ControlSetup(Strict):
 
 
 class InitialState(Strict):
-    north: Meters = Field(0.0, description="m, NED")
-    east: Meters = Field(0.0, description="m, NED")
-    depth: Meters = Field(0.0, description="m, positive down")
+    north: Position = Field(0.0, description="m, NED")
+    east: Position = Field(0.0, description="m, NED")
+    depth: Depth = Field(0.0, description="m, positive down")
     heading: Degrees = Field(0.0, description="deg from north")
     roll: Degrees = Field(0.0, description="deg")
     pitch: Degrees = Field(0.0, description="deg")
-    u: MetersPerSecond = Field(0.0, description="m/s, surge, BODY")
-    v: MetersPerSecond = Field(0.0, description="m/s, sway, BODY")
-    w: MetersPerSecond = Field(0.0, description="m/s, heave, BODY")
-    p: DegreesPerSecond = Field(0.0, description="deg/s, roll rate, BODY")
-    q: DegreesPerSecond = Field(0.0, description="deg/s, pitch rate, BODY")
-    r: DegreesPerSecond = Field(0.0, description="deg/s, yaw rate, BODY")
+    u: Speed = Field(0.0, description="m/s, surge, BODY")
+    v: Speed = Field(0.0, description="m/s, sway, BODY")
+    w: Speed = Field(0.0, description="m/s, heave, BODY")
+    p: Rate = Field(0.0, description="deg/s, roll rate, BODY")
+    q: Rate = Field(0.0, description="deg/s, pitch rate, BODY")
+    r: Rate = Field(0.0, description="deg/s, yaw rate, BODY")
 
     def eta(self) -> list[float]:
         """[north, east, down, roll, pitch, yaw] in m and rad."""

@@ -46,6 +46,23 @@ def refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str) -> st
             "case.yaml:3:13: log_period: 120 s is longer than the test (60 s)",
         ),
         ("duration: 60\nstep: 61\n", "case.yaml:3:7: step: 61 s is longer than the test (60 s)"),
+        (
+            "duration: 10\nevents:\n  - {when: truth.down > 1, delay: 1e9, power: trip}\n",
+            "case.yaml:4:35: events[0].delay: 1e+09 s is longer than the test (10 s)",
+        ),
+        # the plant overflows to NaN long before these: nothing would be tested
+        (
+            "duration: 10\ninitial: {north: 1e308}\n",
+            "case.yaml:3:18: initial.north: Input should be less than or equal to 1000000",
+        ),
+        (
+            "duration: 10\ninitial: {r: -1e9}\n",
+            "case.yaml:3:14: initial.r: Input should be greater than or equal to -360",
+        ),
+        (
+            "duration: 10\nevents:\n  - {at: 1, command: {setpoint: {depth: 1e300}}}\n",
+            "events[0].command.setpoint.depth: Input should be less than or equal to 12000",
+        ),
     ],
 )
 def test_a_single_field_out_of_bounds_is_refused_at_its_line(
