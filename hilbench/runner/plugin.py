@@ -90,8 +90,10 @@ class YamlTestFile(pytest.File):
         from hilbench.scenario import load_testcases
         from hilbench.yamlload import InputError
 
+        here = self.config.invocation_params.dir  # the folders named: extends' project
+        named = [here / str(a).split("::")[0] for a in self.config.args]
         try:
-            cases = load_testcases(self.path)
+            cases = load_testcases(self.path, named)
         except InputError as exc:
             yield InvalidTestCase.from_parent(self, name=self.path.stem, problems=str(exc))
             return

@@ -103,7 +103,16 @@ def _in_some(p: Problem, n: int) -> Problem:
     return Problem(p.file, p.mark, p.path, f"{p.message} (in {n} matrix item(s))")
 
 
-def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
+def _named_folder(file: Path, named: Iterable[Path]) -> Path | None:
+    """The outermost folder of `named` (paths given on the command line) holding file."""
+    target = file.resolve()
+    holding = [f for f in (p.resolve() for p in named) if f.is_dir() and target.is_relative_to(f)]
+    return min(holding, key=lambda f: len(f.parts)) if holding else None
+
+
+def _load(
+    paths: Iterable[str | Path], named: Iterable[Path] = ()
+) -> tuple[list[TestCase], list[Problem]]:
     cases: list[TestCase] = []
     problems: list[Problem] = []
     for path in paths:
@@ -112,7 +121,7 @@ def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
             problems.append(Problem(str(p), None, "", "no such file or directory"))
             continue
         for f in testcase_files(p):
-            root = project_root(f, given=p)
+            root = project_root(f, given=_named_folder(f, [p, *named]) or p)
             if p.is_dir() and not inside(f, root):  # a symlink in the tree leading out
                 message = "a link to a file outside the project; not read"
                 problems.append(Problem(str(f), None, "", message))
@@ -144,12 +153,14 @@ def _duplicate_ids(cases: list[TestCase]) -> list[Problem]:
     return out
 
 
-def load_testcases(path: str | Path) -> list[TestCase]:
+def load_testcases(path: str | Path, named: Iterable[Path] = ()) -> list[TestCase]:
     """All test items at path (a file, or a directory searched recursively for *.yaml).
 
-    Raises InputError listing every problem found.
+    named: the paths given on the command line, when path is one file found below them:
+    without a project marker, the outermost named folder holding it is the project that
+    `extends:` may reach (merge.project_root). Raises InputError listing every problem.
     """
-    cases, problems = _load([path])
+    cases, problems = _load([path], named)
     if problems:
         raise InputError(problems)
     return cases

@@ -117,3 +117,16 @@ def test_without_a_project_marker_the_folder_given_is_the_project(
     assert code == 2
     assert f"b.yaml:1:10: extends: ../../secret.yaml is outside the project ({cases})" in err
     assert "hunter2" not in err
+
+
+def test_run_collects_what_validate_accepts_without_a_marker(tmp_path: Path) -> None:
+    # the pytest plugin loads one file at a time; the folder named on the command line is
+    # still the project
+    cases = tmp_path / "cases"
+    (cases / "sub").mkdir(parents=True)
+    (cases / "_base.yaml").write_text(CASE.replace("10", "1"), encoding="utf-8")
+    (cases / "sub" / "a.yaml").write_text("extends: ../_base.yaml\n", encoding="utf-8")
+    out = tmp_path / "run"
+    args = ["run", str(cases), "--out", str(out), "-p", "no:cacheprovider", "--hilbench-no-report"]
+    assert main(args) == 0
+    assert (out / "record.json").is_file()
