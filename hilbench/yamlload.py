@@ -144,8 +144,8 @@ def parse_yaml(text: str, file: str) -> LoadedYaml:
         raise InputError([Problem(file, None, "", f"YAML syntax: {exc}")]) from None
     except RecursionError:  # PyYAML composes recursively
         raise InputError([Problem(file, None, "", "YAML nested too deeply")]) from None
-    except ValueError:  # an integer of more digits than Python converts (4300)
-        message = "a number too long to read (an integer of thousands of digits)"
+    except ValueError as exc:  # an integer of over 4300 digits, a date like 2026-13-01
+        message = f"a value that cannot be read: {str(exc).split(';')[0]}"
         raise InputError([Problem(file, None, "", message)]) from None
     marks: dict[Loc, Mark] = {}
     key_marks: dict[Loc, Mark] = {}

@@ -46,8 +46,9 @@ class NotATestCaseError(InputError):
 def project_root(path: Path, given: Path | None = None) -> Path:
     """The folder whose files the test case at path may extend: the nearest folder above it
     holding a PROJECT_MARKERS entry; else `given` (the path named on the command line, its
-    folder if it is a file); else the test case's own folder. Symlinks resolved."""
-    start = path.resolve().parent
+    folder if it is a file); else the test case's own folder. Folders resolved, but not a
+    test case that is itself a symlink: its project is where the link lies."""
+    start = path.parent.resolve()
     for folder in (start, *start.parents):
         if any(_exists(folder / marker) for marker in PROJECT_MARKERS):
             return folder

@@ -132,4 +132,6 @@ def test_a_huge_seed_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[st
     err = refused(tmp_path, capsys, "duration: 10\nseed: 99999999999999999999\n")
     assert "case.yaml:3:7: seed: Input should be less than or equal to 9223372036854775807" in err
     err = refused(tmp_path, capsys, "duration: 10\nseed: " + "9" * 5000 + "\n")
-    assert "case.yaml: a number too long to read" in err
+    assert "case.yaml: a value that cannot be read: Exceeds the limit (4300 digits)" in err
+    err = refused(tmp_path, capsys, "duration: 10\ntitle: 2026-13-01\n")  # a date, once read
+    assert "case.yaml: a value that cannot be read: month must be in 1..12" in err

@@ -80,6 +80,15 @@ def test_a_symlink_out_of_the_project_is_refused(
     assert code == 2
     assert "evil.yaml: a link to a file outside the project; not read" in err
     assert "hunter2" not in err and "api_token" not in err
+    # even when the link's target lies in another project (here: a folder with a .git)
+    other = project.parent / "home"
+    (other / ".git").mkdir(parents=True)
+    (other / "creds.yaml").write_text(SECRET, encoding="utf-8")
+    (project / "testcases" / "evil.yaml").unlink()
+    (project / "testcases" / "evil.yaml").symlink_to(other / "creds.yaml")
+    code, err = validate(project / "testcases", capsys)
+    assert code == 2
+    assert "evil.yaml: a link to a file outside the project; not read" in err
 
 
 def test_a_yaml_file_of_the_project_that_is_not_a_test_case_is_not_shown(
