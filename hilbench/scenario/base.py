@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+from hilbench.printable import first_unsafe
+from hilbench.scenario import bounds
 from hilbench.scenario.units import quantity
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -24,6 +26,28 @@ Degrees = Annotated[float, *quantity("deg")]
 MetersPerSecond = Annotated[float, *quantity("m/s")]
 DegreesPerSecond = Annotated[float, *quantity("deg/s")]
 
+# where a vehicle, a setpoint or the ship may be, and how fast the vehicle may start
+Position = Annotated[Meters, Field(ge=-bounds.MAX_DISTANCE, le=bounds.MAX_DISTANCE)]
+Depth = Annotated[Meters, Field(ge=-bounds.MAX_DEPTH, le=bounds.MAX_DEPTH)]
+Distance = Annotated[Meters, Field(gt=0, le=bounds.MAX_DISTANCE)]
+Speed = Annotated[MetersPerSecond, Field(ge=-bounds.MAX_SPEED, le=bounds.MAX_SPEED)]
+Rate = Annotated[DegreesPerSecond, Field(ge=-bounds.MAX_RATE, le=bounds.MAX_RATE)]
+
 PositiveSeconds = Annotated[Seconds, Field(gt=0)]
 NonNegativeSeconds = Annotated[Seconds, Field(ge=0)]
 Identifier = Annotated[str, Field(pattern=IDENTIFIER)]
+
+
+def plain_text(text: str) -> str:
+    """An id or a name: no control character or bidirectional override (they would make
+    the report and the console show other text than the file holds)."""
+    found = first_unsafe(text)
+    if found is not None:
+        raise ValueError(
+            f"holds the control or bidirectional character {found}; ids and names may not "
+            "(write it without)"
+        )
+    return text
+
+
+PlainText = Annotated[str, AfterValidator(plain_text)]

@@ -16,7 +16,7 @@ from pydantic import ValidationError
 from hilbench.scenario.checks import check_case
 from hilbench.scenario.errors import problems_from_validation
 from hilbench.scenario.matrix import item_suffix, matrix_combinations, substitute
-from hilbench.scenario.merge import resolve_extends
+from hilbench.scenario.merge import inside, project_root, resolve_extends
 from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
 from hilbench.yamlload import InputError, Problem
@@ -35,10 +35,10 @@ def testcase_files(path: str | Path) -> list[Path]:
     return [p]
 
 
-def _items(path: Path) -> tuple[list[TestCase], list[Problem]]:
-    """The test items of one file."""
+def _items(path: Path, root: Path) -> tuple[list[TestCase], list[Problem]]:
+    """The test items of one file (its `extends:` chain from under root)."""
     try:
-        doc = resolve_extends(path)
+        doc = resolve_extends(path, root=root)
     except InputError as exc:
         return [], exc.problems
     combos, problems = matrix_combinations(doc)
@@ -103,7 +103,16 @@ def _in_some(p: Problem, n: int) -> Problem:
     return Problem(p.file, p.mark, p.path, f"{p.message} (in {n} matrix item(s))")
 
 
-def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
+def _named_folder(file: Path, named: Iterable[Path]) -> Path | None:
+    """The outermost folder of `named` (paths given on the command line) holding file."""
+    target = file.resolve()
+    holding = [f for f in (p.resolve() for p in named) if f.is_dir() and target.is_relative_to(f)]
+    return min(holding, key=lambda f: len(f.parts)) if holding else None
+
+
+def _load(
+    paths: Iterable[str | Path], named: Iterable[Path] = ()
+) -> tuple[list[TestCase], list[Problem]]:
     cases: list[TestCase] = []
     problems: list[Problem] = []
     for path in paths:
@@ -112,8 +121,13 @@ def _load(paths: Iterable[str | Path]) -> tuple[list[TestCase], list[Problem]]:
             problems.append(Problem(str(p), None, "", "no such file or directory"))
             continue
         for f in testcase_files(p):
+            root = project_root(f, given=_named_folder(f, [p, *named]) or p)
+            if p.is_dir() and not inside(f, root):  # a symlink in the tree leading out
+                message = "a link to a file outside the project; not read"
+                problems.append(Problem(str(f), None, "", message))
+                continue
             try:
-                items, found = _items(f)
+                items, found = _items(f, root)
             except RecursionError:  # a walk over data nested deeper than the stack allows
                 items, found = [], [Problem(str(f), None, "", "nested too deeply")]
             cases += items
@@ -139,12 +153,14 @@ def _duplicate_ids(cases: list[TestCase]) -> list[Problem]:
     return out
 
 
-def load_testcases(path: str | Path) -> list[TestCase]:
+def load_testcases(path: str | Path, named: Iterable[Path] = ()) -> list[TestCase]:
     """All test items at path (a file, or a directory searched recursively for *.yaml).
 
-    Raises InputError listing every problem found.
+    named: the paths given on the command line, when path is one file found below them:
+    without a project marker, the outermost named folder holding it is the project that
+    `extends:` may reach (merge.project_root). Raises InputError listing every problem.
     """
-    cases, problems = _load([path])
+    cases, problems = _load([path], named)
     if problems:
         raise InputError(problems)
     return cases

@@ -104,4 +104,5 @@ def test_record_pins_files_overrides_program_and_hilbench(tmp_path: Path) -> Non
 
     html = (out / "index.html").read_text(encoding="utf-8")
     assert sha256(case) in html and "net_buoyancy" in html
-    assert "Configuration control: 9 files (SHA-256)" in html  # 7 of the item, program, sheet
+    files_pinned = 7 + 1 + len(list(fmea.glob("*.yaml")))  # the item's 7, program, worksheets
+    assert f"Configuration control: {files_pinned} files (SHA-256)" in html
