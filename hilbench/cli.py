@@ -36,8 +36,9 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
         pytest_args += ["--hilbench-seed", str(args.seed)]
-    if args.fmea:
-        pytest_args += ["--hilbench-report-fmea", args.fmea]
+    fmea = args.fmea or _project_worksheet(args.paths)
+    if fmea:
+        pytest_args += ["--hilbench-report-fmea", str(fmea)]
     if args.program:
         pytest_args += ["--hilbench-program", str(Path(args.program).resolve())]
     if args.x:
@@ -126,10 +127,18 @@ def _signal_problems(case: object, sim: object) -> list[object]:
     return list(validate_signals(case, known))
 
 
-def _worksheet_problems() -> list[str]:
-    """The project's FMEA worksheet (fixtures/fmea/), which the report reads."""
-    folder = Path("fixtures") / "fmea"
-    if not folder.is_dir():
+def _project_worksheet(paths: list[str]) -> Path | None:
+    """The FMEA worksheet of the project the first path is in (hilbench.project)."""
+    from hilbench.project import default_worksheet
+
+    return default_worksheet(paths[0] if paths else None)
+
+
+def _worksheet_problems(paths: list[str]) -> list[str]:
+    """The project's FMEA worksheet (hilbench.toml's fmea, else fixtures/fmea/), which the
+    report reads."""
+    folder = _project_worksheet(paths)
+    if folder is None:
         return []
     from hilbench.report.traceability import load_worksheets
     from hilbench.yamlload import InputError
@@ -142,7 +151,7 @@ def _worksheet_problems() -> list[str]:
 
 
 def _cmd_validate(args: argparse.Namespace, extra: list[str]) -> int:
-    problems = _validation_problems(args.paths) + _worksheet_problems()
+    problems = _validation_problems(args.paths) + _worksheet_problems(args.paths)
     for p in problems:
         print(p, file=sys.stderr)
     if problems:
@@ -238,6 +247,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("compare-external", "compare a test item's log with a sea-trial log (CSV/Parquet)"),
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
+        ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -249,6 +259,7 @@ DELEGATED = {
     "compare-external": ("hilbench.report", "compare_external_main"),
     "control": ("hilbench.protocol", "control_main"),
     "qualify": ("hilbench.qualify", "qualify_main"),
+    "init": ("hilbench.project.scaffold", "init_main"),
 }
 
 

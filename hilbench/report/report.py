@@ -219,9 +219,11 @@ def front_matter(record: RunRecord, sheet: Worksheet | None) -> dict[str, Any]:
 
 
 def _default_worksheet() -> Path | None:
-    """fixtures/fmea/ of the project in the current folder, as `hilbench run` uses it."""
-    default = Path("fixtures") / "fmea"
-    return default if default.is_dir() else None
+    """The worksheet of the project in the current folder, as `hilbench run` uses it
+    (hilbench.toml's fmea, else fixtures/fmea/; hilbench.project.default_worksheet)."""
+    from hilbench.project import default_worksheet
+
+    return default_worksheet()
 
 
 def _positive_int(text: str) -> int:

@@ -74,9 +74,11 @@ _out_key = pytest.StashKey[Path]()
 def _is_testcase_file(path: Path, config: pytest.Config) -> bool:
     if path.suffix not in (".yaml", ".yml") or path.name.startswith("_"):
         return False
-    if config.getoption("--hilbench-collect-all"):
-        return True
-    return "testcases" in path.parts
+    if not config.getoption("--hilbench-collect-all") and "testcases" not in path.parts:
+        return False
+    from hilbench.project import is_testcase_yaml  # fixtures beside the cases are not cases
+
+    return is_testcase_yaml(path)
 
 
 def pytest_collect_file(parent: pytest.Collector, file_path: Path) -> pytest.Collector | None:
@@ -240,12 +242,14 @@ class RecordCollector:
             results.write_report_quietly(run_dir, self._worksheet())
 
     def _worksheet(self) -> str | None:
-        """--hilbench-report-fmea, else the project's fixtures/fmea/ when there is one."""
+        """--hilbench-report-fmea, else the project's worksheet (hilbench.project)."""
         given = self.config.getoption("--hilbench-report-fmea")
         if given:
             return str(given)
-        default = self.config.rootpath / "fixtures" / "fmea"
-        return str(default) if default.is_dir() else None
+        from hilbench.project import default_worksheet
+
+        default = default_worksheet(self.config.rootpath)
+        return str(default) if default is not None else None
 
     def pytest_terminal_summary(self, terminalreporter: Any) -> None:
         if not self.records:

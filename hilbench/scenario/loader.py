@@ -13,6 +13,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from hilbench.project import case_defaults, is_testcase_yaml
 from hilbench.scenario.checks import check_case
 from hilbench.scenario.errors import problems_from_validation
 from hilbench.scenario.matrix import item_suffix, matrix_combinations, substitute
@@ -28,10 +29,12 @@ def is_testcase_file(path: Path) -> bool:
 
 
 def testcase_files(path: str | Path) -> list[Path]:
-    """The test-case files at path: the file itself, or those below a directory, sorted."""
+    """The test-case files at path: the file itself, or those below a directory, sorted
+    (fixtures and other YAML beside the cases are left out: hilbench.project.is_testcase_yaml)."""
     p = Path(path)
     if p.is_dir():
-        return sorted(f for f in p.rglob("*") if f.is_file() and is_testcase_file(f))
+        found = (f for f in p.rglob("*") if f.is_file() and is_testcase_file(f))
+        return sorted(f for f in found if is_testcase_yaml(f))
     return [p]
 
 
@@ -39,6 +42,8 @@ def _items(path: Path) -> tuple[list[TestCase], list[Problem]]:
     """The test items of one file."""
     try:
         doc = resolve_extends(path)
+        if isinstance(doc.data, dict):  # the project's control: and link:, unless given
+            doc.data = {**case_defaults(path), **doc.data}
     except InputError as exc:
         return [], exc.problems
     combos, problems = matrix_combinations(doc)

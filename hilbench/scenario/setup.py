@@ -18,6 +18,9 @@ from hilbench.scenario.base import (
 )
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+# A fixture name, or a relative path with / (hilbench.project.fixtures: a path is relative to
+# the test case and stays inside the project); no absolute paths, no backslashes.
+FIXTURE_REF = r"^[A-Za-z0-9_.][A-Za-z0-9_./-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
 CONTROL_KINDS = ("reference", "module", "command", "external", "ardupilot")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
@@ -33,7 +36,11 @@ def _fixture_shorthand(value: Any) -> Any:
 
 
 class VesselSetup(Strict):
-    fixture: str = Field(pattern=FIXTURE_NAME, description="name of a fixtures/vessels/ file")
+    fixture: str = Field(
+        pattern=FIXTURE_REF,
+        description="vessel fixture: a name (searched in the case's vessels/, the project's "
+        "fixture folders, then hilbench's), or a path relative to this file",
+    )
     overrides: dict[str, Any] = Field(
         default_factory=dict, description="fields of the vessel fixture replaced for this test"
     )
@@ -41,7 +48,10 @@ class VesselSetup(Strict):
 
 class SensorSetup(Strict):
     fixture: str | None = Field(
-        None, pattern=FIXTURE_NAME, description="sensor suite fixture; none: the vessel's own"
+        None,
+        pattern=FIXTURE_REF,
+        description="sensor pack fixture (a name, or a path relative to this file); none: the "
+        "vessel's own",
     )
     overrides: dict[str, dict[str, Any]] = Field(
         default_factory=dict, description="per sensor name, fields replaced for this test"

@@ -19,6 +19,7 @@ from typing import Annotated, Any
 
 from pydantic import AwareDatetime, BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from hilbench.project import FixtureError, resolve_fixture, shipped_fixtures
 from hilbench.sensors.dvl import DvlConfig
 from hilbench.sensors.geodesy import GeodeticOrigin
 from hilbench.sensors.gps import GpsConfig
@@ -27,7 +28,7 @@ from hilbench.sensors.imu import ImuConfig
 from hilbench.sensors.pressure import PressureConfig
 from hilbench.yamlload import InputError, LoadedYaml, Problem, format_loc, read_yaml, validate
 
-FIXTURE_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "sensors"
+FIXTURE_DIR = shipped_fixtures() / "sensors"  # the shipped ones; see hilbench.project
 
 SensorConfig = Annotated[
     HipapConfig | GpsConfig | PressureConfig | ImuConfig | DvlConfig,
@@ -76,10 +77,12 @@ class SensorSuiteConfig(BaseModel):
 
 
 def _fixture_path(name_or_path: str | Path) -> Path:
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.parent != Path("."):
-        return p
-    return FIXTURE_DIR / f"{name_or_path}.yaml"
+    """A name along hilbench.project's search path, or a path (a test case's is resolved
+    with its context first and given here as a Path)."""
+    try:
+        return resolve_fixture("sensors", name_or_path)
+    except FixtureError as exc:
+        raise InputError([Problem(str(name_or_path), None, "", str(exc))]) from None
 
 
 def _check_entries(loaded: LoadedYaml, data: Any) -> None:
@@ -141,7 +144,7 @@ def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any], file: str)
 def load_sensor_suite(
     name_or_path: str | Path, overrides: dict[str, Any] | None = None
 ) -> SensorSuiteConfig:
-    """Load `fixtures/sensors/<name>.yaml` (or a path), optionally with overrides merged in.
+    """Load a sensor pack by name or path, optionally with overrides merged in.
 
     overrides: {"origin": {...}, "sensors": {"hipap": {"rate": 0.5}, "dvl": None}} - a sensor's
     dict is merged into its entry, None removes the sensor. Raises InputError (file:line:col).

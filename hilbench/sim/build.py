@@ -20,6 +20,7 @@ import numpy as np
 from hilbench.control.contract import ControlConfig, ControlSystem
 from hilbench.environment.current import CurrentModel
 from hilbench.environment.ship import ShipModel
+from hilbench.project import FixtureError, resolve_fixture
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.link import make_link
 from hilbench.protocol.pacing import REALTIME_PRIORITY, RealTimePacer
@@ -34,7 +35,7 @@ from hilbench.vessel.plant import Plant, nominal_model
 from hilbench.vessel.power import PowerSupply
 from hilbench.vessel.thrusters import ThrusterBank, load_propulsion
 from hilbench.vessel.uncertainty import UncertaintyFactors
-from hilbench.yamlload import InputError
+from hilbench.yamlload import InputError, read_yaml
 
 DEFAULT_CONTROL_PERIOD = 0.1  # s
 
@@ -62,18 +63,24 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
     that replaces the reference system (cases with another control system are unchanged)."""
     seeds = np.random.SeedSequence(seed).spawn(7)
     rng = [np.random.default_rng(s) for s in seeds]
-    vessel = load_vessel(case.vessel.fixture, case.vessel.overrides or None)
+    vessel_file = case_fixture(case, "vessel", case.vessel.fixture, ("vessel", "fixture"))
+    vessel = load_vessel(vessel_file, case.vessel.overrides or None)
     factors = _uncertainty(case, seed)
     plant = Plant(vessel, factors)
-    propulsion = load_propulsion(vessel.propulsion)
+    propulsion_file = vessel_fixture(case, vessel_file, "propulsion", vessel.propulsion)
+    propulsion = load_propulsion(propulsion_file)
     thrusters = ThrusterBank(propulsion.thrusters, rng[1])
     supply = PowerSupply(propulsion.power)
     env = case.environment
     current = CurrentModel(current_config(env), rng[2])
     waves = make_waves(env, rng[3])
     sensor_fixture = case.sensors.fixture or vessel.sensors
+    if case.sensors.fixture:
+        sensor_file = case_fixture(case, "sensors", case.sensors.fixture, ("sensors", "fixture"))
+    else:
+        sensor_file = vessel_fixture(case, vessel_file, "sensors", vessel.sensors)
     overrides = {"sensors": dict(case.sensors.overrides)} if case.sensors.overrides else None
-    suite = SensorSuite(load_sensor_suite(sensor_fixture, overrides), rng[4])
+    suite = SensorSuite(load_sensor_suite(sensor_file, overrides), rng[4])
     step = case.step or plant.default_step
     control_period = case.control_period or DEFAULT_CONTROL_PERIOD
     # -- ArduSub in the loop (hilbench.sim.ardupilot_setup): its JSON interface is fed the
@@ -141,6 +148,27 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         "thrusters": list(thrusters.ids),
     }
     return Built(sim, setup)
+
+
+def case_fixture(case: TestCase, kind: str, ref: str, loc: tuple[str, ...]) -> Path:
+    """A fixture the test case names at loc, found as hilbench.project says (a path is
+    relative to the file that loc is written in, an `extends` base maybe)."""
+    written_in = case.where(loc)[0] or None
+    try:
+        return resolve_fixture(kind, ref, case_file=case.source or None, written_in=written_in)
+    except FixtureError as exc:
+        raise InputError([case.problem(loc, str(exc))]) from None
+
+
+def vessel_fixture(case: TestCase, vessel_file: Path, key: str, ref: str) -> Path:
+    """The vessel's `propulsion:` or `sensors:`: a path is relative to the vessel fixture,
+    unless the case's overrides replace it (then to the case)."""
+    if key in case.vessel.overrides:
+        return case_fixture(case, key, ref, ("vessel", "overrides", key))
+    try:
+        return resolve_fixture(key, ref, case_file=case.source or None, written_in=vessel_file)
+    except FixtureError as exc:
+        raise InputError([read_yaml(vessel_file).problem((key,), str(exc))]) from None
 
 
 def _uncertainty(case: TestCase, seed: int) -> UncertaintyFactors:

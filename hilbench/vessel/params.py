@@ -27,9 +27,10 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from hilbench.frames import RHO_SEAWATER, G, Mat3, Mat6, Vec3, Vec6, skew
+from hilbench.project import FixtureError, resolve_fixture, shipped_fixtures
 from hilbench.yamlload import InputError, Problem, read_yaml, validate
 
-FIXTURE_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "vessels"
+FIXTURE_DIR = shipped_fixtures() / "vessels"  # the shipped ones; see hilbench.project
 
 SYMMETRY_TOLERANCE = 1e-6  # relative to the largest entry of the matrix
 CONSISTENCY_TOLERANCE = 0.02  # relative mismatch between a printed M_RB and m, r_g, I_b
@@ -157,8 +158,13 @@ class VesselParams(_Strict):
     title: str = Field("", description="human name, e.g. 'ROV Minerva, Kirkeby master model'")
     source: str = Field(description="where the numbers come from, e.g. 'thesis A.1.1'")
     notes: str = Field(description="what was found checking the set for physical sense")
-    propulsion: str = Field(description="fixtures/propulsion/<name>.yaml holding the thrusters")
-    sensors: str = Field(description="default sensor fixture name")
+    propulsion: str = Field(
+        description="propulsion fixture holding the thrusters: a name, or a path relative to "
+        "this file"
+    )
+    sensors: str = Field(
+        description="default sensor fixture: a name, or a path relative to this file"
+    )
     dimensions: Dimensions
     mass: PositiveFloat = Field(description="kg, m; weight W = m g")
     net_buoyancy: float = Field(description="N, B - W (the appendix's 'Buoyancy')")
@@ -413,23 +419,21 @@ def _deep_merge(base: Any, overrides: dict[str, Any]) -> Any:
     return out
 
 
-def resolve_vessel_path(name_or_path: str) -> Path:
-    """A fixture name (file stem under fixtures/vessels/) or a path to a YAML file."""
-    if name_or_path.endswith((".yaml", ".yml")) or "/" in name_or_path:
-        return Path(name_or_path)
-    path = FIXTURE_DIR / f"{name_or_path}.yaml"
-    if not path.is_file():
-        known = ", ".join(known_vessels())
-        raise InputError(
-            [Problem(str(path), None, "", f"unknown vessel {name_or_path!r}; known: {known}")]
-        )
-    return path
+def resolve_vessel_path(name_or_path: str | Path) -> Path:
+    """A fixture name (along the search path of hilbench.project) or a path to a YAML file
+    (relative to the current directory)."""
+    try:
+        return resolve_fixture("vessel", name_or_path)
+    except FixtureError as exc:
+        raise InputError([Problem(str(name_or_path), None, "", str(exc))]) from None
 
 
-def load_vessel(name_or_path: str, overrides: dict[str, Any] | None = None) -> VesselParams:
+def load_vessel(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> VesselParams:
     """Load and validate a vessel fixture; overrides are deep-merged before validation.
 
-    Errors raise InputError naming file:line:col: field: message.
+    A test case's fixture is resolved first (hilbench.project.resolve_fixture, with the
+    case's context) and given here as a Path. Errors raise InputError naming
+    file:line:col: field: message.
     """
     loaded = read_yaml(resolve_vessel_path(name_or_path))
     data = loaded.data

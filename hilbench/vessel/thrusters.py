@@ -36,25 +36,23 @@ import numpy.typing as npt
 
 from hilbench.control.contract import ThrusterInfo
 from hilbench.frames import RHO_SEAWATER
+from hilbench.project import FixtureError, resolve_fixture, shipped_fixtures
 from hilbench.vessel.thruster_failures import NOMINAL, Effect, effect_of, parse_params
 from hilbench.vessel.thruster_params import PropulsionParams, ThrusterParams
 from hilbench.yamlload import InputError, Problem, load_model
 
 Array = npt.NDArray[np.float64]
 
-PROPULSION_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "propulsion"
+PROPULSION_DIR = shipped_fixtures() / "propulsion"  # the shipped ones; see hilbench.project
 
 
 def load_propulsion(name_or_path: str | Path) -> PropulsionParams:
-    """A propulsion fixture by name (file stem under fixtures/propulsion/) or by path."""
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or len(p.parts) > 1:
-        return load_model(PropulsionParams, p)
-    path = PROPULSION_DIR / f"{name_or_path}.yaml"
-    if not path.is_file():
-        known = ", ".join(sorted(f.stem for f in PROPULSION_DIR.glob("*.yaml")))
-        message = f"unknown propulsion fixture {str(name_or_path)!r}; known fixtures are {known}"
-        raise InputError([Problem(str(name_or_path), None, "", message)])
+    """A propulsion fixture by name (along hilbench.project's search path) or by path (a
+    test case's is resolved with its context first and given here as a Path)."""
+    try:
+        path = resolve_fixture("propulsion", name_or_path)
+    except FixtureError as exc:
+        raise InputError([Problem(str(name_or_path), None, "", str(exc))]) from None
     return load_model(PropulsionParams, path)
 
 

@@ -179,7 +179,7 @@ def test_bad_commands_are_refused_by_name() -> None:
 
 
 def test_unknown_fixture_and_bad_field_are_positioned(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match=r"known fixtures are (.*, )?minerva, sf30k"):
+    with pytest.raises(InputError, match=r"known: (.*, )?minerva, sf30k"):
         load_propulsion("minervaa")
     text = Path("fixtures/propulsion/minerva.yaml").read_text()
     bad = tmp_path / "bad.yaml"
