@@ -20,7 +20,7 @@ import numpy as np
 from hilbench.control.contract import ControlConfig, ControlSystem
 from hilbench.environment.current import CurrentModel
 from hilbench.environment.ship import ShipModel
-from hilbench.project import FixtureError, resolve_fixture
+from hilbench.project import FixtureError, project_for, resolve_fixture
 from hilbench.protocol.config import LinkConfig
 from hilbench.protocol.link import make_link
 from hilbench.protocol.pacing import REALTIME_PRIORITY, RealTimePacer
@@ -221,9 +221,11 @@ def link_config(
 
 
 def _import_user_module(case: TestCase, module_name: str) -> Any:
-    """The user's module: importable as installed, or from the current folder or the test
-    case's own (searched last, so that no file there shadows an installed module)."""
+    """The user's module: importable as installed, or from the current folder, the test
+    case's own or its project's root (searched last, so that no file there shadows an
+    installed module)."""
     folders = [os.getcwd(), *([str(Path(case.source).resolve().parent)] if case.source else [])]
+    folders.append(str(project_for(case.source or None).root))
     sys.path.extend(f for f in dict.fromkeys(folders) if f not in sys.path)
     return importlib.import_module(module_name)
 

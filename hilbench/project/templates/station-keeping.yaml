@@ -11,7 +11,7 @@ vessel: my-rov            # fixtures/vessels/my-rov.yaml, found by name (see hil
 environment:
   seabed: {depth: 150}
 initial: {north: 0, east: 0, depth: 100, heading: 0}
-duration: 120 s
+duration: 60 s
 seed: 1
 events:
   - name: dp_on
