@@ -37,7 +37,7 @@ KIND_TITLES = {
 SUFFIXES = (".yaml", ".yml")
 # Keys a test case may have at its top level and no fixture has: a YAML file in a folder of
 # test cases holding none of them is a fixture (or other data) and is not collected.
-TESTCASE_KEYS = frozenset({"id", "extends", "vessel", "duration", "events", "criteria", "matrix"})
+TESTCASE_KEYS = frozenset({"id", "extends", "duration", "events", "criteria", "matrix"})
 
 
 class FixtureError(ValueError):
