@@ -146,6 +146,12 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         "timing": {"step": step, "control_period": control_period, "duration": case.duration},
         "propulsion": vessel.propulsion,
         "thrusters": list(thrusters.ids),
+        # the files the fixture references resolved to (hilbench.project), for the record
+        "fixture_files": {
+            "vessel": str(vessel_file),
+            "propulsion": str(propulsion_file),
+            "sensors": str(sensor_file),
+        },
     }
     return Built(sim, setup)
 
