@@ -73,7 +73,7 @@ def project_files(directory: Path, pyproject: bool = False) -> dict[Path, str]:
         ),
         directory / "fixtures" / "fmea" / "worksheet.yaml": _template("worksheet.yaml"),
         directory / "ci" / "github-actions.yml": _template("github-actions.yml").replace(
-            "{project}", directory.as_posix()
+            "{project}", _in_repository(directory)
         ),
     }
     config = _template("hilbench.toml")
@@ -82,6 +82,17 @@ def project_files(directory: Path, pyproject: bool = False) -> dict[Path, str]:
     else:
         out[directory / CONFIG_FILE] = config
     return out
+
+
+def _in_repository(directory: Path) -> str:
+    """The project's folder as a CI job in the repository sees it: relative to the current
+    directory (where `hilbench init` is run, the repository's root as a rule)."""
+    if not directory.is_absolute():
+        return directory.as_posix()
+    try:
+        return directory.resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return directory.name
 
 
 def _pyproject_text(path: Path, config: str) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -147,3 +148,17 @@ def test_a_case_uses_a_vessel_of_its_own_by_path(tmp_path: Path) -> None:
     built = build_simulation(loaded, 0)
     assert built.simulation.parts.plant.vessel.mass == 12.0
     assert built.setup["thrusters"] == ["1", "2", "3", "4", "5", "6"]
+
+
+def test_the_collector_skips_fixtures_beside_the_cases(tmp_path: Path) -> None:
+    from hilbench.runner.plugin import _is_testcase_file
+
+    class CollectAll:  # `hilbench run` collects every YAML file below the paths it is given
+        def getoption(self, name: str) -> bool:
+            return name == "--hilbench-collect-all"
+
+    vessel = copy_vessel(tmp_path / "rov.yaml")
+    case = tmp_path / "c.yaml"
+    case.write_text(CASE.format(id="c", vessel="rov"))
+    config: Any = CollectAll()
+    assert (_is_testcase_file(case, config), _is_testcase_file(vessel, config)) == (True, False)
