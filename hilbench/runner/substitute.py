@@ -281,10 +281,11 @@ PROGRAM_PREFIX = "hilbench:"
 
 
 def shipped_root() -> Path:
-    """Where the shipped test program and fixtures lie: the checkout beside the package.
+    """Where the shipped test program and fixtures lie: package data in a wheel, the
+    checkout beside the package otherwise (hilbench.project.shipped)."""
+    from hilbench.project import shipped_root as root
 
-    The one place to change when testcases/ become package data (importlib.resources)."""
-    return Path(__file__).resolve().parents[2]
+    return root()
 
 
 def shipped_program_path(name: str) -> Path:
