@@ -89,6 +89,10 @@ def fixture_files(case: Any, setup: dict[str, Any]) -> list[tuple[str, Path]]:
 
     A `path` in a setup section (a resolver that records where it found the file) is used as
     it is; otherwise the name is resolved as the rooms resolve it."""
+    resolved = setup.get("fixture_files")  # where the build found them (hilbench.project)
+    if isinstance(resolved, dict):
+        roles = ("vessel", "propulsion", "sensors")
+        return [(role, Path(str(resolved[role]))) for role in roles if resolved.get(role)]
     out: list[tuple[str, Path]] = []
     vessel = setup.get("vessel") or {"fixture": case.vessel.fixture}
     for role, section, resolve in (
