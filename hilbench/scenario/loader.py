@@ -34,7 +34,8 @@ def testcase_files(path: str | Path) -> list[Path]:
     p = Path(path)
     if p.is_dir():
         found = (f for f in p.rglob("*") if f.is_file() and is_testcase_file(f))
-        return sorted(f for f in found if is_testcase_yaml(f))
+        # a link is kept unread: where it points is checked (and refused) by the loader
+        return sorted(f for f in found if f.is_symlink() or is_testcase_yaml(f))
     return [p]
 
 
