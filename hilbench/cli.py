@@ -1,6 +1,8 @@
 """The `hilbench` command. Each subcommand is thin and calls into its room.
 
-Exit codes: 0 all passed, 1 failures or errors, 2 usage or validation error.
+Exit codes: 0 all passed, 1 failures or errors (or items not run after -x or a crash),
+2 usage or validation error, 3 interrupted (Ctrl-C, SIGTERM): record and report are
+written, the items left out are listed as not run.
 """
 
 from __future__ import annotations
@@ -13,16 +15,16 @@ from pathlib import Path
 
 from hilbench import __version__
 
-EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 3
 
 
 def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     import pytest
 
     from hilbench.runner.invoke import parallel_problem, program_argv
-    from hilbench.runner.results import default_run_dir
+    from hilbench.runner.results import default_run_dir, holds_a_run
 
-    parallel = parallel_problem(args.n)
+    parallel = parallel_problem(args.n) or _size_problem(args.memory_limit)
     problems = [parallel] if parallel else _program_problems(args.program)
     problems = problems or _validation_problems(args.paths)
     if problems:
@@ -31,7 +33,18 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         print(f"hilbench: {len(problems)} problem(s); nothing was run", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.out) if args.out else default_run_dir()
+    if holds_a_run(out) and not args.overwrite:
+        print(
+            f"hilbench: {out} already holds a run; choose another --out, or give --overwrite "
+            "to replace it",
+            file=sys.stderr,
+        )
+        return EXIT_USAGE
     pytest_args = program_argv(args.paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
+    if args.overwrite:
+        pytest_args.append("--hilbench-overwrite")
+    if args.memory_limit is not None:
+        pytest_args += ["--hilbench-memory-limit", args.memory_limit]
     if args.junitxml:
         pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
@@ -46,14 +59,25 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     if code == 5:
         print("hilbench: no test cases found in " + " ".join(args.paths), file=sys.stderr)
         return EXIT_USAGE
-    if code in (0, 1):
+    if code in (0, 1, 2):  # 2: pytest's INTERRUPTED, which the plugin keeps for Ctrl-C
         report = out / "index.html"
         print(
             f"hilbench: report in {report}" if report.is_file() else f"hilbench: results in {out}"
         )
-        return code
+        return EXIT_INTERRUPTED if code == 2 else code
     print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
     return EXIT_FAILED if code == 3 else EXIT_USAGE
+
+
+def _size_problem(text: str | None) -> str | None:
+    from hilbench.runner.limits import parse_size
+
+    try:
+        if text is not None:
+            parse_size(text)
+    except ValueError as exc:
+        return f"--memory-limit: {exc}"
+    return None
 
 
 def _program_problems(program: str | None) -> list[str]:
@@ -212,6 +236,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, help="override every test case's seed")
     run.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
     run.add_argument("--timeout", type=float, help="wall-clock limit per item, s (default 600)")
+    run.add_argument(
+        "--memory-limit",
+        metavar="SIZE",
+        help="memory limit per item: resident size of the process running it, e.g. 4G, "
+        "800M, none (default 4G)",
+    )
+    run.add_argument(
+        "--overwrite", action="store_true", help="replace the run already in the --out folder"
+    )
     run.add_argument("--fmea", help="FMEA worksheet for the report's traceability")
     run.add_argument(
         "--program",
@@ -267,8 +300,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"unrecognised arguments: {' '.join(extra)}")
     try:
         return int(args.func(args, extra))
-    except KeyboardInterrupt:
-        return EXIT_USAGE
+    except KeyboardInterrupt:  # before or after the run itself (validation, report)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -45,7 +45,7 @@ def _run_program(
     from hilbench.runner.invoke import program_argv
 
     argv = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
-    argv += ["--hilbench-no-report", "-p", "no:cacheprovider"]
+    argv += ["--hilbench-no-report", "--hilbench-overwrite", "-p", "no:cacheprovider"]
     if mutant is not None:
         argv += ["--hilbench-mutant", mutant]
     if stop_first:

@@ -9,7 +9,7 @@ measured in its limit's own scale (see hilbench.report.verdicts):
 so +30 % means run B used 30 % more of the limit than run A (each run against its own
 limit, should the limit have changed). A regression is any of:
 
-- an item's status got worse (passed -> skipped -> failed/error) or the item vanished;
+- an item's status got worse (passed -> skipped -> failed/error/not_run) or it vanished;
 - a criterion's verdict got worse (pass -> marginal -> fail/error) or the criterion vanished;
 - a criterion got worse by more than the threshold (default 5 % of the limit).
 

@@ -19,7 +19,7 @@ from hilbench import __version__
 from hilbench.report import views
 from hilbench.report.canvas import Figureish
 from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
-from hilbench.report.rundir import load_record
+from hilbench.report.rundir import load_record, needs_rebuild
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -260,6 +260,7 @@ def report_main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage
         return int(exc.code or 0)
+    rebuilt = needs_rebuild(args.run_dir)
     try:
         path = write_report(
             args.run_dir,
@@ -274,5 +275,11 @@ def report_main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"hilbench report: cannot write the report: {exc}", file=sys.stderr)
         return 2
+    if rebuilt:
+        print(
+            f"hilbench report: the run did not finish; {args.run_dir / 'record.json'} was "
+            "rebuilt from its journal and item files (items without one: not run)",
+            file=sys.stderr,
+        )
     print(path)
     return 0

@@ -3,10 +3,15 @@
 A run directory is untrusted input like any other file: the record is size-bounded and
 validated, a log path must stay inside the run directory, and a missing or unreadable log
 is reported as a note rather than stopping the report.
+
+A run that never finished (killed, or the machine went down) has a journal and the item
+files of the items that finished, but no record.json: the record is rebuilt from them,
+every item the journal lists as collected and has no item file being `not_run`.
 """
 
 from __future__ import annotations
 
+import datetime as dt
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,6 +19,7 @@ import pandas as pd
 import pyarrow.parquet as pq
 from pydantic import ValidationError
 
+from hilbench.runner import journal, results
 from hilbench.runner.record import ItemRecord, RunRecord
 from hilbench.yamlload import InputError, Problem, format_loc
 
@@ -27,6 +33,8 @@ def load_record(run_dir: Path) -> RunRecord:
     path = run_dir / RECORD_FILE
     if not run_dir.is_dir():
         raise InputError([Problem(str(run_dir), None, "", "not a directory (no such run)")])
+    if not path.is_file() and needs_rebuild(run_dir):
+        rebuild_record(run_dir)
     if not path.is_file():
         raise InputError(
             [Problem(str(path), None, "", "missing: this is not a hilbench run directory")]
@@ -47,6 +55,25 @@ def load_record(run_dir: Path) -> RunRecord:
             for e in exc.errors(include_url=False)
         ]
         raise InputError(problems) from None
+
+
+def needs_rebuild(run_dir: Path) -> bool:
+    """A run that started (it has a journal) and never wrote its record."""
+    run_dir = Path(run_dir)
+    return not (run_dir / RECORD_FILE).is_file() and (run_dir / journal.JOURNAL_FILE).is_file()
+
+
+def rebuild_record(run_dir: Path) -> Path:
+    """record.json from the journal and the item files (written atomically, like the run's)."""
+    run_dir = Path(run_dir)
+    j = journal.read(run_dir)
+    started = (
+        dt.datetime.fromtimestamp(j.first_time, dt.UTC).isoformat(timespec="seconds")
+        if j.first_time is not None
+        else ""
+    )
+    items = results.collected_items(run_dir, "the run did not finish")
+    return results.write_run_record(run_dir, items, started=started)
 
 
 def _message(kind: str, msg: str) -> str:

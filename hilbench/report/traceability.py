@@ -101,7 +101,7 @@ class Coverage:
         if not self.items:
             return "gap"
         statuses = {it.status for it in self.items}
-        for s in ("error", "failed", "skipped"):
+        for s in ("error", "failed", "not_run", "skipped"):
             if s in statuses:
                 return s
         return "passed"

@@ -33,9 +33,9 @@ Sense = Literal["at_most", "at_least"]
 
 _OP_BEFORE_NUMBER = re.compile(r"(<=|>=|<|>)\s*[-+]?\d")
 
-STATUS_ORDER = ("passed", "failed", "error", "skipped")
-# Badness ranks: a rise is a regression.
-STATUS_RANK = {"passed": 0, "skipped": 1, "failed": 2, "error": 2}
+STATUS_ORDER = ("passed", "failed", "error", "skipped", "not_run")
+# Badness ranks: a rise is a regression (an item that did not run is evidence missing).
+STATUS_RANK = {"passed": 0, "skipped": 1, "failed": 2, "error": 2, "not_run": 2}
 VERDICT_RANK = {"pass": 0, "marginal": 1, "fail": 2, "error": 2}
 
 
@@ -112,7 +112,8 @@ def counts_by_category(items: list[ItemRecord]) -> list[tuple[str, dict[str, int
 
 @dataclass(frozen=True)
 class Finding:
-    """A failed or marginal criterion, or an item that errored: an entry of the findings log."""
+    """A failed or marginal criterion, or an item that errored or did not run: an entry of
+    the findings log."""
 
     number: int
     item_id: str
@@ -129,14 +130,14 @@ def findings(items: list[ItemRecord], fmea_severity: dict[str, str]) -> list[Fin
     out: list[Finding] = []
     for it in items:
         sev = ", ".join(dict.fromkeys(fmea_severity[f] for f in it.fmea if f in fmea_severity))
-        if it.status == "error":
+        if it.status in ("error", "not_run"):
             out.append(
                 Finding(
                     len(out) + 1,
                     it.id,
                     it.title,
                     "test item",
-                    it.reason or "error",
+                    it.reason or it.status.replace("_", " "),
                     "major",
                     sev,
                     None,

@@ -14,6 +14,7 @@ from typing import Any
 
 import pandas as pd
 
+from hilbench.runner import interrupt
 from hilbench.runner.record import CriterionResult, EventRecord, ItemRecord, Status
 from hilbench.runner.results import safe_name
 from hilbench.yamlload import InputError
@@ -40,6 +41,7 @@ class Outcome:
     wall_time: float = 0.0
     log_file: str | None = None
     traceback: str = ""
+    output_discarded: int = 0
 
 
 MAX_TRACEBACK = 16_384  # characters kept, from the end (the raise is at the bottom)
@@ -80,10 +82,18 @@ def wall_clock_limit(seconds: float) -> Iterator[None]:
 def simulate(
     case: Any, run_dir: Path, seed: int | None, timeout: float, mutant: str | None = None
 ) -> Outcome:
-    from hilbench.sim.build import BuildSkipped, build_simulation
-
+    """Build and run the item's simulation; SIGALRM ends it politely past `timeout` (the
+    hard limits are the parent process's, hilbench.runner.isolate)."""
     seed = case.seed if seed is None else seed
     wall0 = time.perf_counter()
+    outcome = _simulate(case, run_dir, seed, timeout, mutant)
+    outcome.wall_time = time.perf_counter() - wall0
+    return outcome
+
+
+def _simulate(case: Any, run_dir: Path, seed: int, timeout: float, mutant: str | None) -> Outcome:
+    from hilbench.sim.build import BuildSkipped, build_simulation
+
     try:
         with wall_clock_limit(timeout):
             built = build_simulation(case, seed, mutant)
@@ -98,6 +108,12 @@ def simulate(
         error = Outcome("error", f"bench error: {_where(exc)}", seed=seed)
         error.traceback = traceback_text(exc)
         return error
+    except BaseException as exc:  # SystemExit, KeyboardInterrupt... from the system under test
+        if isinstance(exc, KeyboardInterrupt) and _user_interrupted():
+            raise
+        error = Outcome("error", _process_exit_reason(exc), seed=seed)
+        error.traceback = traceback_text(exc)
+        return error
     outcome = Outcome(
         None,
         log=result.log,
@@ -106,7 +122,6 @@ def simulate(
         setup=built.setup,
         seed=seed,
         sim_time=result.end_time,
-        wall_time=time.perf_counter() - wall0,
     )
     outcome.log_file = _save_log(run_dir, case.id, result.log)
     if result.error is not None:
@@ -114,6 +129,25 @@ def simulate(
         outcome.reason = str(result.error)
         outcome.traceback = traceback_text(result.error.__cause__)  # what the system raised
     return outcome
+
+
+def _user_interrupted() -> bool:
+    """A KeyboardInterrupt is the user's only if the run's handler saw Ctrl-C twice."""
+    return interrupt.ACTIVE is not None and interrupt.ACTIVE.at_once
+
+
+def _process_exit_reason(exc: BaseException) -> str:
+    """SystemExit and the like end a program, not a test item: the item's ERROR, blamed on
+    the code that raised it."""
+    what = "sys.exit()" if isinstance(exc, SystemExit) else type(exc).__name__
+    who = "the bench" if _raised_in_bench(exc) else "the control system"
+    return f"{who} tried to end the process: {_where(exc)} ({what} is an ERROR of the item)"
+
+
+def _raised_in_bench(exc: BaseException) -> bool:
+    frames = traceback.extract_tb(exc.__traceback__)
+    bench = str(Path(__file__).resolve().parents[1])
+    return bool(frames) and str(Path(frames[-1].filename).resolve()).startswith(bench)
 
 
 def _where(exc: BaseException) -> str:
@@ -173,4 +207,5 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         sim_time=outcome.sim_time,
         wall_time=outcome.wall_time,
         log_file=outcome.log_file,
+        output_discarded=outcome.output_discarded,
     )

@@ -5,10 +5,18 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
+# A crashed worker costs one item (the one it ran); the rest go to a fresh worker. xdist's
+# default (4 per worker) would leave a program with many crashing items half run.
+MAX_WORKER_RESTARTS = 1_000_000
+
+
+def has_xdist() -> bool:
+    return importlib.util.find_spec("xdist") is not None
+
 
 def parallel_problem(n: str | None) -> str | None:
     """Why `-n` cannot run here (pytest-xdist missing from a hand-made install), or None."""
-    if n and importlib.util.find_spec("xdist") is None:
+    if n and n != "0" and not has_xdist():
         return "-n needs pytest-xdist, a dependency of hilbench: pip install pytest-xdist"
     return None
 
@@ -25,10 +33,13 @@ def program_argv(
     """pytest arguments that collect every given YAML file and write one run directory.
 
     The project's own pytest settings (addopts, testpaths) are cleared so that only the given
-    paths run, whatever folder the user runs from."""
+    paths run, whatever folder the user runs from. With workers, a crashed one is replaced
+    as often as it takes (each crash costs only the item it ran)."""
     argv = [*paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
     argv += ["--rootdir", str(Path.cwd()), "-o", "addopts=", "-o", "testpaths=", "-q"]
-    for flag, value in (("-k", k), ("-m", m), ("-n", n)):
+    if n and n != "0":
+        argv += ["-n", str(n), "--max-worker-restart", str(MAX_WORKER_RESTARTS)]
+    for flag, value in (("-k", k), ("-m", m)):
         if value:
             argv += [flag, str(value)]
     if timeout is not None:

@@ -2,7 +2,12 @@
 
 Layout of a run directory (`reports/<run-id>/` by default):
 
-    record.json            RunRecord, below
+    record.json            RunRecord, below; written at the end of the run, atomically
+                           (a temporary file renamed), and rebuilt by `hilbench report` from
+                           the two entries below when the run never finished
+    journal.jsonl          append-only, one JSON object a line: the items collected, each
+                           item's start and finish, interruptions (hilbench.runner.journal)
+    items/<item-id>.json   ItemRecord of each finished item, written as soon as it finishes
     logs/<item-id>.parquet the full log of one test item: column `t` (s) and dotted signal
                            names (`truth.north`, `sensor.hipap.north`, `cs.alarm.hipap_lost`,
                            `cmd.thruster.1`, `thruster.1.thrust`, `force.damping_linear.x`...)
@@ -15,7 +20,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
-Status = Literal["passed", "failed", "error", "skipped"]
+# not_run: collected, but the run stopped (Ctrl-C, -x, a kill) before the item finished
+Status = Literal["passed", "failed", "error", "skipped", "not_run"]
 Verdict = Literal["pass", "fail", "marginal", "error"]
 
 
@@ -60,7 +66,7 @@ class ItemRecord(BaseModel):
     preconditions: list[str] = Field(default_factory=list)
     source: str = Field("", description="path of the YAML test case")
     status: Status
-    reason: str = Field("", description="why it failed, errored or was skipped")
+    reason: str = Field("", description="why it failed, errored, was skipped or did not run")
     traceback: str = Field(
         "", description="an ERROR's Python traceback (the control system's, or the bench's)"
     )
@@ -75,6 +81,12 @@ class ItemRecord(BaseModel):
     sim_time: float = 0.0
     wall_time: float = 0.0
     log_file: str | None = Field(None, description="relative to the run directory")
+    output_discarded: int = Field(
+        0,
+        ge=0,
+        description="bytes of the item's stdout and stderr dropped beyond the per-item cap "
+        "(the start and the end of the output are kept)",
+    )
 
 
 class RunRecord(BaseModel):

@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import datetime as dt
+import os
 import platform
 import re
+import shutil
 import sys
+import tempfile
 from importlib import metadata
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from hilbench import __version__
+from hilbench.runner import journal
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
@@ -25,16 +31,77 @@ def now_utc() -> str:
 
 
 def default_run_dir(root: Path = Path("reports")) -> Path:
+    """reports/run-<UTC time>, with a suffix when a run of the same second holds it."""
     stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    return root / f"run-{stamp}"
+    path, n = root / f"run-{stamp}", 1
+    while path.exists():
+        n += 1
+        path = root / f"run-{stamp}-{n}"
+    return path
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """A reader (or a kill) sees the old file or the new one, never half of one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide the evidence from its readers
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def item_path(run_dir: Path, item_id: str) -> Path:
+    return run_dir / "items" / f"{safe_name(item_id)}.json"
 
 
 def save_item(run_dir: Path, record: ItemRecord) -> Path:
-    """Each item's record on its own, so a crashed run still leaves evidence."""
-    path = run_dir / "items" / f"{safe_name(record.id)}.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(record.model_dump_json(indent=2), encoding="utf-8")
+    """Each item's record on its own, as soon as it is known: a killed run keeps it."""
+    path = item_path(run_dir, record.id)
+    write_atomically(path, record.model_dump_json(indent=2))
     return path
+
+
+def load_item(path: Path) -> ItemRecord | None:
+    """An item file, or None if it is missing, too big or not a valid record."""
+    try:
+        if path.stat().st_size > MAX_ITEM_BYTES:
+            return None
+        return ItemRecord.model_validate_json(path.read_bytes())
+    except (OSError, ValidationError):
+        return None
+
+
+MAX_ITEM_BYTES = 20_000_000
+RUN_FILES = ("record.json", journal.JOURNAL_FILE, "index.html")
+RUN_FOLDERS = ("items", "logs")
+
+
+class RunDirInUse(Exception):  # noqa: N818 (a state of the folder, named as users see it)
+    pass
+
+
+def holds_a_run(run_dir: Path) -> bool:
+    return any((run_dir / n).exists() for n in (*RUN_FILES, *RUN_FOLDERS))
+
+
+def claim_run_dir(run_dir: Path, overwrite: bool) -> None:
+    """Refuse a folder that holds a run (its items would mix into this one), or clear the
+    run's own files from it with `overwrite`; other files in the folder are left alone."""
+    if not holds_a_run(run_dir):
+        return
+    if not overwrite:
+        raise RunDirInUse(
+            f"{run_dir}: already holds a run (record.json, journal or items); choose another "
+            "--out, or give --overwrite to replace that run"
+        )
+    for name in RUN_FILES:
+        (run_dir / name).unlink(missing_ok=True)
+    for name in RUN_FOLDERS:
+        shutil.rmtree(run_dir / name, ignore_errors=True)
 
 
 def environment() -> dict[str, str]:
@@ -71,8 +138,36 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         fields.update(load_program(str(program)).record_fields(record.system_under_test["name"]))
     record = record.model_copy(update=fields)
     path = run_dir / "record.json"
-    path.write_text(record.model_dump_json(indent=2), encoding="utf-8")
+    write_atomically(path, record.model_dump_json(indent=2))
     return path
+
+
+def collected_items(run_dir: Path, interruption: str = "") -> list[ItemRecord]:
+    """Every item the journal says was collected, each with a status: its item file when it
+    finished, else `not_run` and why; item files the journal does not list are kept too."""
+    j = journal.read(run_dir)
+    records: dict[str, ItemRecord] = {}
+    for path in sorted((run_dir / "items").glob("*.json")):
+        rec = load_item(path)
+        if rec is not None:
+            records[rec.id] = rec
+    for item_id, meta in j.collected.items():
+        if item_id not in records:
+            records[item_id] = not_run_record(meta, _not_run_reason(j, item_id, interruption))
+    return sorted(records.values(), key=lambda r: r.id)
+
+
+def _not_run_reason(j: journal.Journal, item_id: str, interruption: str) -> str:
+    if item_id in j.started:
+        return (
+            "not finished: the run ended while this item was running "
+            f"({interruption or 'the bench was killed or stopped'})"
+        )
+    return f"not run: {interruption or 'the run ended before this item started'}"
+
+
+def not_run_record(meta: journal.CollectedItem, reason: str) -> ItemRecord:
+    return ItemRecord(**meta.model_dump(exclude={"nodeid"}), status="not_run", reason=reason)
 
 
 def write_report_quietly(run_dir: Path, fmea: str | None = None) -> Path | None:
@@ -113,7 +208,7 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
         rows.append(
             (
                 r.id,
-                r.status.upper(),
+                r.status.upper().replace("_", " "),
                 w.name if w else (r.reason[:40] if r.reason else "-"),
                 f"{_fmt(w.measured)} {w.unit}".rstrip() if w else "-",
                 f"{_fmt(w.limit)} {w.unit}".rstrip() if w else "-",
@@ -126,7 +221,9 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
     counts: dict[str, int] = {}
     for r in records:
         counts[r.status] = counts.get(r.status, 0) + 1
-    lines.append(", ".join(f"{n} {status}" for status, n in sorted(counts.items())))
+    lines.append(
+        ", ".join(f"{n} {status.replace('_', ' ')}" for status, n in sorted(counts.items()))
+    )
     return lines
 
 
