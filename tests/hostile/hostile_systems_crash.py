@@ -50,9 +50,12 @@ class StubbornHang(Idle):
     """Ignores SIGALRM and swallows every exception around a blocking call: a bare
     `except:` retry loop, as real control code has."""
 
+    def reset(self, config: ControlConfig) -> None:
+        super().reset(config)
+        signal.signal(signal.SIGALRM, signal.SIG_IGN)
+
     def step(self, inp: ControlInput) -> ControlOutput:
         if inp.t >= AFTER:
-            signal.signal(signal.SIGALRM, signal.SIG_IGN)
             end = time.monotonic() + BOUND_S
             while time.monotonic() < end:
                 try:  # noqa: SIM105 (the attack is the bare except, spelt as users spell it)
@@ -63,15 +66,15 @@ class StubbornHang(Idle):
 
 
 class MemoryHog(Idle):
-    """50 MB more every step (written, so resident), up to 3 GB."""
+    """250 MB more every step (written, so resident), up to 3 GB."""
 
     def reset(self, config: ControlConfig) -> None:
         super().reset(config)
         self.hoard: list[bytes] = []
 
     def step(self, inp: ControlInput) -> ControlOutput:
-        if inp.t >= AFTER and len(self.hoard) < 60:
-            self.hoard.append(b"x" * (50 << 20))
+        if inp.t >= AFTER and len(self.hoard) < 12:
+            self.hoard.append(b"x" * (250 << 20))
         return super().step(inp)
 
 
