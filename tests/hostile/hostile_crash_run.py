@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 import textwrap
+import time
 from pathlib import Path
 from typing import Any
 
@@ -40,3 +44,31 @@ def run(args: list[str], report: bool = False) -> int:
 def items(out: Path) -> dict[str, dict[str, Any]]:
     data = json.loads((out / "record.json").read_text())
     return {item["id"]: item for item in data["items"]}
+
+
+START = "import sys; from hilbench.cli import main; sys.exit(main())"
+
+
+def hilbench_process(args: list[str], cwd: Path) -> subprocess.Popen[bytes]:
+    """`hilbench ARGS` in a process of its own, importing this checkout and the hostile systems."""
+    env = dict(os.environ)
+    root = HERE.parent.parent
+    env["PYTHONPATH"] = os.pathsep.join([str(root), str(HERE), env.get("PYTHONPATH", "")])
+    return subprocess.Popen(
+        [sys.executable, "-c", START, *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+
+
+def wait_for_start(out: Path, item: str, timeout: float = 180.0) -> None:
+    journal = out / "journal.jsonl"
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if journal.is_file() and f'"event":"start","id":"{item}"' in journal.read_text():
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"{item} never started")
