@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import re
 import signal
 import threading
 import time
@@ -129,6 +130,31 @@ def _simulate(case: Any, run_dir: Path, seed: int, timeout: float, mutant: str |
         outcome.reason = str(result.error)
         outcome.traceback = traceback_text(result.error.__cause__)  # what the system raised
     return outcome
+
+
+_FRAME = re.compile(r'^  File "(?P<file>[^"]+)", line \d+')
+
+
+def user_frames(text: str) -> str:
+    """A traceback with the bench's own frames left out: what the control system's developer
+    reads, as pytest shows a test's; "" when no frame is outside the bench."""
+    bench = str(Path(__file__).resolve().parents[1])
+    kept: list[str] = []
+    user = False
+    skipping = False
+    for line in text.splitlines():
+        m = _FRAME.match(line)
+        if m:
+            skipping = str(Path(m.group("file")).resolve()).startswith(bench)
+            user = user or not skipping
+            if skipping:
+                continue
+        elif skipping and line.startswith("    "):
+            continue  # the source line (and carets) of a bench frame
+        else:
+            skipping = False
+        kept.append(line)
+    return "\n".join(kept) if user else ""
 
 
 def _user_interrupted() -> bool:

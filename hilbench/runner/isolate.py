@@ -105,17 +105,19 @@ def _watch(pid: int, r: int, limits: Limits, t0: float) -> Ended:
     sink = CappedOutput(limits.output if limits.output > 0 else 1 << 62)
     deadline = t0 + limits.timeout + GRACE_S if limits.timeout > 0 else math.inf
     breach: str | None = None
-    reading, checked = True, 0.0
+    reading, checked, nap = True, 0.0, 0.001
     try:
         while True:
             if reading:
                 ready, _, _ = select.select([r], [], [], POLL_S)
                 if ready:
                     chunk = os.read(r, 65536)
-                    reading = bool(chunk)
                     sink.add(chunk)
+                    if not chunk:  # the child is ending, most likely: look at once
+                        reading, checked = False, 0.0
             else:
-                time.sleep(POLL_S)
+                time.sleep(nap)
+                nap = min(2 * nap, POLL_S)
             now = time.monotonic()
             if now - checked < POLL_S:
                 continue

@@ -337,12 +337,13 @@ class TestCaseItem(pytest.Item):
     def _repr_failure_py(
         self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None
     ) -> Any:
-        """Setup errors too: the reason, never a traceback of the bench (pytest uses this,
-        not repr_failure, for an error raised in setup)."""
+        """Setup errors too: the reason, and the control system's own frames when it raised
+        (never the bench's; pytest uses this, not repr_failure, for an error in setup)."""
         from hilbench.runner import execute
 
         if isinstance(excinfo.value, execute.TestCaseError):
-            return f"ERROR: {excinfo.value}"
+            frames = execute.user_frames(self.record.traceback) if self.record else ""
+            return f"ERROR: {excinfo.value}" + (f"\n{frames}" if frames else "")
         return super()._repr_failure_py(excinfo, style)
 
     def reportinfo(self) -> tuple[Path, int, str]:

@@ -43,3 +43,17 @@ def test_report_rebuilds_the_record_of_an_unfinished_run(
 def test_a_folder_with_neither_record_nor_journal_is_still_refused(tmp_path: Path) -> None:
     (tmp_path / "items").mkdir()
     assert main(["report", str(tmp_path)]) == 2
+
+
+def test_not_run_is_a_regression_in_compare_and_the_worst_coverage_after_errors() -> None:
+    from hilbench.report.compare import item_change
+    from hilbench.report.traceability import Coverage
+
+    ran = ItemRecord(id="a", status="passed")
+    missing = ItemRecord(id="a", status="not_run", reason="not run: interrupted")
+    assert item_change(ran, missing).kind == "regression"
+    assert item_change(missing, ran).kind == "improvement"
+    skipped = ItemRecord(id="b", status="skipped")
+    assert Coverage("F-1", "", "", [ran, missing, skipped], True).result == "not_run"
+    errored = ItemRecord(id="c", status="error")
+    assert Coverage("F-1", "", "", [missing, errored], True).result == "error"
