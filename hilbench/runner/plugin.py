@@ -112,7 +112,6 @@ def pytest_configure(config: pytest.Config) -> None:
                 raise pytest.UsageError(str(exc)) from None
         config.pluginmanager.register(RecordCollector(config), "hilbench-records")
     else:
-        interrupt.ignore_in_worker()
         _take_controllers_path(workerinput)
 
 
@@ -160,12 +159,14 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     collector = session.config.pluginmanager.get_plugin("hilbench-records")
     if isinstance(collector, RecordCollector):  # no workers: this process runs them
         collector.start_watching()
+    else:  # an xdist worker: Ctrl-C is the controller's to handle
+        interrupt.ignore_in_worker()
 
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> bool | None:
     """After a first Ctrl-C no item starts: the rest are recorded as not run."""
-    if isinstance(item, TestCaseItem) and interrupt.stop_requested(item.config.stash[_out_key]):
+    if interrupt.stop_requested(item.config.stash[_out_key]):
         return True
     return None
 

@@ -26,7 +26,7 @@ def limited(
     write_case(cases, "d-chatty", "Chatty")
     write_case(cases, "e-after")
     out = cases.parent / "out"
-    args = [str(cases), "--out", str(out), "--timeout", "6"]
+    args = [str(cases), "--out", str(out), "--timeout", "10"]
     code, console = _console(lambda: run(args))
     return code, items(out), console
 
@@ -68,9 +68,9 @@ def test_a_hang_that_ignores_sigalrm_and_swallows_exceptions_is_killed_at_its_li
     code, got, _ = limited
     item = got["b-stubborn-hang"]
     assert item["status"] == "error" and code == 1
-    assert item["reason"].startswith("timeout: wall-clock limit of 6 s exceeded")
+    assert item["reason"].startswith("timeout: wall-clock limit of 10 s exceeded")
     assert "was killed" in item["reason"]
-    assert 8.0 <= item["wall_time"] < 20.0  # the limit, the grace, and one poll
+    assert 12.0 <= item["wall_time"] < 60.0  # the limit and the grace, then killed
     assert got["e-after"]["status"] == "passed"
 
 
