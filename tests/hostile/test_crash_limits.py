@@ -25,7 +25,7 @@ def limited(
     write_case(cases, "b-stubborn-hang", "StubbornHang")
     write_case(cases, "d-chatty", "Chatty")
     write_case(cases, "e-after")
-    out = cases.parent / "out"
+    out = tmp_path_factory.mktemp("limits-out") / "out"
     args = [str(cases), "--out", str(out), "--timeout", "10"]
     code, console = _console(lambda: run(args))
     return code, items(out), console
@@ -36,7 +36,7 @@ def hog(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, Any]]:
     cases = tmp_path_factory.mktemp("hog")
     write_case(cases, "a-before")
     write_case(cases, "b-memory-hog", "MemoryHog", duration=20)
-    out = cases.parent / "hog-out"
+    out = tmp_path_factory.mktemp("hog-out") / "out"
     # the item's process starts as a copy of this one: the limit is 1 GiB above that
     limit = (rss_bytes(os.getpid()) or 0) + 1024**3
     run([str(cases), "--out", str(out), "--timeout", "120", "--memory-limit", str(limit)])

@@ -66,6 +66,15 @@ def test_counts_by_category_and_status_with_marginal_passes() -> None:
     rows = {
         cat: (by, marginal, total) for cat, by, marginal, total in counts_by_category(mixed_items())
     }
-    assert rows["failure"] == ({"passed": 1, "failed": 1, "error": 1, "skipped": 0}, 0, 3)
-    assert rows["performance"] == ({"passed": 1, "failed": 0, "error": 0, "skipped": 0}, 1, 1)
-    assert rows["all"] == ({"passed": 2, "failed": 1, "error": 1, "skipped": 1}, 1, 5)
+    assert rows["failure"] == (
+        {"passed": 1, "failed": 1, "error": 1, "skipped": 0, "not_run": 0},
+        0,
+        3,
+    )
+    none = {"not_run": 0}  # no item of these stopped short
+    assert rows["performance"] == (
+        {"passed": 1, "failed": 0, "error": 0, "skipped": 0, **none},
+        1,
+        1,
+    )
+    assert rows["all"] == ({"passed": 2, "failed": 1, "error": 1, "skipped": 1, **none}, 1, 5)
