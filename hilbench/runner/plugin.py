@@ -462,11 +462,23 @@ class RecordCollector:
                 results.save_item(run_dir, rec)
         self.final = results.collected_items(run_dir, self._stop_reason(session))
         program = self.config.getoption("--hilbench-program")
-        results.write_run_record(run_dir, self.final, started=self.started, program=program)
+        results.write_run_record(
+            run_dir, self.final, started=self.started, program=program, limits=self._limits()
+        )
         session.exitstatus = self._exit_status(session)
         journal.append(run_dir, "end", exitstatus=int(session.exitstatus), t=time.time())
         if not self.config.getoption("--hilbench-no-report"):
             results.write_report_quietly(run_dir, self._worksheet())
+
+    def _limits(self) -> dict[str, Any]:
+        option = self.config.getoption
+        isolated = isolate.available() and not option("--hilbench-in-process")
+        return {
+            "timeout_s": option("--hilbench-timeout"),
+            "memory_bytes": option("--hilbench-memory-limit"),
+            "output_cap_bytes": option("--hilbench-output-cap"),
+            "isolation": "child process per item" if isolated else "in-process",
+        }
 
     def _stop_reason(self, session: pytest.Session) -> str:
         if self.interrupts.at_once:

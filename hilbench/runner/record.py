@@ -103,4 +103,9 @@ class RunRecord(BaseModel):
     system_under_test: dict[str, Any] = Field(
         default_factory=dict, description="name, version, commit or checksum, configuration"
     )
+    limits: dict[str, Any] = Field(
+        default_factory=dict,
+        description="what each item could use: timeout_s, memory_bytes, output_cap_bytes "
+        "(0: none) and isolation (child process per item, or in-process)",
+    )
     items: list[ItemRecord] = Field(default_factory=list)

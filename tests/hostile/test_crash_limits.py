@@ -4,10 +4,12 @@ exception swallowed), resident memory, and the output kept per item."""
 from __future__ import annotations
 
 import io
+import json
 import os
 import sys
 import tempfile
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -19,7 +21,7 @@ from hilbench.runner.limits import rss_bytes
 @pytest.fixture(scope="module")
 def limited(
     tmp_path_factory: pytest.TempPathFactory,
-) -> tuple[int, dict[str, dict[str, Any]], str]:
+) -> tuple[int, dict[str, dict[str, Any]], str, Path]:
     cases = tmp_path_factory.mktemp("cases")
     write_case(cases, "a-before")
     write_case(cases, "b-stubborn-hang", "StubbornHang")
@@ -28,7 +30,7 @@ def limited(
     out = tmp_path_factory.mktemp("limits-out") / "out"
     args = [str(cases), "--out", str(out), "--timeout", "10"]
     code, console = _console(lambda: run(args))
-    return code, items(out), console
+    return code, items(out), console, out
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +67,7 @@ def _console(fn: Callable[[], int]) -> tuple[int, str]:
 def test_a_hang_that_ignores_sigalrm_and_swallows_exceptions_is_killed_at_its_limit(
     limited: Any,
 ) -> None:
-    code, got, _ = limited
+    code, got, _, _ = limited
     item = got["b-stubborn-hang"]
     assert item["status"] == "error" and code == 1
     assert item["reason"].startswith("timeout: wall-clock limit of 10 s exceeded")
@@ -84,13 +86,16 @@ def test_a_runaway_allocation_is_stopped_at_the_memory_limit(hog: Any) -> None:
 
 
 def test_output_beyond_the_cap_is_dropped_and_counted(limited: Any) -> None:
-    _, got, _ = limited
+    _, got, _, out = limited
     item = got["d-chatty"]
     assert item["status"] == "passed"
     # 20 control steps of 2 MB + 64 KB, of which 1 MB is kept
     assert item["output_discarded"] > 30 * 1024**2
+    record = json.loads((out / "record.json").read_text())
+    assert record["limits"]["output_cap_bytes"] == 1024**2
+    assert record["limits"]["isolation"] == "child process per item"
 
 
 def test_the_console_gets_the_capped_output_only(limited: Any) -> None:
-    _, _, console = limited
+    _, _, console, _ = limited
     assert len(console) < 3 * 1024**2  # 1 MB kept of d-chatty's 40 MB, and the summary
