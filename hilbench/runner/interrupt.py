@@ -20,6 +20,7 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable
 from pathlib import Path
 from types import FrameType
@@ -68,7 +69,9 @@ class Interrupts:
         if self.count == 1:
             self.run_dir.mkdir(parents=True, exist_ok=True)
             (self.run_dir / STOP_FILE).touch()
-            journal.append(self.run_dir, "interrupt", how="Ctrl-C: stop after the current items")
+            journal.append(
+                self.run_dir, "interrupt", how="Ctrl-C: stop after the current items", t=time.time()
+            )
             print(
                 "\nhilbench: interrupted: finishing the items running now, then writing the "
                 "record (Ctrl-C again to stop at once)",
@@ -78,7 +81,7 @@ class Interrupts:
             return
         how = "Ctrl-C again: stop at once" if signum == signal.SIGINT else "SIGTERM: at once"
         with contextlib.suppress(OSError):
-            journal.append(self.run_dir, "interrupt", how=how)
+            journal.append(self.run_dir, "interrupt", how=how, t=time.time())
         self.kill_workers()
         raise KeyboardInterrupt
 
