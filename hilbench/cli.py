@@ -24,21 +24,19 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     from hilbench.runner.invoke import parallel_problem, program_argv
     from hilbench.runner.results import default_run_dir, holds_a_run
 
+    out = Path(args.out) if args.out else default_run_dir()
+    in_use = holds_a_run(out) and not args.overwrite
     parallel = parallel_problem(args.n) or _size_problem(args.memory_limit)
+    if in_use:  # before the validation, which may take a while
+        parallel = (
+            f"{out}: already holds a run; choose another --out, or give --overwrite to replace it"
+        )
     problems = [parallel] if parallel else _program_problems(args.program)
     problems = problems or _validation_problems(args.paths)
     if problems:
         for p in problems:
             print(p, file=sys.stderr)
         print(f"hilbench: {len(problems)} problem(s); nothing was run", file=sys.stderr)
-        return EXIT_USAGE
-    out = Path(args.out) if args.out else default_run_dir()
-    if holds_a_run(out) and not args.overwrite:
-        print(
-            f"hilbench: {out} already holds a run; choose another --out, or give --overwrite "
-            "to replace it",
-            file=sys.stderr,
-        )
         return EXIT_USAGE
     pytest_args = program_argv(args.paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
     if args.overwrite:
