@@ -91,7 +91,7 @@ def _run_program(
     from hilbench.runner.invoke import program_argv
 
     argv = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
-    argv += ["--hilbench-no-report", "-p", "no:cacheprovider"]
+    argv += ["--hilbench-no-report", "--hilbench-overwrite", "-p", "no:cacheprovider"]
     if seed is not None:
         argv += ["--hilbench-seed", str(seed)]
     if mutant is not None:

@@ -7,19 +7,34 @@ names starting with `_` are bases for `extends:` and are never collected themsel
 
 Statuses: the simulation runs in the item's setup, so a control system that crashes, hangs
 or breaks the protocol, or a diverging plant, is a pytest ERROR; a failed criterion is a
-FAIL; the two never mix.
+FAIL; the two never mix. Each item runs in a child process (hilbench.runner.isolate):
+one that dies (os._exit, a native crash) or is killed at its wall-clock or memory limit is
+an ERROR saying so; an xdist worker that dies is the ERROR of the item it ran, recorded by
+the controller; an item an interruption kept from running is `not_run`. Every collected
+item ends in the record.
 """
 
 from __future__ import annotations
 
+import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from hilbench.runner import results
-from hilbench.runner.console import ItemLines, item_sort_key
+from hilbench.runner import interrupt, isolate, journal, results
+from hilbench.runner.collector import RecordCollector
+from hilbench.runner.console import ItemLines
+from hilbench.runner.limits import (
+    DEFAULT_MEMORY_LIMIT,
+    DEFAULT_OUTPUT_CAP,
+    DEFAULT_TIMEOUT,
+    Limits,
+    parse_size,
+    size_text,
+)
 from hilbench.runner.provenance import pin_item
 from hilbench.runner.record import ItemRecord
 from hilbench.runner.substitute import (
@@ -31,6 +46,7 @@ from hilbench.runner.substitute import (
 )
 
 OUT_KEY = "hilbench_out"
+PATH_KEY = "hilbench_sys_path"
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -43,7 +59,35 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="collect every *.yaml given, not only those under a 'testcases' folder",
     )
     group.addoption(
-        "--hilbench-timeout", type=float, default=600.0, help="wall-clock limit per test item, s"
+        "--hilbench-timeout",
+        type=float,
+        default=DEFAULT_TIMEOUT,
+        help=f"wall-clock limit per test item, s (default {DEFAULT_TIMEOUT:g}; 0: none)",
+    )
+    group.addoption(
+        "--hilbench-in-process",
+        action="store_true",
+        help="run each item in pytest's own process (for a debugger); without the child "
+        "process, a crash of the system under test ends the run and only SIGALRM stops a hang",
+    )
+    group.addoption(
+        "--hilbench-memory-limit",
+        type=parse_size,
+        default=DEFAULT_MEMORY_LIMIT,
+        help="resident memory limit of the process running an item, e.g. 4G, 800M, none "
+        f"(default {size_text(DEFAULT_MEMORY_LIMIT)})",
+    )
+    group.addoption(
+        "--hilbench-output-cap",
+        type=parse_size,
+        default=DEFAULT_OUTPUT_CAP,
+        help="stdout and stderr kept per item (its start and end), e.g. 1M, none "
+        f"(default {size_text(DEFAULT_OUTPUT_CAP)})",
+    )
+    group.addoption(
+        "--hilbench-overwrite",
+        action="store_true",
+        help="replace the run already in the run directory (else such a directory is refused)",
     )
     group.addoption("--hilbench-no-report", action="store_true", help="do not write index.html")
     group.addoption(
@@ -84,14 +128,29 @@ def pytest_configure(config: pytest.Config) -> None:
     config.stash[_substitution_key] = _substitution(config)
     if workerinput is None:
         _check_program(config.getoption("--hilbench-program"))
-        config.pluginmanager.register(RecordCollector(config), "hilbench-records")
+        if config.getoption("--hilbench-out"):  # a default run directory is a new one
+            try:
+                results.claim_run_dir(Path(out), config.getoption("--hilbench-overwrite"))
+            except results.RunDirInUse as exc:
+                raise pytest.UsageError(str(exc)) from None
+        config.pluginmanager.register(RecordCollector(config, Path(out)), "hilbench-records")
         if config.getoption("--hilbench-verbose"):
             config.pluginmanager.register(ItemLines(config), "hilbench-lines")
+    else:
+        _take_controllers_path(workerinput)
 
 
 @pytest.hookimpl(optionalhook=True)  # pytest-xdist's hook; without xdist it never fires
 def pytest_configure_node(node: Any) -> None:  # every worker writes into one run dir
     node.workerinput[OUT_KEY] = str(node.config.stash[_out_key])
+    node.workerinput[PATH_KEY] = list(sys.path)
+
+
+def _take_controllers_path(workerinput: dict[str, Any]) -> None:
+    """The modules a control system names import in a worker as in the `hilbench` process
+    (xdist gives workers the interpreter's startup sys.path, not the current one)."""
+    ours = [str(p) for p in workerinput.get(PATH_KEY, [])]
+    sys.path[:] = ours + [p for p in sys.path if p not in ours]
 
 
 _out_key = pytest.StashKey[Path]()
@@ -123,6 +182,32 @@ def _is_testcase_file(path: Path, config: pytest.Config) -> bool:
 def pytest_collect_file(parent: pytest.Collector, file_path: Path) -> pytest.Collector | None:
     if _is_testcase_file(file_path, parent.config):
         return YamlTestFile.from_parent(parent, path=file_path)
+    return None
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """The journal's list of what this run is to run, for the items that never will."""
+    items = [i for i in session.items if isinstance(i, TestCaseItem)]
+    if not items:
+        return
+    journal.append(
+        session.config.stash[_out_key],
+        "collected",
+        items=[i.identity().model_dump() for i in items],
+        t=time.time(),
+    )
+    collector = session.config.pluginmanager.get_plugin("hilbench-records")
+    if isinstance(collector, RecordCollector):  # no workers: this process runs them
+        collector.start_watching()
+    else:  # an xdist worker: Ctrl-C is the controller's to handle
+        interrupt.ignore_in_worker()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> bool | None:
+    """After a first Ctrl-C no item starts: the rest are recorded as not run."""
+    if interrupt.stop_requested(item.config.stash[_out_key]):
+        return True
     return None
 
 
@@ -190,6 +275,10 @@ class CriteriaFailedError(Exception):
     pass
 
 
+def _save(run_dir: Path, record: ItemRecord) -> None:
+    results.save_item(run_dir, record)
+
+
 class TestCaseItem(pytest.Item):
     def __init__(self, *, case: Any, **kwargs: Any) -> None:
         super().__init__(**kwargs)
@@ -198,36 +287,96 @@ class TestCaseItem(pytest.Item):
         self.record: ItemRecord | None = None
         self.substitution: dict[str, Any] | None = None  # hilbench run --control, for the record
 
+    def identity(self) -> journal.CollectedItem:
+        c = self.case
+        return journal.CollectedItem(
+            nodeid=self.nodeid,
+            id=c.id,
+            title=c.title,
+            category=c.category,
+            tags=list(c.tags),
+            fmea=list(c.fmea),
+            requirements=list(c.requirements),
+            purpose=c.purpose,
+            preconditions=list(c.preconditions),
+            source=str(getattr(c, "source", "")),
+            seed=self._seed(),
+        )
+
+    def _seed(self) -> int:
+        seed = self.config.getoption("--hilbench-seed")
+        return int(self.case.seed if seed is None else seed)
+
     def setup(self) -> None:
+        """Simulate and judge (in a child process where the system can be isolated); the
+        record is saved now, and a failed criterion is raised in the call phase."""
+        from hilbench.runner import execute
+
+        run_dir = self.config.stash[_out_key]
+        journal.started(run_dir, self.case.id, self.nodeid)
+        if isolate.available() and not self.config.getoption("--hilbench-in-process"):
+            record = self._run_in_child(run_dir)
+        else:
+            record = self._judge(run_dir)
+        if interrupt.ACTIVE is not None and interrupt.ACTIVE.at_once:
+            raise KeyboardInterrupt  # the user's second Ctrl-C, not the system's error
+        self._finish(record)
+        if record.status == "skipped":
+            pytest.skip(record.reason)
+        if record.status == "error":
+            raise execute.TestCaseError(record.reason)
+
+    def runtest(self) -> None:
+        if self.record is not None and self.record.status == "failed":
+            raise CriteriaFailedError(results.failure_text(self.record))
+
+    def _judge(self, run_dir: Path) -> ItemRecord:
         from hilbench.runner import execute
 
         config = self.config
-        self.outcome = execute.simulate(
+        outcome = execute.simulate(
             self.case,
-            run_dir=config.stash[_out_key],
+            run_dir=run_dir,
             seed=config.getoption("--hilbench-seed"),
             timeout=config.getoption("--hilbench-timeout"),
             mutant=config.getoption("--hilbench-mutant"),
         )
-        if self.outcome.status in ("error", "skipped"):
-            self._finish(execute.judge(self.case, self.outcome))
-            if self.outcome.status == "skipped":
-                pytest.skip(self.outcome.reason)
-            raise execute.TestCaseError(self.outcome.reason)
+        self.outcome = outcome
+        return execute.judge(self.case, outcome)
 
-    def runtest(self) -> None:
+    def _run_in_child(self, run_dir: Path) -> ItemRecord:
+        config = self.config
+        limits = Limits(
+            timeout=config.getoption("--hilbench-timeout"),
+            memory=config.getoption("--hilbench-memory-limit"),
+            output=config.getoption("--hilbench-output-cap"),
+        )
+        path = results.item_path(run_dir, self.case.id)
+        ended = isolate.run_in_child(lambda: _save(run_dir, self._judge(run_dir)), limits)
+        sys.stdout.write(ended.output.text())  # where pytest captures it, now bounded
+        record = None if ended.breach else results.load_item(path)
+        if record is None:
+            reason = ended.breach or isolate.exit_reason(ended.exit_code)
+            record = self._error_record(run_dir, reason, ended.wall_time)
+        return record.model_copy(update={"output_discarded": ended.output.discarded})
+
+    def _error_record(self, run_dir: Path, reason: str, wall_time: float) -> ItemRecord:
+        """The item's ERROR when its process ended without a record (its log, if any part of
+        it reached the disk, is kept)."""
         from hilbench.runner import execute
 
-        record = execute.judge(self.case, self.outcome)
-        self._finish(record)
-        if record.status == "failed":
-            raise CriteriaFailedError(results.failure_text(record))
+        log = run_dir / "logs" / f"{results.safe_name(self.case.id)}.parquet"
+        outcome = execute.Outcome("error", reason, seed=self._seed(), wall_time=wall_time)
+        outcome.log_file = str(log.relative_to(run_dir)) if log.is_file() else None
+        return execute.judge(self.case, outcome)
 
     def _finish(self, record: ItemRecord) -> None:
         record = pin_item(record, self.case, self.substitution)  # digests, overrides
         self.record = record
         self.user_properties.append(("hilbench_record", record.model_dump_json()))
-        results.save_item(self.config.stash[_out_key], record)
+        run_dir = self.config.stash[_out_key]
+        results.save_item(run_dir, record)
+        journal.finished(run_dir, record.id, record.status)
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> str:
         if isinstance(excinfo.value, CriteriaFailedError | TestCaseValidationError):
@@ -241,12 +390,13 @@ class TestCaseItem(pytest.Item):
     def _repr_failure_py(
         self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None
     ) -> Any:
-        """Setup errors too: the reason, never a traceback of the bench (pytest uses this,
-        not repr_failure, for an error raised in setup)."""
+        """Setup errors too: the reason, and the control system's own frames when it raised
+        (never the bench's; pytest uses this, not repr_failure, for an error in setup)."""
         from hilbench.runner import execute
 
         if isinstance(excinfo.value, execute.TestCaseError):
-            return f"ERROR: {excinfo.value}"
+            frames = execute.user_frames(self.record.traceback) if self.record else ""
+            return f"ERROR: {excinfo.value}" + (f"\n{frames}" if frames else "")
         return super()._repr_failure_py(excinfo, style)
 
     def reportinfo(self) -> tuple[Path, int, str]:
@@ -264,9 +414,8 @@ class NotSubstitutable(TestCaseItem):
     def setup(self) -> None:
         from hilbench.runner import execute
 
-        seed = self.config.getoption("--hilbench-seed")
-        seed = self.case.seed if seed is None else seed
-        outcome = execute.Outcome("skipped", self.skip_reason, seed=seed)
+        journal.started(self.config.stash[_out_key], self.case.id, self.nodeid)
+        outcome = execute.Outcome("skipped", self.skip_reason, seed=self._seed())
         self._finish(execute.judge(self.case, outcome))
         pytest.skip(self.skip_reason)
 
@@ -281,55 +430,3 @@ def _check_program(path: str | None) -> None:
             load_program(path)
         except InputError as exc:
             raise pytest.UsageError(str(exc)) from None
-
-
-class RecordCollector:
-    """On the controller: gathers item records (they travel with xdist's reports), then
-    writes record.json, the report and the summary table."""
-
-    def __init__(self, config: pytest.Config) -> None:
-        self.config = config
-        self.records: dict[str, ItemRecord] = {}
-        self.started = results.now_utc()
-
-    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
-        for name, value in report.user_properties:
-            if name == "hilbench_record":
-                rec = ItemRecord.model_validate_json(str(value))
-                self.records[rec.id] = rec
-
-    @pytest.hookimpl(trylast=True)
-    def pytest_sessionfinish(self, session: pytest.Session, exitstatus: int) -> None:
-        if not self.records:
-            return
-        run_dir = self.config.stash[_out_key]
-        program = self.config.getoption("--hilbench-program")
-        results.write_run_record(
-            run_dir,
-            list(self.records.values()),
-            started=self.started,
-            program=program,
-            fmea=self._worksheet(),
-        )
-        if not self.config.getoption("--hilbench-no-report"):
-            results.write_report_quietly(run_dir, self._worksheet())
-
-    def _worksheet(self) -> str | None:
-        """--hilbench-report-fmea, else the project's worksheet (hilbench.project)."""
-        given = self.config.getoption("--hilbench-report-fmea")
-        if given:
-            return str(given)
-        from hilbench.project import default_worksheet
-
-        default = default_worksheet(self.config.rootpath)
-        return str(default) if default is not None else None
-
-    def pytest_terminal_summary(self, terminalreporter: Any) -> None:
-        if not self.records:
-            return
-        tr = terminalreporter
-        tr.section("hilbench summary")
-        records = sorted(self.records.values(), key=lambda r: item_sort_key(r.id))
-        for line in results.summary_lines(records):
-            tr.write_line(line)
-        tr.write_line(f"run directory: {self.config.stash[_out_key]}")
