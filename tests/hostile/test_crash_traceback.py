@@ -15,7 +15,7 @@ def test_the_console_shows_the_systems_frames_not_the_benchs(
     case = write_case(tmp_path, "exits", "SysExit")
     assert run([str(case), "--out", str(tmp_path / "out")]) == 1
     console = capsys.readouterr().out
-    shown = console[console.index("ERROR: the control system tried to end the process") :]
+    shown = console[console.index("control system raised SystemExit") :]
     assert "Traceback (most recent call last):" in shown
     assert 'hostile_systems_crash.py", line' in shown and 'sys.exit("controller' in shown
     assert "hilbench/runner" not in shown.split("hilbench summary")[0]
