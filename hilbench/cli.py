@@ -36,6 +36,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
         pytest_args += ["--hilbench-seed", str(args.seed)]
+    if args.seeds != 1:
+        pytest_args += ["--hilbench-seeds", str(args.seeds)]
     if args.fmea:
         pytest_args += ["--hilbench-report-fmea", args.fmea]
     if args.program:
@@ -197,6 +199,16 @@ def _delegate(module: str, func: str) -> Callable[[argparse.Namespace, list[str]
     return run
 
 
+def _seed_count(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"a count of at least 1, not {text!r}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hilbench", description="ROV control HIL/SIL test bench")
     parser.add_argument("--version", action="version", version=f"hilbench {__version__}")
@@ -210,6 +222,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-x", action="store_true", help="stop at the first failure")
     run.add_argument("--junitxml", help="write JUnit XML here")
     run.add_argument("--seed", type=int, help="override every test case's seed")
+    run.add_argument(
+        "--seeds",
+        type=_seed_count,
+        default=1,
+        metavar="N",
+        help="run every item at N seeds: its own and N-1 derived ones (ids end in [seed=S])",
+    )
     run.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
     run.add_argument("--timeout", type=float, help="wall-clock limit per item, s (default 600)")
     run.add_argument("--fmea", help="FMEA worksheet for the report's traceability")
@@ -238,6 +257,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("compare-external", "compare a test item's log with a sea-trial log (CSV/Parquet)"),
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
+        ("seeds", "run the program at N seeds; worst value, limit and margin per criterion"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -249,6 +269,7 @@ DELEGATED = {
     "compare-external": ("hilbench.report", "compare_external_main"),
     "control": ("hilbench.protocol", "control_main"),
     "qualify": ("hilbench.qualify", "qualify_main"),
+    "seeds": ("hilbench.qualify.seeds", "seeds_main"),
 }
 
 

@@ -130,6 +130,18 @@ def _save_log(run_dir: Path, item_id: str, log: pd.DataFrame) -> str:
     return rel
 
 
+def _status(criteria: list[CriterionResult]) -> tuple[Status, str]:
+    """failed when a verdict on the system failed; error when a bench self-check did (the
+    bench, not the system, is then in doubt)."""
+    bad = [c for c in criteria if c.verdict in ("fail", "error")]
+    bench = [c for c in bad if c.kind == "bench"]
+    if bench:
+        return "error", "bench self-check failed: " + "; ".join(
+            f"{c.name}: {c.verdict}" for c in bench
+        )
+    return ("failed" if bad else "passed"), "; ".join(f"{c.name}: {c.verdict}" for c in bad)
+
+
 def judge(case: Any, outcome: Outcome) -> ItemRecord:
     from hilbench.scenario import evaluate_criteria
 
@@ -142,9 +154,7 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         except InputError as exc:
             status, reason = "error", f"criteria could not be evaluated: {exc}"
         else:
-            bad = [c for c in criteria if c.verdict in ("fail", "error")]
-            status = "failed" if bad else "passed"
-            reason = "; ".join(f"{c.name}: {c.verdict}" for c in bad)
+            status, reason = _status(criteria)
     else:
         status = outcome.status or "error"
     asserted = " ".join(c.expect for c in case.criteria)

@@ -29,6 +29,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     group.addoption("--hilbench-out", default=None, help="run directory (default reports/<id>)")
     group.addoption("--hilbench-seed", type=int, default=None, help="override every seed")
     group.addoption(
+        "--hilbench-seeds",
+        type=int,
+        default=1,
+        help="run every item at N seeds: its own and N-1 derived ones (ids end in [seed=S])",
+    )
+    group.addoption(
         "--hilbench-collect-all",
         action="store_true",
         help="collect every *.yaml given, not only those under a 'testcases' folder",
@@ -95,8 +101,8 @@ class YamlTestFile(pytest.File):
         except InputError as exc:
             yield InvalidTestCase.from_parent(self, name=self.path.stem, problems=str(exc))
             return
-        for case in cases:
-            item = TestCaseItem.from_parent(self, name=case.id, case=case)
+        for case, seed in _seeded(cases, self.config):
+            item = TestCaseItem.from_parent(self, name=case.id, case=case, seed=seed)
             item.add_marker("hilbench")
             item.add_marker(case.category)
             for tag in case.tags:
@@ -104,6 +110,23 @@ class YamlTestFile(pytest.File):
                 self.config.addinivalue_line("markers", f"{marker}: test-case tag")
                 item.add_marker(marker)
             yield item
+
+
+def _seeded(cases: list[Any], config: pytest.Config) -> Iterator[tuple[Any, int | None]]:
+    """Each case with the seed its item runs at (None: its own or --hilbench-seed); with
+    --hilbench-seeds N > 1, N items per case with ids ending in [seed=S]."""
+    from hilbench.runner.seeds import derived_seeds, seeded_id
+
+    n = int(config.getoption("--hilbench-seeds"))
+    if n < 1:
+        raise pytest.UsageError(f"--seeds needs a count of at least 1, got {n}")
+    given = config.getoption("--hilbench-seed")
+    for case in cases:
+        if n == 1:
+            yield case, None
+            continue
+        for seed in derived_seeds(case.seed if given is None else int(given), n):
+            yield case.model_copy(update={"id": seeded_id(case.id, seed), "seed": seed}), seed
 
 
 class TestCaseValidationError(Exception):
@@ -140,9 +163,10 @@ class CriteriaFailedError(Exception):
 
 
 class TestCaseItem(pytest.Item):
-    def __init__(self, *, case: Any, **kwargs: Any) -> None:
+    def __init__(self, *, case: Any, seed: int | None = None, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.case = case
+        self.seed = seed  # None: the case's own, or --hilbench-seed
         self.outcome: Any = None
         self.record: ItemRecord | None = None
 
@@ -153,7 +177,7 @@ class TestCaseItem(pytest.Item):
         self.outcome = execute.simulate(
             self.case,
             run_dir=config.stash[_out_key],
-            seed=config.getoption("--hilbench-seed"),
+            seed=self.seed if self.seed is not None else config.getoption("--hilbench-seed"),
             timeout=config.getoption("--hilbench-timeout"),
             mutant=config.getoption("--hilbench-mutant"),
         )

@@ -32,6 +32,9 @@ class CriterionResult(BaseModel):
     verdict: Verdict
     first_violation: float | None = Field(None, description="s, time of first violation")
     detail: str = ""
+    kind: Literal["system", "bench"] = Field(
+        "system", description="system: a verdict on the control system; bench: a self-check"
+    )
 
 
 class EventRecord(BaseModel):

@@ -91,9 +91,10 @@ def write_report_quietly(run_dir: Path, fmea: str | None = None) -> Path | None:
 
 def worst_criterion(record: ItemRecord) -> CriterionResult | None:
     order = {"error": 0, "fail": 1, "marginal": 2, "pass": 3}
-    if not record.criteria:
+    on_system = [c for c in record.criteria if c.kind == "system" or c.verdict != "pass"]
+    if not on_system:
         return None
-    return min(record.criteria, key=lambda c: (order[c.verdict], -_margin_used(c)))
+    return min(on_system, key=lambda c: (order[c.verdict], -_margin_used(c)))
 
 
 def _margin_used(c: CriterionResult) -> float:

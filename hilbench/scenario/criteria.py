@@ -7,11 +7,13 @@
 
 The expression must give one verdict over the window: a comparison of reduced values, a
 temporal form (always, eventually, holds_for, settles, raised), or `and`/`or`/`not` of those.
+`kind: bench` marks a self-check of the bench (its watchdog, its counters), which says
+nothing about the control system and is reported apart from the verdicts on it.
 """
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
@@ -47,6 +49,13 @@ class Criterion(Strict):
         None, description="s, window length from after:, e.g. '30 s'"
     )
     description: str = Field("", description="free text for the report")
+    kind: Literal["system", "bench"] = Field(
+        "system",
+        description="system: a verdict on the control system under test; bench: a self-check "
+        "of the bench itself (its vehicle-side watchdog stops the thrusters, its counters "
+        "count), reported apart; a failed self-check makes the item an error, not a failure "
+        "of the system",
+    )
 
     @field_validator("unit")
     @classmethod

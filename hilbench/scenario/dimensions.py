@@ -42,7 +42,7 @@ SIGNAL_DIMENSIONS: tuple[tuple[re.Pattern[str], str], ...] = tuple(
     )
 )
 TRANSPARENT = frozenset({"abs", "hypot", "norm", "max", "min", "mean", "rms", "std", "final"})
-TIME_PARAMETERS = {"within": "time", "duration": "time"}
+TIME_PARAMETERS = {"within": "time", "duration": "time", "span": "time"}
 
 
 def signal_dimension(name: str) -> str | None:
@@ -71,6 +71,8 @@ def dimension_of(node: Node) -> str | None:
             return "angle"
         if node.func == "settling_time":
             return "time"
+        if node.func == "baseline":
+            return dimension_of(bind(node)["x"])
         if node.func in TRANSPARENT:
             dims = {dimension_of(a) for a in args}
             return dims.pop() if len(dims) == 1 else None

@@ -200,6 +200,8 @@ def _call(node: Call, ctx: Context) -> Value:
         )
     if fn.kind == "reduction":
         bound = bind(node)
+        if fn.name == "baseline":
+            return baseline(bound, ctx)
         x = _series(_number(_eval(bound["x"], ctx)), ctx)
         if fn.name == "settling_time":
             band = float(_eval(bound["band"], ctx))
@@ -260,6 +262,29 @@ def reduce(name: str, x: np.ndarray, t: np.ndarray) -> float:
     # integral: trapezoids between neighbouring defined samples
     both = ok[:-1] & ok[1:]
     return float(np.sum(0.5 * (x[:-1] + x[1:])[both] * np.diff(t)[both]))
+
+
+def baseline(bound: Mapping[str, Node], ctx: WindowContext) -> float:
+    """baseline(x, E, span): the mean of x over [E - span, E), the level before event E.
+
+    It looks at the log before E whatever the criterion's window, so that
+    `max(e - baseline(e, fault, 20 s)) < 0.5 m` (with `after: fault`) measures what the fault
+    added to the error e, not the error the system already had (start-up, a standing offset).
+    """
+    event, span = bound["event"], float(_eval(bound["span"], ctx))
+    assert isinstance(event, Name)  # checked statically (functions.check)
+    te = ctx.event_time(event.name, event.pos)
+    if span <= 0:
+        raise ExpressionError("baseline(): span must be positive", bound["span"].pos)
+    before = WindowContext.of(ctx.log, ctx.events, te - span, te - 2 * TIME_EPS)
+    x = _series(_number(_eval(bound["x"], before)), before)
+    level = reduce("mean", x, before.t)
+    if math.isnan(level):
+        raise ExpressionError(
+            f"baseline(): no defined sample of the log in [{te - span:g}, {te:g}) s",
+            bound["x"].pos,
+        )
+    return level
 
 
 def settling_time(x: np.ndarray, band: float, t: np.ndarray, t0: float) -> float:

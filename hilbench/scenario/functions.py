@@ -4,7 +4,8 @@ Three kinds of function:
 - pointwise: applied sample by sample (abs, sqrt, hypot, norm, wrap, deg, rad, and min/max
   with two or more arguments);
 - reductions: one number from a signal over the criterion's window (max, min, mean, rms,
-  final, std, integral, settling_time);
+  final, std, integral, settling_time), and baseline, the mean of a signal over a stretch
+  before an event (the pre-fault level), whatever the criterion's window;
 - temporal forms: a verdict over the window (always, eventually, holds_for, settles, raised).
 
 Parameters are "signal" (any expression, usually varying in time), "constant" (must not vary
@@ -74,6 +75,15 @@ REDUCTIONS: dict[str, Function] = {
         _X,
         Param("band", "constant"),
         summary="s from the window start until |x| stays within band",
+    ),
+    "baseline": _f(
+        "baseline",
+        "reduction",
+        _X,
+        Param("event", "event"),
+        Param("span", "constant"),
+        summary="mean of x over the span s before the event (the pre-fault level), "
+        "independent of the criterion's window",
     ),
 }
 TEMPORAL: dict[str, Function] = {

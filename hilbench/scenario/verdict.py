@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -189,7 +189,7 @@ def window_of(
 def evaluate_criterion(
     crit: Criterion, log: pd.DataFrame, events: Mapping[str, float]
 ) -> CriterionResult:
-    base = {"name": crit.name, "expression": crit.expect}
+    base = {"name": crit.name, "expression": crit.expect, "kind": crit.kind}
     if "t" not in log.columns or len(log) == 0:
         return CriterionResult(**base, verdict="error", detail="the log is empty")
     t = log["t"].to_numpy(dtype=float)
@@ -210,7 +210,7 @@ def evaluate_criterion(
     return _result(crit, outcome, base)
 
 
-def _result(crit: Criterion, outcome: Outcome, base: dict[str, str]) -> CriterionResult:
+def _result(crit: Criterion, outcome: Outcome, base: dict[str, Any]) -> CriterionResult:
     marginal = crit.marginal_si()
     verdict: Verdict = "pass" if outcome.passed else "fail"
     measured, sense = outcome.measured, outcome.sense

@@ -2,23 +2,24 @@ extends: _minerva-dp.yaml
 id: fmea-control-overrun
 title: Control computer overloaded, its period tripled, during a setpoint move
 fmea: [FMEA-CS-OVERRUN]
+requirements: [REQ-CS-OVERRUN]
 tags: [fmea, minerva, link, timing]
 purpose: >
-  The control computer overruns: from 20 s on its control period is 0.3 s instead of the
+  The control computer overruns: from 50 s on (DP settled) its control period is 0.3 s instead of the
   nominal 0.1 s (the bench steps it only every third period; the thrusters hold its last
   telegram between). A control system that integrates over the period it measures keeps its
   response; one that assumes the nominal period runs its reference model, integral and
   monitoring at a third of their speed. A 5 m move north and a 45 deg turn follow under the overrun.
-duration: 150 s
+duration: 180 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: overrun
-    at: 20 s
+    at: 50 s
     link_fault: {kind: overrun, params: {extra: 0.2 s}}
   - name: move
-    at: 30 s
+    at: 60 s
     command: {setpoint: {north: 5, heading: 45}}
 criteria:
   - name: reaches the new position within 0.3 m in 35 s and stays

@@ -2,21 +2,27 @@ extends: _minerva-dp.yaml
 id: fmea-current-excess
 title: Current of 1.2 m/s, beyond Minerva's capability
 fmea: [FMEA-ENV-CURRENT-EXCESS]
+requirements: [REQ-ENV-EXCESS]
 tags: [fmea, minerva, environment]
-duration: 120 s
+purpose: >
+  A 1.2 m/s current across Minerva needs about 840 N of sway force (584 N s^2/m^2 x 1.44
+  m^2/s^2) against some 350 N of lateral and toed aft thrust: position is lost whatever the
+  design. The DP system must push with what it has, tell the operator (position_error), and
+  not blame a thruster for the shortfall.
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: current_on
-    at: 20 s
+    at: 60 s
     environment:
       current: {model: constant, speed: 1.2, direction: 90}
 criteria:
   - name: position error alarm within 30 s
     expect: raised(cs.alarm.position_error, within=30 s, after=current_on)
-  - name: thrust finite and saturated, never beyond the bollard limit
-    expect: always(abs(thruster.4.thrust) < 360)
+  - name: the full thrust is used (a horizontal thruster commanded at 90 % or more)
+    expect: max(max(abs(cmd.thruster.1), abs(cmd.thruster.4), abs(cmd.thruster.5))) >= 0.9
     after: current_on
   - name: no thruster declared failed (the shortfall is the current's, not a thruster's)
     expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))

@@ -2,14 +2,15 @@ extends: _minerva-dp.yaml
 id: fmea-depth-frozen
 title: Pressure gauge frozen
 fmea: [FMEA-DEPTH-FROZEN]
+requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, pressure]
-duration: 120 s
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: depth_freeze
-    at: 30 s
+    at: 60 s
     sensor_fault: {sensor: pressure, kind: freeze}
 criteria:
   - name: frozen alarm within 10 s

@@ -2,6 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-dvl-bottom-lock
 title: DVL without bottom lock (seabed beyond its range)
 fmea: [FMEA-DVL-BOTTOMLOCK]
+requirements: [REQ-DP-STATION]
 tags: [fmea, minerva, dvl]
 purpose: >
   150 m above a 250 m seabed the DVL (range 90 m) has water track only: its bottom-track
@@ -11,9 +12,10 @@ environment:
   seabed: {depth: 250}
 duration: 120 s
 criteria:
-  - name: position error below 1 m
+  - name: position within the 1 m footprint on HiPAP (REQ-DP-STATION)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
-    after: dp_on + 30 s
-  - name: the DVL reports no bottom lock
+    after: dp_on + 60 s
+  - name: the DVL reports no bottom lock (self-check of the sensor model)
     expect: always(sensor.dvl.bottom_lock < 1)
     after: dp_on + 5 s
+    kind: bench

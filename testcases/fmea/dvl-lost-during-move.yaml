@@ -2,6 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-dvl-lost-during-move
 title: DVL lost during a 20 m move north in a 0.3 m/s current
 fmea: [FMEA-DVL-LOST]
+requirements: [REQ-ALARM-LOST, REQ-DP-SETPOINT, REQ-FAULT-MINOR]
 tags: [fmea, minerva, dvl, thruster]
 purpose: >
   The DVL drops out for 60 s while the vehicle moves 20 m north across a 0.3 m/s current.
@@ -12,21 +13,25 @@ purpose: >
   thruster 5 was declared failed at 103.6 s and the vehicle drifted 15 m off in 80 s).
   Dead reckoning on HiPAP alone overshoots the end of the move by about 2.3 m. The
   position fixes stay trusted: with the velocity unaided the filter's velocity noise must
-  grow, or the honest HiPAP fixes of the move fall outside its gate as wild points (the
-  reference system did so for 15 s, its estimate 2.7 m off, before q_force_unaided).
+  grow, or the honest HiPAP fixes of the move fall outside its gate as wild points: what
+  the case requires is the consequence, the estimate within 1.5 m of the truth throughout
+  (a system refusing good fixes drifts off; whether a rejection alarm is raised is the
+  system's affair). The move is judged when it is due at Minerva's working speed
+  (0.25 m/s, below 0.5 kn: 80 s for 20 m, plus the ramps), not at a transit speed of the
+  reference's choosing.
 environment:
   current: {model: constant, speed: 0.3, direction: 90}
-duration: 3 min
+duration: 210 s
 seed: 7
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: move
-    at: 30 s
+    at: 60 s
     command: {setpoint: {north: 20}}
   - name: dvl_out
-    at: 40 s
+    at: 70 s
     sensor_fault: {sensor: dvl, kind: dropout, duration: 60 s}
 criteria:
   - name: DVL lost alarm within 5 s
@@ -35,13 +40,11 @@ criteria:
     expect: always(not cs.alarm.thruster_failure_4 and not cs.alarm.thruster_failure_5)
   - name: no false failure of the lateral thruster
     expect: always(not cs.alarm.thruster_failure_1)
-  - name: the HiPAP fixes are not refused as wild points
-    expect: always(not cs.alarm.hipap_wild_point)
   - name: the estimate within 1.5 m of the truth throughout
     expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 1.5 m
-  - name: within 3 m of the target from 60 s after the move (HiPAP alone)
+  - name: the move done within 3 m when due (90 s for 20 m at the working speed of 0.25 m/s)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 3 m
-    after: move + 60 s
+    after: move + 90 s
   - name: within 1 m of the target from 30 s after the DVL is back
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: dvl_out + 90 s

@@ -2,21 +2,25 @@ extends: _minerva-dp.yaml
 id: fmea-gps-lost
 title: Ship GPS lost
 fmea: [FMEA-GPS-LOST]
+requirements: [REQ-ALARM-LOST, REQ-FAULT-MINOR]
 tags: [fmea, minerva, gps, position_reference]
 purpose: >
   With the ship stationary, losing its GPS leaves the HiPAP fixes referenced to the last ship
   position: the DP system raises the sensor alarm and keeps station.
-duration: 120 s
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: gps_dropout
-    at: 30 s
+    at: 60 s
     sensor_fault: {sensor: gps, kind: dropout}
 criteria:
   - name: GPS alarm within 5 s
     expect: raised(cs.alarm.sensor_lost_gps, within=5 s, after=gps_dropout)
-  - name: position error below 1 m
+  - name: within the 1 m footprint (REQ-FAULT-MINOR)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
+    after: gps_dropout
+  - name: losing the GPS adds at most 0.5 m to the pre-fault error (REQ-FAULT-MINOR)
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east) - baseline(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), gps_dropout, 20 s)) < 0.5 m
     after: gps_dropout

@@ -2,17 +2,18 @@ extends: _minerva-dp.yaml
 id: fmea-hipap-drift
 title: HiPAP north drifting at 5 cm/s
 fmea: [FMEA-HIPAP-DRIFT]
+requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, hipap, position_reference]
 purpose: >
   A drifting position reference pulls the vehicle with it until its disagreement with dead
   reckoning exceeds the innovation gate; the error must stay bounded.
-duration: 120 s
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: drift
-    at: 30 s
+    at: 60 s
     sensor_fault: {sensor: hipap, kind: drift, field: north, rate: 0.05}
 criteria:
   - name: position error below 3 m

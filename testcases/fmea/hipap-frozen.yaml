@@ -2,6 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-hipap-frozen
 title: HiPAP output frozen for 60 s (valid flag still set)
 fmea: [FMEA-HIPAP-FROZEN]
+requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, hipap, position_reference]
 purpose: >
   A frozen position reference keeps its valid flag, as real frozen sensors do: the DP system

@@ -2,6 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-hipap-lost
 title: HiPAP lost for 60 s
 fmea: [FMEA-HIPAP-LOST]
+requirements: [REQ-ALARM-LOST, REQ-DR]
 tags: [fmea, minerva, hipap, position_reference]
 purpose: >
   With the only position reference gone the DP system must raise the alarm, dead reckon

@@ -2,19 +2,21 @@ extends: _minerva-dp.yaml
 id: fmea-imu-frozen
 title: Compass heading frozen
 fmea: [FMEA-IMU-FROZEN]
+requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, imu]
 purpose: >
   A frozen compass freezes heading and yaw rate together and Minerva has no second heading
   reference: once the freeze is detected the heading runs open loop on the observer's
   prediction. The case asserts the detection and that the heading drifts no more than
-  30 deg in the minute after (it drifts about 20 deg in the 0.1 m/s current).
-duration: 120 s
+  30 deg in the minute after (REQ-DR: 0.5 deg/s, a turn the pilot sees and takes over from;
+  a system steering on the frozen value turns without bound).
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: imu_freeze
-    at: 30 s
+    at: 60 s
     sensor_fault: {sensor: imu, kind: freeze}
 criteria:
   - name: frozen alarm within 10 s

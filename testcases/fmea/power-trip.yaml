@@ -2,28 +2,30 @@ extends: _minerva-dp.yaml
 id: fmea-power-trip
 title: Surface supply trips for 30 s, then is restored
 fmea: [FMEA-POWER-TRIP]
+requirements: [REQ-POWER-RECOVER, REQ-BENCH-WATCHDOG]
 tags: [fmea, minerva, power]
 purpose: >
   Every thruster loses power for 30 s. The control-system contract carries no power-system
   status (thesis 3.2.3: the PMS would provide it), and a single-fault thruster detector
   cannot explain all thrusters going at once, so no thruster alarm is asserted; the case
-  asserts that the supply really removes all thrust, and that position keeping recovers
+  asserts that the supply really removes all thrust (a self-check of the bench), and that position keeping recovers
   after the supply is restored.
-duration: 180 s
+duration: 200 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: trip
-    at: 40 s
+    at: 60 s
     power: trip
   - name: restore
-    at: 70 s
+    at: 90 s
     power: restore
 criteria:
-  - name: no thrust while tripped
+  - name: no thrust while tripped (self-check of the bench)
     expect: always(abs(thruster.4.thrust) + abs(thruster.5.thrust) < 1)
     during: [trip + 2 s, restore]
+    kind: bench
   - name: position recovered within 2 m in 60 s
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
     after: restore + 60 s

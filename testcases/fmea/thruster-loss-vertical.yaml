@@ -2,6 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-thruster-loss-vertical
 title: Loss of vertical thruster ${thruster}
 fmea: [FMEA-THR-LOSS]
+requirements: [REQ-THR-VERTICAL]
 tags: [fmea, minerva, thruster]
 purpose: >
   One of Minerva's two vertical thrusters lost: the other can hold the 5 N of net buoyancy and
@@ -11,13 +12,13 @@ purpose: >
   using the roll the survivor causes could) — a finding in the FMEA worksheet.
 matrix:
   thruster: ["2", "3"]
-duration: 120 s
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: thruster_loss
-    at: 30 s
+    at: 60 s
     thruster_failure: {thruster: "${thruster}", mode: loss}
 criteria:
   - name: depth kept within 1 m

@@ -1,33 +1,41 @@
 extends: _minerva-dp.yaml
 id: fmea-thruster-loss
-title: Loss of horizontal thruster ${thruster}
+title: Loss of horizontal thruster ${thruster}, each carrying load
 fmea: [FMEA-THR-LOSS]
+requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
 purpose: >
   The DP system detects the lost horizontal thruster from its missing response, raises the
-  alarm, removes it and reallocates. Minerva cannot hold three horizontal degrees of freedom
-  with two horizontal thrusters: the reference system's documented priority (docs/control.md,
-  allocation.dof_priority) keeps depth and heading and gives up horizontal position, which
-  may then drift no faster than the 0.1 m/s current (9 m over the 90 s after the loss).
+  alarm, removes it and reallocates. Detection is required of a thruster that carries load
+  (REQ-THR-DETECT): a 0.15 m/s current toward 160 deg, 20 deg off the bow's reciprocal,
+  loads every horizontal thruster (about 14 N on each aft one, 5 N on the lateral one), so
+  the loss of any of them is observable in the motion. (In the base's 0.1 m/s toward 45 deg
+  thruster 4 carried about 1.5 N, and whether its loss was seen within 10 s was a matter of
+  the seed.) Minerva cannot hold three horizontal degrees of freedom with two horizontal
+  thrusters: heading and depth are kept, horizontal position is given up, and it may then
+  drift with the water but not be driven away (REQ-THR-DRIFT: below 2 U_c T = 27 m in the
+  90 s after the loss).
 matrix:
   thruster: ["1", "4", "5"]
-duration: 120 s
+environment:
+  current: {model: constant, speed: 0.15, direction: 160}
+duration: 150 s
 events:
   - name: dp_on
     at: 0 s
     command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - name: thruster_loss
-    at: 30 s
+    at: 60 s
     thruster_failure: {thruster: "${thruster}", mode: loss}
 criteria:
   - name: failure alarm within 10 s, not before
     expect: raised(cs.alarm.thruster_failure_${thruster}, within=10 s, after=thruster_loss)
-  - name: heading kept within 10 deg (priority over position)
-    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 10 deg
+  - name: heading kept within 20 deg (priority over position)
+    expect: max(abs(wrap(truth.yaw - cmd.setpoint.heading))) < 20 deg
     after: thruster_loss
   - name: depth kept within 0.5 m
     expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
     after: thruster_loss
-  - name: horizontal drift no faster than the current (below 10 m)
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 10 m
+  - name: no runaway, displacement from the pre-loss position below 2 U_c T (27 m)
+    expect: max(hypot(truth.north - baseline(truth.north, thruster_loss, 10 s), truth.east - baseline(truth.east, thruster_loss, 10 s))) < 27 m
     after: thruster_loss

@@ -5,8 +5,7 @@ tags: [minerva, dp, depth]
 requirements: [REQ-DP-DEPTH]
 purpose: >
   A 10 m dive at a held horizontal position. The reference model shapes the dive so the
-  thrusters can follow it: the vehicle arrives without overshooting by more than 2 % of the
-  change. A reference model tuned faster than the vehicle (the speed and acceleration limits
+  thrusters can follow it: the vehicle arrives without overshooting out of its arrival band (REQ-DP-DEPTH: 0.3 m, the band it must settle in). A reference model tuned faster than the vehicle (the speed and acceleration limits
   reached at once, then braking harder than the heave thrust allows) overshoots.
 duration: 150 s
 events:
@@ -20,10 +19,9 @@ criteria:
   - name: depth settles within 0.3 m in 90 s
     expect: settles(truth.down - cmd.setpoint.depth, 0.3 m, within=90 s)
     after: dive
-  - name: overshoot below 0.2 m (2 % of the change)
-    expect: max(truth.down) < 110.2 m
-    marginal: 110.1 m
+  - name: no overshoot out of the 0.3 m arrival band
+    expect: max(truth.down - cmd.setpoint.depth) < 0.3 m
     after: dive
-  - name: horizontal position held
+  - name: horizontal position held in the 1 m footprint
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: dive

@@ -2,7 +2,7 @@ extends: _minerva.yaml
 id: lawnmower
 title: Lawnmower survey at ${speed} m/s, Minerva (thesis figure 5.1)
 tags: [minerva, path]
-requirements: [REQ-PATH-TRACK]
+requirements: [REQ-PATH-TRACK, REQ-DP-DEPTH]
 purpose: >
   The survey pattern of the thesis's sea trial (figure 5.1): parallel legs joined by short
   steps, at about 0.1 m/s as at sea and 0.3 m/s as in the SIL run of section 5.2. The

@@ -2,7 +2,7 @@ extends: _minerva.yaml
 id: setpoint-step-north
 title: 10 m setpoint step to the north, Minerva
 tags: [minerva, dp, setpoint]
-requirements: [REQ-DP-SETPOINT]
+requirements: [REQ-DP-SETPOINT, REQ-DP-DEPTH, REQ-DP-HEADING]
 purpose: >
   A 10 m setpoint change settles within 0.5 m in less than 60 s with less than 20 %
   overshoot, while depth and heading are held.
@@ -20,8 +20,8 @@ criteria:
   - name: settles within 0.5 m in 60 s
     expect: settles(truth.north - cmd.setpoint.north, 0.5 m, within=60 s)
     after: step
-  - name: overshoot below 20 %
-    expect: max(truth.north) < 12 m
+  - name: overshoot below 20 % (2 m past the new setpoint)
+    expect: max(truth.north - cmd.setpoint.north) < 2 m
     after: step
   - name: depth held
     expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m

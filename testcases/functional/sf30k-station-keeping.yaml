@@ -25,6 +25,6 @@ criteria:
     expect: rms(wrap(truth.yaw - cmd.setpoint.heading)) < 2 deg
     unit: deg
     after: dp_on + 30 s
-  - name: step settles within 0.5 m in 80 s
+  - name: step settles within 0.5 m in 80 s (SF 30k's 60 s of REQ-DP-SETPOINT scaled by its slower working speed)
     expect: settles(truth.north - cmd.setpoint.north, 0.5 m, within=80 s)
     after: step

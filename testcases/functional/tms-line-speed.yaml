@@ -20,13 +20,14 @@ events:
     at: 10 s
     command: {waypoints: {points: [[0, 0, 100], [0, 200, 100]], speed: 0.8}}
 criteria:
-  - name: speed along the line within 7 % of the commanded 0.8 m/s
-    expect: mean(truth.u) > 0.744 m/s
+  - name: speed along the line (over ground, east) within 7 % of the commanded 0.8 m/s
+    expect: (final(truth.east) - min(truth.east)) / 60 s > 0.744 m/s
     during: [line + 40 s, line + 100 s]
-  - name: on schedule, no more than 5 m behind the plan 90 s into the line
-    expect: final(truth.east) > 63.8 m
+    description: the distance made good along the line (it runs east) over 60 s at cruise, so a vehicle that crabs is judged on its speed along the line, not its body's surge
+  - name: on schedule, no more than 5 m behind the plan (68.8 m) 90 s into the line
+    expect: final(truth.east) - 68.8 m > -5 m
     during: [line, line + 90 s]
-  - name: cross-track error below 0.3 m
+  - name: cross-track error below 0.3 m (a single line, straight, no turns)
     expect: max(abs(cmd.path.cross_track)) < 0.3 m
     after: line + 10 s
   - name: depth held on the line

@@ -1,0 +1,225 @@
+"""`hilbench seeds PATH...`: does every case pass the reference at N seeds, with margin?
+
+A gate that flips with the seed is not a gate. This runs the program at N seeds
+(`hilbench run --seeds N`, see hilbench/runner/seeds.py), or reads such a run (`--record`),
+and prints one row per criterion of every test item over its seeds: the worst measured
+value, the limit and the margin, the distance of the worst value from the limit as a
+fraction of the limit (0.25: a quarter of the limit to spare). A row is
+
+- `ok`     every seed passed and the margin is at least `--margin` (default 0.2);
+- `noted`  every seed passed, the margin is smaller, and the criterion's `description`
+           gives the reason in writing (it contains "seed margin:");
+- `LOW`    every seed passed but with too small a margin and no written reason;
+- `FAIL`   a seed failed or errored.
+
+A criterion with no measured value (`always(not alarm)`) or a limit of 0 has no margin: it
+is `ok` when every seed passed. Bench self-checks (`kind: bench`) are listed apart. The exit
+code is 1 when any row is LOW or FAIL (or an item errored), so CI can gate on it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
+from hilbench.runner.seeds import split_seeded_id
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+NOTE = "seed margin:"
+
+
+@dataclass
+class Row:
+    """One criterion of one test item, over all the seeds it ran at."""
+
+    item: str
+    criterion: str
+    kind: str = "system"
+    sense: str = ""
+    unit: str = ""
+    limit: float | None = None
+    values: list[float] = field(default_factory=list)
+    seeds: int = 0
+    failed: list[int] = field(default_factory=list)
+    note: str = ""
+
+    def worst(self) -> float | None:
+        """The measured value nearest the limit (or past it) over the seeds."""
+        if not self.values:
+            return None
+        return max(self.values) if self.sense in ("<", "<=") else min(self.values)
+
+    def margin(self) -> float | None:
+        """(limit - worst) / |limit| for `<`, (worst - limit) / |limit| for `>`."""
+        worst = self.worst()
+        if worst is None or self.limit is None or self.limit == 0 or not self.sense:
+            return None
+        gap = self.limit - worst if self.sense in ("<", "<=") else worst - self.limit
+        return gap / abs(self.limit)
+
+    def status(self, wanted: float) -> str:
+        if self.failed:
+            return "FAIL"
+        m = self.margin()
+        if m is None or m >= wanted:
+            return "ok"
+        return "noted" if self.note else "LOW"
+
+
+def rows_of(items: Iterable[ItemRecord], notes: dict[tuple[str, str], str]) -> list[Row]:
+    """Rows keyed by (item id without its [seed=S], criterion name), in the items' order."""
+    rows: dict[tuple[str, str], Row] = {}
+    for item in items:
+        base, _ = split_seeded_id(item.id)
+        for c in item.criteria:
+            key = (base, c.name)
+            row = rows.setdefault(key, Row(base, c.name, note=notes.get(key, "")))
+            _add(row, item, c)
+    return list(rows.values())
+
+
+def _add(row: Row, item: ItemRecord, c: CriterionResult) -> None:
+    row.seeds += 1
+    row.kind, row.sense, row.unit = c.kind, row.sense or c.sense, row.unit or c.unit
+    if c.limit is not None:
+        row.limit = c.limit
+    if c.measured is not None and math.isfinite(c.measured):
+        row.values.append(c.measured)
+    if c.verdict in ("fail", "error") or item.status == "error":
+        row.failed.append(item.seed)
+
+
+def written_notes(items: Iterable[ItemRecord]) -> dict[tuple[str, str], str]:
+    """(item, criterion) -> the reason a criterion's description gives for a small margin."""
+    from hilbench.scenario import load_testcases
+    from hilbench.yamlload import InputError
+
+    notes: dict[tuple[str, str], str] = {}
+    for source in sorted({i.source for i in items if i.source}):
+        try:
+            cases = load_testcases(Path(source))
+        except (InputError, OSError):
+            continue
+        for case in cases:
+            for crit in case.criteria:
+                text = crit.description
+                if NOTE in text.lower():
+                    notes[(case.id, crit.name)] = text[text.lower().index(NOTE) + len(NOTE) :]
+    return notes
+
+
+def _fmt(v: float | None) -> str:
+    return "-" if v is None else f"{v:.4g}"
+
+
+def table(rows: list[Row], wanted: float) -> list[str]:
+    """The printed table: case, criterion, seeds, worst, limit, margin, status."""
+    head = ("case", "criterion", "seeds", "worst", "limit", "margin", "status")
+    lines: list[tuple[str, ...]] = [head]
+    for kind in ("system", "bench"):
+        chosen = [r for r in rows if r.kind == kind]
+        if kind == "bench" and chosen:
+            lines.append(
+                ("-- bench self-checks (not verdicts on the system) --", "", "", "", "", "", "")
+            )
+        for r in chosen:
+            m = r.margin()
+            lines.append(
+                (
+                    r.item,
+                    r.criterion[:60],
+                    str(r.seeds),
+                    f"{_fmt(r.worst())} {r.unit}".rstrip(),
+                    f"{r.sense} {_fmt(r.limit)} {r.unit}".strip(),
+                    "-" if m is None else f"{100 * m:.0f} %",
+                    r.status(wanted) + (f" (seeds {r.failed[:5]})" if r.failed else ""),
+                )
+            )
+    cells = [line for line in lines if line[1]]  # the bench heading spans the row
+    widths = [max(len(line[i]) for line in cells) for i in range(7)]
+    return ["  ".join(c.ljust(widths[i]) for i, c in enumerate(line)).rstrip() for line in lines]
+
+
+def check(run_dir: Path, wanted: float) -> tuple[list[Row], list[str]]:
+    record = RunRecord.model_validate_json((run_dir / "record.json").read_text(encoding="utf-8"))
+    rows = rows_of(record.items, written_notes(record.items))
+    notes = [
+        f"{r.item} / {r.criterion}: {r.note.strip()}" for r in rows if r.status(wanted) == "noted"
+    ]
+    return rows, notes
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hilbench seeds", description=__doc__.split("\n")[0])
+    p.add_argument("paths", nargs="*", metavar="PATH", help="test cases to run")
+    p.add_argument("--seeds", type=int, default=20, help="seeds per item (default 20)")
+    p.add_argument("--record", help="check this run directory instead of running")
+    p.add_argument("--margin", type=float, default=0.2, help="margin wanted (default 0.2)")
+    p.add_argument("-n", help="parallel workers (pytest-xdist)")
+    p.add_argument("--out", default="reports/seeds", help="run directory")
+    p.add_argument("--markdown", help="also write the table to this file")
+    return p
+
+
+def seeds_main(argv: list[str]) -> int:
+    args = _parser().parse_args(argv)
+    if args.record:
+        run_dir = Path(args.record)
+        if not (run_dir / "record.json").is_file():
+            print(
+                f"hilbench seeds: {run_dir}: no record.json (not a run directory)", file=sys.stderr
+            )
+            return EXIT_USAGE
+    elif not args.paths:
+        print("hilbench seeds: give the test cases (PATH...) or --record RUN_DIR", file=sys.stderr)
+        return EXIT_USAGE
+    else:
+        from hilbench.cli import main as hilbench
+
+        run_dir = Path(args.out)
+        argv_run = ["run", *args.paths, "--seeds", str(args.seeds), "--out", str(run_dir)]
+        argv_run += ["-n", args.n] if args.n else []
+        code = hilbench([*argv_run, "--hilbench-no-report"])
+        if code == EXIT_USAGE or not (run_dir / "record.json").is_file():
+            return EXIT_USAGE
+    rows, notes = check(run_dir, args.margin)
+    lines = table(rows, args.margin)
+    print("\n".join(lines))
+    for note in notes:
+        print(f"noted: {note}")
+    bad = [r for r in rows if r.status(args.margin) in ("LOW", "FAIL")]
+    seeds = max((r.seeds for r in rows), default=0)
+    print(f"seed_robustness {len(rows) - len(bad)}/{len(rows)} criteria at {seeds} seeds")
+    if args.markdown:
+        Path(args.markdown).write_text(
+            "\n".join(_markdown(rows, args.margin)) + "\n", encoding="utf-8"
+        )
+    return EXIT_FAILED if bad else EXIT_OK
+
+
+def _markdown(rows: list[Row], wanted: float) -> list[str]:
+    out = [
+        "| case | criterion | kind | seeds | worst | limit | margin | status |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        m = r.margin()
+        out.append(
+            f"| {r.item} | {r.criterion} | {r.kind} | {r.seeds} | {_fmt(r.worst())} {r.unit} | "
+            f"{r.sense} {_fmt(r.limit)} {r.unit} | {'-' if m is None else f'{100 * m:.0f} %'} | "
+            f"{r.status(wanted)} |"
+        )
+    return out
+
+
+def main() -> None:  # python -m hilbench.qualify.seeds
+    sys.exit(seeds_main(sys.argv[1:]))
+
+
+if __name__ == "__main__":
+    main()
