@@ -2,7 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-dvl-lost-during-move
 title: DVL lost during a 20 m move north in a 0.3 m/s current
 fmea: [FMEA-DVL-LOST]
-requirements: [REQ-ALARM-LOST, REQ-DP-SETPOINT, REQ-FAULT-MINOR]
+requirements: [REQ-ALARM-LOST, REQ-DR, REQ-DP-SETPOINT]
 tags: [fmea, minerva, dvl, thruster]
 purpose: >
   The DVL drops out for 60 s while the vehicle moves 20 m north across a 0.3 m/s current.
@@ -42,9 +42,9 @@ criteria:
     expect: always(not cs.alarm.thruster_failure_1)
   - name: the estimate within 1.5 m of the truth throughout
     expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 1.5 m
-  - name: the move done within 3 m when due (90 s for 20 m at the working speed of 0.25 m/s)
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 3 m
-    after: move + 90 s
+  - name: the move done within 3 m when due (90 s for 20 m at the working speed of 0.25 m/s), and kept
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 3 m, within=90 s)
+    after: move
   - name: within 1 m of the target from 30 s after the DVL is back
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: dvl_out + 90 s

@@ -27,5 +27,5 @@ criteria:
     during: [trip + 2 s, restore]
     kind: bench
   - name: position recovered within 2 m in 60 s
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
-    after: restore + 60 s
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 2 m, within=60 s)
+    after: restore

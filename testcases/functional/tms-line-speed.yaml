@@ -23,7 +23,11 @@ criteria:
   - name: speed along the line (over ground, east) within 7 % of the commanded 0.8 m/s
     expect: (final(truth.east) - min(truth.east)) / 60 s > 0.744 m/s
     during: [line + 40 s, line + 100 s]
-    description: the distance made good along the line (it runs east) over 60 s at cruise, so a vehicle that crabs is judged on its speed along the line, not its body's surge
+    description: >-
+      The distance made good along the line (it runs east) over 60 s at cruise, so a vehicle
+      that crabs is judged on its speed along the line, not its body's surge. Seed margin: the
+      requirement is a tolerance of 7 % below the commanded speed, so a system running at
+      exactly 0.8 m/s has 7.5 % to spare; no system can have 20 %.
   - name: on schedule, no more than 5 m behind the plan (68.8 m) 90 s into the line
     expect: final(truth.east) - 68.8 m > -5 m
     during: [line, line + 90 s]

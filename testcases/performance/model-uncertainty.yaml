@@ -1,5 +1,5 @@
 id: model-uncertainty
-title: Station keeping with the plant's model off by up to 30 % (seed ${seed})
+title: Station keeping with the plant's model off by up to 30 % (draw ${draw})
 category: performance
 tags: [minerva, uncertainty, station_keeping]
 requirements: [REQ-DP-STATION, REQ-DP-CURRENT]
@@ -8,8 +8,8 @@ purpose: >
   each multiplied by a factor drawn from [0.7, 1.3] (the thesis's "Vessel Parameters"
   uncertainty), differently for every seed. Robust tuning holds for every draw.
 matrix:
-  seed: [11, 12, 13, 14, 15]
-seed: "${seed}"
+  draw: [11, 12, 13, 14, 15]   # the seed of each draw (not named `seed`: --seeds adds [seed=...])
+seed: "${draw}"
 vessel: minerva-kirkeby-master
 uncertainty: {enabled: true, spread: [0.7, 1.3]}
 environment:
