@@ -9,13 +9,20 @@ when the reported extreme is the window's first sample, strictly beyond every la
 with the signal at least as extreme over the 2 s before the window: the window cut into a
 stretch the signal was leaving. (A constant or a signal that starts at its extreme and only
 moves the good way, e.g. thrust 0 after a watchdog, is not flagged: nothing came in.)
+
+With HILBENCH_WINDOWS_RUN set to a run directory of the program (e.g. the 3-seed run of
+scripts/check, `reports/seeds-3`), the logs of that run are read instead, at every seed it
+holds, and nothing is simulated.
 """
 
 from __future__ import annotations
 
+import json
+import os
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from hilbench.runner.execute import judge, simulate
@@ -97,19 +104,35 @@ def brought_in(crit: Criterion, log, events: dict[str, float]) -> str | None:
 
 
 CASES = _cases()
+RUN = os.environ.get("HILBENCH_WINDOWS_RUN")
 
 
-@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
-def test_no_extreme_sits_at_its_window_s_first_sample(case: TestCase, tmp_path: Path) -> None:
+def _logs(case: TestCase, tmp_path: Path) -> list[tuple[pd.DataFrame, dict[str, float]]]:
+    """(log, event times) of the case: from the run in HILBENCH_WINDOWS_RUN, or simulated."""
+    if RUN:
+        from hilbench.runner.seeds import split_seeded_id
+
+        items = json.loads((Path(RUN) / "record.json").read_text(encoding="utf-8"))["items"]
+        mine = [i for i in items if split_seeded_id(i["id"])[0] == case.id and i["log_file"]]
+        assert mine, f"{case.id}: not in the run {RUN}"
+        return [
+            (pd.read_parquet(Path(RUN) / i["log_file"]), {e["name"]: e["t"] for e in i["events"]})
+            for i in mine
+        ]
     outcome = simulate(case, tmp_path, seed=None, timeout=300.0)
     record = judge(case, outcome)
     assert record.status == "passed", record.reason
     assert outcome.log is not None
-    events = event_times(outcome.events)
+    return [(outcome.log, event_times(outcome.events))]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
+def test_no_extreme_sits_at_its_window_s_first_sample(case: TestCase, tmp_path: Path) -> None:
     problems = [
         why
+        for log, events in _logs(case, tmp_path)
         for crit in case.criteria
-        if _windowed_extremum(crit) and (why := brought_in(crit, outcome.log, events))
+        if _windowed_extremum(crit) and (why := brought_in(crit, log, events))
     ]
     assert not problems, problems
 
@@ -117,8 +140,6 @@ def test_no_extreme_sits_at_its_window_s_first_sample(case: TestCase, tmp_path: 
 def test_the_check_sees_a_window_cut_into_a_falling_start_up() -> None:
     # the start-up's error falls from 0.25 m through the fault at 30 s; the fault adds
     # nothing: the maximum after it is its first sample, brought in, and flagged
-    import pandas as pd
-
     t = np.round(np.arange(0.0, 90.0 + 1e-9, 0.1), 10)
     e = 0.25 * np.exp(-t / 20.0)
     log = pd.DataFrame({"t": t, "truth.north": e, "truth.east": 0 * t})
