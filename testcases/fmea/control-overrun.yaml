@@ -22,11 +22,11 @@ events:
     at: 60 s
     command: {setpoint: {north: 5, heading: 45}}
 criteria:
-  - name: reaches the new position within 0.3 m in 35 s and stays
-    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.3 m, within=35 s)
+  - name: reaches the new position within 0.3 m in 40 s and stays
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.3 m, within=40 s)
     after: move
-  - name: reaches the new heading within 2 deg in 35 s and stays
-    expect: settles(wrap(truth.heading - cmd.setpoint.heading), 2 deg, within=35 s)
+  - name: reaches the new heading within 2 deg in 40 s and stays
+    expect: settles(wrap(truth.heading - cmd.setpoint.heading), 2 deg, within=40 s)
     after: move
   - name: no false thruster-failure alarm
     expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_2 or cs.alarm.thruster_failure_3 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))

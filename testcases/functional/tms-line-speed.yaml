@@ -31,8 +31,8 @@ criteria:
   - name: on schedule, no more than 5 m behind the plan (68.8 m) 90 s into the line
     expect: final(truth.east) - 68.8 m > -5 m
     during: [line, line + 90 s]
-  - name: cross-track error below 0.3 m (a single line, straight, no turns)
-    expect: max(abs(cmd.path.cross_track)) < 0.3 m
+  - name: cross-track error below 1.5 m (REQ-PATH-TRACK)
+    expect: max(abs(cmd.path.cross_track)) < 1.5 m
     after: line + 10 s
   - name: depth held on the line
     expect: max(abs(truth.down - 100 m)) < 0.3 m
