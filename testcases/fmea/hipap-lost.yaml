@@ -21,6 +21,6 @@ criteria:
   - name: dead-reckoned drift below 2 m
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 2 m
     during: [hipap_dropout, hipap_dropout + 60 s]
-  - name: recovered within 1 m after the fixes return
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
-    after: hipap_dropout + 90 s
+  - name: recovered within 1 m in 30 s after the fixes return, and kept
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 1 m, within=30 s)
+    after: hipap_dropout + 60 s

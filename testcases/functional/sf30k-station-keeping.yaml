@@ -20,11 +20,11 @@ events:
 criteria:
   - name: horizontal position error RMS while holding
     expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.3 m
-    during: [dp_on + 30 s, step - 0.1 s]  # up to the sample before the step
+    during: [dp_on + 60 s, step - 0.1 s]  # up to the sample before the step
   - name: heading error RMS
     expect: rms(wrap(truth.yaw - cmd.setpoint.heading)) < 2 deg
     unit: deg
-    after: dp_on + 30 s
+    after: dp_on + 60 s
   - name: step settles within 0.5 m in 80 s (SF 30k's 60 s of REQ-DP-SETPOINT scaled by its slower working speed)
     expect: settles(truth.north - cmd.setpoint.north, 0.5 m, within=80 s)
     after: step

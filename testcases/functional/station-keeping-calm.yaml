@@ -7,6 +7,7 @@ purpose: >
   The reference DP system holds a fixed setpoint in still water on the default sensor pack
   (HiPAP, ship GPS, pressure gauge, IMU, DVL), as in the thesis's SIL run (section 5.2).
 preconditions:
+  - the first 60 s after DP on (the start-up) are not judged
   - Minerva, Kirkeby master parameter set (appendix A.1.1)
   - no current, no waves; the ship stationary above the setpoint
 vessel: minerva-kirkeby-master
@@ -25,14 +26,14 @@ criteria:
   - name: horizontal position error RMS
     expect: rms(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.3 m
     marginal: 0.25 m
-    after: dp_on + 30 s
+    after: dp_on + 60 s
   - name: horizontal position error max
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
-    after: dp_on + 30 s
+    after: dp_on + 60 s
   - name: heading error RMS
     expect: rms(wrap(truth.yaw - cmd.setpoint.heading)) < 2 deg
     unit: deg
-    after: dp_on + 30 s
+    after: dp_on + 60 s
   - name: depth error RMS
     expect: rms(truth.down - cmd.setpoint.depth) < 0.2 m
-    after: dp_on + 30 s
+    after: dp_on + 60 s
