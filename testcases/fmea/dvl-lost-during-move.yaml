@@ -14,7 +14,7 @@ purpose: >
   Dead reckoning on HiPAP alone overshoots the end of the move by about 2.3 m. The
   position fixes stay trusted: with the velocity unaided the filter's velocity noise must
   grow, or the honest HiPAP fixes of the move fall outside its gate as wild points: what
-  the case requires is the consequence, the estimate within 1.5 m of the truth throughout
+  the case requires is the consequence, the estimate within 2 m of the truth throughout
   (a system refusing good fixes drifts off; whether a rejection alarm is raised is the
   system's affair). The move is judged when it is due at Minerva's working speed
   (0.25 m/s, below 0.5 kn: 80 s for 20 m, plus the ramps), not at a transit speed of the
@@ -40,8 +40,8 @@ criteria:
     expect: always(not cs.alarm.thruster_failure_4 and not cs.alarm.thruster_failure_5)
   - name: no false failure of the lateral thruster
     expect: always(not cs.alarm.thruster_failure_1)
-  - name: the estimate within 1.5 m of the truth throughout
-    expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 1.5 m
+  - name: the estimate within 2 m of the truth throughout (the major-failure footprint)
+    expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 2 m
   - name: the move done within 3 m when due (90 s for 20 m at the working speed of 0.25 m/s), and kept
     expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 3 m, within=90 s)
     after: move

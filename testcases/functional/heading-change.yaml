@@ -2,7 +2,7 @@ extends: _minerva.yaml
 id: heading-change
 title: Heading change 0 to 90 deg and through north, Minerva
 tags: [minerva, dp, heading]
-requirements: [REQ-DP-HEADING]
+requirements: [REQ-DP-HEADING, REQ-DP-STATION]
 purpose: >
   A 90 deg turn on the spot, then a turn through north (90 -> 330 deg, the short way
   round), to catch heading wrap-around errors at 0/360 deg.
@@ -27,6 +27,6 @@ criteria:
   - name: the turn through north takes the short way (it passes north; the long way never does)
     expect: eventually(abs(wrap(truth.yaw)) < 5 deg, within=60 s)
     after: turn_through_north
-  - name: position held while turning
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1.5 m
+  - name: position held in the 1 m footprint while turning (REQ-DP-STATION)
+    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: turn_east
