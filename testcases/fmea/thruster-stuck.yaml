@@ -28,8 +28,8 @@ criteria:
     description: >-
       Seed margin: the stuck thruster's 32 N at 0.335 m from the centre line (an 11 Nm yaw
       moment) acts from the first instant, before any detector can remove anything; the
-      transient is the physics of the failure and of the heading loop's speed (16-17 deg on
-      the reference, nearly the same at every seed), not of the noise.
+      transient is the physics of the failure and of the heading loop's speed (16-18 deg on
+      the reference over 20 seeds), not of the noise.
   - name: depth kept within 0.5 m
     expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
     after: stuck
