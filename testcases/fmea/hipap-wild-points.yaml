@@ -22,6 +22,6 @@ criteria:
   - name: within the 1 m footprint (REQ-FAULT-MINOR)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 1 m
     after: wild_points
-  - name: the wild points adds at most 0.5 m to the pre-fault error (REQ-FAULT-MINOR)
+  - name: the wild points add at most 0.5 m to the pre-fault error (REQ-FAULT-MINOR)
     expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east) - baseline(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), wild_points, 20 s)) < 0.5 m
     after: wild_points
