@@ -54,6 +54,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--junitxml", args.junitxml]
     if args.seed is not None:
         pytest_args += ["--hilbench-seed", str(args.seed)]
+    if args.seeds != 1:
+        pytest_args += ["--hilbench-seeds", str(args.seeds)]
     fmea = args.fmea or _project_worksheet(args.paths)
     if fmea:
         pytest_args += ["--hilbench-report-fmea", str(fmea)]
@@ -322,6 +324,16 @@ def _add_substitution_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _seed_count(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"a count of at least 1, not {text!r}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hilbench", description="ROV control HIL/SIL test bench")
     parser.add_argument("--version", action="version", version=f"hilbench {__version__}")
@@ -353,6 +365,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-x", action="store_true", help="stop at the first failure")
     run.add_argument("--junitxml", help="write JUnit XML here")
     run.add_argument("--seed", type=int, help="override every test case's seed")
+    run.add_argument(
+        "--seeds",
+        type=_seed_count,
+        default=1,
+        metavar="N",
+        help="run every item at N seeds: its own and N-1 derived ones (ids end in [seed=S])",
+    )
     run.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
     run.add_argument("--timeout", type=float, help="wall-clock limit per item, s (default 600)")
     run.add_argument(
@@ -392,6 +411,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
         ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),
+        ("seeds", "run the program at N seeds; worst value, limit and margin per criterion"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -404,6 +424,7 @@ DELEGATED = {
     "control": ("hilbench.protocol", "control_main"),
     "qualify": ("hilbench.qualify", "qualify_main"),
     "init": ("hilbench.project.scaffold", "init_main"),
+    "seeds": ("hilbench.qualify.seeds", "seeds_main"),
 }
 
 
