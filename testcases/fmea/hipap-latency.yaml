@@ -26,6 +26,6 @@ criteria:
   - name: the estimate within 0.5 m of the truth during the move
     expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 0.5 m
     during: [move, move + 60 s]
-  - name: within 0.5 m of the target from 70 s after the move
-    expect: max(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.5 m
-    after: move + 70 s
+  - name: settled within 0.5 m of the target no later than 70 s after the move
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.5 m, within=70 s)
+    after: move
