@@ -1,0 +1,130 @@
+"""PID with feed-forward in the level frame, gains by pole placement, conditional integration.
+
+Per DOF (surge, sway, heave, yaw), in the heading-aligned level frame (x along the heading
+in the horizontal plane, z down), the law (Fossen 2011 eq. 12.150 in form):
+
+    tau = M a_d + D(nu_d) nu_d + g_ff - Kp e - Kd (nu_hat - nu_d) - Ki z
+
+with e = eta_hat - eta_d (NED, rotated into the level frame; heading wrapped), the integral
+z of e kept in NED (a current stays compensated while the vehicle turns) and g_ff = B - W in
+heave (the known net buoyancy fed forward: the vehicle holds depth before any integral has
+built up).
+
+Tuning places all three closed-loop poles of M s^3 + (D_L + Kd) s^2 + Kp s + Ki at
+(s + a)(s^2 + 2 zeta omega s + omega^2), a = share * omega:
+
+    Kd = M (2 zeta omega + a) - D_L,  Kp = M (omega^2 + 2 zeta omega a),  Ki = M a omega^2.
+
+Anti-windup by conditional integration: a DOF integrates only while its error is inside the
+integral zone (a large error is a transient or a disturbance beyond the vehicle, neither to
+be remembered) and not while the allocation could not deliver it and the error would push
+the integral further the same way. The integral's force is bounded by
+`integral_share` of the weaker direction's thrust capacity of the DOF, so that at least the
+rest is left for the feedback.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hilbench.control.altref.config import Controller
+from hilbench.frames import Vec3
+
+
+def pole_placement_gains(
+    M: Vec3, D_L: Vec3, omega: Vec3, zeta: float, share: float
+) -> tuple[Vec3, Vec3, Vec3]:
+    a = share * omega
+    Kd = np.maximum(M * (2.0 * zeta * omega + a) - D_L, 0.0)
+    Kp = M * (omega**2 + 2.0 * zeta * omega * a)
+    Ki = M * a * omega**2
+    return Kp, Kd, Ki
+
+
+def rot2(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s], [s, c]])
+
+
+class PidController:
+    def __init__(
+        self,
+        tuning: Controller,
+        M: Vec3,
+        D_L: Vec3,
+        D_NL: Vec3,
+        capacity: Vec3,
+        g_ff: float,
+    ) -> None:
+        self.t = tuning
+        self.M, self.D_L, self.D_NL = M, D_L, D_NL
+        Kp, Kd, Ki = pole_placement_gains(
+            M, D_L, np.array(tuning.bandwidth), tuning.damping_ratio, tuning.integral_pole
+        )
+        self.Kp = np.array(tuning.Kp) if tuning.Kp is not None else Kp
+        self.Kd = np.array(tuning.Kd) if tuning.Kd is not None else Kd
+        self.Ki = np.array(tuning.Ki) if tuning.Ki is not None else Ki
+        self.bound = tuning.integral_share * capacity  # N, N, N, N m
+        zone = np.array(tuning.integral_zone, dtype=float)
+        zone[3] = math.radians(zone[3])
+        self.zone = zone
+        self.g_ff = g_ff
+        self.z = np.zeros(4)  # integral of e: NED north, east, down; heading
+        self.unmet = np.zeros(4)  # the allocation's shortfall last period, level frame
+
+    def reset_integral(self) -> None:
+        self.z = np.zeros(4)
+
+    def integral_force(self, psi: float) -> Vec3:
+        """Ki z in the level frame, bounded."""
+        f = np.zeros(4)
+        f[:2] = rot2(psi).T @ (self.Ki[:2] * self.z[:2])
+        f[2:] = self.Ki[2:] * self.z[2:]
+        return np.clip(f, -self.bound, self.bound)
+
+    def integrate(self, e_level: Vec3, psi: float, dt: float, hold: bool) -> None:
+        if hold or dt <= 0:
+            return
+        inside = np.abs(e_level) < self.zone
+        pushing = np.sign(self.unmet) == -np.sign(e_level)  # -Kp e adds to the shortfall
+        allowed = inside & ~((np.abs(self.unmet) > 0) & pushing)
+        de = np.where(allowed, e_level, 0.0) * dt
+        dz = np.zeros(4)
+        dz[:2] = rot2(psi) @ de[:2]
+        dz[2:] = de[2:]
+        self.z += dz
+        limit = np.divide(self.bound, self.Ki, out=np.full(4, np.inf), where=self.Ki > 0)
+        # the bound in NED: per axis the horizontal bound applies to the norm
+        h = float(np.hypot(*(self.Ki[:2] * self.z[:2])))
+        if h > self.bound[0] and h > 0:
+            self.z[:2] *= self.bound[0] / h
+        self.z[2:] = np.clip(self.z[2:], -limit[2:], limit[2:])
+
+    def law(
+        self,
+        eta_hat: Vec3,
+        nu_hat: Vec3,
+        eta_d: Vec3,
+        nu_d_ned: Vec3,
+        a_d_ned: Vec3,
+    ) -> tuple[Vec3, Vec3]:
+        """(tau in the level frame [X, Y, Z, N], e in the level frame)."""
+        psi = float(eta_hat[3])
+        R2 = rot2(psi)
+        e = np.zeros(4)
+        e[:2] = R2.T @ (eta_hat[:2] - eta_d[:2])
+        e[2] = eta_hat[2] - eta_d[2]
+        e[3] = math.remainder(float(eta_hat[3] - eta_d[3]), 2.0 * math.pi)
+        nu_d = np.zeros(4)
+        nu_d[:2] = R2.T @ nu_d_ned[:2]
+        nu_d[2:] = nu_d_ned[2:]
+        a_d = np.zeros(4)
+        a_d[:2] = R2.T @ a_d_ned[:2]
+        a_d[2:] = a_d_ned[2:]
+        damping = self.D_L * nu_d + self.D_NL * np.abs(nu_d) * nu_d
+        tau = self.M * a_d + damping - self.Kp * e - self.Kd * (nu_hat - nu_d)
+        tau -= self.integral_force(psi)
+        tau[2] += self.g_ff
+        return tau, e

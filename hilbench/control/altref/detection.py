@@ -1,0 +1,130 @@
+"""Thruster failure detection: a windowed least-squares effectiveness test per thruster.
+
+The contract gives no thruster feedback, so a failure shows only as motion that the
+commanded thrust does not explain. The DVL's water track nu_r is the velocity through the
+water, in which the current's force is simply the damping of nu_r (the relative-velocity
+model, Fossen 2011 eq. 10.1: M nu_r_dot + D(nu_r) nu_r = tau + w), so the test works with
+or without bottom lock. Filtered by F(s) = 1 / (T_f s + 1) so that nothing is
+differentiated (F[M nu_dot] = M (nu - F[nu]) / T_f), the residual in X, Y, N is
+
+    r = M (nu_r - F[nu_r]) / T_f + F[D(nu_r) nu_r] - sum_i F[T_i f_i],
+
+with f_i the command's thrust behind the shaft lag. What is left of the unmodelled forces
+(umbilical, model error) is slow: the baseline, the mean residual over a span that ends
+`baseline_gap` ago, is subtracted. A lost, reversed or stuck thruster i then leaves
+dr ~ -alpha_i F[T_i f_i] (lost: alpha = 1; reversed: 2; stuck: more while the controller
+leans on it). Over the last `window` seconds, for every thruster alone (one fault at a
+time: with redundant thrusters a joint fit is not identifiable),
+
+    alpha_i = -<dr, F_i> / <F_i, F_i>,  explained_i = <dr, F_i>^2 / (<F_i, F_i> <dr, dr>)
+
+and thruster i is declared failed when alpha_i is within [missing_min, missing_max], it
+explains at least `explained_min` of the residual's energy and `margin` more than any rival,
+the residual is above the noise (`residual_min` N RMS) and the thruster was asked for at
+least `impulse_min` N s. A yaw moment counts as a force at the arm `arm`.
+
+No evidence is taken without a fresh water track, while manoeuvring (a DP move or a path),
+while the allocation cannot deliver the demand, or within `settle` seconds after any of
+these; two thrusters with the same column in X, Y, N (Minerva's vertical pair has none
+there) can never be told apart and are never declared.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+
+from hilbench.control.altref.config import Detection
+from hilbench.frames import Vec3
+
+
+class FailureDetector:
+    def __init__(
+        self, tuning: Detection, T: np.ndarray, M: Vec3, D_L: Vec3, D_NL: Vec3
+    ) -> None:
+        self.k = tuning
+        self.T3 = T[[0, 1, 3], :].copy()  # X, Y, N rows
+        self.T3[2] /= tuning.arm
+        self.M = M[[0, 1, 3]]
+        self.D_L = D_L[[0, 1, 3]]
+        self.D_NL = D_NL[[0, 1, 3]]
+        self.n = T.shape[1]
+        self.samples: deque[tuple[float, Vec3, np.ndarray]] = deque()
+        self.restart(0.0)
+        self.last = {"alpha": np.zeros(self.n), "explained": np.zeros(self.n)}
+
+    def restart(self, t: float) -> None:
+        self.quiet_since = t
+        self.nu_f: Vec3 | None = None
+        self.damp_f = np.zeros(3)
+        self.thrust_f = np.zeros((3, self.n))
+        self.f_lag = np.zeros(self.n)
+        self.samples.clear()
+
+    def step(
+        self,
+        t: float,
+        dt: float,
+        nu_r: Vec3 | None,
+        f_cmd: Vec3,
+        healthy: np.ndarray,
+        quiet: bool,
+    ) -> int | None:
+        """Book one period; the index of a thruster judged failed, or None."""
+        if nu_r is None or not quiet or dt <= 0:
+            self.restart(t)
+            return None
+        k = self.k
+        a_thr = 1.0 - math.exp(-dt / k.thruster_time_constant)
+        self.f_lag += a_thr * (np.where(healthy, f_cmd, 0.0) - self.f_lag)
+        a = 1.0 - math.exp(-dt / k.filter_time_constant)
+        damping = self.D_L * nu_r + self.D_NL * np.abs(nu_r) * nu_r
+        per_thruster = self.T3 * self.f_lag  # 3 x n
+        if self.nu_f is None:
+            self.nu_f = nu_r.copy()
+            self.damp_f = damping.copy()
+            self.thrust_f = per_thruster.copy()
+        self.nu_f = self.nu_f + a * (nu_r - self.nu_f)
+        self.damp_f += a * (damping - self.damp_f)
+        self.thrust_f += a * (per_thruster - self.thrust_f)
+        scale = np.array([1.0, 1.0, 1.0 / k.arm])
+        r = (self.M * (nu_r - self.nu_f) / k.filter_time_constant + self.damp_f) * scale
+        r -= self.thrust_f.sum(axis=1)
+        self.samples.append((t, r, self.thrust_f.copy()))
+        while self.samples and self.samples[0][0] < t - k.baseline_gap - k.baseline_span:
+            self.samples.popleft()
+        if t - self.quiet_since < k.settle:
+            return None
+        return self._judge(t, dt, healthy)
+
+    def _judge(self, t: float, dt: float, healthy: np.ndarray) -> int | None:
+        k = self.k
+        base = [s[1] for s in self.samples if s[0] < t - k.baseline_gap]
+        recent = [s for s in self.samples if s[0] >= t - k.window]
+        if len(base) < 10 or len(recent) < 5:
+            return None
+        dr = np.array([s[1] for s in recent]) - np.mean(base, axis=0)  # m x 3
+        F = np.array([s[2] for s in recent])  # m x 3 x n
+        rr = float(np.sum(dr * dr))
+        cross = np.einsum("mj,mji->i", dr, F)
+        ff = np.einsum("mji,mji->i", F, F)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha = np.where(ff > 0, -cross / ff, 0.0)
+            explained = np.where((ff > 0) & (rr > 0), cross**2 / (ff * rr), 0.0)
+        explained = np.where(healthy, explained, 0.0)
+        self.last = {"alpha": alpha, "explained": explained}
+        best = int(np.argmax(explained))
+        rival = float(np.max(np.delete(explained, best))) if self.n > 1 else 0.0
+        impulse = float(np.sqrt(ff[best] / len(recent))) * len(recent) * dt
+        rms = math.sqrt(rr / len(recent))
+        if (
+            k.missing_min <= alpha[best] <= k.missing_max
+            and explained[best] >= k.explained_min
+            and explained[best] - rival >= k.margin
+            and rms >= k.residual_min
+            and impulse >= k.impulse_min
+        ):
+            return best
+        return None
