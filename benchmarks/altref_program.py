@@ -48,8 +48,11 @@ def run_one(args: tuple[Any, int | None]) -> tuple[str, int, str, list[tuple[str
         for c in record.criteria
         if c.verdict in ("fail", "error")
     ]
-    return case.id, record.seed, record.status if not bad else "failed", bad or (
-        [("", record.status, record.reason)] if record.status != "passed" else []
+    return (
+        case.id,
+        record.seed,
+        record.status if not bad else "failed",
+        bad or ([("", record.status, record.reason)] if record.status != "passed" else []),
     )
 
 
@@ -77,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
                     line = f"{item} seed {seed}: {verdict} {name}: {observed}"
                     print(line, flush=True)
                     failures.setdefault(item, []).append(line)
-    print(f"\n| item | passed / run |\n| --- | --- |")
+    print("\n| item | passed / run |\n| --- | --- |")
     for item, (ok, n) in table.items():
         print(f"| {item} | {ok} / {n} |")
     total_ok = sum(r[0] for r in table.values())

@@ -25,10 +25,14 @@ class Navigation(Section):
     position_time_constant: float = Field(
         20.0, gt=0, description="s; horizontal position filter while a DVL aids the velocity"
     )
+    water_time_constant: float = Field(
+        10.0, gt=0, description="s; 1 / omega of the position-and-current filter on water track"
+    )
     depth_time_constant: float = Field(2.0, gt=0, description="s; depth filter with DVL aiding")
     unaided_bandwidth: tuple[float, float] = Field(
-        (0.12, 0.6), description="rad/s; third-order observer poles, horizontal and depth, "
-        "while no DVL aids the velocity"
+        (0.12, 0.6),
+        description="rad/s; third-order observer poles, horizontal and depth, "
+        "while no DVL aids the velocity",
     )
     current_time_constant: float = Field(
         60.0, gt=0, description="s; current estimate from bottom minus water track"

@@ -41,9 +41,7 @@ from hilbench.frames import Vec3
 
 
 class FailureDetector:
-    def __init__(
-        self, tuning: Detection, T: np.ndarray, M: Vec3, D_L: Vec3, D_NL: Vec3
-    ) -> None:
+    def __init__(self, tuning: Detection, T: np.ndarray, M: Vec3, D_L: Vec3, D_NL: Vec3) -> None:
         self.k = tuning
         self.T3 = T[[0, 1, 3], :].copy()  # X, Y, N rows
         self.T3[2] /= tuning.arm

@@ -10,6 +10,9 @@ Two questions are asked of each HiPAP innovation e (fix minus the estimate at th
    g_L = g_0 + 3 sigma_fix / sqrt(N) + 3 sigma_DR(N T). A reference that drifts slowly drags
    the estimate with it; the filter's lag shows as a lasting innovation level, which honest
    noise averages away. While the level stays above the gate the fixes are not fused.
+   The test runs only while bottom track aids the velocity: only then is dead reckoning
+   good enough over the window to outvote the reference (with the water track the current
+   is itself learnt from the fixes; without a DVL the model's velocity is).
 
 sigma_fix combines the HiPAP's own expected accuracy and the ship's position error that each
 fix carries; sigma_DR is how far dead reckoning can have gone since the last accepted fix
@@ -53,7 +56,13 @@ class FixGate:
         self.drifting = False
 
     def judge(
-        self, e: Vec3, accuracy: float, drift_rate: float, age: float, fix_period: float
+        self,
+        e: Vec3,
+        accuracy: float,
+        drift_rate: float,
+        age: float,
+        fix_period: float,
+        level_test: bool,
     ) -> Verdict:
         t = self.tuning
         sigma_fix = math.hypot(accuracy, t.position_reference_sigma)
@@ -63,7 +72,9 @@ class FixGate:
         d = float(np.hypot(*(e - centre)))
         g_w = max(t.wild_min, t.wild_sigmas * sigma_fix) + 3.0 * sigma_dr
         wild = self.enabled and len(self.recent) >= 3 and d > g_w
-        if not wild:
+        if not level_test:
+            self.reset_level()
+        elif not wild:
             self.level_of.append(e)
             self.sigmas.append(sigma_fix)
         level = float(np.hypot(*np.mean(np.array(self.level_of), axis=0))) if self.level_of else 0

@@ -25,6 +25,7 @@ from hilbench.frames import Vec3, wrap_pi
 
 
 def braking_speed(distance: float, v_max: float, a: float, k: float) -> float:
+    distance = max(distance, 0.0)
     return min(v_max, math.sqrt(2.0 * 0.8 * a * distance), k * distance)
 
 
@@ -141,7 +142,7 @@ class PathTracker:
         s_dot = rate_limited(self.s_dot, v_cmd, self.g.path_acceleration, 0.5, dt)
         self.s_ddot = (s_dot - self.s_dot) / dt if dt > 0 else 0.0
         self.s_dot = max(s_dot, 0.0)
-        self.s += self.s_dot * dt
+        self.s = min(self.s + self.s_dot * dt, length)
         if self.s >= length - 0.02 and self.s_dot < 0.02:
             self.leg += 1
             self.s, self.s_dot, self.s_ddot = 0.0, 0.0, 0.0

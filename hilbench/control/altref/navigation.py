@@ -104,9 +104,7 @@ class TranslationFilter:
             self.p[i] = value
         self.history.clear()
 
-    def correct(
-        self, t_m: float, axes: list[int], dp: Vec3, dv: Vec3, db: Vec3, dvc: Vec3
-    ) -> None:
+    def correct(self, t_m: float, axes: list[int], dp: Vec3, dv: Vec3, db: Vec3, dvc: Vec3) -> None:
         """Apply corrections computed at t_m, carried to now and to the stored history."""
         delta = max(self.t - t_m, 0.0)
         for k, i in enumerate(axes):

@@ -83,15 +83,14 @@ class AltDP:
             self.M[:3], self.D_L[:3], self.D_NL[:3], self.net_down / float(self.M[2])
         )
         self.gate = FixGate(k.gate)
-        self.allocator = Allocator(config.thrusters, np.array(k.allocation.priority),
-                                   k.allocation.regularisation)
+        self.allocator = Allocator(
+            config.thrusters, np.array(k.allocation.priority), k.allocation.regularisation
+        )
         self.capacity = self.allocator.capacity()
         self.controller = PidController(
             k.controller, self.M, self.D_L, self.D_NL, self.capacity, -self.net_down
         )
-        self.detector = FailureDetector(
-            k.detection, self.allocator.T, self.M, self.D_L, self.D_NL
-        )
+        self.detector = FailureDetector(k.detection, self.allocator.T, self.M, self.D_L, self.D_NL)
         self.reference = DpReference(k.guidance)
         self.board = AlarmBoard(alarm_names(config.sensors, config.thrusters))
         self.mode = "idle"  # commanded
@@ -235,15 +234,13 @@ class AltDP:
         if nu_b is not None:
             self.t_bottom = m.t_arrival
             v_meas = R @ nu_b
-            self.nav.aid_velocity(v_meas, slice(0, 3), n.velocity_blend,
-                                  n.force_bias_time_constant)
+            self.nav.aid_velocity(v_meas, slice(0, 3), n.velocity_blend, n.force_bias_time_constant)
             if nu_r is not None:
                 period = 1.0 / max(self._rate("dvl"), 0.1)
                 self.nav.learn_current(R @ (nu_b - nu_r), period / n.current_time_constant)
         elif nu_r is not None:
             v_meas = R @ nu_r + self.nav.v_c
-            self.nav.aid_velocity(v_meas, slice(0, 3), n.velocity_blend,
-                                  n.force_bias_time_constant)
+            self.nav.aid_velocity(v_meas, slice(0, 3), n.velocity_blend, n.force_bias_time_constant)
 
     def _rate(self, kind: str) -> float:
         s = self._mounting(kind)
@@ -289,7 +286,9 @@ class AltDP:
         aiding = self._aiding(m.t_arrival)
         rate = self.tuning.gate.dead_reckoning_drift[AIDING.index(aiding)]
         age = max(m.t_arrival - self.last_accept, 0.0)
-        verdict = self.gate.judge(e, m.expected_accuracy, rate, age, T_fix)
+        verdict = self.gate.judge(
+            e, m.expected_accuracy, rate, age, T_fix, level_test=aiding == "bottom"
+        )
         self.signals.update(
             {
                 "innovation.hipap.north": float(e[0]),
@@ -303,7 +302,8 @@ class AltDP:
             return
         self.last_accept = m.t_arrival
         n = self.tuning.navigation
-        L = fix_gains(aiding, n.position_time_constant, n.unaided_bandwidth[0], T_fix)
+        T_p = n.water_time_constant if aiding == "water" else n.position_time_constant
+        L = fix_gains(aiding, T_p, n.unaided_bandwidth[0], T_fix)
         self.nav.correct(m.t, [0, 1], L[0] * e, L[1] * e, L[2] * e, L[3] * e)
 
     # -- alarms and mode ---------------------------------------------------------------
@@ -317,7 +317,7 @@ class AltDP:
             lost = t - self.last_accept > timeout or not self._usable(self.hipap_name, t)
         else:
             lost = True
-        self.hipap_lost = lost and self.nav.horizontal_known or (
+        self.hipap_lost = (lost and self.nav.horizontal_known) or (
             self.hipap_name is not None and self.health[self.hipap_name].lost(t)
         )
         b.set("hipap_lost", self.hipap_lost)
@@ -397,15 +397,26 @@ class AltDP:
         self._detect(t, dt, moving or hold_h)
         self.signals.update(
             {
-                **{f"tau_cmd.{k}": float(x) for k, x in zip(("surge", "sway", "heave", "yaw"),
-                                                           tau_body, strict=True)},
-                **{f"desired.{k}": float(x) for k, x in zip(("north", "east", "down", "yaw"),
-                                                           x_d, strict=True)},
-                **{f"error.{k}": float(x) for k, x in zip(("surge", "sway", "heave", "yaw"),
-                                                         e, strict=True)},
-                **{f"integral.{k}": float(x) for k, x in zip(
-                    ("surge", "sway", "heave", "yaw"),
-                    self.controller.integral_force(psi), strict=True)},
+                **{
+                    f"tau_cmd.{k}": float(x)
+                    for k, x in zip(("surge", "sway", "heave", "yaw"), tau_body, strict=True)
+                },
+                **{
+                    f"desired.{k}": float(x)
+                    for k, x in zip(("north", "east", "down", "yaw"), x_d, strict=True)
+                },
+                **{
+                    f"error.{k}": float(x)
+                    for k, x in zip(("surge", "sway", "heave", "yaw"), e, strict=True)
+                },
+                **{
+                    f"integral.{k}": float(x)
+                    for k, x in zip(
+                        ("surge", "sway", "heave", "yaw"),
+                        self.controller.integral_force(psi),
+                        strict=True,
+                    )
+                },
             }
         )
         return self.allocator.commands(f)
@@ -427,9 +438,7 @@ class AltDP:
         eta4 = self._eta4()
         R = self._R(t)
         nu = R.T @ self.nav.v
-        eta6 = np.array(
-            [eta4[0], eta4[1], eta4[2], self.heading.roll, self.heading.pitch, eta4[3]]
-        )
+        eta6 = np.array([eta4[0], eta4[1], eta4[2], self.heading.roll, self.heading.pitch, eta4[3]])
         nu6 = np.array([nu[0], nu[1], nu[2], *self.heading.omega[:2], self.heading.yaw_rate])
         signals = dict(self.signals)
         signals["aiding"] = float(AIDING.index(aiding))
