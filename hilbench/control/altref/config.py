@@ -84,7 +84,7 @@ class Guidance(Section):
 
 class Controller(Section):
     bandwidth: Four = Field(
-        (0.25, 0.25, 0.4, 0.5), description="rad/s; closed-loop omega, surge sway heave yaw"
+        (0.25, 0.25, 0.4, 0.8), description="rad/s; closed-loop omega, surge sway heave yaw"
     )
     damping_ratio: float = Field(1.0, gt=0, description="zeta of the oscillatory pole pair")
     integral_pole: float = Field(0.25, gt=0, description="the real pole a as a share of omega")
@@ -92,7 +92,14 @@ class Controller(Section):
         0.5, gt=0, le=1, description="bound of |Ki z| as a share of the DOF's weaker thrust"
     )
     integral_zone: Four = Field(
-        (2.0, 2.0, 1.0, 15.0), description="m, m, m, deg; integrate only within this error"
+        (2.0, 2.0, 1.0, 10.0), description="m, m, m, deg; integrate only within this error"
+    )
+    recovery_band: float = Field(
+        0.25,
+        gt=0,
+        le=1,
+        description="after a thruster is dropped, no integration until "
+        "every error is back within this share of the integral zone",
     )
     Kp: Four | None = None
     Kd: Four | None = None
@@ -101,7 +108,7 @@ class Controller(Section):
 
 class Allocation(Section):
     priority: Four = Field(
-        (1.0, 1.0, 100.0, 100.0),
+        (1.0, 1.0, 1e6, 1e6),
         description="weights on the unmet X, Y, Z, N (N per N m of 1 m arm): heading and "
         "depth before position",
     )
@@ -111,18 +118,29 @@ class Allocation(Section):
 class Detection(Section):
     enabled: bool = True
     filter_time_constant: float = Field(1.0, gt=0, description="s; residual filter")
+    velocity_prefilter: float = Field(0.3, gt=0, description="s; low-pass of nu_r")
     thruster_time_constant: float = Field(0.25, gt=0, description="s; shaft response")
     window: float = Field(6.0, gt=0, description="s; the fit window")
     baseline_gap: float = Field(8.0, gt=0, description="s; the baseline ends this long ago")
     baseline_span: float = Field(30.0, gt=0, description="s; the baseline's length at most")
-    settle: float = Field(12.0, gt=0, description="s; quiet time before evidence counts")
+    baseline_min: float = Field(10.0, gt=0, description="s; the shortest baseline judged on")
+    after_declaration: float = Field(
+        15.0, ge=0, description="s; the reallocation's transient, not evidence"
+    )
     arm: float = Field(0.5, gt=0, description="m; a yaw moment weighed as a force at this arm")
     missing_min: float = Field(0.5, gt=0, description="smallest missing fraction declared")
     missing_max: float = Field(3.5, gt=0, description="largest (reversed 2, stuck more)")
     explained_min: float = Field(0.6, gt=0, le=1, description="residual energy explained")
     margin: float = Field(0.2, ge=0, description="explained share over the best rival")
-    impulse_min: float = Field(60.0, gt=0, description="N s of expected thrust in the window")
-    residual_min: float = Field(8.0, gt=0, description="N RMS of the residual in the window")
+    impulse_min: float = Field(30.0, gt=0, description="N s of expected thrust in the window")
+    load_max: float = Field(
+        0.8,
+        gt=0,
+        le=1,
+        description="no evidence while a thruster is above this share of "
+        "its limit (the bollard thrust model is worst at high load and in inflow)",
+    )
+    residual_min: float = Field(4.0, gt=0, description="N RMS of the residual in the window")
 
 
 class Alarms(Section):

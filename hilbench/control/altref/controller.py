@@ -18,7 +18,10 @@ Tuning places all three closed-loop poles of M s^3 + (D_L + Kd) s^2 + Kp s + Ki 
 Anti-windup by conditional integration: a DOF integrates only while its error is inside the
 integral zone (a large error is a transient or a disturbance beyond the vehicle, neither to
 be remembered) and not while the allocation could not deliver it and the error would push
-the integral further the same way. The integral's force is bounded by
+the integral further the same way, nor after a thruster is dropped until every error is back
+inside a quarter of its zone (the excursion between the loss and its detection, and the
+reallocation's transient, are no steady disturbance; integrating them overshoots the
+recovery). The integral's force is bounded by
 `integral_share` of the weaker direction's thrust capacity of the DOF, so that at least the
 rest is left for the feedback.
 """
@@ -73,6 +76,7 @@ class PidController:
         self.g_ff = g_ff
         self.z = np.zeros(4)  # integral of e: NED north, east, down; heading
         self.unmet = np.zeros(4)  # the allocation's shortfall last period, level frame
+        self.recovering = False  # a thruster was dropped: its transient is not a disturbance
 
     def reset_integral(self) -> None:
         self.z = np.zeros(4)
@@ -85,7 +89,9 @@ class PidController:
         return np.clip(f, -self.bound, self.bound)
 
     def integrate(self, e_level: Vec3, psi: float, dt: float, hold: bool) -> None:
-        if hold or dt <= 0:
+        if self.recovering and np.all(np.abs(e_level) < self.t.recovery_band * self.zone):
+            self.recovering = False
+        if hold or dt <= 0 or self.recovering:
             return
         inside = np.abs(e_level) < self.zone
         pushing = np.sign(self.unmet) == -np.sign(e_level)  # -Kp e adds to the shortfall

@@ -24,8 +24,9 @@ the residual is above the noise (`residual_min` N RMS) and the thruster was aske
 least `impulse_min` N s. A yaw moment counts as a force at the arm `arm`.
 
 No evidence is taken without a fresh water track, while manoeuvring (a DP move or a path),
-while the allocation cannot deliver the demand, or within `settle` seconds after any of
-these; two thrusters with the same column in X, Y, N (Minerva's vertical pair has none
+while the allocation cannot deliver the demand or a thruster runs above `load_max` of its
+limit, nor until a baseline of `baseline_min` seconds has been gathered after any of these
+(and after a declaration, `after_declaration` seconds of the reallocation's transient); two thrusters with the same column in X, Y, N (Minerva's vertical pair has none
 there) can never be told apart and are never declared.
 """
 
@@ -53,9 +54,11 @@ class FailureDetector:
         self.restart(0.0)
         self.last = {"alpha": np.zeros(self.n), "explained": np.zeros(self.n)}
 
-    def restart(self, t: float) -> None:
-        self.quiet_since = t
+    def restart(self, t: float, hold: float = 0.0) -> None:
+        """Start afresh: nothing before t + hold counts (hold: a transient to wait out)."""
+        self.quiet_since = t + hold
         self.nu_f: Vec3 | None = None
+        self.nu_a = np.zeros(3)
         self.damp_f = np.zeros(3)
         self.thrust_f = np.zeros((3, self.n))
         self.f_lag = np.zeros(self.n)
@@ -82,18 +85,23 @@ class FailureDetector:
         per_thruster = self.T3 * self.f_lag  # 3 x n
         if self.nu_f is None:
             self.nu_f = nu_r.copy()
+            self.nu_a = nu_r.copy()
             self.damp_f = damping.copy()
             self.thrust_f = per_thruster.copy()
-        self.nu_f = self.nu_f + a * (nu_r - self.nu_f)
+        # the DVL's noise, differentiated, would swamp a small thruster: a short pre-filter
+        self.nu_a += (1.0 - math.exp(-dt / k.velocity_prefilter)) * (nu_r - self.nu_a)
+        self.nu_f = self.nu_f + a * (self.nu_a - self.nu_f)
         self.damp_f += a * (damping - self.damp_f)
         self.thrust_f += a * (per_thruster - self.thrust_f)
         scale = np.array([1.0, 1.0, 1.0 / k.arm])
-        r = (self.M * (nu_r - self.nu_f) / k.filter_time_constant + self.damp_f) * scale
+        r = (self.M * (self.nu_a - self.nu_f) / k.filter_time_constant + self.damp_f) * scale
         r -= self.thrust_f.sum(axis=1)
+        if t < self.quiet_since:
+            return None
         self.samples.append((t, r, self.thrust_f.copy()))
         while self.samples and self.samples[0][0] < t - k.baseline_gap - k.baseline_span:
             self.samples.popleft()
-        if t - self.quiet_since < k.settle:
+        if t - self.quiet_since < k.baseline_gap + k.baseline_min:
             return None
         return self._judge(t, dt, healthy)
 
@@ -101,7 +109,7 @@ class FailureDetector:
         k = self.k
         base = [s[1] for s in self.samples if s[0] < t - k.baseline_gap]
         recent = [s for s in self.samples if s[0] >= t - k.window]
-        if len(base) < 10 or len(recent) < 5:
+        if len(base) < 5 or len(recent) < 5:
             return None
         dr = np.array([s[1] for s in recent]) - np.mean(base, axis=0)  # m x 3
         F = np.array([s[2] for s in recent])  # m x 3 x n

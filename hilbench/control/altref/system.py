@@ -200,7 +200,8 @@ class AltDP:
         i = self.allocator.ids.index(tid)
         self.allocator.healthy[i] = not failed
         self.failed_declared[tid] = failed
-        self.detector.restart(self.t_last or 0.0)
+        self.controller.recovering = True
+        self.detector.restart(self.t_last or 0.0, self.tuning.detection.after_declaration)
 
     def _eta4(self) -> np.ndarray:
         psi = self.heading.heading_at(self.t_last or 0.0) if self.heading.known else 0.0
@@ -425,6 +426,9 @@ class AltDP:
         k = self.tuning.detection
         fresh = t - self.t_water <= self.tuning.navigation.dvl_fresh
         saturated = bool(np.any(self.unmet[[0, 1, 3]] != 0))
+        limit = np.where(self.f >= 0, self.allocator.f_max, -self.allocator.f_min)
+        loaded = bool(np.any(np.abs(self.f) > k.load_max * limit))
+        saturated = saturated or loaded
         quiet = k.enabled and not manoeuvring and not saturated
         nu_r = self.nu_r if fresh else None
         idx = self.detector.step(t, dt, nu_r, self.f, self.allocator.healthy.copy(), quiet)
