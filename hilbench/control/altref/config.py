@@ -55,7 +55,7 @@ class Gate(Section):
     wild_sigmas: float = Field(4.0, gt=0, description="fix standard deviations in the gate")
     median_of: int = Field(5, ge=1, description="innovations whose median centres the gate")
     level_window: int = Field(10, ge=3, description="fixes in the level (drift) test")
-    level_min: float = Field(0.4, ge=0, description="m; level test threshold floor")
+    level_min: float = Field(0.25, ge=0, description="m; level test threshold floor")
     position_reference_sigma: float = Field(
         0.15, ge=0, description="m; the ship's position error every fix carries (DGPS)"
     )

@@ -26,8 +26,9 @@ least `impulse_min` N s. A yaw moment counts as a force at the arm `arm`.
 No evidence is taken without a fresh water track, while manoeuvring (a DP move or a path),
 while the allocation cannot deliver the demand or a thruster runs above `load_max` of its
 limit, nor until a baseline of `baseline_min` seconds has been gathered after any of these
-(and after a declaration, `after_declaration` seconds of the reallocation's transient); two thrusters with the same column in X, Y, N (Minerva's vertical pair has none
-there) can never be told apart and are never declared.
+(and after a declaration, `after_declaration` seconds of the reallocation's transient);
+two thrusters with the same column in X, Y, N (Minerva's vertical pair has none there) can
+never be told apart and are never declared.
 """
 
 from __future__ import annotations
