@@ -51,13 +51,13 @@ def test_the_integral_force_never_exceeds_its_bound():
 
 def test_no_integration_outside_the_zone_or_into_a_shortfall():
     pid = make()
-    pid.integrate(np.array([5.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)  # 5 m > 2 m zone
+    pid.integrate(np.array([5.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)  # 5 m > 4 m zone
     assert pid.z[0] == 0.0
     pid.unmet = np.array([-10.0, 0.0, 0.0, 0.0])  # surge demand -Kp e not delivered
     pid.integrate(np.array([1.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)
     assert pid.z[0] == 0.0
     pid.integrate(np.array([-1.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)  # unwinding is allowed
-    assert pid.z[0] == pytest.approx(-1.0)
+    assert pid.z[0] == pytest.approx(-1.0 * (1 - (1.0 / 4.0) ** 2))  # tapered by the 4 m zone
 
 
 def test_buoyancy_is_fed_forward_in_heave():

@@ -46,7 +46,12 @@ class Navigation(Section):
     heading_time_constant: float = Field(
         1.0, gt=0, description="s; compass correction of the gyro-integrated heading"
     )
-    yaw_rate_filter: float = Field(0.3, gt=0, description="s; low-pass of the gyro yaw rate")
+    yaw_rate_filter: float = Field(
+        0.0,
+        ge=0,
+        description="s; low-pass of the gyro yaw rate (0: none; its 0.3 deg/s noise "
+        "makes under 1 N m through Kd, and a filter's lag costs yaw phase margin)",
+    )
     dvl_fresh: float = Field(0.6, gt=0, description="s; a DVL sample older than this is stale")
 
 
@@ -84,7 +89,7 @@ class Guidance(Section):
 
 class Controller(Section):
     bandwidth: Four = Field(
-        (0.25, 0.25, 0.4, 0.8), description="rad/s; closed-loop omega, surge sway heave yaw"
+        (0.25, 0.25, 0.4, 0.6), description="rad/s; closed-loop omega, surge sway heave yaw"
     )
     damping_ratio: float = Field(1.0, gt=0, description="zeta of the oscillatory pole pair")
     integral_pole: float = Field(0.25, gt=0, description="the real pole a as a share of omega")
@@ -92,14 +97,19 @@ class Controller(Section):
         0.5, gt=0, le=1, description="bound of |Ki z| as a share of the DOF's weaker thrust"
     )
     integral_zone: Four = Field(
-        (2.0, 2.0, 1.0, 10.0), description="m, m, m, deg; integrate only within this error"
+        (4.0, 4.0, 1.5, 20.0),
+        description="m, m, m, deg; integrate only within this error (Kp times the zone is at "
+        "least the integral's bound, so a disturbance the bound allows is always integrated)",
     )
     recovery_band: float = Field(
-        0.25,
+        0.1,
         gt=0,
         le=1,
-        description="after a thruster is dropped, no integration until "
-        "every error is back within this share of the integral zone",
+        description="after a thruster is dropped, no integration until every error is back "
+        "within this share of the integral zone, or has stopped falling",
+    )
+    recovery_stall: float = Field(
+        3.0, gt=0, description="s without a new smallest error that ends the recovery"
     )
     Kp: Four | None = None
     Kd: Four | None = None

@@ -16,12 +16,13 @@ Tuning places all three closed-loop poles of M s^3 + (D_L + Kd) s^2 + Kp s + Ki 
     Kd = M (2 zeta omega + a) - D_L,  Kp = M (omega^2 + 2 zeta omega a),  Ki = M a omega^2.
 
 Anti-windup by conditional integration: a DOF integrates only while its error is inside the
-integral zone (a large error is a transient or a disturbance beyond the vehicle, neither to
+integral zone, at a rate tapered by 1 - (e / zone)^2 (a large error is a transient or a
+disturbance beyond the vehicle, neither to
 be remembered) and not while the allocation could not deliver it and the error would push
 the integral further the same way, nor after a thruster is dropped until every error is back
-inside a quarter of its zone (the excursion between the loss and its detection, and the
-reallocation's transient, are no steady disturbance; integrating them overshoots the
-recovery). The integral's force is bounded by
+inside a tenth of its zone or has stopped falling for 3 s (the excursion between the loss
+and its detection, and the reallocation's transient, are no steady disturbance; integrating
+them overshoots the recovery; an error that stops falling is a disturbance again). The integral's force is bounded by
 `integral_share` of the weaker direction's thrust capacity of the DOF, so that at least the
 rest is left for the feedback.
 """
@@ -77,9 +78,25 @@ class PidController:
         self.z = np.zeros(4)  # integral of e: NED north, east, down; heading
         self.unmet = np.zeros(4)  # the allocation's shortfall last period, level frame
         self.recovering = False  # a thruster was dropped: its transient is not a disturbance
+        self.recovery_best = math.inf  # smallest normalised error since the recovery began
+        self.recovery_stalled = 0.0  # s since it last fell
 
     def reset_integral(self) -> None:
         self.z = np.zeros(4)
+
+    def start_recovery(self) -> None:
+        self.recovering, self.recovery_best, self.recovery_stalled = True, math.inf, 0.0
+
+    def _recover(self, e_level: Vec3, dt: float) -> None:
+        """The recovery ends in the band, or once the error stops falling (a stuck thruster
+        keeps pushing: what is left then is a disturbance, and the integral must take it)."""
+        size = float(np.max(np.abs(e_level) / self.zone))
+        if size < self.recovery_best - 1e-3:
+            self.recovery_best, self.recovery_stalled = size, 0.0
+        else:
+            self.recovery_stalled += dt
+        if size < self.t.recovery_band or self.recovery_stalled > self.t.recovery_stall:
+            self.recovering = False
 
     def integral_force(self, psi: float) -> Vec3:
         """Ki z in the level frame, bounded."""
@@ -89,14 +106,17 @@ class PidController:
         return np.clip(f, -self.bound, self.bound)
 
     def integrate(self, e_level: Vec3, psi: float, dt: float, hold: bool) -> None:
-        if self.recovering and np.all(np.abs(e_level) < self.t.recovery_band * self.zone):
-            self.recovering = False
+        if self.recovering:
+            self._recover(e_level, dt)
         if hold or dt <= 0 or self.recovering:
             return
         inside = np.abs(e_level) < self.zone
         pushing = np.sign(self.unmet) == -np.sign(e_level)  # -Kp e adds to the shortfall
         allowed = inside & ~((np.abs(self.unmet) > 0) & pushing)
-        de = np.where(allowed, e_level, 0.0) * dt
+        # tapered zone: full rate near the setpoint, none at the zone's edge, so a transient
+        # excursion adds little while a steady offset well inside is integrated at once
+        taper = np.clip(1.0 - (e_level / self.zone) ** 2, 0.0, 1.0)
+        de = np.where(allowed, e_level * taper, 0.0) * dt
         dz = np.zeros(4)
         dz[:2] = rot2(psi) @ de[:2]
         dz[2:] = de[2:]

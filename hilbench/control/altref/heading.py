@@ -66,7 +66,7 @@ class HeadingFilter:
             k = 1.0 - math.exp(-max(dt, 0.0) / self.T_c)
             self.psi += k * wrap_pi(heading - self.psi)
         self.r_gyro = float(omega[2])
-        k_r = 1.0 - math.exp(-max(min(dt, 1.0), 0.0) / self.T_r)
+        k_r = 1.0 if self.T_r <= 0 else 1.0 - math.exp(-max(min(dt, 1.0), 0.0) / self.T_r)
         self.r_f += k_r * (self.r_gyro - self.r_f)
         self.t_imu = m.t
 

@@ -200,7 +200,7 @@ class AltDP:
         i = self.allocator.ids.index(tid)
         self.allocator.healthy[i] = not failed
         self.failed_declared[tid] = failed
-        self.controller.recovering = True
+        self.controller.start_recovery()
         self.detector.restart(self.t_last or 0.0, self.tuning.detection.after_declaration)
 
     def _eta4(self) -> np.ndarray:
