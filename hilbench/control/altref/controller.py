@@ -22,9 +22,9 @@ be remembered) and not while the allocation could not deliver it and the error w
 the integral further the same way, nor after a thruster is dropped until every error is back
 inside a tenth of its zone or has stopped falling for 3 s (the excursion between the loss
 and its detection, and the reallocation's transient, are no steady disturbance; integrating
-them overshoots the recovery; an error that stops falling is a disturbance again). The integral's force is bounded by
-`integral_share` of the weaker direction's thrust capacity of the DOF, so that at least the
-rest is left for the feedback.
+them overshoots the recovery; an error that stops falling is a disturbance again). The
+integral's force is bounded by `integral_share` of the weaker direction's thrust capacity of
+the DOF, so that at least the rest is left for the feedback.
 """
 
 from __future__ import annotations
