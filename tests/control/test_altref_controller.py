@@ -43,20 +43,23 @@ def test_the_integral_force_never_exceeds_its_bound():
     pid = make()
     e = np.array([1.0, 0.0, 0.5, 0.05])  # inside the zone, for a long time
     for _ in range(20000):
-        pid.integrate(e, 0.0, 0.1, hold=False)
+        pid.integrate(e, 0.0, 0.1, np.zeros(4, bool), None)
     f = pid.integral_force(0.0)
     assert np.all(np.abs(f) <= pid.bound + 1e-9)
-    assert abs(f[0]) == pytest.approx(pid.bound[0])  # it did reach it
+    # in NED the integral turns with the vehicle: the smaller horizontal bound holds its norm
+    assert abs(f[0]) == pytest.approx(min(pid.bound[0], pid.bound[1]))  # it did reach it
 
 
 def test_no_integration_outside_the_zone_or_into_a_shortfall():
     pid = make()
-    pid.integrate(np.array([5.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)  # 5 m > 4 m zone
+    outside = np.array([5.0, 0.0, 0.0, 0.0])  # 5 m > 4 m zone
+    pid.integrate(outside, 0.0, 1.0, np.zeros(4, bool), None)
     assert pid.z[0] == 0.0
     pid.unmet = np.array([-10.0, 0.0, 0.0, 0.0])  # surge demand -Kp e not delivered
-    pid.integrate(np.array([1.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)
+    pid.integrate(np.array([1.0, 0.0, 0.0, 0.0]), 0.0, 1.0, np.zeros(4, bool), None)
     assert pid.z[0] == 0.0
-    pid.integrate(np.array([-1.0, 0.0, 0.0, 0.0]), 0.0, 1.0, hold=False)  # unwinding is allowed
+    back = np.array([-1.0, 0.0, 0.0, 0.0])  # unwinding is allowed
+    pid.integrate(back, 0.0, 1.0, np.zeros(4, bool), None)
     assert pid.z[0] == pytest.approx(-1.0 * (1 - (1.0 / 4.0) ** 2))  # tapered by the 4 m zone
 
 
@@ -73,3 +76,14 @@ def test_the_heading_error_is_taken_the_short_way():
     eta = np.array([0.0, 0.0, 0.0, math.radians(355.0)])
     _, e = pid.law(eta, zero, np.array([0.0, 0.0, 0.0, math.radians(5.0)]), zero, zero)
     assert e[3] == pytest.approx(math.radians(-10.0))
+
+
+def test_during_a_move_only_the_error_across_the_motion_is_integrated():
+    pid = make()
+    moving = np.array([True, True, False, False])
+    north = np.array([1.0, 0.0])  # moving north, heading east: level x is east
+    pid.integrate(np.array([0.5, -1.0, 0.0, 0.0]), math.pi / 2, 1.0, moving, north)
+    # level (x = east 0.5, y = starboard = south -1.0) is NED (north 1.0, east 0.5): the lag
+    # north is not integrated, the 0.5 m east (a cross current) is, tapered by its 4 m zone
+    assert pid.z[0] == pytest.approx(0.0, abs=1e-12)
+    assert pid.z[1] == pytest.approx(0.5 * (1 - (0.5 / 4.0) ** 2))

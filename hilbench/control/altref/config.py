@@ -94,7 +94,7 @@ class Controller(Section):
     damping_ratio: float = Field(1.0, gt=0, description="zeta of the oscillatory pole pair")
     integral_pole: float = Field(0.25, gt=0, description="the real pole a as a share of omega")
     integral_share: float = Field(
-        0.5, gt=0, le=1, description="bound of |Ki z| as a share of the DOF's weaker thrust"
+        0.7, gt=0, le=1, description="bound of |Ki z| as a share of the DOF's weaker thrust"
     )
     integral_zone: Four = Field(
         (4.0, 4.0, 1.5, 20.0),

@@ -103,13 +103,29 @@ class PidController:
         f = np.zeros(4)
         f[:2] = rot2(psi).T @ (self.Ki[:2] * self.z[:2])
         f[2:] = self.Ki[2:] * self.z[2:]
-        return np.clip(f, -self.bound, self.bound)
+        h_max = float(min(self.bound[0], self.bound[1]))
+        f[2:] = np.clip(f[2:], -self.bound[2:], self.bound[2:])
+        return np.concatenate([np.clip(f[:2], -h_max, h_max), f[2:]])
 
-    def integrate(self, e_level: Vec3, psi: float, dt: float, hold: bool) -> None:
+    def integrate(
+        self, e_level: Vec3, psi: float, dt: float, hold: np.ndarray, along: Vec3 | None
+    ) -> None:
+        """One period of conditional integration. hold: per DOF, the reference is moving
+        it; along: the horizontal direction of motion (NED unit vector) of a move, whose
+        error is tracking lag, while the error across it is a disturbance (a cross
+        current) and is integrated."""
         if self.recovering:
             self._recover(e_level, dt)
-        if hold or dt <= 0 or self.recovering:
+        if dt <= 0 or self.recovering:
             return
+        e_level = np.array(e_level, dtype=float)
+        if along is not None:
+            e_ned = rot2(psi) @ e_level[:2]
+            e_ned -= float(np.dot(e_ned, along)) * along
+            e_level[:2] = rot2(psi).T @ e_ned
+        elif hold[0] or hold[1]:
+            e_level[:2] = 0.0
+        e_level[2:] = np.where(hold[2:], 0.0, e_level[2:])
         inside = np.abs(e_level) < self.zone
         pushing = np.sign(self.unmet) == -np.sign(e_level)  # -Kp e adds to the shortfall
         allowed = inside & ~((np.abs(self.unmet) > 0) & pushing)
@@ -122,10 +138,11 @@ class PidController:
         dz[2:] = de[2:]
         self.z += dz
         limit = np.divide(self.bound, self.Ki, out=np.full(4, np.inf), where=self.Ki > 0)
-        # the bound in NED: per axis the horizontal bound applies to the norm
+        # in NED the integral turns with the vehicle: the smaller horizontal bound on its norm
         h = float(np.hypot(*(self.Ki[:2] * self.z[:2])))
-        if h > self.bound[0] and h > 0:
-            self.z[:2] *= self.bound[0] / h
+        h_max = float(min(self.bound[0], self.bound[1]))
+        if h > h_max and h > 0:
+            self.z[:2] *= h_max / h
         self.z[2:] = np.clip(self.z[2:], -limit[2:], limit[2:])
 
     def law(

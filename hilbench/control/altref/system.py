@@ -384,7 +384,18 @@ class AltDP:
         self.e = e
         moving = on_path or self.reference.moving
         hold_h = active == "heading_depth_hold"
-        self.controller.integrate(e, psi, dt, hold=moving)
+        ne_moving = on_path or self.reference.ne.moving
+        hold = np.array(
+            [
+                ne_moving or hold_h,
+                ne_moving or hold_h,
+                self.reference.d.moving,
+                self.reference.psi.moving,
+            ]
+        )
+        speed = float(np.hypot(*v_d4[:2]))
+        along = v_d4[:2] / speed if ne_moving and speed > 1e-3 and not hold_h else None
+        self.controller.integrate(e, psi, dt, hold, along)
         if hold_h:
             tau_level[:2] = 0.0
         R_tilt = Rzyx(self.heading.roll, self.heading.pitch, 0.0)
