@@ -130,7 +130,7 @@ class Detection(Section):
     filter_time_constant: float = Field(1.0, gt=0, description="s; residual filter")
     velocity_prefilter: float = Field(0.3, gt=0, description="s; low-pass of nu_r")
     thruster_time_constant: float = Field(0.25, gt=0, description="s; shaft response")
-    window: float = Field(6.0, gt=0, description="s; the fit window")
+    window: float = Field(4.0, gt=0, description="s; the fit window")
     baseline_gap: float = Field(8.0, gt=0, description="s; the baseline ends this long ago")
     baseline_span: float = Field(30.0, gt=0, description="s; the baseline's length at most")
     baseline_min: float = Field(10.0, gt=0, description="s; the shortest baseline judged on")
@@ -139,6 +139,12 @@ class Detection(Section):
     )
     arm: float = Field(0.5, gt=0, description="m; a yaw moment weighed as a force at this arm")
     missing_min: float = Field(0.5, gt=0, description="smallest missing fraction declared")
+    strained_missing_min: float = Field(
+        1.5, gt=0, description="smallest missing fraction declared while saturated"
+    )
+    supply_heave_min: float = Field(
+        2.0, gt=0, description="N RMS of vertical thrust needed to judge a supply loss"
+    )
     missing_max: float = Field(3.5, gt=0, description="largest (reversed 2, stuck more)")
     explained_min: float = Field(0.6, gt=0, le=1, description="residual energy explained")
     margin: float = Field(0.2, ge=0, description="explained share over the best rival")

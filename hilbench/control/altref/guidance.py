@@ -67,7 +67,10 @@ class Shaper:
 
     @property
     def moving(self) -> bool:
-        return bool(np.linalg.norm(self.v) > 1e-3 or np.linalg.norm(self.a) > 1e-3)
+        """A manoeuvre is under way: faster than 5 % of v_max. The last centimetres of the
+        linear approach, or the start-up's settling onto a setpoint a few centimetres off,
+        are station keeping, not a move (and must not hold off failure detection)."""
+        return bool(np.linalg.norm(self.v) > 0.05 * self.v_max)
 
 
 class DpReference:

@@ -230,7 +230,7 @@ class AltDP:
         nu_b = mount.body_velocity(bottom, omega) if bottom is not None else None
         nu_r = mount.body_velocity(water, omega) if water is not None else None
         if nu_r is not None:
-            self.nu_r = np.array([nu_r[0], nu_r[1], omega[2]])
+            self.nu_r = np.array([nu_r[0], nu_r[1], omega[2], nu_r[2]])
             self.t_water = m.t_arrival
         if nu_b is not None:
             self.t_bottom = m.t_arrival
@@ -439,10 +439,12 @@ class AltDP:
         saturated = bool(np.any(self.unmet[[0, 1, 3]] != 0))
         limit = np.where(self.f >= 0, self.allocator.f_max, -self.allocator.f_min)
         loaded = bool(np.any(np.abs(self.f) > k.load_max * limit))
-        saturated = saturated or loaded
-        quiet = k.enabled and not manoeuvring and not saturated
+        strained = saturated or loaded
+        quiet = k.enabled and not manoeuvring
         nu_r = self.nu_r if fresh else None
-        idx = self.detector.step(t, dt, nu_r, self.f, self.allocator.healthy.copy(), quiet)
+        idx = self.detector.step(
+            t, dt, nu_r, self.f, self.allocator.healthy.copy(), quiet, strained
+        )
         for i, tid in enumerate(self.allocator.ids):
             self.signals[f"thrust_missing.{tid}"] = float(self.detector.last["alpha"][i])
         if idx is not None:
