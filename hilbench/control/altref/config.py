@@ -130,7 +130,7 @@ class Detection(Section):
     filter_time_constant: float = Field(1.0, gt=0, description="s; residual filter")
     velocity_prefilter: float = Field(0.3, gt=0, description="s; low-pass of nu_r")
     thruster_time_constant: float = Field(0.25, gt=0, description="s; shaft response")
-    window: float = Field(4.0, gt=0, description="s; the fit window")
+    window: float = Field(6.0, gt=0, description="s; the fit window")
     baseline_gap: float = Field(8.0, gt=0, description="s; the baseline ends this long ago")
     baseline_span: float = Field(30.0, gt=0, description="s; the baseline's length at most")
     baseline_min: float = Field(10.0, gt=0, description="s; the shortest baseline judged on")
