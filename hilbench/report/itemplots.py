@@ -212,7 +212,8 @@ def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Dra
         figures, alarms = item_figures(figs, opened, item, full)
     except (OSError, ValueError, KeyError) as exc:  # a log that opens but holds bad data
         return Drawn([], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full, [])
-    return Drawn(figures, "", full, alarms)
+    note = "partial log: the item never finished; rows to its last flush" if opened.partial else ""
+    return Drawn(figures, note, full, alarms)
 
 
 def draw_items(

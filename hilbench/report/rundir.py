@@ -15,6 +15,7 @@ import pyarrow.parquet as pq
 from pydantic import ValidationError
 
 from hilbench.runner.record import ItemRecord, RunRecord
+from hilbench.sim.logfile import PARTIAL_SUFFIX, partial_columns, partial_path, read_partial
 from hilbench.yamlload import InputError, Problem, format_loc
 
 MAX_RECORD_BYTES = 50_000_000
@@ -57,15 +58,20 @@ def _message(kind: str, msg: str) -> str:
 
 @dataclass(frozen=True)
 class ItemLog:
-    """Lazy access to one item's Parquet log: the column names first, data on demand."""
+    """Lazy access to one item's log: the column names first, data on demand. `partial`:
+    the streamed parts of an item that never finished (hilbench.sim.logfile)."""
 
     path: Path
     columns: tuple[str, ...]
+    partial: bool = False
 
     def read(self, columns: list[str]) -> pd.DataFrame:
         """The `t` column and the wanted columns that exist, sorted by time."""
         wanted = ["t", *[c for c in dict.fromkeys(columns) if c in self.columns and c != "t"]]
-        frame = pd.read_parquet(self.path, columns=wanted)
+        if self.partial:
+            frame = read_partial(self.path, wanted)
+        else:
+            frame = pd.read_parquet(self.path, columns=wanted)
         if not frame["t"].is_monotonic_increasing:
             frame = frame.sort_values("t", kind="stable")
         return frame.reset_index(drop=True)
@@ -78,6 +84,12 @@ def open_log(run_dir: Path, item: ItemRecord) -> ItemLog | str:
     path = (root / rel).resolve()
     if not path.is_relative_to(root):
         return f"log path {rel!r} points outside the run directory; not read"
+    partial = path if path.suffix == PARTIAL_SUFFIX else partial_path(path)
+    if not path.is_file() and partial.is_dir():  # the item never finished: what it streamed
+        names = partial_columns(partial)
+        if "t" not in names:
+            return f"partial log {rel} holds no complete rows"
+        return ItemLog(partial, names, partial=True)
     if not path.is_file():
         return "no log recorded" if item.log_file is None else f"log file {rel} is missing"
     try:

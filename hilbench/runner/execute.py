@@ -10,13 +10,16 @@ import traceback
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
 from hilbench.runner.record import CriterionResult, EventRecord, ItemRecord, Status
 from hilbench.runner.results import safe_name
 from hilbench.yamlload import InputError
+
+if TYPE_CHECKING:
+    from hilbench.sim.recorder import Recorder
 
 
 class TestCaseError(Exception):
@@ -84,20 +87,27 @@ def simulate(
 
     seed = case.seed if seed is None else seed
     wall0 = time.perf_counter()
+    recorder: Recorder | None = None
     try:
         with wall_clock_limit(timeout):
             built = build_simulation(case, seed, mutant)
+            recorder = _stream_log(built.simulation, case, run_dir)
             result = built.simulation.run()
     except BuildSkipped as exc:
         return Outcome("skipped", str(exc), seed=seed)
     except InputError as exc:
         return Outcome("error", f"invalid setup: {exc}", seed=seed)
     except WallClockTimeout as exc:
-        return Outcome("error", f"timeout: {exc} (control system hung?)", seed=seed)
+        hung = Outcome("error", f"timeout: {exc} (control system hung?)", seed=seed)
+        return _keep_log(hung, recorder, run_dir, case.id)
     except Exception as exc:  # a bench fault: ERROR with the reason and where it arose
         error = Outcome("error", f"bench error: {_where(exc)}", seed=seed)
         error.traceback = traceback_text(exc)
-        return error
+        return _keep_log(error, recorder, run_dir, case.id)
+    except BaseException:  # the process is going down: the rows so far stay on disk
+        if recorder is not None:
+            recorder.close()
+        raise
     outcome = Outcome(
         None,
         log=result.log,
@@ -108,7 +118,7 @@ def simulate(
         sim_time=result.end_time,
         wall_time=time.perf_counter() - wall0,
     )
-    outcome.log_file = _save_log(run_dir, case.id, result.log)
+    outcome.log_file = _log_rel(case.id)  # written as the item ran
     if result.error is not None:
         outcome.status = "error"
         outcome.reason = str(result.error)
@@ -122,12 +132,33 @@ def _where(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}{at}"
 
 
-def _save_log(run_dir: Path, item_id: str, log: pd.DataFrame) -> str:
-    rel = f"logs/{safe_name(item_id)}.parquet"
-    path = run_dir / rel
-    path.parent.mkdir(parents=True, exist_ok=True)
-    log.to_parquet(path, index=False)
-    return rel
+def _log_rel(item_id: str) -> str:
+    return f"logs/{safe_name(item_id)}.parquet"
+
+
+def _stream_log(simulation: Any, case: Any, run_dir: Path) -> Recorder:
+    """The item's log goes to disk while it runs (hilbench.sim.logfile); what comes back
+    for judging is `t` and the columns the criteria read."""
+    from hilbench.scenario import parse_expression
+    from hilbench.sim.logfile import LogStream, flush_rows
+    from hilbench.sim.recorder import Recorder
+
+    keep = set().union(*(parse_expression(c.expect).signals() for c in case.criteria))
+    stream = LogStream(run_dir / _log_rel(case.id))
+    period = simulation.timing.log_period
+    simulation.recorder = Recorder(stream=stream, flush_rows=flush_rows(period), keep=keep)
+    return simulation.recorder  # type: ignore[no-any-return]
+
+
+def _keep_log(outcome: Outcome, recorder: Recorder | None, run_dir: Path, item: str) -> Outcome:
+    """An item that ended early keeps its log up to its last row."""
+    from hilbench.sim.logfile import find_log
+
+    if recorder is not None:
+        with contextlib.suppress(Exception):  # the item's own error is the one to report
+            recorder.finish()
+    outcome.log_file = find_log(run_dir, _log_rel(item))
+    return outcome
 
 
 def judge(case: Any, outcome: Outcome) -> ItemRecord:

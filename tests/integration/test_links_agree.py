@@ -8,6 +8,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from hilbench.runner.execute import judge, simulate
@@ -40,16 +41,19 @@ def _run(tmp_path: Path, link: str, name: str):  # type: ignore[no-untyped-def]
 
 
 def test_inprocess_and_tcp_lockstep_give_the_same_verdict_and_log(tmp_path: Path) -> None:
-    a, rec_a = _run(tmp_path, "{kind: inprocess}", "inprocess")
-    b, rec_b = _run(tmp_path, "{kind: tcp, pacing: lockstep}", "tcp")
+    a_outcome, rec_a = _run(tmp_path, "{kind: inprocess}", "inprocess")
+    b_outcome, rec_b = _run(tmp_path, "{kind: tcp, pacing: lockstep}", "tcp")
     assert rec_a.status == rec_b.status == "passed", (rec_a.reason, rec_b.reason)
-    assert len(a.log) == len(b.log)
+    # the outcome holds only the criteria's columns; the whole log is the item's file
+    a = pd.read_parquet(tmp_path / "inprocess" / a_outcome.log_file)
+    b = pd.read_parquet(tmp_path / "tcp" / b_outcome.log_file)
+    assert len(a) == len(b)
     for col in ("truth.north", "truth.east", "truth.down", "truth.yaw"):
         # the wire formats carry positions to 1 cm and angles to 0.01 deg: the closed loop
         # may differ by that much, not more
-        np.testing.assert_allclose(a.log[col], b.log[col], atol=0.05)
+        np.testing.assert_allclose(a[col], b[col], atol=0.05)
     # the thruster commands are quantised by the telegram's 16-bit fields: 1/32767
-    np.testing.assert_allclose(a.log["cmd.thruster.4"], b.log["cmd.thruster.4"], atol=0.05)
+    np.testing.assert_allclose(a["cmd.thruster.4"], b["cmd.thruster.4"], atol=0.05)
 
 
 def test_nmea_streams_decode_with_an_independent_parser(tmp_path: Path) -> None:
