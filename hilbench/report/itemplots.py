@@ -32,6 +32,7 @@ FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
 FAULT_KINDS = ("sensor_fault", "fault")  # the runner's event kinds, and a short synonym
 CLEAR_KINDS = ("clear_sensor_fault", "clear")
 MAX_FAULT_FIGURES = 6  # per item; the timeline lists every fault
+READ_COLUMNS = 16  # log columns read at once for the figures (memory, for long logs)
 
 
 @dataclass(frozen=True)
@@ -250,12 +251,18 @@ def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:
 
 
 def _as_arrays(log: ItemLog, wanted: list[str]) -> dict[str, FloatArray]:
-    """Numeric columns as float arrays (booleans become 0/1); other columns are left out."""
-    frame = log.read(wanted)
+    """Numeric columns as float arrays (booleans become 0/1); other columns are left out.
+
+    Read READ_COLUMNS at a time: the Arrow and pandas copies of a hundred columns of an
+    8-hour log, all at once, would be about a gigabyte on top of the arrays kept."""
     out: dict[str, FloatArray] = {}
-    for c in frame.columns:
-        if is_numeric_dtype(frame[c]) or is_bool_dtype(frame[c]):
-            out[c] = frame[c].to_numpy(dtype=np.float64, na_value=np.nan)
+    names = list(dict.fromkeys(wanted))
+    for k in range(0, max(len(names), 1), READ_COLUMNS):
+        frame = log.read(names[k : k + READ_COLUMNS])
+        for c in frame.columns:
+            if c not in out and (is_numeric_dtype(frame[c]) or is_bool_dtype(frame[c])):
+                out[c] = frame[c].to_numpy(dtype=np.float64, na_value=np.nan)
+        del frame
     return out
 
 
