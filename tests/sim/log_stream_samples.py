@@ -10,6 +10,7 @@ from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput
 
 HANG_AT = 2.0  # s, simulated
 KILL_AT = 12.0  # s, simulated
+INTERRUPT_AT = 3.0  # s, simulated
 
 
 class Idle:
@@ -35,4 +36,13 @@ class KillAt(Idle):
     def step(self, inp: ControlInput) -> ControlOutput:
         if inp.t >= KILL_AT:
             os.kill(os.getpid(), signal.SIGKILL)
+        return super().step(inp)
+
+
+class InterruptAt(Idle):
+    """Ctrl-C arrives while it steps at INTERRUPT_AT: the process is going down."""
+
+    def step(self, inp: ControlInput) -> ControlOutput:
+        if inp.t >= INTERRUPT_AT:
+            raise KeyboardInterrupt
         return super().step(inp)

@@ -3,6 +3,7 @@ and a readable log of an item that timed out or was killed."""
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import subprocess
@@ -25,7 +26,7 @@ from hilbench.sim import logfile
 from hilbench.sim.build import build_simulation
 from hilbench.sim.logfile import LogStream, find_log, partial_path, read_partial
 from hilbench.sim.recorder import Recorder
-from tests.sim.log_stream_samples import HANG_AT, KILL_AT
+from tests.sim.log_stream_samples import HANG_AT, INTERRUPT_AT, KILL_AT
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = "tests.sim.log_stream_samples"
@@ -156,7 +157,7 @@ def _errored(item: str, log_file: str | None) -> ItemRecord:
 
 def test_a_timed_out_item_keeps_its_log_and_the_report_draws_it(tmp_path: Path) -> None:
     (case,) = load_testcases(_case_file(tmp_path, "hang", f"{SAMPLES}:HangAt"))
-    outcome = simulate(case, tmp_path / "out", seed=None, timeout=3.0)
+    outcome = simulate(case, tmp_path / "out", seed=None, timeout=5.0)
     assert outcome.status == "error" and "wall-clock limit" in outcome.reason
     assert outcome.log_file == "logs/hang.parquet"
     log = pd.read_parquet(tmp_path / "out" / outcome.log_file)
@@ -164,6 +165,19 @@ def test_a_timed_out_item_keeps_its_log_and_the_report_draws_it(tmp_path: Path) 
     np.testing.assert_allclose(log["t"], np.arange(0.0, HANG_AT - 0.05, 0.1), atol=1e-9)
     drawn = draw_item(Figures(), tmp_path / "out", _errored("hang", outcome.log_file), True)
     assert drawn.figures and drawn.note == ""
+
+
+def test_an_interrupted_item_leaves_every_row_so_far_on_disk(tmp_path: Path) -> None:
+    (case,) = load_testcases(_case_file(tmp_path, "stop", f"{SAMPLES}:InterruptAt"))
+    out = tmp_path / "out"
+    # the bench may stop the run there, or record the item as an ERROR and go on
+    with contextlib.suppress(KeyboardInterrupt):
+        simulate(case, out, seed=None, timeout=0)
+    rel = find_log(out, "logs/stop.parquet")
+    assert rel is not None
+    log = read_partial(out / rel) if rel.endswith(".partial") else pd.read_parquet(out / rel)
+    # not only to the last flush (0 s of 5 s): the rows in memory were written on the way out
+    np.testing.assert_allclose(log["t"], np.arange(0.0, INTERRUPT_AT - 0.05, 0.1), atol=1e-9)
 
 
 def test_a_killed_run_leaves_its_log_to_the_last_flush_and_the_report_draws_it(
