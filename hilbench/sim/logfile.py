@@ -132,10 +132,16 @@ def _parts(partial: Path) -> list[Path]:
 
 
 def _numeric_names(schema: pa.Schema) -> tuple[str, ...]:
-    raw = (schema.metadata or {}).get(_NUMERIC_KEY.encode(), b"[]")
-    names = json.loads(raw)
+    """The names of a part's numeric columns; ValueError unless the part is laid out as
+    LogStream writes it (a run directory is untrusted input like any other file)."""
+    names = json.loads((schema.metadata or {}).get(_NUMERIC_KEY.encode(), b"null"))
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         raise ValueError("the part's numeric column names are damaged")
+    values = pa.list_(pa.float64(), len(names))
+    if len(schema) == 0 or schema.field(0).type != values:
+        raise ValueError("the part's numeric values are not laid out as written")
+    if not all(f.type == pa.string() for f in list(schema)[1:]):
+        raise ValueError("the part's text columns are not text")
     return tuple(names)
 
 

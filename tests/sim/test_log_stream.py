@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pytest
 
 from hilbench.report.canvas import Figures
@@ -206,3 +207,19 @@ def test_a_killed_run_leaves_its_log_to_the_last_flush_and_the_report_draws_it(
         assert isinstance(opened, ItemLog) and opened.partial and "truth.north" in opened.columns
         drawn = draw_item(Figures(), out, item, True)
         assert drawn.figures and drawn.note.startswith("partial log")
+
+
+def test_a_damaged_partial_log_is_a_note_in_the_report_not_a_crash(tmp_path: Path) -> None:
+    partial = tmp_path / "logs" / "bad.partial"
+    partial.mkdir(parents=True)
+    (partial / "part-00001.arrows").write_bytes(b"\xff\xff\xff\xff garbage")
+    table = pa.table({"t": [0.0, 0.1]})  # a valid stream, not laid out as the recorder writes
+    with (
+        pa.OSFile(str(partial / "part-00002.arrows"), "wb") as f,
+        pa.ipc.new_stream(f, table.schema) as writer,
+    ):
+        writer.write_table(table)
+    (partial / "part-00003.arrows").symlink_to(tmp_path / "elsewhere.arrows")
+    assert read_partial(partial).empty
+    note = open_log(tmp_path, _errored("bad", "logs/bad.partial"))
+    assert note == "partial log logs/bad.partial holds no complete rows"
