@@ -244,10 +244,12 @@ def write_parquet(partial: Path, final: Path) -> None:
 
 
 def read_partial(partial: Path, columns: Collection[str] | None = None) -> pd.DataFrame:
-    """A partial log (its complete batches), all columns or the wanted ones that exist."""
+    """A partial log (its complete batches): all columns in log order, or the wanted ones
+    that exist in the order asked (as pandas.read_parquet gives them)."""
     names, text = _kinds(partial)
     if columns is not None:
-        names = [n for n in names if n in columns]
+        known = set(names)
+        names = [n for n in dict.fromkeys(columns) if n in known]
     frames = [_frame(group, names, text) for group in _groups(partial, ROW_GROUP_ROWS)]
     return pd.concat(frames, ignore_index=True) if frames else _frame([], names, text)
 
