@@ -240,6 +240,7 @@ def write_parquet(partial: Path, final: Path) -> None:
     finally:
         if writer is not None:
             writer.close()
+        pa.default_memory_pool().release_unused()  # the row groups' buffers, to the system
     os.replace(temporary, final)
 
 
