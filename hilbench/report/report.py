@@ -19,7 +19,7 @@ from hilbench import __version__
 from hilbench.report import views
 from hilbench.report.canvas import Figureish
 from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
-from hilbench.report.rundir import load_record
+from hilbench.report.rundir import load_record, needs_rebuild
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -215,13 +215,53 @@ def front_matter(record: RunRecord, sheet: Worksheet | None) -> dict[str, Any]:
         "parties": views.parties(sut.get("parties")),
         "independence": views.short(sut.get("independence", "")),
         "worksheet": len(sheet.items) if sheet else None,
+        **configuration_control(record),
+    }
+
+
+def _system_row(cs: dict[str, Any]) -> dict[str, str]:
+    version = cs.get("distribution") or cs.get("version") or cs.get("module_version") or ""
+    return {
+        "name": views.short(str(cs.get("name", ""))),
+        "kind": views.short(str(cs.get("kind", ""))),
+        "link": views.short(str(cs.get("link", "inprocess"))),
+        "version": views.short(str(version)),
+    }
+
+
+def configuration_control(record: RunRecord) -> dict[str, Any]:
+    """What pins the run (runner/provenance.py): hilbench's commit, the substitution, the
+    control systems and every file's digest, formatted for the front matter."""
+    prov, sub = record.provenance, record.substitution
+    bench = prov.get("hilbench", {})
+    if bench.get("commit"):
+        local = " with local changes" if bench.get("dirty") else ""
+        commit = f"git {bench['commit']}{local}"
+    else:
+        commit = f"installed {bench['installed']}" if bench.get("installed") else ""
+    files = [*prov.get("files", [])]
+    files += [prov["program"]] if prov.get("program") else []
+    files += prov.get("fmea_worksheet", [])
+    substitution = ""
+    if sub:
+        skipped = sub.get("not_substitutable") or []
+        system = sub.get("system") or "each case's own system"
+        substitution = f"{sub.get('options', '')}: {system} ran every item; "
+        substitution += f"{len(skipped)} not substitutable (skipped)"
+    return {
+        "bench_commit": commit,
+        "substitution": views.short(substitution),
+        "control_systems": [_system_row(cs) for cs in prov.get("control_systems", [])],
+        "files": [(f.get("role", ""), f.get("path", ""), f.get("sha256", "")) for f in files],
     }
 
 
 def _default_worksheet() -> Path | None:
-    """fixtures/fmea/ of the project in the current folder, as `hilbench run` uses it."""
-    default = Path("fixtures") / "fmea"
-    return default if default.is_dir() else None
+    """The worksheet of the project in the current folder, as `hilbench run` uses it
+    (hilbench.toml's fmea, else fixtures/fmea/; hilbench.project.default_worksheet)."""
+    from hilbench.project import default_worksheet
+
+    return default_worksheet()
 
 
 def _positive_int(text: str) -> int:
@@ -260,6 +300,7 @@ def report_main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage
         return int(exc.code or 0)
+    rebuilt = needs_rebuild(args.run_dir)
     try:
         path = write_report(
             args.run_dir,
@@ -274,5 +315,11 @@ def report_main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"hilbench report: cannot write the report: {exc}", file=sys.stderr)
         return 2
+    if rebuilt:
+        print(
+            f"hilbench report: the run did not finish; {args.run_dir / 'record.json'} was "
+            "rebuilt from its journal and item files (items without one: not run)",
+            file=sys.stderr,
+        )
     print(path)
     return 0

@@ -17,7 +17,16 @@ from hilbench.runner.record import AlarmRecord, CriterionResult, ItemRecord
 
 MAX_TEXT = 400  # characters of one value shown; the record keeps the rest
 MAX_ROWS = 200  # rows of one flattened setup section
-SETUP_ORDER = ("vessel", "uncertainty", "sensors", "environment", "link", "control_system")
+SETUP_ORDER = (
+    "vessel",
+    "overrides",
+    "uncertainty",
+    "sensors",
+    "environment",
+    "link",
+    "control_system",
+    "substitution",
+)
 
 
 class Anchors:
@@ -96,6 +105,7 @@ class CriterionRow:
     verdict: str
     first_violation: str
     detail: str
+    description: str = ""  # the test case's free text for the report
 
 
 def criterion_row(c: CriterionResult) -> CriterionRow:
@@ -110,6 +120,7 @@ def criterion_row(c: CriterionResult) -> CriterionRow:
         verdict=c.verdict,
         first_violation=seconds(c.first_violation),
         detail=c.detail,
+        description=c.description,
     )
 
 

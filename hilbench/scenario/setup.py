@@ -9,15 +9,12 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, Field, field_validator, model_validator
 
-from hilbench.scenario.base import (
-    Degrees,
-    DegreesPerSecond,
-    Meters,
-    MetersPerSecond,
-    Strict,
-)
+from hilbench.scenario.base import Degrees, Depth, Position, Rate, Speed, Strict
 
 FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+# A fixture name, or a relative path with / (hilbench.project.fixtures: a path is relative to
+# the test case and stays inside the project); no absolute paths, no backslashes.
+FIXTURE_REF = r"^[A-Za-z0-9_.][A-Za-z0-9_./-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
 CONTROL_KINDS = ("reference", "module", "command", "external", "ardupilot")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
@@ -33,7 +30,11 @@ def _fixture_shorthand(value: Any) -> Any:
 
 
 class VesselSetup(Strict):
-    fixture: str = Field(pattern=FIXTURE_NAME, description="name of a fixtures/vessels/ file")
+    fixture: str = Field(
+        pattern=FIXTURE_REF,
+        description="vessel fixture: a name (searched in the case's vessels/, the project's "
+        "fixture folders, then hilbench's), or a path relative to this file",
+    )
     overrides: dict[str, Any] = Field(
         default_factory=dict, description="fields of the vessel fixture replaced for this test"
     )
@@ -41,7 +42,10 @@ class VesselSetup(Strict):
 
 class SensorSetup(Strict):
     fixture: str | None = Field(
-        None, pattern=FIXTURE_NAME, description="sensor suite fixture; none: the vessel's own"
+        None,
+        pattern=FIXTURE_REF,
+        description="sensor pack fixture (a name, or a path relative to this file); none: the "
+        "vessel's own",
     )
     overrides: dict[str, dict[str, Any]] = Field(
         default_factory=dict, description="per sensor name, fields replaced for this test"
@@ -66,8 +70,8 @@ class Uncertainty(Strict):
     @field_validator("spread")
     @classmethod
     def _around_one(cls, v: tuple[float, float]) -> tuple[float, float]:
-        if not 0 < v[0] <= 1 <= v[1]:
-            raise ValueError("needs 0 < low <= 1 <= high")
+        if not 0 < v[0] <= 1 <= v[1] <= 10:
+            raise ValueError("needs 0 < low <= 1 <= high <= 10 (a factor of the model)")
         return v
 
 
@@ -253,18 +257,18 @@ class ControlSetup(Strict):
 
 
 class InitialState(Strict):
-    north: Meters = Field(0.0, description="m, NED")
-    east: Meters = Field(0.0, description="m, NED")
-    depth: Meters = Field(0.0, description="m, positive down")
+    north: Position = Field(0.0, description="m, NED")
+    east: Position = Field(0.0, description="m, NED")
+    depth: Depth = Field(0.0, description="m, positive down")
     heading: Degrees = Field(0.0, description="deg from north")
     roll: Degrees = Field(0.0, description="deg")
     pitch: Degrees = Field(0.0, description="deg")
-    u: MetersPerSecond = Field(0.0, description="m/s, surge, BODY")
-    v: MetersPerSecond = Field(0.0, description="m/s, sway, BODY")
-    w: MetersPerSecond = Field(0.0, description="m/s, heave, BODY")
-    p: DegreesPerSecond = Field(0.0, description="deg/s, roll rate, BODY")
-    q: DegreesPerSecond = Field(0.0, description="deg/s, pitch rate, BODY")
-    r: DegreesPerSecond = Field(0.0, description="deg/s, yaw rate, BODY")
+    u: Speed = Field(0.0, description="m/s, surge, BODY")
+    v: Speed = Field(0.0, description="m/s, sway, BODY")
+    w: Speed = Field(0.0, description="m/s, heave, BODY")
+    p: Rate = Field(0.0, description="deg/s, roll rate, BODY")
+    q: Rate = Field(0.0, description="deg/s, pitch rate, BODY")
+    r: Rate = Field(0.0, description="deg/s, yaw rate, BODY")
 
     def eta(self) -> list[float]:
         """[north, east, down, roll, pitch, yaw] in m and rad."""

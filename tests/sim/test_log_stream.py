@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import os
 import subprocess
 import sys
@@ -195,9 +196,15 @@ def test_a_killed_run_leaves_its_log_to_the_last_flush_and_the_report_draws_it(
     done = subprocess.run(
         [*command, "-p", "no:cacheprovider", "-q"], cwd=ROOT, env=env, capture_output=True
     )
-    assert done.returncode == -9, done.stderr.decode()[-2000:]
+    # the item's process is killed: the whole run with it, or (items isolated in child
+    # processes) the item is an ERROR and the run goes on to write its record and report
+    assert done.returncode in (-9, 1), done.stderr.decode()[-2000:]
     rel = find_log(out, "logs/killed.parquet")
     assert rel == "logs/killed.partial"
+    if done.returncode == 1:
+        (item,) = json.loads((out / "record.json").read_text())["items"]
+        assert item["status"] == "error" and item["log_file"] == rel
+        assert "partial log: the item never finished" in (out / "index.html").read_text()
     # flushed every FLUSH_SECONDS = 5 s of log: the rows of the last whole flush survive
     kept = logfile.FLUSH_SECONDS * (KILL_AT // logfile.FLUSH_SECONDS)
     log = read_partial(out / rel, ["t", "truth.down"])
