@@ -1,8 +1,9 @@
 """Peak memory of an 8-hour station-keeping case run end to end, and the size of its log.
 
-Prints `soak_peak_rss_mb <value>` (the peak resident set of the `hilbench run` process:
-simulation, judging and the HTML report) and `soak_log_mb <value>` (logs/<item>.parquet),
-with the resident set sampled along the way, so that a log kept in memory shows as growth.
+Prints `soak_peak_rss_mb <value>` (the peak resident set of the `hilbench run` process or
+of any process it started: simulation, judging and the HTML report) and `soak_log_mb
+<value>` (logs/<item>.parquet), with the resident set sampled along the way, so that a log
+kept in memory shows as growth.
 Target: below 1 GB. The case is testcases/functional/station-keeping-calm.yaml with its
 duration set to --seconds (default 28,800 s); at ~50-200x real time it takes minutes.
 Run: python benchmarks/soak_memory.py [--seconds 28800]
@@ -34,12 +35,17 @@ def soak_case(folder: Path, seconds: float) -> Path:
 
 
 def rss_mb(pid: int) -> float | None:
+    """The largest resident set among `pid` and its descendants (an item may run in a
+    process of its own)."""
     try:
         status = Path(f"/proc/{pid}/status").read_text()
+        children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
     except OSError:
         return None
     found = re.search(r"VmRSS:\s+(\d+) kB", status)
-    return int(found.group(1)) / 1024 if found else None
+    sizes = [int(found.group(1)) / 1024] if found else []
+    sizes += [mb for child in children if (mb := rss_mb(int(child))) is not None]
+    return max(sizes, default=None)
 
 
 def run(seconds: float, sample_every: float) -> tuple[float, float, list[tuple[float, float]]]:
