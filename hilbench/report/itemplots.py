@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
 from hilbench.report import plots, series, signals
@@ -32,6 +33,7 @@ FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
 FAULT_KINDS = ("sensor_fault", "fault")  # the runner's event kinds, and a short synonym
 CLEAR_KINDS = ("clear_sensor_fault", "clear")
 MAX_FAULT_FIGURES = 6  # per item; the timeline lists every fault
+READ_COLUMNS = 8  # log columns read at once for the figures (memory, for long logs)
 
 
 @dataclass(frozen=True)
@@ -212,7 +214,8 @@ def draw_item(figs: Figures, run_dir: Path, item: ItemRecord, full: bool) -> Dra
         figures, alarms = item_figures(figs, opened, item, full)
     except (OSError, ValueError, KeyError) as exc:  # a log that opens but holds bad data
         return Drawn([], f"figures not drawn: {type(exc).__name__}: {str(exc)[:300]}", full, [])
-    return Drawn(figures, "", full, alarms)
+    note = "partial log: the item never finished; rows to its last flush" if opened.partial else ""
+    return Drawn(figures, note, full, alarms)
 
 
 def draw_items(
@@ -249,12 +252,21 @@ def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:
 
 
 def _as_arrays(log: ItemLog, wanted: list[str]) -> dict[str, FloatArray]:
-    """Numeric columns as float arrays (booleans become 0/1); other columns are left out."""
-    frame = log.read(wanted)
+    """Numeric columns as float arrays (booleans become 0/1); other columns are left out.
+
+    Read READ_COLUMNS at a time, each column copied out of its read: all at once, an 8-hour
+    log's Arrow and pandas copies of the 165 columns the figures draw would be about a
+    gigabyte on top of the arrays kept (measured: 1.3 GB for the report of one item)."""
     out: dict[str, FloatArray] = {}
-    for c in frame.columns:
-        if is_numeric_dtype(frame[c]) or is_bool_dtype(frame[c]):
-            out[c] = frame[c].to_numpy(dtype=np.float64, na_value=np.nan)
+    names = list(dict.fromkeys(wanted))
+    for k in range(0, max(len(names), 1), READ_COLUMNS):
+        frame = log.read(names[k : k + READ_COLUMNS])
+        for c in frame.columns:
+            if c not in out and (is_numeric_dtype(frame[c]) or is_bool_dtype(frame[c])):
+                # a copy of its own: a view would keep the whole read's buffers alive
+                out[c] = np.array(frame[c].to_numpy(dtype=np.float64, na_value=np.nan))
+        del frame
+        pa.default_memory_pool().release_unused()  # the read's buffers, back to the system
     return out
 
 

@@ -392,10 +392,11 @@ class TestCaseItem(pytest.Item):
         """The item's ERROR when its process ended without a record (its log, if any part of
         it reached the disk, is kept)."""
         from hilbench.runner import execute
+        from hilbench.sim.logfile import find_log
 
-        log = run_dir / "logs" / f"{results.safe_name(self.case.id)}.parquet"
+        log = f"logs/{results.safe_name(self.case.id)}.parquet"
         outcome = execute.Outcome("error", reason, seed=self._seed(), wall_time=wall_time)
-        outcome.log_file = str(log.relative_to(run_dir)) if log.is_file() else None
+        outcome.log_file = find_log(run_dir, log)  # the parts it streamed, if it never finished
         return execute.judge(self.case, outcome)
 
     def _finish(self, record: ItemRecord) -> None:

@@ -9,6 +9,7 @@ import os
 import textwrap
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from hostile_contract_systems import FAIL_AT
 
@@ -94,8 +95,9 @@ def test_an_estimate_not_available_yet_passes_on_every_link_logged_as_undefined(
     for link in LINKS:
         outcome, status, reason, _ = _run(tmp_path, "NotAvailableUntilFirstFix", link)
         assert (link, status, reason) == (link, "passed", "")
-        assert outcome.log is not None
-        first, fixed = outcome.log.iloc[0], outcome.log.iloc[3]  # t = 0 and t = FAIL_AT
+        assert outcome.log_file is not None  # the outcome holds the criteria's columns only
+        log = pd.read_parquet(tmp_path / link.replace(" ", "-") / outcome.log_file)
+        first, fixed = log.iloc[0], log.iloc[3]  # t = 0 and t = FAIL_AT
         assert math.isnan(first["cs.estimate.north"]) and math.isnan(first["cs.estimate.yaw"])
         assert fixed["cs.estimate.north"] == pytest.approx(1.0, abs=1e-3)  # wire: 1 mm
         assert math.isnan(fixed["cs.signal.quality"]) and math.isnan(fixed["cs.signal.gone"])
