@@ -2,7 +2,7 @@ extends: _minerva-dp.yaml
 id: fmea-hipap-latency
 title: HiPAP fixes 2 s later than usual during a 20 m move
 fmea: [FMEA-HIPAP-LATENCY]
-requirements: [REQ-EST-LATENCY]
+requirements: [REQ-EST-LATENCY, REQ-DP-SETPOINT]
 tags: [fmea, minerva, hipap, position_reference, latency]
 purpose: >
   From 10 s on, each HiPAP fix arrives 2 s later than usual (about 2.6 s after its
@@ -26,6 +26,7 @@ criteria:
   - name: the estimate within 0.5 m of the truth during the move
     expect: max(hypot(truth.north - cs.estimate.north, truth.east - cs.estimate.east)) < 0.5 m
     during: [move, move + 60 s]
-  - name: settled within 0.5 m of the target no later than 70 s after the move
-    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.5 m, within=70 s)
+  - name: settled within 0.5 m of the target no later than 90 s after the move
+    description: 20 m at the working speed (below 0.26 m/s, REQ-DP-SETPOINT) is about 80 s, plus the approach into the band
+    expect: settles(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east), 0.5 m, within=90 s)
     after: move
