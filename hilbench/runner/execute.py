@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import pandas as pd
 
 from hilbench.runner import interrupt
+from hilbench.runner.journal import CollectedItem
 from hilbench.runner.record import CriterionResult, EventRecord, ItemRecord, Status
 from hilbench.runner.results import safe_name
 from hilbench.yamlload import InputError
@@ -251,20 +252,12 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
         a.model_copy(update={"expected": True}) if f"cs.alarm.{a.name}" in asserted else a
         for a in outcome.alarms
     ]
+    identity = CollectedItem.of(case, outcome.seed).model_dump(exclude={"nodeid"})
     return ItemRecord(
-        id=case.id,
-        title=case.title,
-        category=case.category,
-        tags=list(case.tags),
-        fmea=list(case.fmea),
-        requirements=list(case.requirements),
-        purpose=case.purpose,
-        preconditions=list(case.preconditions),
-        source=str(getattr(case, "source", "")),
+        **identity,
         status=status,
         reason=reason,
         traceback=outcome.traceback,
-        seed=outcome.seed,
         setup=outcome.setup,
         events=outcome.events,
         criteria=criteria,

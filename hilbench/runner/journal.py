@@ -43,6 +43,23 @@ class CollectedItem(BaseModel):
     source: str = ""
     seed: int = 0
 
+    @classmethod
+    def of(cls, case: Any, seed: int, nodeid: str = "") -> CollectedItem:
+        """The identity fields of a test case, as every item record of it carries them."""
+        return cls(
+            nodeid=nodeid,
+            id=case.id,
+            title=case.title,
+            category=case.category,
+            tags=list(case.tags),
+            fmea=list(case.fmea),
+            requirements=list(case.requirements),
+            purpose=case.purpose,
+            preconditions=list(case.preconditions),
+            source=str(getattr(case, "source", "")),
+            seed=seed,
+        )
+
 
 def append(run_dir: Path, event: str, **fields: Any) -> None:
     """One line, in one write (O_APPEND keeps concurrent writers' lines whole)."""

@@ -312,20 +312,7 @@ class TestCaseItem(pytest.Item):
         self.substitution: dict[str, Any] | None = None  # hilbench run --control, for the record
 
     def identity(self) -> journal.CollectedItem:
-        c = self.case
-        return journal.CollectedItem(
-            nodeid=self.nodeid,
-            id=c.id,
-            title=c.title,
-            category=c.category,
-            tags=list(c.tags),
-            fmea=list(c.fmea),
-            requirements=list(c.requirements),
-            purpose=c.purpose,
-            preconditions=list(c.preconditions),
-            source=str(getattr(c, "source", "")),
-            seed=self._seed(),
-        )
+        return journal.CollectedItem.of(self.case, self._seed(), self.nodeid)
 
     def _seed(self) -> int:
         """The seed the item runs at: --hilbench-seeds' own, else --hilbench-seed, else the
