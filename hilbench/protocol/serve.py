@@ -19,7 +19,7 @@ import re
 import sys
 import time
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TextIO
 
 from hilbench.control.contract import (
@@ -259,14 +259,16 @@ class _Server:
 _SYSTEM = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")
 
 
-def load_system(spec: str) -> ControlSystem:
+def load_system(spec: str, search_path: Sequence[str] = ()) -> ControlSystem:
     """'package.module:ClassName' -> an instance (importlib, never eval); the current folder
-    is searched first, as `python -m` does."""
+    is searched first, as `python -m` does, and the folders of search_path after what is
+    installed (the bench passes the case's folder and its project's root)."""
     if not _SYSTEM.fullmatch(spec):
         raise ValueError(f"--system must be module:Class, got {spec!r}")
     module_name, class_name = spec.split(":")
     if os.getcwd() not in sys.path:  # as `python -m`: the user's own module in this folder
         sys.path.insert(0, os.getcwd())
+    sys.path.extend(f for f in search_path if f not in sys.path)
     module = importlib.import_module(module_name)
     cls = getattr(module, class_name, None)
     if not isinstance(cls, type):
@@ -285,6 +287,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--serial", metavar="DEVICE", help="serial data link (kind serial): a device, or fd:N"
     )
     p.add_argument("--baud", type=int, default=115200)
+    p.add_argument(
+        "--search-path",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder to find the system's module in, after installed modules (repeatable)",
+    )
     p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S")
     return p
 
@@ -293,7 +302,7 @@ def control_main(argv: list[str]) -> int:
     args = build_parser().parse_args(argv)
     try:
         host, port = parse_address(args.connect)
-        system = load_system(args.system)
+        system = load_system(args.system, args.search_path)
     except (ValueError, ImportError) as exc:
         print(f"hilbench control: {exc}", file=sys.stderr)
         return 2

@@ -217,6 +217,8 @@ def link_config(
         else:
             system = c.module or _mutant_class_path(mutant) or REFERENCE_CLASS
             connect = ["--connect", "{host}:{port}", "--system", system]
+            if c.module is not None:  # found in its own process as in-process (docs/own-system.md)
+                connect += [f"--search-path={f}" for f in _user_module_folders(case)]
             if link.kind == "serial":
                 connect += ["--serial", "{serial}"]
             options["control_command"] = [sys.executable, "-m", "hilbench.cli", "control", *connect]
@@ -230,10 +232,16 @@ def _import_user_module(case: TestCase, module_name: str) -> Any:
     """The user's module: importable as installed, or from the current folder, the test
     case's own or its project's root (searched last, so that no file there shadows an
     installed module)."""
+    sys.path.extend(f for f in _user_module_folders(case) if f not in sys.path)
+    return importlib.import_module(module_name)
+
+
+def _user_module_folders(case: TestCase) -> list[str]:
+    """Where a user's control module may lie when it is not installed: the current folder,
+    the test case's own and its project's root, in that order."""
     folders = [os.getcwd(), *([str(Path(case.source).resolve().parent)] if case.source else [])]
     folders.append(str(project_for(case.source or None).root))
-    sys.path.extend(f for f in dict.fromkeys(folders) if f not in sys.path)
-    return importlib.import_module(module_name)
+    return list(dict.fromkeys(folders))
 
 
 def make_control_system(
