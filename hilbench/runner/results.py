@@ -9,6 +9,7 @@ import re
 import shutil
 import sys
 import tempfile
+import textwrap
 from importlib import metadata
 from pathlib import Path
 
@@ -229,6 +230,7 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
     shown = [[visible(cell) for cell in row] for row in rows]  # titles, reasons: escaped
     widths = [max(len(row[i]) for row in shown) for i in range(len(shown[0]))]
     lines = ["  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row)) for row in shown]
+    lines += reason_lines(records)
     counts: dict[str, int] = {}
     for r in records:
         counts[r.status] = counts.get(r.status, 0) + 1
@@ -236,6 +238,17 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
         ", ".join(f"{n} {status.replace('_', ' ')}" for status, n in sorted(counts.items()))
     )
     return lines
+
+
+def reason_lines(records: list[ItemRecord], width: int = 100) -> list[str]:
+    """The whole reason of every item that was skipped, errored or did not run, wrapped at
+    words: the table above shows only its start, and the user must be able to act on it."""
+    lines: list[str] = []
+    for r in records:
+        if r.reason and worst_criterion(r) is None:
+            text = visible(" ".join(r.reason.split()))
+            lines += textwrap.wrap(f"{r.id}: {text}", width, subsequent_indent="    ")
+    return ["reasons:", *("  " + line for line in lines)] if lines else []
 
 
 def failure_text(record: ItemRecord) -> str:
