@@ -37,6 +37,9 @@ def program_argv(
     as often as it takes (each crash costs only the item it ran)."""
     argv = [*paths, "--hilbench-collect-all", "--hilbench-out", str(out)]
     argv += ["--rootdir", str(Path.cwd()), "-o", "addopts=", "-o", "testpaths=", "-q"]
+    # pytest-benchmark, where installed, warns once per worker that xdist disables it; a
+    # run of test cases has no benchmarks to disable
+    argv += ["-p", "no:benchmark"]
     if n and n != "0":
         argv += ["-n", str(n), "--max-worker-restart", str(MAX_WORKER_RESTARTS)]
     for flag, value in (("-k", k), ("-m", m)):
