@@ -72,6 +72,16 @@ def test_walkthrough_runs_in_a_fresh_venv_outside_the_checkout(venv: Path, tmp_p
     report = (repo / "reports" / "mine" / "index.html").read_text(encoding="utf-8")
     assert "REQ-STATION" in report  # the project's worksheet, found through hilbench.toml
     assert (repo / "reports" / "mine" / "junit.xml").is_file()
+    # the shipped FMEA program, from the wheel, against the user's module by --control
+    fmea = {i["id"]: i for i in _items(repo / "reports" / "fmea-mine")}
+    assert sorted(fmea) == ["fmea-gps-lost", "fmea-hipap-lost"]
+    for item in fmea.values():
+        assert item["status"] == "passed", item
+        assert item["setup"]["control_system"]["name"] == "mydp:MyDP"
+        substitution = item["setup"]["substitution"]
+        assert substitution["system"] == "mydp:MyDP"
+        assert substitution["replaced_system"] == "module mydp:MyDP"  # the project default
+        assert "/hilbench/data/testcases/fmea/" in str(item["source"])  # the wheel's program
 
 
 def _items(run_dir: Path) -> list[dict[str, object]]:
