@@ -13,104 +13,26 @@ fraction of the limit (0.25: a quarter of the limit to spare). A row is
 - `FAIL`   a seed failed or errored.
 
 A criterion with no measured value (`always(not alarm)`) or a limit of 0 has no margin: it
-is `ok` when every seed passed. Bench self-checks (`kind: bench`) are listed apart. The exit
-code is 1 when any row is LOW or FAIL (or an item errored), so CI can gate on it.
+is `ok` when every seed passed. A statistical criterion (`over_seeds: {at_least: 0.95}`) is
+judged on the share of seeds passing its check, not on its worst seed: `ok` or `FAIL` by
+that verdict, `not judged` with fewer seeds than it needs (not a failure of the gate; the
+verdict lines below the table say so). Bench self-checks (`kind: bench`) are listed apart.
+The exit code is 1 when any row is LOW or FAIL (or an item errored), so CI can gate on it.
+The run's record holds the same table (`seed_robustness`, at a 20 % margin) and its report
+shows it ("Seed robustness"): `hilbench report RUN_DIR` draws it from the record.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-from collections.abc import Iterable
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
-from hilbench.runner.seeds import split_seeded_id
+from hilbench.runner.record import RunRecord
+from hilbench.runner.seeds import MARGIN_WANTED, Row, rows_of, verdict_line
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
-NOTE = "seed margin:"
-
-
-@dataclass
-class Row:
-    """One criterion of one test item, over all the seeds it ran at."""
-
-    item: str
-    criterion: str
-    kind: str = "system"
-    sense: str = ""
-    unit: str = ""
-    limit: float | None = None
-    values: list[float] = field(default_factory=list)
-    seeds: int = 0
-    failed: list[int] = field(default_factory=list)
-    note: str = ""
-
-    def worst(self) -> float | None:
-        """The measured value nearest the limit (or past it) over the seeds."""
-        if not self.values:
-            return None
-        return max(self.values) if self.sense in ("<", "<=") else min(self.values)
-
-    def margin(self) -> float | None:
-        """(limit - worst) / |limit| for `<`, (worst - limit) / |limit| for `>`."""
-        worst = self.worst()
-        if worst is None or self.limit is None or self.limit == 0 or not self.sense:
-            return None
-        gap = self.limit - worst if self.sense in ("<", "<=") else worst - self.limit
-        return gap / abs(self.limit)
-
-    def status(self, wanted: float) -> str:
-        if self.failed:
-            return "FAIL"
-        m = self.margin()
-        if m is None or m >= wanted:
-            return "ok"
-        return "noted" if self.note else "LOW"
-
-
-def rows_of(items: Iterable[ItemRecord], notes: dict[tuple[str, str], str]) -> list[Row]:
-    """Rows keyed by (item id without its [seed=S], criterion name), in the items' order."""
-    rows: dict[tuple[str, str], Row] = {}
-    for item in items:
-        base, _ = split_seeded_id(item.id)
-        for c in item.criteria:
-            key = (base, c.name)
-            row = rows.setdefault(key, Row(base, c.name, note=notes.get(key, "")))
-            _add(row, item, c)
-    return list(rows.values())
-
-
-def _add(row: Row, item: ItemRecord, c: CriterionResult) -> None:
-    row.seeds += 1
-    row.kind, row.sense, row.unit = c.kind, row.sense or c.sense, row.unit or c.unit
-    if c.limit is not None:
-        row.limit = c.limit
-    if c.measured is not None and math.isfinite(c.measured):
-        row.values.append(c.measured)
-    if c.verdict in ("fail", "error") or item.status == "error":
-        row.failed.append(item.seed)
-
-
-def written_notes(items: Iterable[ItemRecord]) -> dict[tuple[str, str], str]:
-    """(item, criterion) -> the reason a criterion's description gives for a small margin."""
-    from hilbench.scenario import load_testcases
-    from hilbench.yamlload import InputError
-
-    notes: dict[tuple[str, str], str] = {}
-    for source in sorted({i.source for i in items if i.source}):
-        try:
-            cases = load_testcases(Path(source))
-        except (InputError, OSError):
-            continue
-        for case in cases:
-            for crit in case.criteria:
-                text = crit.description
-                if NOTE in text.lower():
-                    notes[(case.id, crit.name)] = text[text.lower().index(NOTE) + len(NOTE) :]
-    return notes
+__all__ = ["Row", "check", "rows_of", "seeds_main", "table"]
 
 
 def _fmt(v: float | None) -> str:
@@ -145,13 +67,15 @@ def table(rows: list[Row], wanted: float) -> list[str]:
     return ["  ".join(c.ljust(widths[i]) for i, c in enumerate(line)).rstrip() for line in lines]
 
 
-def check(run_dir: Path, wanted: float) -> tuple[list[Row], list[str]]:
+def check(run_dir: Path, wanted: float) -> tuple[list[Row], list[str], list[str]]:
+    """The rows, the written reasons of the `noted` ones, and the statistical verdicts."""
     record = RunRecord.model_validate_json((run_dir / "record.json").read_text(encoding="utf-8"))
-    rows = rows_of(record.items, written_notes(record.items))
+    rows = rows_of(record.items)
     notes = [
         f"{r.item} / {r.criterion}: {r.note.strip()}" for r in rows if r.status(wanted) == "noted"
     ]
-    return rows, notes
+    verdicts = [verdict_line(r.over_seeds) for r in rows if r.over_seeds is not None]
+    return rows, notes, verdicts
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -159,7 +83,17 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("paths", nargs="*", metavar="PATH", help="test cases to run")
     p.add_argument("--seeds", type=int, default=20, help="seeds per item (default 20)")
     p.add_argument("--record", help="check this run directory instead of running")
-    p.add_argument("--margin", type=float, default=0.2, help="margin wanted (default 0.2)")
+    p.add_argument(
+        "--margin",
+        type=float,
+        default=MARGIN_WANTED,
+        help=f"margin wanted (default {MARGIN_WANTED})",
+    )
+    p.add_argument(
+        "--report",
+        action="store_true",
+        help="also write the run's HTML report (long for a big program; else: hilbench report)",
+    )
     p.add_argument("-n", help="parallel workers (pytest-xdist)")
     p.add_argument("--out", default="reports/seeds", help="run directory")
     p.add_argument("--markdown", help="also write the table to this file")
@@ -184,14 +118,16 @@ def seeds_main(argv: list[str]) -> int:
         run_dir = Path(args.out)
         argv_run = ["run", *args.paths, "--seeds", str(args.seeds), "--out", str(run_dir)]
         argv_run += ["-n", args.n] if args.n else []
-        code = hilbench([*argv_run, "--hilbench-no-report"])
+        code = hilbench([*argv_run] if args.report else [*argv_run, "--hilbench-no-report"])
         if code == EXIT_USAGE or not (run_dir / "record.json").is_file():
             return EXIT_USAGE
-    rows, notes = check(run_dir, args.margin)
+    rows, notes, verdicts = check(run_dir, args.margin)
     lines = table(rows, args.margin)
     print("\n".join(lines))
     for note in notes:
         print(f"noted: {note}")
+    for line in verdicts:
+        print(f"over seeds: {line}")
     bad = [r for r in rows if r.status(args.margin) in ("LOW", "FAIL")]
     seeds = max((r.seeds for r in rows), default=0)
     print(f"seed_robustness {len(rows) - len(bad)}/{len(rows)} criteria at {seeds} seeds")

@@ -35,6 +35,7 @@ from hilbench.runner.limits import (
     parse_size,
     size_text,
 )
+from hilbench.runner.overseeds import OverSeedsJudge
 from hilbench.runner.provenance import pin_item
 from hilbench.runner.record import ItemRecord
 from hilbench.runner.substitute import (
@@ -58,6 +59,13 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         type=int,
         default=1,
         help="run every item at N seeds: its own and N-1 derived ones (ids end in [seed=S])",
+    )
+    group.addoption(
+        "--hilbench-seed-index",
+        type=int,
+        default=None,
+        help="run every item at the K-th of its --seeds seeds only (K = 0: its own), ids "
+        "unchanged (hilbench qualify --seeds)",
     )
     group.addoption(
         "--hilbench-collect-all",
@@ -140,6 +148,7 @@ def pytest_configure(config: pytest.Config) -> None:
             except results.RunDirInUse as exc:
                 raise pytest.UsageError(str(exc)) from None
         config.pluginmanager.register(RecordCollector(config, Path(out)), "hilbench-records")
+        config.pluginmanager.register(OverSeedsJudge(config), "hilbench-over-seeds")
         if config.getoption("--hilbench-verbose"):
             config.pluginmanager.register(ItemLines(config), "hilbench-lines")
     else:
@@ -251,13 +260,18 @@ class YamlTestFile(pytest.File):
 def _seeded(cases: list[Any], config: pytest.Config) -> Iterator[tuple[Any, int | None]]:
     """Each case with the seed its item runs at (None: its own or --hilbench-seed); with
     --hilbench-seeds N > 1, N items per case with ids ending in [seed=S]."""
-    from hilbench.runner.seeds import derived_seeds, seeded_id
+    from hilbench.runner.seeds import derived_seed, derived_seeds, seeded_id
 
     n = int(config.getoption("--hilbench-seeds"))
     if n < 1:
         raise pytest.UsageError(f"--seeds needs a count of at least 1, got {n}")
     given = config.getoption("--hilbench-seed")
+    index = config.getoption("--hilbench-seed-index")
     for case in cases:
+        if index is not None:  # one pass of hilbench qualify --seeds: the same k-th seed
+            seed = derived_seed(case.seed if given is None else int(given), int(index))
+            yield case.model_copy(update={"seed": seed}), seed
+            continue
         if n == 1:
             yield case, None
             continue
@@ -335,7 +349,7 @@ class TestCaseItem(pytest.Item):
             record = self._judge(run_dir)
         if interrupt.ACTIVE is not None and interrupt.ACTIVE.at_once:
             raise KeyboardInterrupt  # the user's second Ctrl-C, not the system's error
-        self._finish(record)
+        record = self._finish(record)
         if record.status == "skipped":
             pytest.skip(record.reason)
         if record.status == "error":
@@ -386,13 +400,18 @@ class TestCaseItem(pytest.Item):
         outcome.log_file = find_log(run_dir, log)  # the parts it streamed, if it never finished
         return execute.judge(self.case, outcome)
 
-    def _finish(self, record: ItemRecord) -> None:
+    def _finish(self, record: ItemRecord) -> ItemRecord:
+        from hilbench.runner import seeds
+
+        pooled = int(self.config.getoption("--hilbench-seeds")) > 1  # judged over seeds
+        record = seeds.pooled(record) if pooled else seeds.single_seed(record)
         record = pin_item(record, self.case, self.substitution)  # digests, overrides
         self.record = record
         self.user_properties.append(("hilbench_record", record.model_dump_json()))
         run_dir = self.config.stash[_out_key]
         results.save_item(run_dir, record)
         journal.finished(run_dir, record.id, record.status)
+        return record
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> str:
         if isinstance(excinfo.value, CriteriaFailedError | TestCaseValidationError):

@@ -25,6 +25,16 @@ Status = Literal["passed", "failed", "error", "skipped", "not_run"]
 Verdict = Literal["pass", "fail", "marginal", "error"]
 
 
+class OverSeedsSpec(BaseModel):
+    """What a statistical criterion asks of its per-seed check (scenario/overseeds.py)."""
+
+    at_least: float = Field(description="share of seeds, in (0, 1), that must pass the check")
+    min_seeds: int = Field(description="fewer seeds than this: the share is not judged")
+    confidence: float | None = Field(
+        None, description="judge the one-sided lower confidence bound at this level, not the share"
+    )
+
+
 class CriterionResult(BaseModel):
     name: str
     expression: str = Field(description="the criterion as written in the test case")
@@ -42,6 +52,50 @@ class CriterionResult(BaseModel):
     kind: Literal["system", "bench"] = Field(
         "system", description="system: a verdict on the control system; bench: a self-check"
     )
+    over_seeds: OverSeedsSpec | None = Field(
+        None,
+        description="a statistical criterion: this result is the per-seed check; the verdict "
+        "on the case is the share of seeds passing it (RunRecord.over_seeds)",
+    )
+
+
+class OverSeedsVerdict(BaseModel):
+    """The verdict of a statistical criterion over the seeds of one case."""
+
+    case: str = Field(description="the item id without its [seed=S]")
+    criterion: str
+    expression: str = ""
+    kind: Literal["system", "bench"] = "system"
+    at_least: float
+    min_seeds: int
+    confidence: float | None = None
+    seeds: int = Field(0, description="seeds with a per-seed result (errors left out)")
+    passed: int = Field(0, description="seeds whose per-seed check passed")
+    share: float | None = Field(None, description="passed / seeds")
+    lower_bound: float | None = Field(
+        None, description="one-sided lower confidence bound on the share (Clopper-Pearson)"
+    )
+    bound_level: float = Field(0.95, description="confidence level of lower_bound")
+    verdict: Literal["pass", "fail", "not_judged"]
+    failed_seeds: list[int] = Field(default_factory=list)
+    reason: str = ""
+
+
+class SeedRow(BaseModel):
+    """One row of the seed-robustness table (hilbench seeds): a criterion over its seeds."""
+
+    case: str
+    criterion: str
+    kind: Literal["system", "bench"] = "system"
+    seeds: int
+    worst: float | None = None
+    limit: float | None = None
+    sense: str = ""
+    unit: str = ""
+    margin: float | None = Field(None, description="(limit - worst) / |limit|, signed")
+    status: str = Field(description="ok | noted | LOW | FAIL | over seeds (statistical)")
+    failed_seeds: list[int] = Field(default_factory=list)
+    reason: str = Field("", description="the written reason for a small margin (seed margin:)")
 
 
 class EventRecord(BaseModel):
@@ -140,3 +194,11 @@ class RunRecord(BaseModel):
         "(0: none) and isolation (child process per item, or in-process)",
     )
     items: list[ItemRecord] = Field(default_factory=list)
+    seeds_per_case: int = Field(1, description="most seeds any case ran at (hilbench run --seeds)")
+    seed_robustness: list[SeedRow] = Field(
+        default_factory=list,
+        description="with several seeds per case: the table of hilbench seeds (margin 20 %)",
+    )
+    over_seeds: list[OverSeedsVerdict] = Field(
+        default_factory=list, description="the verdicts of statistical criteria over the seeds"
+    )

@@ -122,7 +122,7 @@ def environment() -> dict[str, str]:
 
 
 def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -> Path:
-    from hilbench.runner import provenance
+    from hilbench.runner import provenance, seeds
 
     run_dir.mkdir(parents=True, exist_ok=True)
     systems = sorted({str(i.setup.get("control_system", {}).get("name", "")) for i in items})
@@ -140,6 +140,7 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         ),
         substitution=provenance.run_substitution(items),
         items=sorted(items, key=lambda r: item_sort_key(r.id)),  # matrix values: 2 before 10
+        **seeds.record_fields(items),  # the seed table and the statistical verdicts
     )
     if program:  # checked by `hilbench run` before anything ran
         from hilbench.runner.program import load_program

@@ -9,6 +9,7 @@ The expression must give one verdict over the window: a comparison of reduced va
 temporal form (always, eventually, holds_for, settles, raised), or `and`/`or`/`not` of those.
 `kind: bench` marks a self-check of the bench (its watchdog, its counters), which says
 nothing about the control system and is reported apart from the verdicts on it.
+`over_seeds: {at_least: 0.95}` makes a statistical criterion (overseeds.py).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from hilbench.scenario.base import PlainText, PositiveSeconds, Strict
 from hilbench.scenario.expression import parse_expression
 from hilbench.scenario.fields import CriterionText, TimeRef
 from hilbench.scenario.functions import measures_time, written_unit
+from hilbench.scenario.overseeds import OverSeeds
 from hilbench.scenario.units import UNITS, parse_si, unit
 
 MarginalValue = Annotated[
@@ -55,6 +57,11 @@ class Criterion(Strict):
         "of the bench itself (its vehicle-side watchdog stops the thrusters, its counters "
         "count), reported apart; a failed self-check makes the item an error, not a failure "
         "of the system",
+    )
+    over_seeds: OverSeeds | None = Field(
+        None,
+        description="a statistical criterion: the check must hold in at least this share of "
+        "seeds (judged with hilbench run --seeds N; scenario/overseeds.py)",
     )
 
     @field_validator("unit")

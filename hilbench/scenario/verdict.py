@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hilbench.runner.record import CriterionResult, EventRecord, Verdict
+from hilbench.runner.record import CriterionResult, EventRecord, OverSeedsSpec, Verdict
 from hilbench.scenario.criteria import Criterion
 from hilbench.scenario.evaluate import (
     EventMissingError,
@@ -196,6 +196,7 @@ def evaluate_criterion(
         "expression": crit.expect,
         "description": crit.description,
         "kind": crit.kind,
+        "over_seeds": over_seeds_spec(crit),
     }
     if "t" not in log.columns or len(log) == 0:
         return CriterionResult(**base, verdict="error", detail="the log is empty")
@@ -242,6 +243,14 @@ def _result(crit: Criterion, outcome: Outcome, base: dict[str, Any]) -> Criterio
         first_violation=outcome.first_violation,
         detail=outcome.detail,
     )
+
+
+def over_seeds_spec(crit: Criterion) -> OverSeedsSpec | None:
+    """What a statistical criterion asks, for the record (None for an ordinary one)."""
+    o = crit.over_seeds
+    if o is None:
+        return None
+    return OverSeedsSpec(at_least=o.at_least, min_seeds=o.seeds_needed(), confidence=o.confidence)
 
 
 def evaluate_criteria(
