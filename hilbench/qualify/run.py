@@ -3,8 +3,11 @@
 1. the unmodified reference system runs the program; anything short of all-pass aborts
    (a test that fails the known-good system cannot tell a bug from itself);
 2. each mutant runs the program (`--fast`: stop at its first failing item), once per seed
-   with `--seeds N` (each case's own seed, then 101, 202, ...: a mutant counts as caught
-   only when it is caught at every seed);
+   with `--seeds N`: pass k (k = 0 .. N - 1) runs every case at the k-th of the seeds that
+   `hilbench run --seeds N` gives it (its own, then its own + 1000 k: the rule of
+   hilbench.runner.seeds.derived_seeds, so qualify's seeds are the ones the seed-robustness
+   check has run the reference at). A mutant counts as caught only when it is caught at
+   every seed;
 3. the mutant-by-test matrix, the score, the mutants no test catches (gaps in the
    program), the marginal catches (every failing value within 10 % of its limit) and the
    tests that catch nothing (weak tests) are printed and written to `<out>/qualify.json`
@@ -21,8 +24,7 @@ from pathlib import Path
 
 from hilbench.qualify.mutants import MUTANTS, Mutant, mutant_by_id
 from hilbench.qualify.table import Qualification, write_html
-
-SEED_STEP = 101  # the k-th extra seed is k * SEED_STEP (the first run keeps the cases' own)
+from hilbench.runner.seeds import SEED_STRIDE
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -42,14 +44,21 @@ def _parser() -> argparse.ArgumentParser:
         "--seeds",
         type=int,
         default=1,
-        help="run every mutant at N seeds: the cases' own, then 101, 202, ... (default 1)",
+        help="run every mutant at N seeds, those of hilbench run --seeds N: each case's own, "
+        f"then its own + {SEED_STRIDE}, + {2 * SEED_STRIDE}, ... (default 1)",
     )
     return p
 
 
-def seed_list(n: int) -> list[int | None]:
-    """None: each case's own seed; then k * SEED_STEP for k = 1 .. n - 1."""
-    return [None] + [k * SEED_STEP for k in range(1, max(n, 1))]
+def seed_list(n: int) -> list[int]:
+    """The seed indices of the passes, 0 .. n - 1: pass k runs every case at
+    derived_seeds(its seed, n)[k] (`--hilbench-seed-index k`; 0 is the case's own)."""
+    return list(range(max(n, 1)))
+
+
+def seed_label(index: int) -> str:
+    """How a pass is named in the table and its run folder: `case`, `case+1000`, ..."""
+    return "case" if index == 0 else f"case+{SEED_STRIDE * index}"
 
 
 def catch_margins(run_dir: Path) -> dict[str, float | None]:
@@ -83,7 +92,7 @@ def _run_program(
     args: argparse.Namespace,
     mutant: str | None,
     stop_first: bool,
-    seed: int | None = None,
+    seed_index: int = 0,
 ) -> dict[str, str]:
     """Item id -> status for one pass over the program (pytest in this process)."""
     import pytest
@@ -92,8 +101,8 @@ def _run_program(
 
     argv = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
     argv += ["--hilbench-no-report", "--hilbench-overwrite", "-p", "no:cacheprovider"]
-    if seed is not None:
-        argv += ["--hilbench-seed", str(seed)]
+    if seed_index:
+        argv += ["--hilbench-seed-index", str(seed_index)]
     if mutant is not None:
         argv += ["--hilbench-mutant", mutant]
     if stop_first:
@@ -137,7 +146,7 @@ def qualify_main(argv: list[str]) -> int:
     print("hilbench qualify: the unmodified reference system first")
     baseline: dict[str, str] = {}
     for seed in seeds:
-        label = "baseline" if seed is None else f"baseline-seed{seed}"
+        label = "baseline" if seed == 0 else f"baseline-{seed_label(seed)}"
         statuses = _run_program(args.paths, out / label, args, None, False, seed)
         if not statuses:
             print("hilbench qualify: no test items ran", file=sys.stderr)
@@ -160,10 +169,11 @@ def qualify_main(argv: list[str]) -> int:
     for m in mutants:
         print(f"hilbench qualify: mutant {m.id}: {m.description}")
         for seed in seeds:
-            run_dir = out / (m.id if seed is None else f"{m.id}-seed{seed}")
+            run_dir = out / (m.id if seed == 0 else f"{m.id}-{seed_label(seed)}")
             statuses = _run_program(args.paths, run_dir, args, m.id, args.fast, seed)
-            label = "case" if seed is None else str(seed)
-            q.add(m.id, m.description, statuses, seed=label, margins=catch_margins(run_dir))
+            q.add(
+                m.id, m.description, statuses, seed=seed_label(seed), margins=catch_margins(run_dir)
+            )
     for line in q.lines():
         print(line)
     (out / "qualify.json").write_text(json.dumps(q.to_dict(), indent=2), encoding="utf-8")

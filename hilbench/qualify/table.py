@@ -21,7 +21,7 @@ MARGINAL_SHARE = 0.10  # of the limit: a failing value closer than this is a mar
 
 @dataclass
 class SeedRun:
-    seed: str  # "case" for each case's own seed, else the override
+    seed: str  # "case" for each case's own seed, "case+1000" for the next (runner/seeds.py)
     statuses: dict[str, str]  # item -> status
     margins: dict[str, float | None] = field(default_factory=dict)
     """item -> how far its most decisive failing criterion is past its limit, as a share of

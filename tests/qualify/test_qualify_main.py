@@ -11,7 +11,7 @@ from hilbench.qualify import run
 
 
 def _fake_program(baseline: dict[str, str], per_mutant: dict[str, str]):
-    def program(paths, out: Path, args, mutant, stop_first, seed=None):
+    def program(paths, out: Path, args, mutant, stop_first, seed_index=0):
         return dict(baseline if mutant is None else per_mutant)
 
     return program
@@ -71,6 +71,7 @@ def test_catch_margins_read_the_failing_criteria_of_a_record(tmp_path: Path) -> 
     assert margins["never"] is None and "ok" not in margins
 
 
-def test_seeds_are_the_cases_own_then_multiples_of_101() -> None:
-    assert run.seed_list(1) == [None]
-    assert run.seed_list(3) == [None, 101, 202]
+def test_qualify_s_passes_are_the_seed_indices_of_hilbench_run_seeds() -> None:
+    assert run.seed_list(1) == [0]
+    assert run.seed_list(3) == [0, 1, 2]
+    assert [run.seed_label(k) for k in range(3)] == ["case", "case+1000", "case+2000"]
