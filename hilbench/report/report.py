@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -20,6 +20,7 @@ from hilbench.report import views
 from hilbench.report.canvas import Figureish
 from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
 from hilbench.report.rundir import load_record, needs_rebuild
+from hilbench.report.seedviews import bench_section, on_system, seed_section
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -61,6 +62,7 @@ class ItemView:
     sim_time: str
     wall_time: str
     plots_limited: bool = False
+    bench_checks: list[views.CriterionRow] = field(default_factory=list)  # kind: bench
 
 
 def write_report(
@@ -129,6 +131,8 @@ def report_context(
         "finding_anchor": lambda f: f"finding-{f.number}",
         "generated": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
         "hilbench_version": __version__,
+        "seeds": seed_section(record),  # seedviews.py: Seed robustness, statistical criteria
+        "bench": bench_section(items, {it.id: anchors("item", it.id) for it in items}),
     }
 
 
@@ -150,14 +154,14 @@ def item_view(
     its_findings: list[Finding],
     drawn: Drawn,
 ) -> ItemView:
-    worst = worst_criterion(it)
+    worst = worst_criterion(on_system(it))  # a bench self-check is no verdict on the system
     return ItemView(
         item=it,
         anchor=anchors("item", it.id),
         worst=_worst_text(worst) if worst else "",
         setup=views.setup_sections(it.setup),
         timeline=views.timeline(it),
-        criteria=[views.criterion_row(c) for c in it.criteria],
+        criteria=[views.criterion_row(c) for c in on_system(it).criteria],
         alarms=[views.alarm_row(a, it.criteria) for a in it.alarms if _noteworthy(a, it)]
         + [views.alarm_row(a, it.criteria, from_log=True) for a in drawn.log_alarms],
         quiet_alarms=[a.name for a in it.alarms if not _noteworthy(a, it)],
@@ -169,6 +173,7 @@ def item_view(
         sim_time=views.duration(it.sim_time),
         wall_time=views.duration(it.wall_time),
         plots_limited=not drawn.full,
+        bench_checks=[views.criterion_row(c) for c in it.criteria if c.kind == "bench"],
     )
 
 
