@@ -97,6 +97,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-n", help="parallel workers (pytest-xdist)")
     p.add_argument("--out", default="reports/seeds", help="run directory")
     p.add_argument("--markdown", help="also write the table to this file")
+    p.add_argument(
+        "--control",
+        help="run every case against this system (hilbench run --control), e.g. the second "
+        "known-good system hilbench.control.altref:AltDP",
+    )
     return p
 
 
@@ -118,6 +123,7 @@ def seeds_main(argv: list[str]) -> int:
         run_dir = Path(args.out)
         argv_run = ["run", *args.paths, "--seeds", str(args.seeds), "--out", str(run_dir)]
         argv_run += ["-n", args.n] if args.n else []
+        argv_run += [f"--control={args.control}"] if args.control else []
         code = hilbench([*argv_run] if args.report else [*argv_run, "--hilbench-no-report"])
         if code == EXIT_USAGE or not (run_dir / "record.json").is_file():
             return EXIT_USAGE

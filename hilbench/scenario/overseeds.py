@@ -1,8 +1,7 @@
 """A statistical criterion: the share of seeds in which a criterion's check holds.
 
     - name: loss detected
-      expect: raised(cs.alarm.thruster_failure, within: 10 s)
-      after: loss
+      expect: raised(cs.alarm.thruster_failure_4, within=10 s, after=thruster_loss)
       over_seeds: {at_least: 0.95}          # in at least 95 % of seeds
 
 Where a quantity is inherently random (the detection time of a lightly loaded thruster),

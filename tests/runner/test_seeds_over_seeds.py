@@ -27,7 +27,7 @@ def _item(seed: int, passed: bool, at_least: float, min_seeds: int = 2) -> ItemR
     spec = OverSeedsSpec(at_least=at_least, min_seeds=min_seeds)
     crit = CriterionResult(
         name="detected",
-        expression="raised(cs.alarm.thruster_failure, within: 10 s)",
+        expression="raised(cs.alarm.thruster_failure_4, within=10 s, after=thruster_loss)",
         verdict="pass" if passed else "fail",
         over_seeds=spec,
     )
