@@ -180,3 +180,19 @@ def test_a_bad_over_seeds_names_file_line_and_field(
         f"{case}:13:28:" in err and "criteria[1].over_seeds.at_least: Input should be less" in err
     )
     assert "criteria[2].over_seeds.at_leest: unknown key; did you mean at_least?" in err
+
+
+def test_hilbench_seeds_gates_on_the_share_not_on_the_worst_seed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from hilbench.qualify.seeds import seeds_main
+    from hilbench.runner.results import write_run_record
+
+    for at_least, code in ((0.95, 1), (0.5, 0)):
+        run = tmp_path / str(at_least)
+        items = [_item(s, s < 6, at_least, min_seeds=10) for s in range(10)]  # 60 % pass
+        write_run_record(run, items)
+        assert seeds_main(["--record", str(run)]) == code
+        out = capsys.readouterr().out
+        word = "FAILED" if code else "PASSED"
+        assert f"over seeds: {word}     loss / detected: 6/10 seeds (60.0 %)" in out
