@@ -20,7 +20,7 @@ from hilbench.report import views
 from hilbench.report.canvas import Figureish
 from hilbench.report.itemplots import Drawn, draw_items, needs_full_set
 from hilbench.report.rundir import load_record, needs_rebuild
-from hilbench.report.seedviews import bench_section, on_system, seed_section
+from hilbench.report.seedviews import bench_section, on_system, seed_section, worst_candidates
 from hilbench.report.templating import render
 from hilbench.report.traceability import (
     Coverage,
@@ -154,7 +154,7 @@ def item_view(
     its_findings: list[Finding],
     drawn: Drawn,
 ) -> ItemView:
-    worst = worst_criterion(on_system(it))  # a bench self-check is no verdict on the system
+    worst = worst_criterion(worst_candidates(it))  # not a bench check, nor a share over seeds
     return ItemView(
         item=it,
         anchor=anchors("item", it.id),

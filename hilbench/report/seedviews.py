@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from hilbench.report.verdicts import fmt, op_of
 from hilbench.runner.record import CriterionResult, ItemRecord, OverSeedsVerdict, RunRecord, SeedRow
-from hilbench.runner.seeds import MARGIN_WANTED, pct, record_fields
+from hilbench.runner.seeds import MARGIN_WANTED, pct, record_fields, split_seeded_id
 
 
 @dataclass(frozen=True)
@@ -175,3 +175,13 @@ def on_system(it: ItemRecord) -> ItemRecord:
     if not any(c.kind == "bench" for c in it.criteria):
         return it
     return it.model_copy(update={"criteria": [c for c in it.criteria if c.kind != "bench"]})
+
+
+def worst_candidates(it: ItemRecord) -> ItemRecord:
+    """The criteria that may be an item's worst: its verdicts on the system, less (in a seed
+    item of a --seeds run) its statistical checks, whose verdict is the share over seeds."""
+    system = on_system(it)
+    if split_seeded_id(it.id)[1] is None:
+        return system
+    kept = [c for c in system.criteria if c.over_seeds is None]
+    return system.model_copy(update={"criteria": kept}) if kept else system

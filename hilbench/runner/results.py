@@ -19,6 +19,7 @@ from hilbench.printable import visible
 from hilbench.runner import journal
 from hilbench.runner.console import item_sort_key, shorten_words
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
+from hilbench.runner.seeds import split_seeded_id
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
@@ -197,6 +198,8 @@ def write_report_quietly(run_dir: Path, fmea: str | None = None) -> Path | None:
 def worst_criterion(record: ItemRecord) -> CriterionResult | None:
     order = {"error": 0, "fail": 1, "marginal": 2, "pass": 3}
     on_system = [c for c in record.criteria if c.kind == "system" or c.verdict != "pass"]
+    if split_seeded_id(record.id)[1] is not None:  # a seed item: its shares are judged apart
+        on_system = [c for c in on_system if c.over_seeds is None] or on_system
     if not on_system:
         return None
     return min(on_system, key=lambda c: (order[c.verdict], -_margin_used(c)))

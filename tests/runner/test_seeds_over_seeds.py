@@ -152,6 +152,9 @@ def test_a_run_at_seeds_judges_the_share_in_record_junit_and_console(
     assert junit["over_seeds[never holds]"] == "failure"
     console = capfd.readouterr().out
     assert "FAILED     coin / never holds: 0/3 seeds (0.0 %), at least 50.0 %" in console
+    # a seed item's worst criterion is a verdict of its own, not a per-seed share check
+    (line,) = [x for x in console.splitlines() if x.startswith("coin[seed=7] ")]
+    assert "depth kept" in line and "never holds" not in line
 
     # at one seed: the per-seed checks decide the item; the shares are not judged (skipped)
     one, xml1 = tmp_path / "one", tmp_path / "one.xml"
