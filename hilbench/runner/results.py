@@ -20,6 +20,7 @@ from hilbench.printable import visible
 from hilbench.runner import journal
 from hilbench.runner.console import item_sort_key, shorten_words
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
+from hilbench.runner.seeds import split_seeded_id
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
@@ -123,7 +124,7 @@ def environment() -> dict[str, str]:
 
 
 def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -> Path:
-    from hilbench.runner import provenance
+    from hilbench.runner import provenance, seeds
 
     run_dir.mkdir(parents=True, exist_ok=True)
     systems = sorted({str(i.setup.get("control_system", {}).get("name", "")) for i in items})
@@ -141,6 +142,7 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         ),
         substitution=provenance.run_substitution(items),
         items=sorted(items, key=lambda r: item_sort_key(r.id)),  # matrix values: 2 before 10
+        **seeds.record_fields(items),  # the seed table and the statistical verdicts
     )
     if program:  # checked by `hilbench run` before anything ran
         from hilbench.runner.program import load_program
@@ -197,6 +199,8 @@ def write_report_quietly(run_dir: Path, fmea: str | None = None) -> Path | None:
 def worst_criterion(record: ItemRecord) -> CriterionResult | None:
     order = {"error": 0, "fail": 1, "marginal": 2, "pass": 3}
     on_system = [c for c in record.criteria if c.kind == "system" or c.verdict != "pass"]
+    if split_seeded_id(record.id)[1] is not None:  # a seed item: its shares are judged apart
+        on_system = [c for c in on_system if c.over_seeds is None] or on_system
     if not on_system:
         return None
     return min(on_system, key=lambda c: (order[c.verdict], -_margin_used(c)))
