@@ -35,6 +35,9 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     problems = [parallel] if parallel else _program_problems(args.program)
     paths, sub, found = _program_and_substitution(args)
     problems = problems or found or _validation_problems(paths, sub)
+    live: list[str] = []
+    if not problems and getattr(args, "live", False):
+        live, problems = _live_argv(args, paths)
     if problems:
         for p in problems:
             print(p, file=sys.stderr)
@@ -63,11 +66,15 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--hilbench-program", str(Path(args.program).resolve())]
     if args.x:
         pytest_args.append("-x")
+    pytest_args += live
     code = int(pytest.main(pytest_args + extra))
     if code == 5:
         print("hilbench: no test cases found in " + " ".join(paths), file=sys.stderr)
         return EXIT_USAGE
     if code in (0, 1, 2):  # 2: pytest's INTERRUPTED, which the plugin keeps for Ctrl-C
+        recorded = Path(args.record_case) if getattr(args, "record_case", None) else None
+        if live and recorded is not None and recorded.is_file():
+            print(f"hilbench: session recorded as {recorded} (hilbench run {recorded} replays it)")
         report = out / "index.html"
         print(
             f"hilbench: report in {report}" if report.is_file() else f"hilbench: results in {out}"
@@ -75,6 +82,83 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_INTERRUPTED if code == 2 else code
     print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
     return EXIT_FAILED if code == 3 else EXIT_USAGE
+
+
+def _live_argv(args: argparse.Namespace, paths: list[str]) -> tuple[list[str], list[str]]:
+    """The plugin's --hilbench-live options for `run --live` and `console` (hilbench.live),
+    or the problems: the console watches one item, in this process's child."""
+    from hilbench.live.server import free_port, is_loopback, new_token, url
+    from hilbench.live.session import LiveOptions
+    from hilbench.scenario import load_testcases
+
+    cases = [c for p in paths for c in load_testcases(Path(p))]
+    if len(cases) != 1 or args.seeds != 1 or (args.n and args.n != "0"):
+        what = f"{len(cases)} test items" if len(cases) != 1 else "-n or --seeds"
+        return [], [f"--live watches one test item at one seed, without -n; {what} given"]
+    if not 0 <= args.port <= 65535 or not 0 < args.pace <= 1000:
+        return [], ["--port is 0-65535 (0: a free one); --pace is in (0, 1000]"]
+    try:
+        port = args.port or free_port(args.host)
+    except OSError as exc:
+        return [], [f"--host {args.host}: cannot serve there: {exc.strerror or exc}"]
+    token = "" if is_loopback(args.host) else new_token()
+    options = LiveOptions(
+        host=args.host,
+        port=port,
+        token=token,
+        rate=float("inf") if args.pace >= 1000 else args.pace,
+        paused=args.paused,
+        record_case=str(Path(args.record_case).resolve()) if args.record_case else None,
+        open_ended=args.command == "console",
+    )
+    print(f"hilbench: live console at {url(args.host, port, token)}", flush=True)
+    argv = ["--hilbench-live", options.to_json()]
+    if args.timeout is None:
+        argv += ["--hilbench-timeout", "0"]  # a watched run lasts as long as it is watched
+    return argv, []
+
+
+def _cmd_console(args: argparse.Namespace, extra: list[str]) -> int:
+    """An open-ended live session on one case: it runs until End on the page."""
+    defaults = {
+        "verbose": 0, "control": None, "control_command": None, "link": None, "k": None,
+        "m": None, "n": None, "x": False, "junitxml": None, "seed": None, "seeds": 1,
+        "timeout": None, "memory_limit": None, "fmea": None, "program": None, "live": True,
+    }  # fmt: skip
+    for key, value in defaults.items():
+        setattr(args, key, getattr(args, key, value))
+    args.paths = [args.case]
+    return _cmd_run(args, extra)
+
+
+def _add_live_options(parser: argparse.ArgumentParser, console: bool) -> None:
+    if not console:
+        parser.add_argument(
+            "--live",
+            action="store_true",
+            help="watch the run on a local web page and act by hand (docs/live.md)",
+        )
+    parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to serve the page on (default 127.0.0.1; elsewhere the URL has a token)",
+    )
+    parser.add_argument("--port", type=int, default=0, help="port (default: a free one)")
+    parser.add_argument(
+        "--pace",
+        type=float,
+        default=1.0,
+        help="simulated seconds per wall second of a lockstep run (default 1; 1000: as fast "
+        "as it goes); Faster/Slower on the page change it",
+    )
+    parser.add_argument(
+        "--paused", action="store_true", help="start paused (a lockstep run waits for Resume)"
+    )
+    parser.add_argument(
+        "--record-case",
+        metavar="OUT.yaml",
+        help="write the session as a scripted test case that replays it (same seed, times)",
+    )
 
 
 def _program_and_substitution(args: argparse.Namespace) -> tuple[list[str], Any, list[str]]:
@@ -389,7 +473,22 @@ def build_parser() -> argparse.ArgumentParser:
         help="program file for the record's header: title, revision, phase (FAT...), "
         "the system under test's version and commit, the parties",
     )
+    _add_live_options(run, console=False)
     run.set_defaults(func=_cmd_run)
+
+    console = sub.add_parser(
+        "console",
+        help="an open-ended live session on one test case (docs/live.md)",
+        description="Run one test case with the live console until End is pressed on the "
+        "page; then judge and report it like any run.",
+    )
+    console.add_argument("case", metavar="CASE", help="a test-case file")
+    console.add_argument("--out", help="run directory (default reports/run-<UTC time>)")
+    console.add_argument(
+        "--overwrite", action="store_true", help="replace the run already in the --out folder"
+    )
+    _add_live_options(console, console=True)
+    console.set_defaults(func=_cmd_console)
 
     validate = sub.add_parser("validate", help="check test cases without running them")
     validate.add_argument("paths", nargs="+", metavar="PATH", help="as for run (hilbench:fmea)")
@@ -439,7 +538,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return EXIT_USAGE
-    if extra and args.command in ("validate", "list", "schema"):
+    if extra and args.command in ("validate", "list", "schema", "console"):
         parser.error(f"unrecognised arguments: {' '.join(extra)}")
     try:
         return int(args.func(args, extra))

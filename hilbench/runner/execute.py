@@ -85,26 +85,37 @@ def wall_clock_limit(seconds: float) -> Iterator[None]:
 
 
 def simulate(
-    case: Any, run_dir: Path, seed: int | None, timeout: float, mutant: str | None = None
+    case: Any,
+    run_dir: Path,
+    seed: int | None,
+    timeout: float,
+    mutant: str | None = None,
+    live: str | None = None,
 ) -> Outcome:
     """Build and run the item's simulation; SIGALRM ends it politely past `timeout` (the
-    hard limits are the parent process's, hilbench.runner.isolate)."""
+    hard limits are the parent process's, hilbench.runner.isolate). `live`: the options
+    (JSON) of the live console watching it (hilbench.live)."""
     seed = case.seed if seed is None else seed
     wall0 = time.perf_counter()
-    outcome = _simulate(case, run_dir, seed, timeout, mutant)
+    outcome = _simulate(case, run_dir, seed, timeout, mutant, live)
     outcome.wall_time = time.perf_counter() - wall0
     return outcome
 
 
-def _simulate(case: Any, run_dir: Path, seed: int, timeout: float, mutant: str | None) -> Outcome:
+def _simulate(
+    case: Any, run_dir: Path, seed: int, timeout: float, mutant: str | None, live: str | None
+) -> Outcome:
     from hilbench.sim.build import BuildSkipped, build_simulation
 
     recorder: Recorder | None = None
     try:
         with wall_clock_limit(timeout):
-            built = build_simulation(case, seed, mutant)
-            recorder = _stream_log(built.simulation, case, run_dir)
-            result = built.simulation.run()
+            if live is None:
+                built = build_simulation(case, seed, mutant)
+                recorder = _stream_log(built.simulation, case, run_dir)
+                result = built.simulation.run()
+            else:
+                built, recorder, result = _simulate_live(case, run_dir, seed, mutant, live)
     except BuildSkipped as exc:
         return Outcome("skipped", str(exc), seed=seed)
     except InputError as exc:
@@ -139,6 +150,27 @@ def _simulate(case: Any, run_dir: Path, seed: int, timeout: float, mutant: str |
         outcome.reason = str(result.error)
         outcome.traceback = traceback_text(result.error.__cause__)  # what the system raised
     return outcome
+
+
+def _simulate_live(case: Any, run_dir: Path, seed: int, mutant: str | None, live: str) -> Any:
+    """The run with the live console watching (hilbench.live): the same simulation, its
+    observer set; the session ends (and is recorded) when the run ends, however it ends."""
+    from hilbench.live import run as live_run
+    from hilbench.sim.build import build_simulation
+
+    options = live_run.LiveOptions.from_json(live)
+    if options.open_ended:
+        case = live_run.open_ended(case)
+    built = build_simulation(case, seed, mutant)
+    recorder = _stream_log(built.simulation, case, run_dir)
+    watching = live_run.start(case, built.simulation, options, seed)
+    ended_by = "error"
+    try:
+        result = built.simulation.run()
+        ended_by = f"error: {result.error}" if result.error else result.ended_by
+    finally:
+        watching.finish(ended_by)
+    return built, recorder, result
 
 
 _FRAME = re.compile(r'^  File "(?P<file>[^"]+)", line \d+')

@@ -119,6 +119,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--hilbench-link", default=None, help="tcp | serial | inprocess: every case's link"
     )
     group.addoption("--hilbench-verbose", action="store_true", help="one line per item as it ends")
+    group.addoption(
+        "--hilbench-live", default=None, help="watch the item live: hilbench.live options (JSON)"
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -355,6 +358,7 @@ class TestCaseItem(pytest.Item):
             seed=self.seed if self.seed is not None else config.getoption("--hilbench-seed"),
             timeout=config.getoption("--hilbench-timeout"),
             mutant=config.getoption("--hilbench-mutant"),
+            live=config.getoption("--hilbench-live"),
         )
         self.outcome = outcome
         return execute.judge(self.case, outcome)

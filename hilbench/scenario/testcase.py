@@ -11,6 +11,7 @@ from hilbench.scenario.base import PlainText, PositiveSeconds, Strict
 from hilbench.scenario.criteria import Criterion
 from hilbench.scenario.environment import Environment
 from hilbench.scenario.events import Event
+from hilbench.scenario.manual import MAX_MANUAL, ManualAction
 from hilbench.scenario.setup import (
     ControlSetup,
     InitialState,
@@ -91,6 +92,11 @@ class TestCase(Strict):
     )
     events: list[Event] = Field(default_factory=list, description="in any order")
     criteria: list[Criterion] = Field(default_factory=list, description="acceptance criteria")
+    manual: list[ManualAction] = Field(
+        default_factory=list,
+        max_length=MAX_MANUAL,
+        description="actions the live console offers as buttons (hilbench run --live)",
+    )
 
     _source: str = PrivateAttr("")
     _doc: Doc = PrivateAttr(default_factory=lambda: Doc({}))
@@ -131,6 +137,21 @@ class TestCase(Strict):
             if ev.name is None:
                 ev.name = f"{ev.action}_{i}"
         return self
+
+    @field_validator("manual")
+    @classmethod
+    def _manual_names(cls, v: list[ManualAction], info: ValidationInfo) -> list[ManualAction]:
+        names = [m.name for m in v]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"manual action names must be unique: {', '.join(twice)}")
+        events = {ev.name for ev in info.data.get("events", [])}
+        clash = sorted(set(names) & events)
+        if clash:
+            raise ValueError(
+                f"manual action names must differ from event names: {', '.join(clash)}"
+            )
+        return v
 
     @property
     def source(self) -> str:

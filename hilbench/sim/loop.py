@@ -140,6 +140,10 @@ class Simulation:
     log_forces: bool = True
     path: PathMonitor = field(default_factory=PathMonitor)
     pacer: Any = None  # hilbench.protocol.pacing.RealTimePacer for `pacing: realtime`
+    # hilbench.live.session.LiveSession: sees each logged row (`row`) and, at each control
+    # period, returns the operator's actions as events to fire now (`control_period`); it
+    # may hold the loop there (pause, slower pacing) but changes nothing else
+    observer: Any = None
 
     def __post_init__(self) -> None:
         self.x = np.array(self.x0, dtype=float)
@@ -203,6 +207,9 @@ class Simulation:
                 if self.pacer is not None and k > 0 and k % steps_per_control == 0:
                     self.lateness = float(self.pacer.wait())  # real time: wait for the clock
                 self._fire_time_events(eps)
+                if self.observer is not None and k % steps_per_control == 0:
+                    for ev in self.observer.control_period(self):
+                        self._fire(ev)  # after the scripted ones: a replay's order
                 truth = self._truth()
                 parts.sensors.sample(truth)
                 log_now = k % steps_per_log == 0
@@ -511,6 +518,8 @@ class Simulation:
         if output is not None:
             self._log_status(output, row, text)
         self.recorder.record(row, text)
+        if self.observer is not None:
+            self.observer.row(row, text)
 
     def _log_forces(self, row: dict[str, float]) -> None:
         breakdown = self.parts.plant.breakdown
