@@ -235,9 +235,7 @@ class LiveSession:
         place, hilbench.sim.scheduled)."""
         t = sim.t
         if name == END_EVENT:
-            event = Event.model_validate(
-                {"name": END_EVENT, "at": t, "end": "ended from the live console"}
-            )
+            event = Event.model_validate({"name": END_EVENT, "at": t, "end": True})
         else:
             event = self.actions[name].event_at(t, self._event_name(name), values)
         self.used.append(event)
@@ -275,6 +273,11 @@ class LiveSession:
         if "t" not in self._series:
             self._series["t"] = array("d", [math.nan]) * self._rows
             self._columns.insert(0, "t")
+
+    @property
+    def rows(self) -> int:
+        """Rows seen so far."""
+        return self._rows
 
     def finish(self, ended_by: str) -> None:
         self.ended, self.ended_by = True, ended_by

@@ -140,17 +140,11 @@ class TestCase(Strict):
 
     @field_validator("manual")
     @classmethod
-    def _manual_names(cls, v: list[ManualAction], info: ValidationInfo) -> list[ManualAction]:
+    def _manual_names(cls, v: list[ManualAction]) -> list[ManualAction]:
         names = [m.name for m in v]
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
             raise ValueError(f"manual action names must be unique: {', '.join(twice)}")
-        events = {ev.name for ev in info.data.get("events", [])}
-        clash = sorted(set(names) & events)
-        if clash:
-            raise ValueError(
-                f"manual action names must differ from event names: {', '.join(clash)}"
-            )
         return v
 
     @property
