@@ -34,9 +34,11 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         )
     problems = [parallel] if parallel else _program_problems(args.program)
     paths, sub, found = _program_and_substitution(args)
-    problems = problems or found or _validation_problems(paths, sub)
+    watched = bool(getattr(args, "live", False))
+    problems = problems or found or (_live_problems(args, paths) if watched else [])
+    problems = problems or _validation_problems(paths, sub)
     live: list[str] = []
-    if not problems and getattr(args, "live", False):
+    if not problems and watched:
         live, problems = _live_argv(args, paths)
     if problems:
         for p in problems:
@@ -84,19 +86,29 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     return EXIT_FAILED if code == 3 else EXIT_USAGE
 
 
-def _live_argv(args: argparse.Namespace, paths: list[str]) -> tuple[list[str], list[str]]:
-    """The plugin's --hilbench-live options for `run --live` and `console` (hilbench.live),
-    or the problems: the console watches one item, in this process's child."""
-    from hilbench.live.server import free_port, is_loopback, new_token, url
-    from hilbench.live.session import LiveOptions
+def _live_problems(args: argparse.Namespace, paths: list[str]) -> list[str]:
+    """The live console watches one item at one seed (before every item is built)."""
     from hilbench.scenario import load_testcases
+    from hilbench.yamlload import InputError
 
-    cases = [c for p in paths for c in load_testcases(Path(p))]
+    try:
+        cases = [c for p in paths for c in load_testcases(Path(p))]
+    except InputError:
+        return []  # the validation says what is wrong
     if len(cases) != 1 or args.seeds != 1 or (args.n and args.n != "0"):
         what = f"{len(cases)} test items" if len(cases) != 1 else "-n or --seeds"
-        return [], [f"--live watches one test item at one seed, without -n; {what} given"]
+        return [f"--live watches one test item at one seed, without -n; {what} given"]
     if not 0 <= args.port <= 65535 or not 0 < args.pace <= 1000:
-        return [], ["--port is 0-65535 (0: a free one); --pace is in (0, 1000]"]
+        return ["--port is 0-65535 (0: a free one); --pace is in (0, 1000]"]
+    return []
+
+
+def _live_argv(args: argparse.Namespace, paths: list[str]) -> tuple[list[str], list[str]]:
+    """The plugin's --hilbench-live options for `run --live` and `console` (hilbench.live),
+    or the problem with the address; the URL is printed."""
+    from hilbench.live.server import free_port, is_loopback, new_token, url
+    from hilbench.live.session import LiveOptions
+
     try:
         port = args.port or free_port(args.host)
     except OSError as exc:

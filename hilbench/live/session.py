@@ -72,7 +72,7 @@ class LiveOptions:
     paused: bool = False  # start paused (a lockstep run waits for Resume)
     record_case: str | None = None  # write the session as a scripted case here
     open_ended: bool = False  # hilbench console: the run lasts until End
-    linger: float = 2.0  # s the page is still served after the end (to show it)
+    linger: float = 1.0  # s the page is still served after the end (to show it)
 
     def to_json(self) -> str:
         data = asdict(self)

@@ -1,8 +1,10 @@
 """The live console in a real browser: Debian's Chromium driven by Playwright.
 
-A live run of tests/live/live-station.yaml is started as `hilbench run --live` would be;
-the test watches the plots grow, freezes the HiPAP with its button, ends the session, and
-finds the fault in the item's log, its record and its report. About 20-30 s.
+An open-ended session on tests/live/live-station.yaml is started with `hilbench console`
+(`hilbench run --live` is the same run with the case's own duration); the test watches the
+plots grow, freezes the HiPAP with its button, ends the session with End, and finds the
+fault in the item's log, its record and its report, and the session in the recorded case.
+About 20-30 s.
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
+
+from hilbench.scenario.bounds import DAY
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="pip install playwright")
 CHROMIUM = os.environ.get("HILBENCH_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
@@ -47,8 +52,8 @@ def _free_port() -> int:
 def live_run(tmp_path: Path) -> Iterator[tuple[subprocess.Popen[str], str, Path]]:
     port = _free_port()
     out = tmp_path / "run"
-    argv = [sys.executable, "-m", "hilbench.cli", "run", str(HERE / "live-station.yaml")]
-    argv += ["--live", "--port", str(port), "--pace", "2", "--out", str(out)]
+    argv = [sys.executable, "-m", "hilbench.cli", "console", str(HERE / "live-station.yaml")]
+    argv += ["--port", str(port), "--pace", "3", "--out", str(out)]
     argv += ["--record-case", str(tmp_path / "session.yaml")]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, text=True)
@@ -73,7 +78,7 @@ def _open(page: sync_api.Page, url: str) -> None:
 
 
 def test_a_fault_injected_from_the_page_is_in_the_log_and_the_report(
-    live_run: tuple[subprocess.Popen[str], str, Path],
+    live_run: tuple[subprocess.Popen[str], str, Path], tmp_path: Path
 ) -> None:
     proc, url, out = live_run
     with sync_api.sync_playwright() as p:
@@ -83,7 +88,9 @@ def test_a_fault_injected_from_the_page_is_in_the_log_and_the_report(
             errors: list[str] = []
             page.on("pageerror", lambda e: errors.append(str(e)))
             _open(page, url)
-            page.wait_for_function("() => Number(document.body.dataset.rows || 0) > 10", timeout=30_000)
+            page.wait_for_function(
+                "() => Number(document.body.dataset.rows || 0) > 10", timeout=30_000
+            )
             points = "window.hilbenchLive.plots.position.u.data[0].length"
             before = page.evaluate(f"() => {points}")
             grown = f"() => {points} > {before} + 5"
@@ -112,3 +119,15 @@ def test_a_fault_injected_from_the_page_is_in_the_log_and_the_report(
     report = (out / "index.html").read_text()
     assert "freeze_hipap" in report and "freeze on hipap" in report
     assert "session recorded as" in stdout
+    assert item["sim_time"] < 30.0  # ended by hand, before the case's own 30 s
+    recorded = yaml.safe_load((tmp_path / "session.yaml").read_text())
+    assert recorded["duration"] == DAY  # the open-ended session's: the replay steps the same
+    assert [e["name"] for e in recorded["events"]][-2:] == ["freeze_hipap", "operator_end"]
+    assert recorded["events"][-1] == {
+        "name": "operator_end",
+        "at": item["sim_time"],
+        "delay": 0.0,
+        "edge": "rising",
+        "once": True,
+        "end": True,
+    }

@@ -6,6 +6,7 @@
   const token = new URLSearchParams(location.search).get("token") || "";
   const query = token ? "?token=" + encodeURIComponent(token) : "";
   const RAD = 180 / Math.PI;
+  const DEG = (v) => ((((v * RAD) + 180) % 360) + 360) % 360 - 180; // rad -> deg in [-180, 180)
   const MAX_POINTS = 20000; // per series; beyond, every other point is dropped
   const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
     "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"];
@@ -49,7 +50,7 @@
       position: [["truth.north", "north"], ["cmd.setpoint.north", "north setpoint"],
         ["truth.east", "east"], ["cmd.setpoint.east", "east setpoint"]],
       depth: [["truth.down", "depth"], ["cmd.setpoint.depth", "depth setpoint"]],
-      heading: [["truth.heading", "heading", RAD], ["cmd.setpoint.heading", "setpoint", RAD]],
+      heading: [["truth.heading", "heading", DEG], ["cmd.setpoint.heading", "setpoint", DEG]],
       commands: thr.map((id) => ["cmd.thruster." + id, "T" + id]),
       thrust: thr.map((id) => ["thruster." + id + ".thrust", "T" + id]),
       power: [["power.total", "total"], ["power.limit", "limit"]],
@@ -109,7 +110,7 @@
       const data = [live.t.slice()];
       for (const [col, , scale] of p.series) {
         const src = live.cols[col] || [];
-        data.push(scale ? src.map((v) => (v === null ? null : v * scale)) : src.slice());
+        data.push(scale ? src.map((v) => (v === null ? null : scale(v))) : src.slice());
       }
       p.data = data;
       p.u.setData(data);
