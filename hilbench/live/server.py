@@ -120,6 +120,7 @@ class LiveServer:
     def _evaluate(self) -> None:
         period = EVALUATE_PERIOD
         while not self._stop.wait(period):
+            self.session.after_tick(1.0)
             t0 = time.monotonic()
             with contextlib.suppress(Exception):  # a preview only: the judged log decides
                 self.session.evaluate()
@@ -257,6 +258,7 @@ class _Handler(BaseHTTPRequestHandler):
             self.close_connection = True
             session, cursor, events = self.live.session, 0, 0
             while True:
+                session.after_tick(UPDATE_PERIOD)
                 ended = session.ended
                 payload, cursor, events = session.update(cursor, events)
                 body = json.dumps(payload, allow_nan=False, separators=(",", ":"))

@@ -98,6 +98,7 @@ class LiveSession:
         self.ended_by = ""
         self._inbox: queue.Queue[tuple[str, dict[str, Any]]] = queue.Queue(MAX_PENDING)
         self._wake = threading.Event()
+        self._tick = threading.Event()  # set as each row is logged (see `after_tick`)
         self._anchor: tuple[float, float] | None = None  # (sim t, wall time) pacing starts at
         self._lock = threading.Lock()
         self._columns: list[str] = []
@@ -263,6 +264,7 @@ class LiveSession:
                 self._modes.append((self._rows, mode))
             self._rows += 1
             self._last = row
+        self._tick.set()
 
     def _choose(self, row: Mapping[str, float]) -> None:
         self._width = len(row)
@@ -284,6 +286,15 @@ class LiveSession:
         self._wake.set()
 
     # -- for the page (server thread) -----------------------------------------------------
+    def after_tick(self, timeout: float) -> None:
+        """In a real-time run, wait until a row has just been logged: the loop then sleeps
+        to its next deadline, and the server's work (an update, the criteria preview) takes
+        the interpreter while the loop does not need it (one Python thread runs at a time:
+        work started just before a deadline would make that period start late)."""
+        if self.realtime and not self.ended:
+            self._tick.clear()
+            self._tick.wait(timeout)
+
     def info(self) -> dict[str, Any]:
         """What does not change during the session: the case, its parts, its buttons."""
         parts: Any = self.sim.parts
