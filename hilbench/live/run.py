@@ -9,12 +9,15 @@ the server. The item is then judged and reported like any other.
 from __future__ import annotations
 
 import contextlib
+import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from hilbench.live.recording import write_recorded_case
 from hilbench.live.server import LiveServer
 from hilbench.live.session import LiveOptions, LiveSession
+from hilbench.runner import interrupt
 
 __all__ = ["LiveError", "LiveOptions", "LiveRun", "open_ended", "options_of", "start"]
 from hilbench.scenario import TestCase
@@ -57,7 +60,9 @@ class LiveRun:
         return written
 
 
-def start(case: TestCase, sim: Simulation, options: LiveOptions, seed: int) -> LiveRun:
+def start(
+    case: TestCase, sim: Simulation, options: LiveOptions, seed: int, run_dir: Path | None = None
+) -> LiveRun:
     session = LiveSession(case, sim, options)
     try:
         server = LiveServer(session)
@@ -65,7 +70,21 @@ def start(case: TestCase, sim: Simulation, options: LiveOptions, seed: int) -> L
         where = f"{options.host}:{options.port}"
         raise LiveError(f"live console: cannot serve on {where}: {exc.strerror or exc}") from None
     sim.observer = session
+    if run_dir is not None:
+        watch = threading.Thread(target=_end_on_ctrl_c, args=(session, run_dir), daemon=True)
+        watch.start()
     return LiveRun(session, server.start(), seed)
+
+
+def _end_on_ctrl_c(session: LiveSession, run_dir: Path) -> None:
+    """The first Ctrl-C of a run (its stop file, hilbench.runner.interrupt) is End: the
+    session ends at the next control period, and is judged, reported and recorded."""
+    while not session.ended:
+        if interrupt.stop_requested(run_dir):
+            with contextlib.suppress(Exception):
+                session.control("end")
+            return
+        time.sleep(0.5)
 
 
 def options_of(text: str | None) -> LiveOptions | None:

@@ -163,7 +163,7 @@ def _simulate_live(case: Any, run_dir: Path, seed: int, mutant: str | None, live
         case = live_run.open_ended(case)
     built = build_simulation(case, seed, mutant)
     recorder = _stream_log(built.simulation, case, run_dir)
-    watching = live_run.start(case, built.simulation, options, seed)
+    watching = live_run.start(case, built.simulation, options, seed, run_dir)
     ended_by = "error"
     try:
         result = built.simulation.run()
