@@ -256,11 +256,11 @@ class _Handler(BaseHTTPRequestHandler):
         try:
             self._headers(HTTPStatus.OK, "text/event-stream", None)
             self.close_connection = True
-            session, cursor, events = self.live.session, 0, 0
+            session, cursor, events, generation = self.live.session, 0, 0, 0
             while True:
                 session.after_tick(UPDATE_PERIOD)
                 ended = session.ended
-                payload, cursor, events = session.update(cursor, events)
+                payload, cursor, events, generation = session.update(cursor, events, generation)
                 body = json.dumps(payload, allow_nan=False, separators=(",", ":"))
                 self.wfile.write(f"data: {body}\n\n".encode())
                 self.wfile.flush()

@@ -38,6 +38,8 @@ END_EVENT = "operator_end"
 RATES = (0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, math.inf)  # faster/slower steps
 MAX_PENDING = 32  # requests queued for the next control period
 MAX_SENT_ROWS = 2000  # rows in one update; a longer backlog is thinned to this
+MAX_STORED_ROWS = 100_000  # rows kept for the page (2.8 h at 10 Hz); beyond, every other
+# one is dropped and half as many kept from then on: a day's session stays a few tens of MB
 # the columns the page plots, besides each thruster's, each sensor's validity and the alarms
 PLOTTED = (
     "truth.north",
@@ -104,7 +106,10 @@ class LiveSession:
         self._columns: list[str] = []
         self._series: dict[str, array[float]] = {}
         self._modes: list[tuple[int, str]] = []  # (row, mode) where the mode changed
-        self._rows = 0
+        self._rows = 0  # rows seen
+        self._stored = 0  # rows kept: every `_every`-th one seen
+        self._every = 1
+        self._generation = 0  # counts the thinnings (a page then starts again from row 0)
         self._width = -1
         self._last: Mapping[str, float] = {}
         self.criteria: list[dict[str, Any]] = []
@@ -255,25 +260,41 @@ class LiveSession:
     def row(self, row: Mapping[str, float], text: Mapping[str, str]) -> None:
         """Copy the plotted columns of a logged row (the row itself is left as it is)."""
         with self._lock:
-            if len(row) != self._width:
-                self._choose(row)
-            for name in self._columns:
-                self._series[name].append(row.get(name, math.nan))
-            mode = text.get("cs.mode", "")
-            if not self._modes or self._modes[-1][1] != mode:
-                self._modes.append((self._rows, mode))
             self._rows += 1
             self._last = row
+            if (self._rows - 1) % self._every == 0:
+                if len(row) != self._width:
+                    self._choose(row)
+                for name in self._columns:
+                    self._series[name].append(row.get(name, math.nan))
+                mode = text.get("cs.mode", "")
+                if not self._modes or self._modes[-1][1] != mode:
+                    self._modes.append((self._stored, mode))
+                self._stored += 1
+                if self._stored >= MAX_STORED_ROWS:
+                    self._thin()
         self._tick.set()
+
+    def _thin(self) -> None:
+        for name, values in self._series.items():
+            self._series[name] = values[::2]
+        modes: list[tuple[int, str]] = []
+        for i, mode in self._modes:
+            if not modes or modes[-1][1] != mode:
+                modes.append(((i + 1) // 2, mode))
+        self._modes = modes
+        self._stored = len(self._series["t"])
+        self._every *= 2
+        self._generation += 1
 
     def _choose(self, row: Mapping[str, float]) -> None:
         self._width = len(row)
         for name in self._wanted:
             if name in row and name not in self._series:
-                self._series[name] = array("d", [math.nan]) * self._rows
+                self._series[name] = array("d", [math.nan]) * self._stored
                 self._columns.append(name)
         if "t" not in self._series:
-            self._series["t"] = array("d", [math.nan]) * self._rows
+            self._series["t"] = array("d", [math.nan]) * self._stored
             self._columns.insert(0, "t")
 
     @property
@@ -331,11 +352,17 @@ class LiveSession:
             "used": len(self.used),
         }
 
-    def update(self, cursor: int, events_sent: int) -> tuple[dict[str, Any], int, int]:
-        """What the page has not seen: rows from `cursor` (thinned to MAX_SENT_ROWS), new
-        events, the latest alarms, mode and sensor validity, the criteria so far."""
+    def update(
+        self, cursor: int, events_sent: int, generation: int
+    ) -> tuple[dict[str, Any], int, int, int]:
+        """What the page has not seen: kept rows from `cursor` (all again after a thinning;
+        at most MAX_SENT_ROWS of them), new events, the latest alarms, mode and sensor
+        validity, the criteria so far; and the cursors for the next update."""
         with self._lock:
-            rows = self._rows
+            reset = generation != self._generation
+            cursor = 0 if reset else cursor
+            generation = self._generation
+            rows = self._stored
             stride = max(1, math.ceil((rows - cursor) / MAX_SENT_ROWS))
             series = {
                 name: [_json_float(v) for v in values[cursor:rows:stride]]
@@ -349,6 +376,7 @@ class LiveSession:
         valid = {s: last.get(f"sensor.{s}.valid", math.nan) == 1.0 for s in names}
         points = self.sim.path.points
         payload = {
+            "reset": reset,
             "series": series,
             "events": [e.model_dump() for e in events],
             "alarms": alarms,
@@ -358,7 +386,7 @@ class LiveSession:
             "criteria": self.criteria,
             "status": self.status(),
         }
-        return payload, rows, events_sent + len(events)
+        return payload, rows, events_sent + len(events), generation
 
     def evaluate(self) -> None:
         """The criteria on the rows so far (a preview: the verdict is the judged log's)."""
@@ -370,7 +398,7 @@ class LiveSession:
 
         with self._lock:
             data: dict[str, Any] = {n: list(v) for n, v in self._series.items()}
-            rows = self._rows
+            rows = self._stored
             modes = list(self._modes)
         if rows == 0:
             return

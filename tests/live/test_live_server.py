@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import http.client
+import itertools
 import json
 from collections.abc import Iterator
 from pathlib import Path
@@ -139,3 +140,23 @@ def test_off_loopback_every_request_needs_the_token() -> None:
         assert server.url.endswith("/?token=s3cret")
     finally:
         server.stop()
+
+
+def test_a_long_session_keeps_a_bounded_thinned_history(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hilbench.live import session as live_session
+
+    monkeypatch.setattr(live_session, "MAX_STORED_ROWS", 10)
+    case = load_testcases(HERE / "live-station.yaml")[0].model_copy(update={"duration": 1.0})
+    sim = build_simulation(case, case.seed).simulation
+    session = LiveSession(case, sim, LiveOptions())
+    _, cursor, _, generation = session.update(0, 0, 0)
+    for k in range(100):
+        session.row({"t": float(k), "truth.north": float(k)}, {"cs.mode": "dp"})
+    update, cursor, _, generation = session.update(cursor, 0, generation)
+    t = update["series"]["t"]
+    assert update["reset"] and session.rows == 100
+    assert len(t) < 10 and t[0] == 0.0
+    steps = {b - a for a, b in itertools.pairwise(t)}
+    assert len(steps) == 1  # evenly thinned
+    again, *_ = session.update(cursor, 0, generation)
+    assert not again["reset"] and again["series"]["t"] == []

@@ -101,7 +101,7 @@
       live.t = thin(live.t);
       for (const col of Object.keys(live.cols)) live.cols[col] = thin(live.cols[col]);
     }
-    live.rows += t.length;
+    live.rows = live.t.length;
     document.body.dataset.rows = String(live.rows);
   }
 
@@ -303,6 +303,7 @@
     es.onopen = reset; // a reconnected stream starts again from the first row
     es.onmessage = (e) => {
       const msg = JSON.parse(e.data);
+      if (msg.reset) { live.t = []; live.cols = {}; } // the bench thinned its rows: all again
       append(msg.series);
       redrawPlots();
       drawTrack();
