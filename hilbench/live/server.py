@@ -74,6 +74,8 @@ def free_port(host: str) -> int:
 
 
 def url(host: str, port: int, token: str) -> str:
+    """The page's address as printed (a wildcard address as this machine's name)."""
+    host = socket.gethostname() if host in ("0.0.0.0", "::") else host
     shown = f"[{host}]" if ":" in host else host
     return f"http://{shown}:{port}/" + (f"?token={token}" if token else "")
 
@@ -151,10 +153,12 @@ class _Handler(BaseHTTPRequestHandler):
 
     # -- checks ---------------------------------------------------------------------------
     def _allowed(self) -> bool:
-        if self.headers.get("Host", "") not in self.live.hosts:
+        token = self.live.token
+        # on loopback the Host must be this server's (a rebinding name is refused); with a
+        # token the page may reach it under any name of the host, and the token decides
+        if not token and self.headers.get("Host", "") not in self.live.hosts:
             self._send_json(HTTPStatus.FORBIDDEN, {"error": "unexpected Host"})
             return False
-        token = self.live.token
         if token:
             query = parse_qs(urlsplit(self.path).query).get("token", [""])[0]
             given = self.headers.get("X-Hilbench-Token", "") or query
@@ -170,7 +174,8 @@ class _Handler(BaseHTTPRequestHandler):
             self._send_json(HTTPStatus.FORBIDDEN, {"error": "a JSON request from the page"})
             return None
         origin = self.headers.get("Origin")
-        if origin is not None and urlsplit(origin).netloc not in self.live.hosts:
+        host = self.headers.get("Host", "")
+        if origin is not None and urlsplit(origin).netloc not in (self.live.hosts | {host}):
             self._send_json(HTTPStatus.FORBIDDEN, {"error": "unexpected Origin"})
             return None
         try:

@@ -133,10 +133,16 @@ def test_off_loopback_every_request_needs_the_token() -> None:
         assert _ask(server, "GET", "/api/info")[0] == 403
         assert _ask(server, "GET", "/api/info?token=wrong")[0] == 403
         assert _ask(server, "GET", "/api/info?token=s3cret")[0] == 200
+        # reached under the machine's name: the token decides, not the Host
+        named = f"rov-bench.local:{server.port}"
+        assert _ask(server, "GET", "/api/info?token=s3cret", host=named)[0] == 200
+        assert _ask(server, "GET", "/api/info", host=named)[0] == 403
         body = {"name": "freeze_hipap", "values": {}}
         assert _ask(server, "POST", "/api/action", body, PAGE)[0] == 403
         with_token = {**PAGE, "X-Hilbench-Token": "s3cret"}
         assert _ask(server, "POST", "/api/action", body, with_token)[0] == 202
+        cross = {**with_token, "Origin": "http://evil.example"}
+        assert _ask(server, "POST", "/api/action", body, cross)[0] == 403
         assert server.url.endswith("/?token=s3cret")
     finally:
         server.stop()
