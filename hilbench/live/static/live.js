@@ -57,6 +57,25 @@
     };
   }
 
+  // the event timeline on every time plot: a dashed line at each event (the operator's purple)
+  function drawEventMarks(u) {
+    const ctx = u.ctx, top = u.bbox.top, bottom = u.bbox.top + u.bbox.height;
+    ctx.save();
+    ctx.lineWidth = 1;
+    ctx.setLineDash([3, 3]);
+    for (const ev of live.events) {
+      const x = u.valToPos(ev.t, "x", true);
+      if (!(x >= u.bbox.left && x <= u.bbox.left + u.bbox.width)) continue;
+      ctx.strokeStyle = isManual(ev.name) ? "#7b2cbf" : "#8899aa";
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, bottom); ctx.stroke();
+    }
+    ctx.restore();
+  }
+
+  function isManual(name) {
+    return live.manualNames.has(name) || live.manualNames.has(name.replace(/_\d+$/, ""));
+  }
+
   function makePlots(info) {
     const specs = plotSpecs(info);
     for (const [name, series] of Object.entries(specs)) {
@@ -72,6 +91,7 @@
           value: (u, v) => fmt(v, 2),
         }))),
         legend: { live: true },
+        hooks: { draw: [drawEventMarks] },
       };
       const data = [live.t].concat(series.map(() => []));
       live.plots[name] = { series, data, u: new uPlot(opts, data, box) };
@@ -221,7 +241,7 @@
     }));
     for (const ev of msg.events) {
       live.events.push(ev);
-      const li = el("li", live.manualNames.has(ev.name.replace(/_\d+$/, "")) || live.manualNames.has(ev.name) ? "manual" : "",
+      const li = el("li", isManual(ev.name) ? "manual" : "",
         fmt(ev.t, 2) + " s  " + ev.name + " (" + ev.kind + ")" + (ev.detail ? ": " + ev.detail : ""));
       li.dataset.name = ev.name;
       $("events").append(li);
