@@ -10,6 +10,11 @@ manual action every 2 s, the criteria preview every second). Prints
 control period started. The target is the real-time loop's own (docs/protocol.md: p99 a few
 ms under the ordinary scheduler on the shared 2-core machine): the live view should not
 move p99 by more than the run-to-run spread.
+
+Measured on the shared 2-core machine at a load of 24-26 (20 s each): plain p50 5.1, p99
+13.1, max 13.2 ms; live p50 2.8, p99 13.7, max 18.9 ms. An earlier run, before the server's
+work waited for the loop's idle part of the period (LiveSession.after_tick): plain p99 21,
+live p99 36 ms, at load 23; at such loads the spread between runs is as large as that.
 """
 
 from __future__ import annotations

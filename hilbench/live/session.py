@@ -226,11 +226,11 @@ class LiveSession:
             self._anchor = (t, now)
         t0, wall0 = self._anchor
         ahead = wall0 + (t - t0) / self.rate - now
-        if ahead > 0:
-            self._wake.wait(min(ahead, 1.0))  # woken early by a request or a new pace
-            self._wake.clear()
-        elif ahead < -0.5:  # the system is slower than the pace: no burst to catch up
+        if ahead < -0.5:  # the system is slower than the pace: no burst to catch up
             self._anchor = (t, now)
+        while ahead > 0 and not self._wake.wait(min(ahead, 0.5)):  # a request, a new pace,
+            ahead = wall0 + (t - t0) / self.rate - time.monotonic()  # a pause: go on now
+        self._wake.clear()
 
     def _ending(self) -> bool:
         return any(name == END_EVENT for name, _ in list(self._inbox.queue))
