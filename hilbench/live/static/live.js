@@ -274,6 +274,7 @@
       const btn = el("button", "", m.label);
       btn.type = "button";
       btn.dataset.action = m.name;
+      btn.title = m.action + ": " + JSON.stringify(m.spec);
       div.append(btn, " ", el("span", "what", m.action));
       const inputs = [];
       for (const [path, value] of Object.entries(m.editable)) {
