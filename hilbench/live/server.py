@@ -145,6 +145,7 @@ def _allowed_hosts(host: str, port: int) -> set[str]:
 class _Handler(BaseHTTPRequestHandler):
     live: LiveServer
     server_version = "hilbench-live"
+    timeout = 30  # s a socket may stall (a page that stopped reading its stream) before it goes
     sys_version = ""
     protocol_version = "HTTP/1.1"
 
@@ -183,7 +184,8 @@ class _Handler(BaseHTTPRequestHandler):
         except ValueError:
             length = -1
         if not 0 <= length <= MAX_BODY:
-            self._send_json(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, {"error": "body too large"})
+            error = {"error": f"a body of at most {MAX_BODY} bytes, with its Content-Length"}
+            self._send_json(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, error)
             self.close_connection = True
             return None
         try:

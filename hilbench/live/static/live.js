@@ -294,6 +294,10 @@
         const values = {};
         for (const inp of inputs) {
           const k = inp.dataset.kind;
+          if (k === "number" && (inp.value.trim() === "" || !isFinite(Number(inp.value)))) {
+            note(m.name + ": " + inp.dataset.path + " needs a number", true);
+            return;
+          }
           values[inp.dataset.path] = k === "number" ? Number(inp.value) :
             k === "boolean" ? inp.value === "true" : inp.value;
         }
