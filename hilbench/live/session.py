@@ -24,6 +24,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
 from pydantic import ValidationError
 
 from hilbench.scenario import TestCase, parse_expression
@@ -124,6 +125,7 @@ class LiveSession:
         for c in case.criteria:
             signals |= parse_expression(c.expect).signals()
         self._wanted += sorted(signals - set(self._wanted) - {"cs.mode"})
+        self._judged = {"t", *signals}  # the columns the criteria read (as the judged log)
         self._check_declared()
 
     # -- checks ---------------------------------------------------------------------------
@@ -396,8 +398,12 @@ class LiveSession:
 
         from hilbench.scenario import evaluate_criteria
 
-        with self._lock:
-            data: dict[str, Any] = {n: list(v) for n, v in self._series.items()}
+        with self._lock:  # a copy of each column the criteria read (a memcpy each)
+            data: dict[str, Any] = {
+                n: np.frombuffer(v, dtype=float).copy()
+                for n, v in self._series.items()
+                if n in self._judged
+            }
             rows = self._stored
             modes = list(self._modes)
         if rows == 0:

@@ -16,7 +16,7 @@ import pytest
 
 from hilbench.live.recording import write_recorded_case
 from hilbench.live.session import LiveOptions, LiveSession, RequestError
-from hilbench.scenario import TestCase, load_testcases
+from hilbench.scenario import TestCase, evaluate_criteria, load_testcases
 from hilbench.sim.build import build_simulation
 from hilbench.sim.loop import SimResult, Simulation
 
@@ -65,6 +65,11 @@ def test_the_same_log_with_and_without_the_live_view() -> None:
     assert session.rows == len(plain.log) > 50  # it saw every row
     pd.testing.assert_frame_equal(plain.log, watched.log, check_exact=True)
     assert plain.events == watched.events
+    # the page's criteria preview, at the end, is the verdict on the whole log
+    session.evaluate()
+    (judged,) = evaluate_criteria(case, plain.log, plain.events)
+    assert session.criteria[0]["verdict"] == judged.verdict == "pass"
+    assert session.criteria[0]["measured"] == judged.measured
 
 
 def test_a_recorded_session_replays_to_the_same_log(tmp_path: Path) -> None:
