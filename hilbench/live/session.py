@@ -126,21 +126,8 @@ class LiveSession:
             signals |= parse_expression(c.expect).signals()
         self._wanted += sorted(signals - set(self._wanted) - {"cs.mode"})
         self._judged = {"t", *signals}  # the columns the criteria read (as the judged log)
-        self._check_declared()
 
     # -- checks ---------------------------------------------------------------------------
-    def _check_declared(self) -> None:
-        """Every declared action, at its declared values, is checked against the vessel
-        (thrusters, sensors) before the run, as scripted events are."""
-        events = [m.event_at(0.0, m.name) for m in self.case.manual]
-        try:
-            self._check(events)
-        except InputError as exc:
-            # the trial's positions are `events[i]`: say `manual[i]`, where the user wrote it
-            text = "; ".join(p.message for p in exc.problems)
-            where = self.case.source or self.case.id
-            raise InputError([self.case.problem(("manual",), f"{where}: {text}")]) from None
-
     def _checked_event(self, name: str, values: dict[str, Any]) -> Event:
         action = self.actions.get(name)
         if action is None:
@@ -158,10 +145,10 @@ class LiveSession:
         return event
 
     def _check(self, events: list[Event]) -> None:
-        """check_events (unknown thrusters, sensors, parameters) on these events."""
+        """check_events (unknown thrusters, sensors, parameters) on these events (the
+        declared values were checked as the simulation was built: check_manual)."""
         parts: Any = self.sim.parts  # the bench's own ThrusterBank and SensorSuite
-        trial = self.case.model_copy(update={"events": events})
-        check_events(trial, parts.thrusters, parts.sensors)
+        check_events(self.case, parts.thrusters, parts.sensors, events, key="manual")
 
     # -- from the page (server thread) ------------------------------------------------------
     def submit(self, name: str, values: dict[str, Any]) -> str:

@@ -29,7 +29,7 @@ from hilbench.sensors.config import load_sensor_suite
 from hilbench.sensors.suite import SensorSuite
 from hilbench.sim.environment_setup import current_config, make_waves, seabed_config, ship_config
 from hilbench.sim.loop import Parts, Simulation, Timing
-from hilbench.sim.scheduled import check_events, scheduled_event
+from hilbench.sim.scheduled import check_events, check_manual, scheduled_event
 from hilbench.vessel.params import load_vessel
 from hilbench.vessel.plant import Plant, nominal_model
 from hilbench.vessel.power import PowerSupply
@@ -135,6 +135,7 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         sim.pacer = RealTimePacer(control_period, priority=priority)
     late_sim.append(sim)  # ArduSub's truth (see above)
     check_events(case, thrusters, suite)
+    check_manual(case, thrusters, suite)  # the live console's buttons, checked alike
     sim.events = [scheduled_event(case, i, sim) for i in range(len(case.events))]
     setup = {
         "vessel": {"fixture": case.vessel.fixture, "name": vessel.name},

@@ -15,6 +15,7 @@ from hilbench.control.contract import OperatorCommand
 from hilbench.environment.current import CurrentModel
 from hilbench.scenario import ExpressionError, TestCase, parse_expression
 from hilbench.scenario.environment import Environment
+from hilbench.scenario.events import Event
 from hilbench.sensors.faults import SensorFaultSpec
 from hilbench.sensors.suite import SensorSuite
 from hilbench.sim.environment_setup import current_config, make_waves
@@ -24,10 +25,17 @@ from hilbench.vessel.thrusters import ThrusterBank
 from hilbench.yamlload import InputError
 
 
-def check_events(case: TestCase, thrusters: ThrusterBank, suite: SensorSuite) -> None:
-    """Refuse, before the run, an event naming a thruster or sensor the vessel lacks."""
+def check_events(
+    case: TestCase,
+    thrusters: ThrusterBank,
+    suite: SensorSuite,
+    events: list[Event] | None = None,
+    key: str = "events",
+) -> None:
+    """Refuse, before the run, an event naming a thruster or sensor the vessel lacks.
+    `events`/`key`: other events than the case's, and where the case writes them."""
     problems = []
-    for i, ev in enumerate(case.events):
+    for i, ev in enumerate(case.events if events is None else events):
         try:
             if ev.thruster_failure is not None:
                 f = ev.thruster_failure
@@ -48,9 +56,17 @@ def check_events(case: TestCase, thrusters: ThrusterBank, suite: SensorSuite) ->
                     known = ", ".join(suite.names)
                     raise ValueError(f"unknown sensor {clear.sensor!r}; known sensors are {known}")
         except (KeyError, ValueError) as exc:
-            problems.append(case.problem(("events", i, ev.action), str(exc).strip("'\"")))
+            problems.append(case.problem((key, i, ev.action), str(exc).strip("'\"")))
     if problems:
         raise InputError(problems)
+
+
+def check_manual(case: TestCase, thrusters: ThrusterBank, suite: SensorSuite) -> None:
+    """The live console's buttons (`manual:`, hilbench.live), at their declared values,
+    checked as events are: a mistake is found before anything runs, at its line."""
+    if case.manual:
+        events = [m.event_at(0.0, m.name) for m in case.manual]
+        check_events(case, thrusters, suite, events, key="manual")
 
 
 def scheduled_event(case: TestCase, index: int, sim: Simulation) -> ScheduledEvent:

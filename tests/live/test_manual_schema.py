@@ -110,3 +110,22 @@ def test_a_bad_declaration_names_its_line(tmp_path: Path) -> None:
     text = str(info.value)
     assert "c.yaml:4" in text or "c.yaml:5" in text
     assert "bias needs value" in text
+
+
+def test_a_button_naming_a_sensor_the_vessel_lacks_is_refused_before_the_run(
+    tmp_path: Path,
+) -> None:
+    from hilbench.sim.build import build_simulation
+
+    f = tmp_path / "c.yaml"
+    f.write_text(
+        "vessel: minerva-kirkeby-master\nduration: 10\nmanual:\n"
+        "  - name: freeze\n    sensor_fault: {sensor: hipap9, kind: freeze}\n"
+    )
+    (case,) = load_testcases(f)
+    with pytest.raises(InputError) as info:
+        build_simulation(case, case.seed)
+    assert str(info.value).startswith(f"{f}:5:")
+    assert "manual[0].sensor_fault: unknown sensor 'hipap9'; known sensors are hipap" in str(
+        info.value
+    )
