@@ -415,7 +415,7 @@ class LiveSession:
                 "verdict": r.verdict,
                 "measured": _json_float(r.measured if r.measured is not None else math.nan),
                 "sense": r.sense,
-                "limit": r.limit,
+                "limit": _json_float(r.limit if r.limit is not None else math.nan),
                 "unit": r.unit,
                 "detail": _short(r.detail),
             }
