@@ -9,6 +9,13 @@ from hilbench.ardupilot.system import ArduSubConfig, ArduSubFrame, ArduSubInTheL
 from hilbench.control.contract import ControlConfig, ControlInput, ControlOutput, SensorMounting
 from hilbench.sensors.truth import VehicleTruth
 
+# SIM_JSON starts at its Aircraft default of 1200 Hz and writes that rate into its servo
+# packets; it takes the physics' step from the first reply whose timestamp advances
+# (SIM_JSON.cpp: adjust_frame_time(1 / deltat)), so its first two or three packets say
+# ~1200 Hz. Frames are let through at another rate until the rate first matches, for at
+# most this many frames; after that a frame at another rate is an error.
+RATE_SETTLE_FRAMES = 20
+
 
 def with_dvl_mounting(config: ArduSubConfig, sensors: Sequence[SensorMounting]) -> ArduSubConfig:
     """The DVL's mounting as ArduSub needs it: its orientation and rate for the encoder, and
@@ -40,10 +47,13 @@ class ArduSubControlSystem:
         self.sut = sut
         self.truth = truth
         self.period = 0.0
+        self.rate_settled = False  # ArduSub's frame rate has matched the control period
+        self.frames_checked = 0
 
     def reset(self, config: ControlConfig) -> None:
         """Take the DVL's installation from the control configuration, then start."""
         self.period = config.control_period
+        self.rate_settled, self.frames_checked = False, 0
         self.sut.config = with_dvl_mounting(self.sut.config, config.sensors)
         self._check(self.sut.start())
 
@@ -55,8 +65,17 @@ class ArduSubControlSystem:
     def _check(self, frame: ArduSubFrame) -> None:
         if frame.restarted:
             raise RuntimeError("ArduSub restarted during the run (its frame count went back)")
-        if abs(frame.dt - self.period) > 1e-6:
+        self.frames_checked += 1
+        matches = abs(frame.dt - self.period) <= 1e-6
+        if matches:
+            self.rate_settled = True
+        elif self.rate_settled or self.frames_checked > RATE_SETTLE_FRAMES:
+            when = (
+                "after it had matched"
+                if self.rate_settled
+                else (f"for its first {RATE_SETTLE_FRAMES} frames")
+            )
             raise RuntimeError(
-                f"ArduSub runs frames of {frame.dt:g} s (SIM_RATE_HZ {1 / frame.dt:g}) but the "
-                f"test case's control period is {self.period:g} s; make them equal"
+                f"ArduSub runs frames of {frame.dt:g} s (SIM_RATE_HZ {1 / frame.dt:g}) {when}, "
+                f"but the test case's control period is {self.period:g} s; make them equal"
             )

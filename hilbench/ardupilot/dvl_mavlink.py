@@ -13,6 +13,10 @@ keeps its flag valid, so its stale velocity is sent, as the fault intends.
 
 from __future__ import annotations
 
+import errno
+import select
+import socket
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -75,9 +79,94 @@ class DvlDeltaEncoder:
         )
 
 
+class _TcpWriter:
+    """A non-blocking TCP client for a MAVLink encoder: connects without waiting, drops a
+    write that would block (as a serial DVL would lose bytes), and reconnects when the
+    other end closes. The bench's loop never waits on it."""
+
+    def __init__(self, host: str, port: int, retry_period: float = 0.02) -> None:
+        self.address = (host, port)
+        self.retry_period = retry_period  # s of wall time between connection attempts
+        self.sock: socket.socket | None = None
+        self.connected = False
+        self.attempts = 0
+        self.dropped = 0  # messages not sent: not connected, or the socket was full
+        self._next_try = 0.0
+
+    def service(self) -> bool:
+        """Advance the connection (never blocking); True while connected."""
+        if self.connected:
+            self._drain()
+            return self.connected
+        now = time.monotonic()
+        if self.sock is None:
+            if now < self._next_try:
+                return False
+            self._next_try = now + self.retry_period
+            self.attempts += 1
+            self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            self.sock.setblocking(False)
+            self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            code = self.sock.connect_ex(self.address)
+            if code not in (0, errno.EINPROGRESS, errno.EWOULDBLOCK):
+                self._drop_socket()
+                return False
+        if not select.select([], [self.sock], [], 0)[1]:
+            return False  # still connecting
+        if self.sock.getsockopt(socket.SOL_SOCKET, socket.SO_ERROR) != 0:
+            self._drop_socket()  # refused: the SITL has not opened its port yet
+            return False
+        self.connected = True
+        return True
+
+    def write(self, data: bytes) -> None:
+        if not self.connected or self.sock is None:
+            self.dropped += 1
+            return
+        try:
+            self.sock.send(data)
+        except BlockingIOError:
+            self.dropped += 1
+        except OSError:
+            self.dropped += 1
+            self._drop_socket()
+
+    def _drain(self) -> None:
+        """Read and discard what ArduSub sends on this port (bounded), so its output
+        buffer never fills; an orderly close or an error means reconnecting."""
+        assert self.sock is not None
+        for _ in range(16):
+            try:
+                data = self.sock.recv(65536)
+            except BlockingIOError:
+                return
+            except OSError:
+                self._drop_socket()
+                return
+            if not data:
+                self._drop_socket()
+                return
+
+    def _drop_socket(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+        self.sock = None
+        self.connected = False
+
+    def close(self) -> None:
+        self._drop_socket()
+
+
 class DvlMavlinkSender:
     """Sends encoded DVL readings on their own MAVLink connection, as the DVL's driver on
-    the vehicle would (so cutting the ground-station link does not cut the DVL)."""
+    the vehicle would (so cutting the ground-station link does not cut the DVL).
+
+    A `tcp:host:port` URL is connected without blocking, and retried until the port
+    opens: ArduPilot's SITL opens SERIAL1's port only after its boot has run on physics
+    frames, so a connection that waited before answering frames would never be made.
+    Readings before the connection are encoded (their time is kept) but not sent.
+    Other URLs (udpout:...) go through pymavlink as they are.
+    """
 
     def __init__(
         self,
@@ -89,17 +178,45 @@ class DvlMavlinkSender:
         connect_retries: int = 3,
     ) -> None:
         self.encoder = encoder
-        self.conn: Any = load_mavutil().mavlink_connection(
-            url, source_system=system_id, source_component=component_id, retries=connect_retries
-        )
+        self.url = url
         self.enabled = True  # False: the DVL's cable is cut (nothing is sent)
+        mavutil = load_mavutil()
+        self._tcp: _TcpWriter | None = None
+        self.conn: Any = None
+        if url.startswith("tcp:"):
+            host, _, port = url[len("tcp:") :].rpartition(":")
+            if not host or not port.isdigit():
+                raise ValueError(f"DVL address {url!r}: expected tcp:host:port")
+            self._tcp = _TcpWriter(host, int(port))
+            self.mav: Any = mavutil.mavlink.MAVLink(self._tcp, system_id, component_id)
+        else:
+            self.conn = mavutil.mavlink_connection(
+                url, source_system=system_id, source_component=component_id,
+                retries=connect_retries,
+            )  # fmt: skip
+            self.mav = self.conn.mav
+
+    @property
+    def connected(self) -> bool:
+        return self._tcp.connected if self._tcp is not None else True
+
+    @property
+    def unsent(self) -> int:
+        """Encoded messages not sent because the connection was not (yet) up."""
+        return self._tcp.dropped if self._tcp is not None else 0
+
+    def service(self) -> None:
+        """Advance a pending TCP connection and drain what ArduSub sent (never blocks)."""
+        if self._tcp is not None:
+            self._tcp.service()
 
     def send(
         self, reading: DvlReading, angular_rate: Sequence[float] = (0.0, 0.0, 0.0)
     ) -> VisionPositionDelta | None:
         msg = self.encoder.encode(reading, angular_rate)
         if msg is not None and self.enabled:
-            self.conn.mav.vision_position_delta_send(
+            self.service()
+            self.mav.vision_position_delta_send(
                 msg.time_usec,
                 msg.time_delta_usec,
                 list(msg.angle_delta),
@@ -109,4 +226,7 @@ class DvlMavlinkSender:
         return msg
 
     def close(self) -> None:
-        self.conn.close()
+        if self._tcp is not None:
+            self._tcp.close()
+        if self.conn is not None:
+            self.conn.close()

@@ -15,6 +15,16 @@ loop logs them as cs.signal.<name>, and the mode as cs.mode):
     param.<NAME>                                              PARAM_VALUE (after a set)
     command_ack.<command id>                                  COMMAND_ACK result
 
+A depth target is sent again with every MANUAL_CONTROL (10 Hz) until another target, a
+mode other than ALT_HOLD or GUIDED, or a throttle off neutral replaces it: in ALT_HOLD
+ArduSub's position controller clamps a target to its error limit and keeps the clamped
+value (ArduSub/GCS_MAVLink_Sub.cpp, AC_PosControl.cpp, AC_P_1D::update_all), so a target
+sent once moves the vehicle only about 0.5 m.
+
+What ArduSub said and did is kept for the run record (`history()`): every STATUSTEXT, each
+change of mode, arm state and system status from its HEARTBEAT, each change of its EKF
+status flags, and every PARAM_SET as sent with ArduSub's echo.
+
 `cut()` silences the ground station (link-loss tests) until `restore()`.
 pymavlink is imported lazily (the `ardusub` extra); MAVLink 2 is required, since
 VISION_POSITION_DELTA (id 11011) has no MAVLink 1 form.
@@ -48,7 +58,10 @@ MODE_NAMES: dict[int, str] = {v: k for k, v in ARDUSUB_MODES.items()}
 MAV_TYPE_GCS = 6
 MAV_TYPE_SUBMARINE = 12
 MAV_AUTOPILOT_INVALID = 8
+MAV_STATE_BOOT = 1  # HEARTBEAT system_status while ArduSub initialises (GCS_MAVLink_Sub.cpp)
 MAV_STATE_ACTIVE = 4
+READY_TEXT = "ArduPilot Ready"  # STATUSTEXT at the end of ArduPilot's init (AP_Vehicle.cpp)
+HISTORY_CAP = 2000  # entries kept per history list: a bounded record of a long run
 MAV_MODE_FLAG_SAFETY_ARMED = 128
 MAV_MODE_FLAG_CUSTOM_MODE_ENABLED = 1
 MAV_CMD_DO_SET_MODE = 176
@@ -102,6 +115,12 @@ def _next(t: float, at: float, period: float) -> float:
     return nxt if nxt > t + 1e-9 else t + period
 
 
+def _keep(history: list[Any], entry: Any) -> None:
+    """Append to a history list up to HISTORY_CAP entries (later ones are not kept)."""
+    if len(history) < HISTORY_CAP:
+        history.append(entry)
+
+
 class MavlinkTimeoutError(TimeoutError):
     """ArduSub did not answer on the MAVLink channel in time."""
 
@@ -147,6 +166,13 @@ class MavlinkLink:
         self.signals: dict[str, Signal] = {}
         self.statustexts: list[tuple[float, int, str]] = []  # (t, severity, text)
         self.received: dict[str, int] = {}  # message type -> count
+        self.ready_text_seen = False  # READY_TEXT has arrived
+        self.depth_target: float | None = None  # m, sent again at 10 Hz (see the docstring)
+        self.heartbeats: list[tuple[float, str, bool, int]] = []  # changes: t, mode, armed,
+        # system_status
+        self.ekf_history: list[tuple[float, int]] = []  # changes of EKF_STATUS_REPORT flags
+        self.parameters_sent: list[dict[str, Any]] = []  # PARAM_SET as sent, and the echo
+        self.commands_sent: list[tuple[float, str]] = []  # mode and arm commands
         self._next_heartbeat = 0.0
         self._next_manual = 0.0
         self._t = 0.0
@@ -162,6 +188,8 @@ class MavlinkLink:
             if _due(t, self._next_manual):
                 s = self.sticks
                 self.mav.manual_control_send(self.target_system, s.x, s.y, s.z, s.r, s.buttons)
+                if self.depth_target is not None:
+                    self._send_depth_target(self.depth_target)
                 self._next_manual = _next(t, self._next_manual, self.manual_control_period)
         self.poll()
 
@@ -197,10 +225,22 @@ class MavlinkLink:
         p = [*params, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:7]
         self.mav.command_long_send(self.target_system, self.target_component, command, 0, *p)
 
+    @property
+    def booted(self) -> bool:
+        """ArduSub has finished its initialisation: a HEARTBEAT with a system status other
+        than MAV_STATE_BOOT, or its "ArduPilot Ready". Before that it refuses a depth mode
+        ("Depth sensor is not connected") and the ground-station link may fall silent."""
+        status = self.signals.get("system_status")
+        if status is not None and status != MAV_STATE_BOOT:
+            return True
+        return self.ready_text_seen
+
     def arm(self) -> None:
+        _keep(self.commands_sent, (self._t, "arm"))
         self._command_long(MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
 
     def disarm(self) -> None:
+        _keep(self.commands_sent, (self._t, "disarm"))
         self._command_long(MAV_CMD_COMPONENT_ARM_DISARM, 0.0)
 
     def set_mode(self, name: str) -> None:
@@ -208,6 +248,9 @@ class MavlinkLink:
         key = name.upper()
         if key not in ARDUSUB_MODES:
             raise ValueError(f"unknown ArduSub mode {name!r}; known: {', '.join(ARDUSUB_MODES)}")
+        if key not in ("ALT_HOLD", "GUIDED"):
+            self.depth_target = None  # only these two modes take a depth target
+        _keep(self.commands_sent, (self._t, f"mode {key}"))
         self._command_long(
             MAV_CMD_DO_SET_MODE, MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ARDUSUB_MODES[key]
         )
@@ -218,11 +261,14 @@ class MavlinkLink:
             if not lo <= value <= 1000:
                 raise ValueError(f"MANUAL_CONTROL {axis}={value} outside {lo}..1000")
         self.sticks = Sticks(x, y, z, r)
+        if z != 500:
+            self.depth_target = None  # the pilot's throttle moves ArduSub's target now
 
     def set_parameter(self, name: str, value: float) -> None:
         """PARAM_SET, e.g. SIM_BARO_DISABLE 1 for a fault; ArduSub echoes PARAM_VALUE."""
         if not 0 < len(name) <= 16 or not name.isascii():
             raise ValueError(f"parameter name {name!r}: MAVLink allows 1-16 ASCII characters")
+        _keep(self.parameters_sent, {"t": self._t, "name": name, "value": float(value)})
         self.mav.param_set_send(
             self.target_system,
             self.target_component,
@@ -233,7 +279,12 @@ class MavlinkLink:
 
     def set_depth_target(self, depth: float) -> None:
         """Depth (m, positive down) to hold: SET_POSITION_TARGET_GLOBAL_INT with only the
-        altitude, relative to home (the surface, altitude 0), so alt = -depth."""
+        altitude, relative to home (the surface, altitude 0), so alt = -depth; sent now and
+        again with every MANUAL_CONTROL (ArduSub clamps it to its error limit)."""
+        self.depth_target = float(depth)
+        self._send_depth_target(self.depth_target)
+
+    def _send_depth_target(self, depth: float) -> None:
         self.mav.set_position_target_global_int_send(
             0, self.target_system, self.target_component, MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
             TYPEMASK_DEPTH_ONLY, 0, 0, -float(depth), 0, 0, 0, 0, 0, 0, 0, 0,
@@ -241,6 +292,7 @@ class MavlinkLink:
 
     def set_position_target(self, north: float, east: float, depth: float) -> None:
         """Position (m, NED from the EKF origin) to go to in GUIDED mode."""
+        self.depth_target = None
         self.mav.set_position_target_local_ned_send(
             0, self.target_system, self.target_component, MAV_FRAME_LOCAL_NED,
             TYPEMASK_POSITION_ONLY, float(north), float(east), float(depth),
@@ -285,19 +337,27 @@ class MavlinkLink:
     def _on_heartbeat(self, m: Any) -> None:
         if m.type == MAV_TYPE_GCS or m.get_srcComponent() != self.target_component:
             return  # another ground station, or a camera/gimbal component of the vehicle
+        mode = MODE_NAMES.get(m.custom_mode, f"MODE_{m.custom_mode}")
+        armed = bool(m.base_mode & MAV_MODE_FLAG_SAFETY_ARMED)
         self.signals["mode_number"] = float(m.custom_mode)
-        self.signals["mode"] = MODE_NAMES.get(m.custom_mode, f"MODE_{m.custom_mode}")
-        self.signals["armed"] = 1.0 if m.base_mode & MAV_MODE_FLAG_SAFETY_ARMED else 0.0
+        self.signals["mode"] = mode
+        self.signals["armed"] = 1.0 if armed else 0.0
         self.signals["system_status"] = float(m.system_status)
+        state = (self._t, mode, armed, int(m.system_status))
+        if not self.heartbeats or self.heartbeats[-1][1:] != state[1:]:
+            _keep(self.heartbeats, state)
 
     def _on_statustext(self, m: Any) -> None:
         text = m.text if isinstance(m.text, str) else m.text.decode("ascii", "replace")
-        self.statustexts.append((self._t, int(m.severity), text))
+        _keep(self.statustexts, (self._t, int(m.severity), text))
+        self.ready_text_seen = self.ready_text_seen or text.startswith(READY_TEXT)
         self.signals["statustext"] = text
         self.signals["statustext_severity"] = float(m.severity)
 
     def _on_ekf_status_report(self, m: Any) -> None:
         self.signals["ekf_flags"] = float(m.flags)
+        if not self.ekf_history or self.ekf_history[-1][1] != m.flags:
+            _keep(self.ekf_history, (self._t, int(m.flags)))
         for field in ("velocity_variance", "pos_horiz_variance", "pos_vert_variance"):
             self.signals[f"ekf.{field}"] = float(getattr(m, field))
         self.signals["ekf.compass_variance"] = float(m.compass_variance)
@@ -327,10 +387,30 @@ class MavlinkLink:
 
     def _on_param_value(self, m: Any) -> None:
         name = m.param_id if isinstance(m.param_id, str) else m.param_id.decode("ascii")
-        self.signals[f"param.{name.rstrip(chr(0))}"] = float(m.param_value)
+        name = name.rstrip(chr(0))
+        self.signals[f"param.{name}"] = float(m.param_value)
+        for sent in reversed(self.parameters_sent):
+            if sent["name"] == name and "echo" not in sent:
+                sent["echo"] = float(m.param_value)  # what ArduSub holds now
+                break
 
     def _on_command_ack(self, m: Any) -> None:
         self.signals[f"command_ack.{m.command}"] = float(m.result)
+
+    def history(self) -> dict[str, Any]:
+        """What ArduSub said and did on this link, for the run record (plain JSON data)."""
+        return {
+            "statustexts": [
+                {"t": t, "severity": sev, "text": text} for t, sev, text in self.statustexts
+            ],
+            "heartbeats": [
+                {"t": t, "mode": mode, "armed": armed, "system_status": status}
+                for t, mode, armed, status in self.heartbeats
+            ],
+            "ekf_flags": [{"t": t, "flags": flags} for t, flags in self.ekf_history],
+            "parameters_sent": [dict(p) for p in self.parameters_sent],
+            "commands_sent": [{"t": t, "command": c} for t, c in self.commands_sent],
+        }
 
     def close(self) -> None:
         self.conn.close()

@@ -13,6 +13,16 @@ bench's Water Linked TCP JSON DVL), the operator only over MAVLink.
         frame = sut.exchange(truth, measurements, commands)
     sut.close()                                  # and ends the SITL if the bench started it
 
+Start-up follows what ArduSub reports, never a fixed wait: the ground-station link is
+connected before the first frame (the SITL waits for SERIAL0); the DVL's port (SERIAL1),
+which the SITL opens only after its boot has run on physics frames, is connected without
+blocking while the frames are answered; streams, parameters, the EKF origin and every
+operator command that ArduSub would refuse while it boots (mode, arm, setpoint, parameter)
+wait until ArduSub reports its initialisation done (MavlinkLink.booted: a HEARTBEAT whose
+system status is no longer MAV_STATE_BOOT, or "ArduPilot Ready"). Sent during its boot,
+ALT_HOLD is refused ("Depth Hold need alt estimate") and the ground-station link was seen
+to fall silent for the rest of the run.
+
 Operator commands (hilbench.control.contract.OperatorCommand) understood here:
     mode       {"mode": ArduSub mode name, or "dp" (POSHOLD) / "manual" (MANUAL)}
     arm        {"armed": bool}
@@ -47,6 +57,13 @@ from hilbench.sensors.messages import AnyMeasurement, DvlReading, ImuReading
 from hilbench.sensors.truth import VehicleTruth
 
 MODE_ALIASES = {"dp": "POSHOLD", "manual": "MANUAL"}
+HELD_UNTIL_BOOTED = ("mode", "arm", "setpoint", "parameter")  # refused while ArduSub boots
+# Parameters that make the SITL's sensors read the bench's truth, set over MAVLink once
+# ArduSub has booted unless the run sets them itself:
+# BARO_SPEC_GRAV: the SITL makes the pressure of sea water of 1.024 g/cm3 (AP_Baro_HIL.cpp,
+# SimpleUnderWaterAtmosphere) and ArduSub divides by BARO_SPEC_GRAV (AP_Baro.cpp, default
+# 1.0): without it ArduSub's depth reads 2.4 % deep.
+SITL_PARAMETERS: dict[str, float] = {"BARO_SPEC_GRAV": 1.024}
 EKF_ATTITUDE, EKF_VELOCITY_HORIZ, EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS = 1, 2, 8, 16
 
 
@@ -71,6 +88,8 @@ class ArduSubConfig:
     mavlink_url: str | None = "tcp:127.0.0.1:5760"  # ArduSub SERIAL0; None: no GCS link
     startup_timeout: float = 60.0  # s of wall time for the SITL's first servo packet (boot)
     heartbeat_timeout: float = 10.0  # s of SIMULATED time for ArduSub's first HEARTBEAT
+    boot_timeout: float = 60.0  # s of SIMULATED time for ArduSub to report its boot done
+    sitl_parameters: Mapping[str, float] = field(default_factory=lambda: dict(SITL_PARAMETERS))
     dvl_url: str | None = None  # e.g. "tcp:127.0.0.1:5762" (SERIAL1); None: no DVL
     dvl_mounting_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, DVL frame in BODY
     dvl_rate: float = 5.0  # Hz, nominal (first message's interval)
@@ -120,17 +139,21 @@ class ArduSubInTheLoop:
         self.waterlinked = waterlinked
         self._rates = (0.0, 0.0, 0.0)  # rad/s, last IMU body rates (for the DVL's angle delta)
         self._attitude = (0.0, 0.0, 0.0)  # rad, last IMU roll, pitch, heading (dead reckoning)
-        self.configured = False  # streams requested, parameters and EKF origin set
+        self.configured = False  # ArduSub booted; streams, parameters, EKF origin set
+        self.held: list[OperatorCommand] = []  # commands waiting for ArduSub's boot
+        self.record: dict[str, object] = {}  # what ArduSub said and did, kept at close()
         self._physics_closed = False
 
     def start(self) -> ArduSubFrame:
-        """Start the SITL if configured, connect MAVLink and the DVL, wait for the first frame.
+        """Start the SITL if configured, connect MAVLink, wait for the first frame.
 
         The order matters: ArduPilot's SITL waits for a connection on SERIAL0 before it runs,
         and in lockstep it only runs while its frames are answered, so nothing here waits
-        for a HEARTBEAT. The streams the cs.* signals come from are requested, and
-        `config.parameters` and `config.ekf_origin` set, once the first HEARTBEAT arrives
-        during exchange() (see `configured`).
+        for a HEARTBEAT, and the DVL's connection (SERIAL1, opened by the SITL after its
+        boot) is only begun here, and made during exchange() without blocking. The streams
+        the cs.* signals come from are requested, and `config.parameters`,
+        `config.sitl_parameters` and `config.ekf_origin` set, once ArduSub reports its boot
+        done during exchange() (see `configured`).
         """
         if self.config.sitl_command and self.sitl is None:
             self.sitl = SitlProcess(self.config.sitl_command, self.config.sitl_log)
@@ -177,6 +200,8 @@ class ArduSubInTheLoop:
                     self.waterlinked.send(m, self._attitude)
         if self.waterlinked is not None:
             self.waterlinked.server.service()  # new clients, their commands, pending output
+        if self.dvl is not None:
+            self.dvl.service()  # a pending connection, and what ArduSub sent on the port
         if self.link is not None:
             self.link.tick(truth.t)
             self._configure_when_ready(truth.t)
@@ -194,12 +219,25 @@ class ArduSubInTheLoop:
                     f"simulated time on {self.config.mavlink_url}"
                 )
             return
+        if not link.booted:
+            if t > self.config.boot_timeout:
+                said = "; ".join(text for _, _, text in link.statustexts[-5:]) or "nothing"
+                raise MavlinkTimeoutError(
+                    f"ArduSub did not report its boot done in {self.config.boot_timeout:g} s "
+                    f"of simulated time (HEARTBEAT system status still MAV_STATE_BOOT, no "
+                    f"'ArduPilot Ready'); its last messages: {said}"
+                )
+            return
         link.request_streams()
-        for name, value in self.config.parameters.items():
+        parameters = {**self.config.sitl_parameters, **self.config.parameters}
+        for name, value in parameters.items():
             link.set_parameter(name, value)
         if self.config.ekf_origin is not None:
             link.set_ekf_origin(*self.config.ekf_origin, 0.0)
         self.configured = True
+        held, self.held = self.held, []
+        for command in held:
+            self.command(command)
 
     def command(self, cmd: OperatorCommand) -> None:
         """Carry out one operator command (see the module docstring for the kinds)."""
@@ -218,6 +256,9 @@ class ArduSubInTheLoop:
         link = self.link
         if link is None:
             raise ValueError(f"{cmd.kind} command, but no MAVLink link is configured")
+        if cmd.kind in HELD_UNTIL_BOOTED and not self.configured:
+            self.held.append(cmd)  # sent once ArduSub has booted (_configure_when_ready)
+            return
         if cmd.kind == "mode":
             link.set_mode(MODE_ALIASES.get(str(p["mode"]), str(p["mode"])))
         elif cmd.kind == "arm":
@@ -263,9 +304,12 @@ class ArduSubInTheLoop:
         signals["ardupilot.restarts"] = float(s.restarts)
         signals["ardupilot.lost"] = float(s.lost)
         signals["ardupilot.malformed"] = float(s.malformed)
+        signals["ardupilot.configured"] = float(self.configured)
         if self.dvl is not None:
             signals["dvl.sent"] = float(self.dvl.encoder.sent)
             signals["dvl.skipped"] = float(self.dvl.encoder.skipped)
+            signals["dvl.unsent"] = float(self.dvl.unsent)  # before its port was open
+            signals["dvl.connected"] = float(self.dvl.connected)
         if self.waterlinked is not None:
             wl, server = self.waterlinked.encoder, self.waterlinked.server
             signals["dvl.sent"] = float(wl.sent)  # velocity reports, valid or not
@@ -286,8 +330,11 @@ class ArduSubInTheLoop:
     def close(self, timeout: float = 5.0) -> None:
         """Close the links and end the SITL child (terminate, then kill after timeout).
 
-        Safe to call more than once, and after a failed start().
+        Safe to call more than once, and after a failed start(). What ArduSub said and did
+        on the ground-station link is kept in `record` (see history()).
         """
+        if self.link is not None:
+            self.record = self.history()
         if self.dvl is not None:
             self.dvl.close()
             self.dvl = None
@@ -303,6 +350,27 @@ class ArduSubInTheLoop:
         if self.sitl is not None:
             self.sitl.stop(timeout)
             self.sitl = None
+
+    def history(self) -> dict[str, object]:
+        """For the run record: ArduSub's STATUSTEXTs, its mode/arm/system-status changes,
+        its EKF status flags' changes and the last report, the parameters as sent (and
+        echoed), the commands sent, and the frame-rate and DVL counters."""
+        out: dict[str, object] = {}
+        if self.link is not None:
+            out.update(self.link.history())
+            ekf = {k: v for k, v in self.link.signals.items() if k.startswith("ekf")}
+            out["ekf_last"] = ekf
+            out["received"] = dict(self.link.received)
+        s = self.physics.stats
+        out["frames"] = {"frames": s.frames, "lost": s.lost, "restarts": s.restarts}
+        out["booted"] = self.configured
+        if self.dvl is not None:
+            out["dvl"] = {
+                "sent": self.dvl.encoder.sent,
+                "unsent": self.dvl.unsent,
+                "connected": self.dvl.connected,
+            }
+        return out
 
     def __enter__(self) -> ArduSubInTheLoop:
         return self

@@ -106,6 +106,7 @@ class ArduSubUnderTest(ArduSubControlSystem):
 
     def close(self) -> None:
         self.sut.close()
+        self.identity["ardusub"] = self.sut.record  # for the run record (ArduSubInTheLoop.history)
 
     # -- start ------------------------------------------------------------------------------
     def command_line(self, home: tuple[float, float, float]) -> tuple[str, ...]:

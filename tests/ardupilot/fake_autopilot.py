@@ -5,7 +5,17 @@ reads its newline-framed JSON replies and parses them the way ArduPilot's SIM_JS
 (strstr for each key, two characters past it, then sscanf-like number reading), so a
 reply that only a real JSON parser could read fails here too.
 
-MAVLink side (in fake_mavlink.py): heartbeats, modes, arming, parameters, streams.
+MAVLink side (FakeMavlinkAutopilot below): heartbeats, modes, arming, parameters, streams.
+
+Where the real ArduSub SITL was seen to behave in a way that breaks a naive bench (issue
+23), the fake does the same, so that CI catches it:
+- its servo packets say 1200 Hz until a reply's timestamp advances (SIM_JSON);
+- its DVL port (SERIAL1) opens only after its boot has run on physics frames (FakeDvlPort);
+- while it boots (HEARTBEAT system status MAV_STATE_BOOT until `boot_time`, then
+  "ArduPilot Ready") it refuses mode and arm commands, and after such a refusal its
+  ground-station link falls silent (one HEARTBEAT in 90 s) for the rest of the run;
+- in ALT_HOLD it clamps a depth target to 0.5 m from its depth and keeps the clamped value;
+- its depth reads deep by 1.024 / BARO_SPEC_GRAV (sea-water pressure, baro set for 1.0).
 
 Everything is bounded: every wait has a timeout, and nothing listens beyond 127.0.0.1.
 """
@@ -75,17 +85,62 @@ def parse_like_ardupilot(line: str) -> dict[str, Any]:
     return out
 
 
-class FakeJsonAutopilot:
-    """The autopilot end of the JSON interface: one frame = send servos, read the reply."""
+INITIAL_RATE_HZ = 1200.0  # SIM_Aircraft.h: rate_hz before the physics' step is known
 
-    def __init__(self, physics: tuple[str, int], frame_rate: int = 400, channels: int = 16):
+
+class FakeJsonAutopilot:
+    """The autopilot end of the JSON interface: one frame = send servos, read the reply.
+
+    `frame_rate` is SIM_RATE_HZ. With `follow_timestamps` (as SIM_JSON with its time sync)
+    the packets say INITIAL_RATE_HZ until a reply's timestamp advances, then 1 / (the
+    advance), moved at most 1 Hz a frame toward SIM_RATE_HZ; the wire field is a uint16.
+    """
+
+    def __init__(
+        self,
+        physics: tuple[str, int],
+        frame_rate: int = 400,
+        channels: int = 16,
+        follow_timestamps: bool = True,
+    ):
         self.physics = physics
-        self.frame_rate = frame_rate
+        self.sim_rate_hz = float(frame_rate)
+        self.follow_timestamps = follow_timestamps
+        self.rate_hz = INITIAL_RATE_HZ if follow_timestamps else float(frame_rate)
+        self.last_timestamp = 0.0
+        self.replies_seen = 0
         self.frame_count = 0
         self.pwm: list[int] = [1500] * channels
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
         self._buffer = b""
+
+    @property
+    def frame_rate(self) -> int:
+        return int(self.rate_hz)  # uint16 on the wire (truncated, as a C assignment)
+
+    def took(self, reply: dict[str, Any]) -> dict[str, Any]:
+        """A reply read: follow its timestamp as SIM_JSON::update does."""
+        self.replies_seen += 1
+        if self.follow_timestamps:
+            deltat = reply["timestamp"] - self.last_timestamp
+            if 0.0 < deltat < 0.1:
+                self.rate_hz = 1.0 / deltat
+            self.last_timestamp = reply["timestamp"]
+            self.rate_hz = min(max(self.sim_rate_hz, self.rate_hz - 1.0), self.rate_hz + 1.0)
+        return reply
+
+    def absorb(self) -> int:
+        """Read the replies already here (no wait), as the SITL reads before its next frame."""
+        n = 0
+        while select.select([self.sock], [], [], 0)[0]:
+            self._buffer += self.sock.recv(65_000)
+            *complete, self._buffer = self._buffer.split(b"\n")
+            for c in complete:
+                if c:
+                    self.took(parse_like_ardupilot(c.decode("ascii")))
+                    n += 1
+        return n
 
     def send(self, frame_count: int | None = None) -> None:
         count = self.frame_count if frame_count is None else frame_count
@@ -108,11 +163,20 @@ class FakeJsonAutopilot:
             lines = [c.decode("ascii") for c in complete if c]
         return lines
 
+    def read_and_follow(self, timeout: float = 1.0) -> list[str]:
+        """read_lines, each reply taken as SIM_JSON takes it (its timestamp sets the rate)."""
+        lines = self.read_lines(timeout)
+        for line in lines:
+            self.took(parse_like_ardupilot(line))
+        return lines
+
     def read_reply(self, timeout: float = 1.0) -> dict[str, Any]:
         lines = self.read_lines(timeout)
         if not lines:
             raise TimeoutError("no JSON reply from the physics")
-        return parse_like_ardupilot(lines[-1])
+        for line in lines[:-1]:
+            self.took(parse_like_ardupilot(line))
+        return self.took(parse_like_ardupilot(lines[-1]))
 
     def run_lockstep(
         self,
@@ -131,7 +195,7 @@ class FakeJsonAutopilot:
             while True:
                 lines = self.read_lines(timeout=resend_after)
                 if lines:
-                    replies.append(parse_like_ardupilot(lines[-1]))
+                    replies.append(self.took(parse_like_ardupilot(lines[-1])))
                     break
                 if time.monotonic() > deadline or (stop is not None and stop.is_set()):
                     return replies
@@ -148,18 +212,29 @@ FS_GCS_TIMEOUT = 5.0  # s without a GCS heartbeat before ArduSub's GCS failsafe 
 FS_PILOT_TIMEOUT = 3.0  # s without MANUAL_CONTROL before the pilot-input failsafe
 SURFACE = 9
 MANUAL = 19
+ALT_HOLD = 2
+DEPTH_MODES = {2: "Depth Hold", 4: "Guided", 9: "Surface", 16: "Position Hold"}  # need a baro
+MAV_STATE_BOOT, MAV_STATE_STANDBY, MAV_STATE_ACTIVE = 1, 3, 4
+SEA_WATER_SG = 1.024  # AP_Baro_HIL.cpp: the SITL's water, g/cm3
+DEPTH_ERROR_MAX = 0.5  # m, the depth controller's error limit a target is clamped to
+SILENT_HEARTBEAT_PERIOD = 90.0  # s: what was left of the link after a command during boot
 
 
 class FakeMavlinkAutopilot:
     """ArduSub's MAVLink behaviour as documented, on two UDP ports (GCS and DVL).
 
     Driven by `service(t)` with simulated time: reads everything pending, acts on it, and
-    sends HEARTBEAT (1 Hz) and ATTITUDE / EKF_STATUS_REPORT / SYS_STATUS (2 Hz). Honours
-    arm/disarm and mode commands, PARAM_SET (echoed as PARAM_VALUE), and runs the GCS and
-    pilot-input failsafes, announcing each with STATUSTEXT.
+    sends HEARTBEAT (1 Hz) and ATTITUDE / EKF_STATUS_REPORT / SYS_STATUS / LOCAL_POSITION_NED
+    / GLOBAL_POSITION_INT (2 Hz). Honours arm/disarm and mode commands, PARAM_SET (echoed as
+    PARAM_VALUE), a depth target in ALT_HOLD (clamped), and runs the GCS and pilot-input
+    failsafes, announcing each with STATUSTEXT. `depth` (m) is the vehicle's true depth, set
+    by the test; the fake reports it through its baro (`depth_measured`).
+
+    Until `boot_time` (s) it boots: HEARTBEAT system status MAV_STATE_BOOT, mode and arm
+    commands refused, and the first refusal silences the ground-station link (`silenced`).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, boot_time: float = 1.0) -> None:
         from hilbench.ardupilot.mavlink_link import load_mavutil
 
         mavutil = load_mavutil()
@@ -172,12 +247,22 @@ class FakeMavlinkAutopilot:
         )
         self.mode = MANUAL
         self.armed = False
-        self.params: dict[str, float] = {"SIM_BARO_DISABLE": 0.0, "FS_GCS_ENABLE": 1.0}
+        self.boot_time = boot_time
+        self.booted = boot_time <= 0.0
+        self.silenced = False
+        self.depth = 0.0  # m, true depth (the test sets it)
+        self.depth_target: float | None = None  # m, ALT_HOLD's target as it holds it
+        self.params: dict[str, float] = {
+            "SIM_BARO_DISABLE": 0.0,
+            "FS_GCS_ENABLE": 1.0,
+            "BARO_SPEC_GRAV": 1.0,
+        }
         self.intervals: dict[int, float] = {}  # message id -> us, from SET_MESSAGE_INTERVAL
         self.manual: list[tuple[float, Any]] = []
         self.deltas: list[Any] = []
         self.targets: list[Any] = []
         self.failsafes: list[str] = []
+        self.refused_during_boot: list[int] = []  # command ids
         self.origin: tuple[int, int, int] | None = None  # degE7, degE7, mm
         self._last_gcs_heartbeat: float | None = None
         self._last_manual: float | None = None
@@ -200,23 +285,39 @@ class FakeMavlinkAutopilot:
         self._failsafes(t)
         if self._last_gcs_heartbeat is None:
             return  # udpin knows where to answer only after the GCS spoke
+        if not self.booted and t >= self.boot_time:
+            self.booted = True
+            self._say(6, "ArduPilot Ready")
         if t >= self._next_heartbeat:
             base = 1 | (128 if self.armed else 0)
-            self.gcs.mav.heartbeat_send(12, 3, base, self.mode, 4)
-            self._next_heartbeat = t + 1.0
-        if t >= self._next_stream:
+            status = MAV_STATE_ACTIVE if self.armed else MAV_STATE_STANDBY
+            self.gcs.mav.heartbeat_send(12, 3, base, self.mode, status if self.booted else 1)
+            self._next_heartbeat = t + (SILENT_HEARTBEAT_PERIOD if self.silenced else 1.0)
+        if t >= self._next_stream and not self.silenced:
             self.gcs.mav.attitude_send(round(t * 1000), 0.01, -0.02, 1.5, 0.0, 0.0, 0.1)
             ekf_flags = 0x0000 if self.params.get("SIM_BARO_DISABLE") else 0x01FF
             self.gcs.mav.ekf_status_report_send(ekf_flags, 0.1, 0.2, 0.3, 0.05, 0.0)
             self.gcs.mav.sys_status_send(0x20, 0x20, 0x20, 125, 16000, -1, -1, 0, 0, 0, 0, 0, 0)
-            self.gcs.mav.local_position_ned_send(round(t * 1000), 1.0, 2.0, 3.0, 0.1, 0.0, 0.0)
+            z = self.depth_measured
+            self.gcs.mav.local_position_ned_send(round(t * 1000), 1.0, 2.0, z, 0.1, 0.0, 0.0)
+            self.gcs.mav.global_position_int_send(
+                round(t * 1000), 634_000_000, 104_000_000, round(-z * 1000), round(-z * 1000),
+                0, 0, 0, 0,
+            )  # fmt: skip
             self._next_stream = t + 0.5
 
+    @property
+    def depth_measured(self) -> float:
+        """m: the SITL's baro makes sea-water pressure; ArduSub divides by BARO_SPEC_GRAV."""
+        return self.depth * SEA_WATER_SG / self.params["BARO_SPEC_GRAV"]
+
     def _say(self, severity: int, text: str) -> None:
-        self.gcs.mav.statustext_send(severity, text.encode("ascii"))
+        if not self.silenced:
+            self.gcs.mav.statustext_send(severity, text.encode("ascii"))
 
     def _set_mode(self, mode: int) -> None:
         self.mode = mode
+        self.depth_target = self.depth_measured if mode == ALT_HOLD else None
         self._say(6, f"Mode {mode}")
 
     def _failsafes(self, t: float) -> None:
@@ -243,15 +344,36 @@ class FakeMavlinkAutopilot:
         elif kind == "PARAM_SET":
             name = m.param_id if isinstance(m.param_id, str) else m.param_id.decode()
             self.params[name] = m.param_value
-            self.gcs.mav.param_value_send(name.encode(), m.param_value, 9, len(self.params), 0)
+            if not self.silenced:
+                self.gcs.mav.param_value_send(name.encode(), m.param_value, 9, len(self.params), 0)
         elif kind == "VISION_POSITION_DELTA":
             self.deltas.append(m)
         elif kind == "SET_GPS_GLOBAL_ORIGIN":
             self.origin = (m.latitude, m.longitude, m.altitude)
         elif kind in ("SET_POSITION_TARGET_GLOBAL_INT", "SET_POSITION_TARGET_LOCAL_NED"):
             self.targets.append(m)
+            if kind == "SET_POSITION_TARGET_GLOBAL_INT" and self.mode == ALT_HOLD:
+                # AC_P_1D::update_all: the error is limited and the target written back
+                here = self.depth_measured
+                error = min(max(-m.alt - here, -DEPTH_ERROR_MAX), DEPTH_ERROR_MAX)
+                self.depth_target = here + error
+
+    def _refuse_while_booting(self, m: Any) -> None:
+        if m.command == 176 and int(m.param2) in DEPTH_MODES:
+            self._say(4, "Depth sensor is not connected.")
+            self._say(4, f"Mode change failed: {DEPTH_MODES[int(m.param2)]} need alt estimate")
+        else:
+            self._say(4, "Arm: vehicle not initialised (fake's wording)")
+        self.gcs.mav.command_ack_send(m.command, 4)  # MAV_RESULT_FAILED
+        self.silenced = True  # as seen on the real SITL: the link is quiet from now on
+        self.refused_during_boot.append(m.command)
 
     def _command(self, m: Any) -> None:
+        if self.silenced:
+            return  # no answer, no effect: nothing came back on the real link
+        if not self.booted and m.command in (176, 400):
+            self._refuse_while_booting(m)
+            return
         result = 0  # MAV_RESULT_ACCEPTED
         if m.command == 400:
             self.armed = m.param1 == 1.0
@@ -266,3 +388,55 @@ class FakeMavlinkAutopilot:
     def close(self) -> None:
         self.gcs.close()
         self.dvl.close()
+
+
+class FakeDvlPort:
+    """ArduSub's SERIAL1 as the SITL serves it: a TCP port that refuses connections until
+    `open()` (the SITL opens it after its boot has run on physics frames), then accepts one
+    client and parses the MAVLink it sends (VISION_POSITION_DELTA into `deltas`)."""
+
+    def __init__(self) -> None:
+        from hilbench.ardupilot.mavlink_link import load_mavutil
+
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self.sock.bind(("127.0.0.1", 0))  # bound, not listening: a connect is refused
+        self.port = self.sock.getsockname()[1]
+        self.client: socket.socket | None = None
+        self.parser = load_mavutil().mavlink.MAVLink(None)
+        self.deltas: list[Any] = []
+        self.is_open = False
+
+    @property
+    def url(self) -> str:
+        return f"tcp:127.0.0.1:{self.port}"
+
+    def open(self) -> None:
+        self.sock.listen(1)
+        self.sock.setblocking(False)
+        self.is_open = True
+
+    def service(self) -> None:
+        if not self.is_open:
+            return
+        if self.client is None:
+            try:
+                self.client, _ = self.sock.accept()
+            except BlockingIOError:
+                return
+            self.client.setblocking(False)
+            self.client.sendall(b"\xfd\x09")  # a fragment of ArduSub's own output
+        while True:
+            try:
+                data = self.client.recv(65536)
+            except BlockingIOError:
+                return
+            if not data:
+                return
+            for msg in self.parser.parse_buffer(data) or []:
+                if msg.get_type() == "VISION_POSITION_DELTA":
+                    self.deltas.append(msg)
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+        self.sock.close()

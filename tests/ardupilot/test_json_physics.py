@@ -26,7 +26,7 @@ def physics() -> Iterator[ArduPilotJsonPhysics]:
 
 @pytest.fixture
 def autopilot(physics: ArduPilotJsonPhysics) -> Iterator[FakeJsonAutopilot]:
-    fake = FakeJsonAutopilot(physics.address, frame_rate=400)
+    fake = FakeJsonAutopilot(physics.address, frame_rate=400, follow_timestamps=False)
     yield fake
     fake.close()
 
@@ -120,7 +120,7 @@ def test_too_many_malformed_datagrams_in_a_row_raise(
 
 
 def test_thirty_two_channel_packets_are_accepted(physics: ArduPilotJsonPhysics) -> None:
-    fake = FakeJsonAutopilot(physics.address, frame_rate=50, channels=32)
+    fake = FakeJsonAutopilot(physics.address, frame_rate=50, channels=32, follow_timestamps=False)
     try:
         fake.pwm[31] = 1900
         fake.send()

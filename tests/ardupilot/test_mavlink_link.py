@@ -85,6 +85,7 @@ def test_unknown_mode_is_refused_with_the_known_ones(link: MavlinkLink) -> None:
 def test_streams_are_requested_and_captured_as_cs_signals(
     link: MavlinkLink, fake: FakeMavlinkAutopilot
 ) -> None:
+    fake.depth = 3.0  # m, true; the fake's baro reads sea water as BARO_SPEC_GRAV 1.0
     t = _run(link, fake, 0.0, 0.5)
     link.request_streams()
     _run(link, fake, t + 0.02, t + 1.0)
@@ -95,7 +96,8 @@ def test_streams_are_requested_and_captured_as_cs_signals(
     assert s["ekf_flags"] == 0x01FF
     assert s["ekf.pos_vert_variance"] == pytest.approx(0.3)
     assert s["battery_voltage"] == pytest.approx(16.0) and s["sys_status.load"] == 12.5
-    assert s["estimate.depth"] == pytest.approx(3.0)
+    assert s["estimate.depth"] == pytest.approx(3.0 * 1.024, abs=1e-6)
+    assert s["depth"] == pytest.approx(3.0 * 1.024, abs=1e-3)  # GLOBAL_POSITION_INT, mm
 
 
 def test_sim_parameter_fault_is_set_and_echoed(

@@ -210,7 +210,7 @@ events:
   - {{name: link_cut, at: 4 s, link_fault: {{kind: disconnect}}}}
 criteria:
   - name: ALT_HOLD and armed at start
-    expect: eventually(cs.mode == 'ALT_HOLD' and cs.signal.armed == 1, within=2 s)
+    expect: eventually(cs.mode == 'ALT_HOLD' and cs.signal.armed == 1, within=3 s)
   - name: no SURFACE for the failsafe's 5 s
     expect: always(cs.mode != 'SURFACE')
     during: [start, link_cut + 4.9 s]
@@ -240,7 +240,7 @@ def test_a_case_runs_end_to_end_against_the_fake_autopilot(tmp_path: Path) -> No
     def ardusub() -> None:  # the fake's lockstep loop, its MAVLink side on the same clock
         for n in range(frames):
             autopilot.send(frame_count=n)
-            while not autopilot.read_lines(timeout=1.0):
+            while not autopilot.read_and_follow(timeout=1.0):
                 if stop.is_set():
                     return
                 autopilot.send(frame_count=n)
@@ -266,8 +266,8 @@ def test_a_case_runs_end_to_end_against_the_fake_autopilot(tmp_path: Path) -> No
     # bluerov2 suite, the EKF origin at the suite's origin, the depth target as -alt
     assert mav.params["FS_GCS_ENABLE"] == 4.0 and mav.params["VISO_POS_X"] == pytest.approx(-0.15)
     assert mav.origin == (634_600_000, 103_800_000, 0)
-    [target] = [m for m in mav.targets if m.get_type() == "SET_POSITION_TARGET_GLOBAL_INT"]
-    assert target.alt == pytest.approx(-3.0)
+    targets = [m for m in mav.targets if m.get_type() == "SET_POSITION_TARGET_GLOBAL_INT"]
+    assert len(targets) > 1 and all(m.alt == pytest.approx(-3.0) for m in targets)  # resent
     assert mav.deltas  # the DVL at 4 Hz over 2-2.6 m of water: bottom lock
     assert log["cs.signal.dvl.sent"].iloc[-1] == len(mav.deltas)
     # every signal the real ArduSub cases judge is one this run logs
