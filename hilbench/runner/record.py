@@ -71,6 +71,29 @@ class FileDigest(BaseModel):
     size: int = Field(0, ge=0, description="bytes")
 
 
+class ArduSubRecord(BaseModel):
+    """setup.control_system.ardusub of an ArduSub item: what ArduSub said and did on the
+    ground-station link (hilbench.ardupilot.system.ArduSubInTheLoop.history), so that
+    "why did it not arm?" is answered from the record. Times in s of simulated time."""
+
+    statustexts: list[dict[str, Any]] = Field(
+        default_factory=list, description="STATUSTEXT: t, severity (0 emergency..7 debug), text"
+    )
+    heartbeats: list[dict[str, Any]] = Field(
+        default_factory=list, description="each change of HEARTBEAT: t, mode, armed, system_status"
+    )
+    ekf_flags: list[dict[str, Any]] = Field(
+        default_factory=list, description="each change of EKF_STATUS_REPORT flags: t, flags"
+    )
+    ekf_last: dict[str, Any] = Field(default_factory=dict, description="the last EKF report")
+    parameters_sent: list[dict[str, Any]] = Field(
+        default_factory=list, description="PARAM_SET as sent: t, name, value, echo (ArduSub's)"
+    )
+    commands_sent: list[dict[str, Any]] = Field(
+        default_factory=list, description="mode and arm commands: t, command"
+    )
+
+
 class ItemRecord(BaseModel):
     id: str
     title: str = ""
@@ -89,7 +112,8 @@ class ItemRecord(BaseModel):
     seed: int = 0
     setup: dict[str, Any] = Field(
         default_factory=dict,
-        description="vessel, uncertainty factors, sensors, environment, link, control system",
+        description="vessel, uncertainty factors, sensors, environment, link, control system "
+        "(for ArduSub with `ardusub`, an ArduSubRecord)",
     )
     events: list[EventRecord] = Field(default_factory=list)
     criteria: list[CriterionResult] = Field(default_factory=list)

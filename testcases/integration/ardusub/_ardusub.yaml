@@ -44,9 +44,10 @@ control:
       EK3_SRC1_VELZ: 0
       EK3_SRC1_YAW: 1         # compass
       GPS1_TYPE: 0            # no GPS under water (GPS_TYPE before ArduPilot 4.6)
-      GPS_TYPE: 0
       SIM_GPS1_ENABLE: 0
       FS_GCS_ENABLE: 4        # ground-station failsafe: SURFACE
       FS_GCS_TIMEOUT: 2       # s without a ground-station heartbeat before it
       FS_PILOT_INPUT: 1       # pilot-input failsafe: warn only (the GCS one acts)
-      SYSID_MYGCS: 255        # the bench's ground-station system id
+      MAV_GCS_SYSID: 255      # the bench's ground-station system id (SYSID_MYGCS before 4.7)
+      BARO_SPEC_GRAV: 1.024   # the SITL's water is 1.024 g/cm3 (AP_Baro_HIL.cpp); at the
+                              # default 1.0 ArduSub's depth reads 2.4 % deep

@@ -24,8 +24,14 @@ criteria:
   - name: SURFACE within 5 s of the cut
     expect: eventually(cs.mode == 'SURFACE', within=5 s)
     after: link_cut
-  - name: the vehicle rises towards the surface
-    expect: min(truth.down) < 1 m
+  # "rises" needs the vehicle deep first: a vehicle that never left the surface passed
+  # `min(truth.down) < 1 m`. 25 s: the 2 s of FS_GCS_TIMEOUT and 4 m at 0.2 m/s, the working
+  # vertical speed of REQ-DP-DEPTH.
+  - name: at the 5 m target before the cut
+    expect: max(abs(truth.down - cmd.setpoint.depth)) < 0.5 m
+    during: [depth_target + 20 s, link_cut]
+  - name: the vehicle rises from 5 m to within 1 m of the surface in 25 s
+    expect: eventually(truth.down < 1 m, within=25 s)
     after: link_cut
   - name: the link stays cut
     expect: always(link.disconnected == 1)
