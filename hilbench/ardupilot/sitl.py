@@ -39,15 +39,25 @@ def sitl_command(
 
 
 class SitlProcess:
-    """One ArduSub SITL child: output to a log file (or nowhere), no standard input."""
+    """One ArduSub SITL child: output to a log file (or nowhere), no standard input.
 
-    def __init__(self, command: Sequence[str], log: Path | None = None) -> None:
+    It runs in `cwd`, by default the log's directory: the SITL writes its parameter store
+    (eeprom.bin) and its dataflash logs (logs/*.BIN) into its working directory, which
+    must not be wherever the user happens to run hilbench.
+    """
+
+    def __init__(
+        self, command: Sequence[str], log: Path | None = None, cwd: Path | None = None
+    ) -> None:
         if not command:
             raise ValueError("an empty SITL command line")
+        workdir = cwd if cwd is not None else (Path(log).parent if log else None)
+        self.cwd = workdir
         self._log: IO[bytes] | None = open(log, "wb") if log else None  # noqa: SIM115
         try:
             self.process: subprocess.Popen[bytes] | None = subprocess.Popen(
                 list(command),
+                cwd=workdir,
                 stdin=subprocess.DEVNULL,
                 stdout=self._log or subprocess.DEVNULL,
                 stderr=subprocess.STDOUT,

@@ -201,7 +201,8 @@ def test_unknown_or_unconfigured_commands_are_clear_errors(bench: Bench) -> None
 def test_a_sitl_child_process_is_ended_with_the_test(tmp_path) -> None:  # type: ignore[no-untyped-def]
     physics = ArduPilotJsonPhysics(("127.0.0.1", 0), timeout=2.0)
     fake_json = FakeJsonAutopilot(physics.address, frame_rate=RATE)
-    stand_in = (sys.executable, "-c", "import time; print('sitl up', flush=True); time.sleep(60)")
+    stand_in = (sys.executable, "-c", "import time; open('eeprom.bin', 'wb').close(); "
+                "print('sitl up', flush=True); time.sleep(60)")  # fmt: skip
     config = ArduSubConfig(mavlink_url=None, sitl_command=stand_in, sitl_log=tmp_path / "sitl.log")
     sut = ArduSubInTheLoop(config, physics=physics)
     try:
@@ -210,12 +211,17 @@ def test_a_sitl_child_process_is_ended_with_the_test(tmp_path) -> None:  # type:
         sitl = sut.sitl
         assert sitl is not None and sitl.running
         process = sitl.process
+        deadline = time.monotonic() + 10.0  # the child's own start-up, bounded
+        while b"sitl up" not in (tmp_path / "sitl.log").read_bytes():
+            assert time.monotonic() < deadline, "the stand-in never started"
+            time.sleep(0.02)
     finally:
         sut.close(timeout=5.0)
         fake_json.close()
     assert process is not None and process.returncode is not None  # ended, not left running
     assert not sitl.running
     assert (tmp_path / "sitl.log").exists()
+    assert (tmp_path / "eeprom.bin").exists()  # the SITL's files beside its log, not in "."
 
 
 def _control_config(period: float) -> ControlConfig:
