@@ -16,7 +16,8 @@ loop logs them as cs.signal.<name>, and the mode as cs.mode):
     command_ack.<command id>                                  COMMAND_ACK result
 
 A depth target is sent again with every MANUAL_CONTROL (10 Hz) until another target, a
-mode other than ALT_HOLD or GUIDED, or a throttle off neutral replaces it: in ALT_HOLD
+mode other than ALT_HOLD, or a throttle off neutral replaces it (ArduSub takes a depth-only
+target in ALT_HOLD alone; GUIDED ignores one without a horizontal position): in ALT_HOLD
 ArduSub's position controller clamps a target to its error limit and keeps the clamped
 value (ArduSub/GCS_MAVLink_Sub.cpp, AC_PosControl.cpp, AC_P_1D::update_all), so a target
 sent once moves the vehicle only about 0.5 m.
@@ -248,8 +249,8 @@ class MavlinkLink:
         key = name.upper()
         if key not in ARDUSUB_MODES:
             raise ValueError(f"unknown ArduSub mode {name!r}; known: {', '.join(ARDUSUB_MODES)}")
-        if key not in ("ALT_HOLD", "GUIDED"):
-            self.depth_target = None  # only these two modes take a depth target
+        if key != "ALT_HOLD":
+            self.depth_target = None  # only ALT_HOLD takes a depth-only target
         _keep(self.commands_sent, (self._t, f"mode {key}"))
         self._command_long(
             MAV_CMD_DO_SET_MODE, MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ARDUSUB_MODES[key]
