@@ -425,3 +425,16 @@ def replace_reading(reading: DvlReading, **changes: object) -> DvlReading:
     from dataclasses import replace
 
     return replace(reading, **changes)  # type: ignore[arg-type]
+
+
+def test_an_ardusub_that_never_finishes_booting_is_a_clear_error_with_its_messages(
+    bench: Bench,
+) -> None:
+    bench.mav.boot_time = 1e9  # never
+    bench.sut.config = replace_config(bench.sut.config, boot_timeout=1.0)
+    bench.json.send(frame_count=0)
+    bench.sut.start()
+    bench.run_until(0.5)
+    bench.mav._say(4, "PreArm: Compass not calibrated")
+    with pytest.raises(MavlinkTimeoutError, match=r"boot done in 1 s.*Compass not calibrated"):
+        bench.run_until(1.5)
