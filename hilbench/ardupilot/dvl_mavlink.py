@@ -80,9 +80,12 @@ class DvlDeltaEncoder:
 
 
 class _TcpWriter:
-    """A non-blocking TCP client for a MAVLink encoder: connects without waiting, drops a
-    write that would block (as a serial DVL would lose bytes), and reconnects when the
+    """A non-blocking TCP client for a MAVLink encoder: connects without waiting, queues what
+    the socket cannot take yet (whole messages, up to OUT_CAP bytes; a message beyond that
+    is dropped whole, as a full serial link loses it, never cut), and reconnects when the
     other end closes. The bench's loop never waits on it."""
+
+    OUT_CAP = 65536  # bytes queued for a slow reader
 
     def __init__(self, host: str, port: int, retry_period: float = 0.02) -> None:
         self.address = (host, port)
@@ -90,12 +93,14 @@ class _TcpWriter:
         self.sock: socket.socket | None = None
         self.connected = False
         self.attempts = 0
-        self.dropped = 0  # messages not sent: not connected, or the socket was full
+        self.dropped = 0  # messages not sent: not connected, or the queue was full
+        self._out = bytearray()  # bytes the socket has not taken yet
         self._next_try = 0.0
 
     def service(self) -> bool:
         """Advance the connection (never blocking); True while connected."""
         if self.connected:
+            self._flush()
             self._drain()
             return self.connected
         now = time.monotonic()
@@ -120,16 +125,23 @@ class _TcpWriter:
         return True
 
     def write(self, data: bytes) -> None:
-        if not self.connected or self.sock is None:
+        if not self.connected or len(self._out) + len(data) > self.OUT_CAP:
             self.dropped += 1
             return
+        self._out += data
+        self._flush()
+
+    def _flush(self) -> None:
+        if not self._out or self.sock is None:
+            return
         try:
-            self.sock.send(data)
+            sent = self.sock.send(self._out)
         except BlockingIOError:
-            self.dropped += 1
+            return
         except OSError:
-            self.dropped += 1
             self._drop_socket()
+            return
+        del self._out[:sent]
 
     def _drain(self) -> None:
         """Read and discard what ArduSub sends on this port (bounded), so its output
@@ -152,6 +164,7 @@ class _TcpWriter:
             self.sock.close()
         self.sock = None
         self.connected = False
+        self._out.clear()  # a new connection starts at a message boundary
 
     def close(self) -> None:
         self._drop_socket()

@@ -80,3 +80,50 @@ def test_without_pymavlink_the_error_says_what_to_install(monkeypatch: pytest.Mo
     monkeypatch.setitem(sys.modules, "pymavlink.mavutil", None)
     with pytest.raises(MissingDependencyError, match=r"pip install 'hilbench\[ardusub\]'"):
         load_mavutil()
+
+
+def test_the_tcp_dvl_link_never_blocks_and_never_cuts_a_message() -> None:
+    # a reader that does not read: the writer queues whole messages, then drops whole ones
+    import socket
+    import time
+
+    from hilbench.ardupilot.dvl_mavlink import _TcpWriter
+
+    server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    server.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # small buffers: the
+    server.bind(("127.0.0.1", 0))  # queue and the drops are reached at once
+    server.listen(1)
+    writer = _TcpWriter("127.0.0.1", server.getsockname()[1])
+    try:
+        deadline = time.monotonic() + 5.0
+        while not writer.service():
+            assert time.monotonic() < deadline, "no connection"
+        peer, _ = server.accept()
+        assert writer.sock is not None
+        writer.sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 4096)
+        message = bytes(range(100))
+        wall0 = time.monotonic()
+        for _ in range(20_000):  # 2 MB, far beyond the socket buffers and the queue
+            writer.write(message)
+        assert time.monotonic() - wall0 < 2.0  # no write waited on the reader
+        assert writer.dropped > 0
+        peer.setblocking(False)
+        received = bytearray()
+        deadline = time.monotonic() + 5.0
+        while writer._out and time.monotonic() < deadline:
+            try:
+                received += peer.recv(1 << 20)
+            except BlockingIOError:
+                pass
+            writer.service()
+        time.sleep(0.05)
+        try:
+            received += peer.recv(1 << 22)
+        except BlockingIOError:
+            pass
+        assert len(received) == (20_000 - writer.dropped) * len(message)  # whole messages
+        assert received[: 3 * len(message)] == message * 3
+        peer.close()
+    finally:
+        writer.close()
+        server.close()
