@@ -107,20 +107,18 @@ def test_the_tcp_dvl_link_never_blocks_and_never_cuts_a_message() -> None:
             writer.write(message)
         assert time.monotonic() - wall0 < 2.0  # no write waited on the reader
         assert writer.dropped > 0
-        peer.setblocking(False)
+        peer.settimeout(0.2)
         received = bytearray()
-        deadline = time.monotonic() + 5.0
-        while writer._out and time.monotonic() < deadline:
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:
+            writer.service()  # the queue goes out as the reader makes room
             try:
-                received += peer.recv(1 << 20)
-            except BlockingIOError:
-                pass
-            writer.service()
-        time.sleep(0.05)
-        try:
-            received += peer.recv(1 << 22)
-        except BlockingIOError:
-            pass
+                chunk = peer.recv(1 << 20)
+            except TimeoutError:
+                if not writer._out:
+                    break  # the queue is empty and nothing more is in flight
+                continue
+            received += chunk
         assert len(received) == (20_000 - writer.dropped) * len(message)  # whole messages
         assert received[: 3 * len(message)] == message * 3
         peer.close()
