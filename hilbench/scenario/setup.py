@@ -16,7 +16,7 @@ FIXTURE_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 # the test case and stays inside the project); no absolute paths, no backslashes.
 FIXTURE_REF = r"^[A-Za-z0-9_.][A-Za-z0-9_./-]*$"
 MODULE_CLASS = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*$"
-CONTROL_KINDS = ("reference", "module", "command", "external", "ardupilot")
+CONTROL_KINDS = ("reference", "module", "command", "external", "ardupilot", "fmu")
 UNCERTAIN_TERMS = ("added_mass", "damping_linear", "damping_nonlinear", "mass", "buoyancy")
 
 
@@ -213,8 +213,8 @@ class ExternalControl(Strict):
 
 
 class ControlSetup(Strict):
-    """The control system under test: exactly one of reference, module, command, external
-    or ardupilot."""
+    """The control system under test: exactly one of reference, module, command, external,
+    ardupilot or fmu."""
 
     reference: dict[str, Any] | None = Field(
         None, description="the reference DP control system, with these parameters"
@@ -234,8 +234,23 @@ class ControlSetup(Strict):
         None, description="ArduSub's SITL, with the bench as its physics, ground station and DVL"
     )
     parameters: dict[str, Any] = Field(
-        default_factory=dict, description="given to the control system (module or command)"
+        default_factory=dict,
+        description="given to the control system (module or command); an FMU's parameters",
     )
+    # -- an FMI 2.0 co-simulation FMU (hilbench.fmi, docs/fmi.md)
+    fmu: str | None = Field(
+        None, min_length=1, description="path of an FMI 2.0 co-simulation FMU, relative to "
+        "this file, stepped through fmpy at the control period (extra hilbench[fmi])"
+    )  # fmt: skip
+    variables: dict[str, str] = Field(
+        default_factory=dict, description="fmu: FMU variable -> bench name (sensor.<name>."
+        "<field>, cmd.*, cs.*; docs/fmi.md), for variables not named by the convention"
+    )  # fmt: skip
+    process: Literal["own", "bench"] = Field(
+        "own", description="fmu: own: stepped in a worker process (a crash is the item's "
+        "ERROR); bench: in the bench's process (faster)"
+    )  # fmt: skip
+    # -- end fmu
 
     @model_validator(mode="after")
     def _exactly_one(self) -> ControlSetup:
@@ -249,6 +264,8 @@ class ControlSetup(Strict):
             raise ValueError("an external system takes no parameters from the bench")
         if self.ardupilot is not None and self.parameters:
             raise ValueError("ArduSub takes its parameters under ardupilot: parameters:")
+        if self.fmu is None and self.variables:
+            raise ValueError("variables: maps an FMU's variables; give fmu: as well")
         return self
 
     @property

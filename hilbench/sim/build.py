@@ -111,6 +111,10 @@ def build_simulation(case: TestCase, seed: int, mutant: str | None = None) -> Bu
         origin_longitude=suite.config.origin.longitude,
         parameters=dict(identity.get("parameters", {})),
     )
+    if case.control.fmu is not None:  # its variables against this vessel and sensor pack
+        from hilbench.fmi.setup import check_fmu_binding
+
+        check_fmu_binding(case, control, config)
     parts = Parts(
         plant=plant,
         thrusters=thrusters,
@@ -241,6 +245,10 @@ def make_control_system(
 ) -> tuple[ControlSystem | None, dict[str, Any]]:
     """The in-process control system (None when it runs at the far end of a link)."""
     c = case.control
+    if c.fmu is not None:  # an FMU, stepped by the bench (hilbench.fmi.setup)
+        from hilbench.fmi.setup import make_fmu_control
+
+        return make_fmu_control(case)
     if case.link.kind != "inprocess":
         if c.external is not None:
             identity = {"name": c.external.name, "kind": "external", "link": case.link.kind}
