@@ -82,9 +82,12 @@ class Stepper(Protocol):
     Boolean), in the order given at start."""
 
     def start(
-        self, inputs: dict[str, list[int]], outputs: dict[str, list[int]],
-        parameters: list[tuple[str, int, Any]], t0: float,
-    ) -> None: ...  # fmt: skip
+        self,
+        inputs: dict[str, list[int]],
+        outputs: dict[str, list[int]],
+        parameters: list[tuple[str, int, Any]],
+        t0: float,
+    ) -> Values: ...  # fmt: skip  (the outputs after initialization)
 
     def step(self, t: float, h: float, values: Values) -> Values: ...
 
@@ -105,6 +108,68 @@ class _Sensor:
     new: bool = False
 
 
+class BenchView:
+    """What the bench gives a control system, as values of bench names (hilbench.fmi.
+    variables): each sensor's latest message held, the operator's mode and setpoint. The
+    controller FMU's inputs and the vessel FMU's outputs are both read from one of these,
+    so that the two forms see the same numbers."""
+
+    def __init__(self, config: ControlConfig) -> None:
+        self.sensors = {
+            s.name: _Sensor(s.name, s.kind, dict.fromkeys(SENSOR_FIELDS.get(s.kind, {}), math.nan))
+            for s in config.sensors
+        }
+        self.mode = 0
+        self.failed = {t.id: False for t in config.thrusters}
+        self.setpoint = dict.fromkeys(("north", "east", "depth", "heading"), math.nan)
+
+    def take(self, inp: ControlInput) -> list[tuple[str, dict[str, Any]]]:
+        """The period's messages and commands taken in; the commands it does not hold
+        (parameter changes) returned for the caller."""
+        for held in self.sensors.values():
+            held.new = False
+        for m in inp.measurements:
+            s = self.sensors.get(m.sensor)
+            if s is None:
+                continue
+            fields = SENSOR_FIELDS.get(s.kind, {})
+            s.values = {f: getattr(m, attr) for f, attr in fields.items()}
+            s.t, s.valid, s.new = m.t, bool(m.valid), True
+        rest = []
+        for command in inp.commands:
+            kind, payload = command.kind, command.payload
+            if kind == "mode" and payload.get("mode") in MODES:
+                self.mode = MODES.index(payload["mode"])
+            elif kind == "setpoint":
+                for key in self.setpoint:
+                    if key in payload:
+                        self.setpoint[key] = float(payload[key])
+            elif kind == "thruster_failed" and payload.get("id") in self.failed:
+                self.failed[payload["id"]] = bool(payload.get("failed", True))
+            else:
+                rest.append((kind, payload))
+        return rest
+
+    def value(self, name: str, t: float) -> Any:
+        """The value of a bench input name (bench_inputs) at time t."""
+        head, _, rest = name.partition(".")
+        if head == "sensor":
+            sensor, _, field = rest.partition(".")
+            s = self.sensors[sensor]
+            if field == "valid":
+                return s.valid
+            if field == "new":
+                return s.new
+            if field == "age":
+                return t - s.t
+            return s.values[field]
+        if name == "cmd.mode":
+            return self.mode
+        if name.startswith("cmd.setpoint."):
+            return self.setpoint[name.removeprefix("cmd.setpoint.")]
+        return self.failed[name.removeprefix("cmd.thruster.").removesuffix(".failed")]
+
+
 class FmuControlSystem:
     """The ControlSystem contract met by an FMU behind a Stepper (fmpy, or a worker)."""
 
@@ -114,8 +179,10 @@ class FmuControlSystem:
         stepper: Callable[[], Stepper],
         mapping: dict[str, str] | None = None,
         parameters: dict[str, Any] | None = None,
+        timing: str = "immediate",
     ) -> None:
         self.variables = list(variables)
+        self._cosim = timing == "cosim"
         self.mapping = dict(mapping or {})
         self.parameters = dict(parameters or {})
         self._new_stepper = stepper
@@ -130,82 +197,36 @@ class FmuControlSystem:
         if b.problems:  # hilbench validate reports these at their lines before a run
             raise ControlSystemError("FMU mapping: " + "; ".join(m for _, m in b.problems))
         self._b, self._h = b, config.control_period
-        self._sensors = {
-            s.name: _Sensor(s.name, s.kind, dict.fromkeys(SENSOR_FIELDS.get(s.kind, {}), math.nan))
-            for s in config.sensors
-        }
-        self._mode, self._failed = 0, {t.id: False for t in config.thrusters}
-        self._setpoint = {
-            "north": math.nan,
-            "east": math.nan,
-            "depth": math.nan,
-            "heading": math.nan,
-        }
+        self._view = BenchView(config)
         self._in = _grouped(c.variable for c in b.inputs)
         self._out = _grouped(c.variable for c in b.outputs)
         self._in_order = {t: [c for c in b.inputs if c.variable.type == t] for t in self._in}
         self._out_order = {t: [c for c in b.outputs if c.variable.type == t] for t in self._out}
         params = [(v.type, v.value_reference, value) for v, value in b.parameters]
         self._stepper = self._new_stepper()
-        self._stepper.start(self._in, self._out, params, 0.0)
+        self._held = self._stepper.start(self._in, self._out, params, 0.0)
 
     def step(self, inp: ControlInput) -> ControlOutput:
         assert self._stepper is not None, "reset() first"
-        for held in self._sensors.values():
-            held.new = False
-        for m in inp.measurements:
-            s = self._sensors.get(m.sensor)
-            if s is None:
-                continue
-            fields = SENSOR_FIELDS.get(s.kind, {})
-            s.values = {f: getattr(m, attr) for f, attr in fields.items()}
-            s.t, s.valid, s.new = m.t, bool(m.valid), True
-        for command in inp.commands:
-            self._command(command.kind, command.payload)
+        view = self._view
+        for kind, payload in view.take(inp):
+            if kind == "parameter" and payload.get("name") in self._b.tunable:
+                v = self._b.tunable[payload["name"]]
+                value = convert(payload.get("value"), v.type)
+                if value is not None:
+                    self._stepper.set(v.type, v.value_reference, value)
         values = {
-            t: [convert(self._bench_value(c.bench, inp.t), t) for c in conns]
+            t: [convert(view.value(c.bench, inp.t), t) for c in conns]
             for t, conns in self._in_order.items()
         }
         out = self._stepper.step(inp.t, self._h, values)
+        if self._cosim:  # applied a period later, as a co-simulation's connections do
+            out, self._held = self._held, out
         return self._output(out)
-
-    def _command(self, kind: str, payload: dict[str, Any]) -> None:
-        if kind == "mode" and payload.get("mode") in MODES:
-            self._mode = MODES.index(payload["mode"])
-        elif kind == "setpoint":
-            for key in self._setpoint:
-                if key in payload:
-                    self._setpoint[key] = float(payload[key])
-        elif kind == "thruster_failed" and payload.get("id") in self._failed:
-            self._failed[payload["id"]] = bool(payload.get("failed", True))
-        elif kind == "parameter" and payload.get("name") in self._b.tunable:
-            v = self._b.tunable[payload["name"]]
-            value = convert(payload.get("value"), v.type)
-            if value is not None:
-                assert self._stepper is not None
-                self._stepper.set(v.type, v.value_reference, value)
-
-    def _bench_value(self, name: str, t: float) -> Any:
-        head, _, rest = name.partition(".")
-        if head == "sensor":
-            sensor, _, field = rest.partition(".")
-            s = self._sensors[sensor]
-            if field == "valid":
-                return s.valid
-            if field == "new":
-                return s.new
-            if field == "age":
-                return t - s.t
-            return s.values[field]
-        if name == "cmd.mode":
-            return self._mode
-        if name.startswith("cmd.setpoint."):
-            return self._setpoint[name.removeprefix("cmd.setpoint.")]
-        return self._failed[name.removeprefix("cmd.thruster.").removesuffix(".failed")]
 
     def _output(self, out: Values) -> ControlOutput:
         commands: dict[str, float] = {}
-        status = ControlStatus(mode=MODES[self._mode])
+        status = ControlStatus(mode=MODES[self._view.mode])
         estimate = [math.nan] * 12
         for t, conns in self._out_order.items():
             for c, value in zip(conns, out[t], strict=True):
@@ -257,7 +278,7 @@ class FmpyStepper:
     def start(
         self, inputs: dict[str, list[int]], outputs: dict[str, list[int]],
         parameters: list[tuple[str, int, Any]], t0: float,
-    ) -> None:  # fmt: skip
+    ) -> Values:  # fmt: skip
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
 
@@ -276,6 +297,11 @@ class FmpyStepper:
         for type_, vr, value in parameters:
             self.set(type_, vr, value)
         self._fmu.exitInitializationMode()
+        return self._get()
+
+    def _get(self) -> Values:
+        fmu = self._fmu
+        return {type_: list(getattr(fmu, f"get{type_}")(vrs)) for type_, vrs in self._outs.items()}
 
     def set(self, type_: str, vr: int, value: Any) -> None:
         getattr(self._fmu, f"set{type_}")([vr], [value])
@@ -285,7 +311,7 @@ class FmpyStepper:
         for type_, vrs in self._ins.items():
             getattr(fmu, f"set{type_}")(vrs, values[type_])
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-        return {type_: list(getattr(fmu, f"get{type_}")(vrs)) for type_, vrs in self._outs.items()}
+        return self._get()
 
     def close(self) -> None:
         import shutil
@@ -322,8 +348,8 @@ class CheckedStepper:
                 f"control system FMU {what} failed: {type(exc).__name__}: {exc}"
             ) from exc
 
-    def start(self, *args: Any) -> None:
-        self._call("instantiation", self.inner.start, *args)
+    def start(self, *args: Any) -> Values:
+        return self._call("instantiation", self.inner.start, *args)  # type: ignore[no-any-return]
 
     def step(self, t: float, h: float, values: Values) -> Values:
         return self._call("doStep", self.inner.step, t, h, values)  # type: ignore[no-any-return]
@@ -336,8 +362,9 @@ class CheckedStepper:
 
 
 def fmu_control_system(
-    path: Path, mapping: dict[str, str], parameters: dict[str, Any], process: str
-) -> tuple[FmuControlSystem, dict[str, Any]]:
+    path: Path, mapping: dict[str, str], parameters: dict[str, Any], process: str,
+    timing: str = "immediate",
+) -> tuple[FmuControlSystem, dict[str, Any]]:  # fmt: skip
     """The FMU at path as a control system, and its identity for the record."""
     variables, about = read_variables(path)
 
@@ -352,10 +379,10 @@ def fmu_control_system(
         "name": f"FMU {path.name}",
         "kind": "fmu",
         "version": str(about["version"]),
-        "fmu": {**about, "path": str(path), "process": process},
+        "fmu": {**about, "path": str(path), "process": process, "timing": timing},
         "parameters": dict(parameters),
     }
-    return FmuControlSystem(variables, stepper, mapping, parameters), identity
+    return FmuControlSystem(variables, stepper, mapping, parameters, timing), identity
 
 
 class SlaveStepper:
@@ -370,7 +397,7 @@ class SlaveStepper:
     def start(
         self, inputs: dict[str, list[int]], outputs: dict[str, list[int]],
         parameters: list[tuple[str, int, Any]], t0: float,
-    ) -> None:  # fmt: skip
+    ) -> Values:  # fmt: skip
         self._slave = self._make()
         self._ins, self._outs = inputs, outputs
         self._slave.setup_experiment(t0, None, None)
@@ -378,6 +405,13 @@ class SlaveStepper:
         for type_, vr, value in parameters:
             self.set(type_, vr, value)
         self._slave.exit_initialization_mode()
+        return self._get()
+
+    def _get(self) -> Values:
+        slave = self._slave
+        return {
+            t_: list(getattr(slave, f"get_{t_.lower()}")(vrs)) for t_, vrs in self._outs.items()
+        }
 
     def set(self, type_: str, vr: int, value: Any) -> None:
         getattr(self._slave, f"set_{type_.lower()}")([vr], [value])

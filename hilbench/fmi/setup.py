@@ -38,7 +38,7 @@ def make_fmu_control(case: Any) -> tuple[Any, dict[str, Any]]:
     if not path.is_file():
         raise InputError([case.problem(loc, f"no FMU at {path}")])
     try:
-        return fmu_control_system(path, dict(c.variables), dict(c.parameters), c.process)
+        return fmu_control_system(path, dict(c.variables), dict(c.parameters), c.process, c.timing)
     except FmuError as exc:
         raise InputError([case.problem(loc, str(exc))]) from None
 

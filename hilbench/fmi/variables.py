@@ -51,6 +51,9 @@ SENSOR_FIELDS: dict[str, dict[str, str]] = {
         "heading": "heading",
         "latitude": "latitude",
         "longitude": "longitude",
+        "fix_quality": "fix_quality",
+        "satellites": "satellites",
+        "hdop": "hdop",
     },
     "pressure": {"depth": "depth", "pressure": "pressure"},
     "imu": {

@@ -78,10 +78,10 @@ class WorkerStepper:
     def start(
         self, inputs: dict[str, list[int]], outputs: dict[str, list[int]],
         parameters: list[tuple[str, int, Any]], t0: float,
-    ) -> None:  # fmt: skip
+    ) -> dict[str, list[Any]]:  # fmt: skip
         request = {"op": "start", "path": str(self._path), "inputs": inputs, "outputs": outputs,
                    "parameters": parameters, "t0": t0}  # fmt: skip
-        self._call(request, "while it instantiated the FMU")
+        return self._call(request, "while it instantiated the FMU")  # type: ignore[no-any-return]
 
     def step(self, t: float, h: float, values: dict[str, list[Any]]) -> dict[str, list[Any]]:
         return self._call({"op": "step", "t": t, "h": h, "values": values}, f"at doStep(t={t:g})")  # type: ignore[no-any-return]
@@ -125,8 +125,8 @@ def serve(fd_in: int, fd_out: int) -> int:
                 result: Any = None
                 if op == "start":
                     stepper = FmpyStepper(Path(request["path"]))
-                    stepper.start(request["inputs"], request["outputs"],
-                                  request["parameters"], request["t0"])  # fmt: skip
+                    result = stepper.start(request["inputs"], request["outputs"],
+                                           request["parameters"], request["t0"])  # fmt: skip
                 elif op == "step" and stepper is not None:
                     result = stepper.step(request["t"], request["h"], request["values"])
                 elif op == "set" and stepper is not None:

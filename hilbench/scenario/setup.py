@@ -250,6 +250,11 @@ class ControlSetup(Strict):
         "own", description="fmu: own: stepped in a worker process (a crash is the item's "
         "ERROR); bench: in the bench's process (faster)"
     )  # fmt: skip
+    timing: Literal["immediate", "cosim"] = Field(
+        "immediate", description="fmu: immediate: the outputs of doStep(t) act at t (zero "
+        "computing time, as every system); cosim: at t + control period, as in an OSP "
+        "co-simulation (docs/fmi.md)"
+    )  # fmt: skip
     # -- end fmu
 
     @model_validator(mode="after")

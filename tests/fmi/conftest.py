@@ -87,3 +87,14 @@ def fmu_case(path: Path, fmu: Path, **control: object) -> object:
 
     (case,) = load_testcases(path)
     return case.model_copy(update={"control": ControlSetup(fmu=str(fmu), **control)})  # type: ignore[arg-type]
+
+
+@pytest.fixture(scope="session")
+def vessel_fmu(tmp_path_factory: pytest.TempPathFactory) -> object:
+    """Minerva in the setpoint-step-north case as an FMU (hilbench fmu export --case)."""
+    from hilbench.fmi.export import export_vessel
+
+    out = tmp_path_factory.mktemp("vessel") / "Minerva.fmu"
+    return export_vessel(
+        out, case_file=ROOT / "testcases" / "functional" / "setpoint-step-north.yaml"
+    )

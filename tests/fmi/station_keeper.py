@@ -91,6 +91,8 @@ class StationKeeper(Fmi2Slave):
         kwargs = {"causality": causality}
         if variability is not None:
             kwargs["variability"] = variability
+        elif kind is not Real:  # FMI 2.0: only a Real may be continuous
+            kwargs["variability"] = Fmi2Variability.discrete
         self.register_variable(
             kind(
                 name,

@@ -78,8 +78,8 @@ def test_fmu_parameters_are_set_from_the_case(keeper_fmu: Path) -> None:
 
 
 def test_a_crashing_fmu_is_the_item_s_error_and_the_bench_lives_on(crashing_fmu: Path) -> None:
-    case = fmu_case(FUNCTIONAL / "setpoint-step-north.yaml", crashing_fmu,
-                    variables={"x_meas": "sensor.hipap.north", "thrust": "cmd.thruster.4"})  # fmt: skip
+    variables = {"x_meas": "sensor.hipap.north", "thrust": "cmd.thruster.4"}
+    case = fmu_case(FUNCTIONAL / "setpoint-step-north.yaml", crashing_fmu, variables=variables)
     result = run(case)
     error = result.error  # type: ignore[attr-defined]
     assert error is not None and error.kind == "control"
