@@ -305,12 +305,14 @@ def export_vessel(
     return Exported(built, osp, dropped)
 
 
-def _without_control(case: Any) -> Any:
+def _without_control(case: Any, keep_events: bool = False) -> Any:
+    """The case with the vessel FMU's bridge as its control system (to build it, not run)."""
     from hilbench.scenario.setup import ControlSetup, LinkSetup
 
-    return case.model_copy(
-        update={"control": ControlSetup(module=BRIDGE), "link": LinkSetup(), "events": []}
-    )
+    update: dict[str, Any] = {"control": ControlSetup(module=BRIDGE), "link": LinkSetup()}
+    if not keep_events:
+        update["events"] = []
+    return case.model_copy(update=update)
 
 
 def variables_of(case: Any, config: ControlConfig) -> list[dict[str, Any]]:
