@@ -201,6 +201,18 @@ class Exported:
     dropped_events: list[str]  # the case's events that are not operator commands
 
 
+def one_case(path: Path) -> Any:
+    """The one test item in the file at path (a matrix case: its first item, its seed)."""
+    from hilbench.scenario import load_testcases
+
+    if not path.is_file():
+        raise ExportError(f"{path}: not a test-case file")
+    items = load_testcases(path)
+    if not items:
+        raise ExportError(f"{path}: holds no test case (a base, named with _?)")
+    return items[0]
+
+
 def _fixture_file(kind: str, ref: str) -> Path:
     from hilbench.project import FixtureError, resolve_fixture
 
@@ -231,7 +243,7 @@ def export_vessel(
 
     dropped: list[str] = []
     if case_file is not None:
-        (case,) = load_testcases(case_file)
+        case = one_case(case_file)
         data = case.model_dump(mode="json", exclude_none=True)
         files = build_simulation(_without_control(case), case.seed).setup["fixture_files"]
         events = []

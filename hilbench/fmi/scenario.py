@@ -138,11 +138,10 @@ def case_scenario(case: Any, kinds: dict[str, str], model: str = "vessel") -> Sc
 
 def scenario_for_file(case_file: Path, model: str = "vessel") -> tuple[Any, Scenario]:
     """The case at case_file and its scenario (the sensor pack read from its fixtures)."""
-    from hilbench.fmi.export import _without_control
-    from hilbench.scenario import load_testcases
+    from hilbench.fmi.export import _without_control, one_case
     from hilbench.sim.build import build_simulation
 
-    (case,) = load_testcases(case_file)
+    case = one_case(case_file)
     config = build_simulation(
         _without_control(case, keep_events=True), case.seed
     ).simulation.parts.control_config

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import math
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -100,7 +98,7 @@ def _case_yaml(tmp_path: Path, fmu: Path, extra: str) -> Path:
 
 
 def test_unknown_and_unconnected_variables_are_reported_at_their_lines(
-    tmp_path: Path, crashing_fmu: Path
+    tmp_path: Path, crashing_fmu: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     extra = (
         "  variables:\n"
@@ -120,12 +118,12 @@ def test_unknown_and_unconnected_variables_are_reported_at_their_lines(
     assert re.search(r":10:\d+: .*'cmd.thruster.9' is nothing the bench takes", text), text
     assert re.search(r":11:\d+: .*no parameter 'gain'", text), text
     assert re.search(r":7:\d+: control.fmu: FMU input 'x_meas' is connected to nothing", text), text
-    # and through the command line: exit status 1, no traceback
-    cli = "import sys; from hilbench.cli import main; sys.exit(main())"
-    done = subprocess.run([sys.executable, "-c", cli, "validate", str(path)],
-                          capture_output=True, text=True, cwd=ROOT, timeout=60)  # fmt: skip
-    assert done.returncode != 0 and "Traceback" not in done.stderr + done.stdout
-    assert "fmu-case.yaml:9:" in done.stdout + done.stderr
+    # and through the command line: exit status 2, the problems at their lines
+    from hilbench.cli import main
+
+    assert main(["validate", str(path)]) == 2  # EXIT_USAGE: the case is wrong
+    said = capsys.readouterr()
+    assert "fmu-case.yaml:9:" in said.out + said.err and "Traceback" not in said.err
 
 
 def test_a_convention_named_fmu_validates(tmp_path: Path, keeper_fmu: Path) -> None:

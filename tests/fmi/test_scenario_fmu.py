@@ -23,7 +23,9 @@ initial: {depth: 100}
 duration: 60 s
 seed: 1
 events:
-  - {name: dp_on, at: 0 s, command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}}
+  - name: dp_on
+    at: 0 s
+    command: {mode: dp, setpoint: {north: 0, east: 0, depth: 100, heading: 0}}
   - {name: hipap_bias, at: 30 s, sensor_fault: {sensor: hipap, kind: bias, field: north, value: 3}}
   - {name: imu_bias, at: 30 s, sensor_fault: {sensor: imu, kind: bias, value: 2}}
   - {name: dvl_freeze, at: 40 s, sensor_fault: {sensor: dvl, kind: freeze, duration: 5}}
@@ -67,9 +69,11 @@ def test_in_libcosim_each_fault_acts_at_its_time(
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
 
-    case, sc = scenario_for_file(case_file)
-    scenario = tmp_path / "scenario.json"
-    scenario.write_text(json.dumps(sc.document(case.id)))
+    from hilbench.cli import main
+
+    scenario = tmp_path / "scenario.json"  # as the command line writes it
+    assert main(["fmu", "scenario", str(case_file), "--out", str(scenario)]) == 0
+    assert len(json.loads(scenario.read_text())["events"]) == 5
     structure = system_structure({"vessel": vessel_fmu.fmu, "controller": keeper_fmu}, 0.1,
                                  tmp_path / "OspSystemStructure.xml")  # fmt: skip
     execution = CosimExecution.from_osp_config_file(str(structure))
