@@ -34,7 +34,7 @@ GAINS = {  # start values; the test case may set them (control.parameters)
     "kp_xy": 60.0, "kd_xy": 420.0, "ki_xy": 1.5,
     "kp_z": 120.0, "kd_z": 600.0, "ki_z": 6.0,
     "kp_psi": 20.0, "kd_psi": 60.0, "ki_psi": 0.5,
-    "speed": 0.35, "observer_gain": 0.25, "gate": 2.5,
+    "speed": 0.35, "observer_gain": 0.25, "gate": 2.5, "fix_timeout": 3.0,
 }  # fmt: skip
 
 
@@ -122,7 +122,8 @@ class StationKeeper(Fmi2Slave):
         v["cs.estimate.yaw"] = self.psi
         for name, value in zip(("u", "v", "w", "r"), self.nu, strict=True):
             v[f"cs.estimate.{name}"] = float(value)
-        v["cs.alarm.position_lost"] = bool(t - self.last_fix > 10.0)
+        # lost: no accepted fix for fix_timeout s since the first one
+        v["cs.alarm.position_lost"] = self.have_fix and t - self.last_fix > float(v["fix_timeout"])
         return True
 
     def _observe(self, t: float, h: float) -> None:

@@ -50,6 +50,18 @@ def test_the_station_keeper_fmu_passes_the_functional_case(
     assert "cs.alarm.position_lost" in log and "cs.signal.innovation" in log
 
 
+def test_the_station_keeper_fmu_passes_an_fmea_case_with_its_alarm_mapped(keeper_fmu: Path) -> None:
+    # docs/fmi.md's walk-through: the FMU's own alarm name mapped onto the one the case
+    # asserts (raised within 5 s of the HiPAP's dropout, not before; dead reckoning on)
+    mapping = {"cs.alarm.position_lost": "cs.alarm.hipap_lost"}
+    case = fmu_case(ROOT / "testcases" / "fmea" / "hipap-lost.yaml", keeper_fmu,
+                    process="bench", variables=mapping)  # fmt: skip
+    result = run(case)
+    verdicts = evaluate_criteria(case, result.log, result.events)  # type: ignore[attr-defined]
+    assert [v.verdict for v in verdicts] == ["pass"] * 3, [(v.name, v.measured) for v in verdicts]
+    assert "cs.alarm.hipap_lost" in result.log and "cs.alarm.position_lost" not in result.log  # type: ignore[attr-defined]
+
+
 def test_the_fmu_driven_log_is_the_in_process_log(keeper_fmu: Path, keeper_resources: Path) -> None:
     # the same controller code, once behind fmpy and a worker process (doubles through the
     # FMI's fmi2Real and JSON's shortest round-trip repr: no rounding) and once as a Python
