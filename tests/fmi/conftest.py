@@ -98,3 +98,14 @@ def vessel_fmu(tmp_path_factory: pytest.TempPathFactory) -> object:
     return export_vessel(
         out, case_file=ROOT / "testcases" / "functional" / "setpoint-step-north.yaml"
     )
+
+
+@pytest.fixture(scope="session")
+def native_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """PdKeeper.fmu, compiled from tests/fmi/c/pd_keeper.c against fmpy's FMI headers."""
+    from native import build_native_fmu
+
+    built = build_native_fmu(tmp_path_factory.mktemp("native") / "PdKeeper.fmu")
+    if built is None:
+        pytest.skip("no C compiler for a linux64 FMU here")
+    return built
