@@ -1,6 +1,6 @@
-"""The FMI tests' FMUs, built once a session (pythonfmu), and their cases.
+"""The FMI tests' FMUs, built once a session (pythonfmu, a C compiler), and their cases.
 
-Skipped with the reason when the optional extra hilbench[fmi] is missing."""
+The test modules skip with the reason when the optional extra hilbench[fmi] is missing."""
 
 from __future__ import annotations
 
@@ -10,8 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("fmpy", reason="the FMI extra is missing: pip install -e '.[fmi]'")
-pytest.importorskip("pythonfmu", reason="the FMI extra is missing: pip install -e '.[fmi]'")
+MISSING = "the FMI extra is missing: pip install -e '.[fmi]'"
+
+
+def needs_fmi() -> None:
+    """Skip the calling test module without fmpy and pythonfmu (each module calls it: a
+    conftest may not skip)."""
+    pytest.importorskip("fmpy", reason=MISSING)
+    pytest.importorskip("pythonfmu", reason=MISSING)
+
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent

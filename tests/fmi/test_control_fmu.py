@@ -12,12 +12,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, fmu_case, slave
+from conftest import ROOT, fmu_case, needs_fmi, slave
 
 from hilbench.fmi.control import SlaveStepper
 from hilbench.scenario import evaluate_criteria
 from hilbench.sim.build import build_simulation
 from hilbench.yamlload import InputError
+
+needs_fmi()  # (a conftest may not skip: each module does)
 
 FUNCTIONAL = ROOT / "testcases" / "functional"
 

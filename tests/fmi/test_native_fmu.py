@@ -7,11 +7,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from conftest import ROOT, fmu_case, keeper_config
+from conftest import ROOT, fmu_case, keeper_config, needs_fmi
 from native import native_parameters
 
 from hilbench.scenario import evaluate_criteria
 from hilbench.sim.build import build_simulation
+
+needs_fmi()  # (a conftest may not skip: each module does)
 
 CASE = ROOT / "testcases" / "functional" / "setpoint-step-north.yaml"
 

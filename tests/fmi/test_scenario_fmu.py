@@ -11,9 +11,12 @@ from typing import Any
 
 import numpy as np
 import pytest
+from conftest import needs_fmi
 
 from hilbench.fmi.osp import system_structure
 from hilbench.fmi.scenario import scenario_for_file
+
+needs_fmi()  # (a conftest may not skip: each module does)
 
 CASE = """\
 id: fmu-scenario

@@ -11,12 +11,14 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import ROOT, fmu_case
+from conftest import ROOT, fmu_case, needs_fmi
 
 from hilbench.fmi.osp import system_structure
 from hilbench.scenario import load_testcases
 from hilbench.scenario.setup import ControlSetup
 from hilbench.sim.build import build_simulation
+
+needs_fmi()  # (a conftest may not skip: each module does)
 
 CASE = ROOT / "testcases" / "functional" / "setpoint-step-north.yaml"
 POSITION = ("truth.north", "truth.east", "truth.down")
