@@ -11,6 +11,7 @@ crashes ends its item as an ERROR and not the bench.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -375,11 +376,21 @@ def fmu_control_system(
             return WorkerStepper(path)
         return CheckedStepper(FmpyStepper(path))
 
+    digest = hashlib.sha256()
+    with path.open("rb") as f:  # the FMU as it ran, for the record
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            digest.update(chunk)
     identity = {
         "name": f"FMU {path.name}",
         "kind": "fmu",
         "version": str(about["version"]),
-        "fmu": {**about, "path": str(path), "process": process, "timing": timing},
+        "fmu": {
+            **about,
+            "path": str(path),
+            "sha256": digest.hexdigest(),
+            "process": process,
+            "timing": timing,
+        },  # fmt: skip
         "parameters": dict(parameters),
     }
     return FmuControlSystem(variables, stepper, mapping, parameters, timing), identity
