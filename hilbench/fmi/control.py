@@ -390,7 +390,7 @@ def fmu_control_system(
             "sha256": digest.hexdigest(),
             "process": process,
             "timing": timing,
-        },  # fmt: skip
+        },
         "parameters": dict(parameters),
     }
     return FmuControlSystem(variables, stepper, mapping, parameters, timing), identity
