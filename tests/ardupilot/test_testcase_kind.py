@@ -90,7 +90,7 @@ def test_mistakes_are_reported_at_their_line(
 
 def test_exactly_one_kind_names_ardupilot(tmp_path: Path) -> None:
     [p] = problems(tmp_path, BASE.replace("control:\n", "control:\n  module: 'a.b:C'\n"))
-    kinds = "reference, module, command, external, ardupilot"
+    kinds = "reference, module, command, external, ardupilot, fmu"
     assert f"give exactly one of {kinds} (found module, ardupilot)" in p
 
 
