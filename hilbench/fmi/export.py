@@ -29,6 +29,7 @@ from hilbench.control.contract import (
 )
 from hilbench.fmi.control import BenchView
 from hilbench.fmi.variables import COMMON_FIELDS, SENSOR_FIELDS, SETPOINTS, convert
+from hilbench.sensors.faults import SensorFaultSpec
 
 BRIDGE = "hilbench.fmi.export:VesselBridge"
 DEFAULT_STOP = 86_400.0  # s: a run without a stop time (the log keeps only its last row)
@@ -98,8 +99,6 @@ class VesselBridge:
         return ControlOutput(commands)
 
     def _faults(self, values: Mapping[str, Any], t: float) -> None:
-        from hilbench.sensors.faults import SensorFaultSpec
-
         sim = self.sim
         for name in self.sensor_names:
             for kind in SENSOR_FAULT_INPUTS:
@@ -158,6 +157,7 @@ def vessel_simulation(
         }
     )
     update: dict[str, Any] = {"initial": initial, "duration": stop_time or DEFAULT_STOP}
+
     if "env.current.speed" in values:
         from hilbench.scenario.environment import ConstantCurrent
 
@@ -170,6 +170,14 @@ def vessel_simulation(
     built = build_simulation(case, int(values["seed"]))
     sim = built.simulation
     sim.recorder = _LastRow()  # type: ignore[assignment]
+    if all(ev.when is None for ev in case.events):
+        # no `when:` trigger reads the rows: the FMU's outputs are its log, so the loop
+        # builds a row once, at the start, not every period
+        from hilbench.sim.loop import Timing
+
+        tm = sim.timing
+        once = tm.step * (round(tm.duration / tm.step) + 1)
+        sim.timing = Timing(tm.step, tm.control_period, once, tm.duration)
     bridge = sim.parts.control.peer.cs  # type: ignore[attr-defined]
     assert isinstance(bridge, VesselBridge)
     bridge.sim = sim
