@@ -33,6 +33,9 @@ events:
   - {name: imu_bias, at: 30 s, sensor_fault: {sensor: imu, kind: bias, value: 2}}
   - {name: dvl_freeze, at: 40 s, sensor_fault: {sensor: dvl, kind: freeze, duration: 5}}
   - {name: lose_4, at: 50 s, thruster_failure: {thruster: 4, mode: loss}}
+  - name: depth_stuck
+    at: 55 s
+    sensor_fault: {sensor: pressure, kind: stuck, value: 90, duration: 2}
   - {name: depth_drift, at: 10 s, sensor_fault: {sensor: pressure, kind: drift, rate: 0.01}}
   - {name: late, when: truth.north > 100, thruster_failure: {thruster: 1, mode: loss}}
 """
@@ -58,6 +61,9 @@ def test_the_timed_faults_map_onto_the_vessel_fmu_s_variables(case_file: Path) -
         {"time": 45.0, "model": "vessel", "variable": "fault.dvl.freeze", "action": "reset"},
         {"time": 50.0, "model": "vessel", "variable": "fault.thruster.4.loss",
          "action": "override", "value": True},
+        {"time": 55.0, "model": "vessel", "variable": "sensor.pressure.depth",
+         "action": "override", "value": 90.0},
+        {"time": 57.0, "model": "vessel", "variable": "sensor.pressure.depth", "action": "reset"},
     ]  # fmt: skip
     assert len(sc.skipped) == 2
     assert "depth_drift" in sc.skipped[0] and "no variable" in sc.skipped[0]
@@ -76,7 +82,7 @@ def test_in_libcosim_each_fault_acts_at_its_time(
 
     scenario = tmp_path / "scenario.json"  # as the command line writes it
     assert main(["fmu", "scenario", str(case_file), "--out", str(scenario)]) == 0
-    assert len(json.loads(scenario.read_text())["events"]) == 5
+    assert len(json.loads(scenario.read_text())["events"]) == 7
     structure = system_structure({"vessel": vessel_fmu.fmu, "controller": keeper_fmu}, 0.1,
                                  tmp_path / "OspSystemStructure.xml")  # fmt: skip
     execution = CosimExecution.from_osp_config_file(str(structure))
@@ -88,9 +94,9 @@ def test_in_libcosim_each_fault_acts_at_its_time(
     vessel = execution.slave_index_from_instance_name("vessel")
     refs = {v.name.decode(): v.reference for v in execution.slave_variables(vessel)}
     names = ["sensor.hipap.north", "sensor.imu.heading", "sensor.dvl.u", "thruster.4.thrust",
-             "truth.yaw"]  # fmt: skip
+             "truth.yaw", "sensor.pressure.depth", "truth.down"]  # fmt: skip
     rows, times = [], []
-    for k in range(1, 561):
+    for k in range(1, 581):
         assert execution.step()
         times.append(0.1 * k)
         rows.append(observer.last_real_values(vessel, [refs[n] for n in names]))
@@ -98,7 +104,7 @@ def test_in_libcosim_each_fault_acts_at_its_time(
     del manager, observer, execution
     gc.collect()
     t, x = np.array(times), np.array(rows)
-    hipap, heading, dvl_u, thrust, yaw = x.T
+    hipap, heading, dvl_u, thrust, yaw, depth, down = x.T
 
     def jump_time(values: np.ndarray, size: float) -> float:
         """The time of the first step change of exactly `size` (between two messages the
@@ -116,4 +122,8 @@ def test_in_libcosim_each_fault_acts_at_its_time(
     assert np.ptp(dvl_u[frozen]) == 0.0 and np.ptp(dvl_u[(t > 35) & (t < 40)]) > 0
     assert np.ptp(dvl_u[t > 45.5]) > 0  # reset: the DVL's messages again
     assert np.all(thrust[t >= 50.15] == 0.0)
+    stuck = (t > 55.15) & (t < 57.0)
+    assert np.all(depth[stuck] == 90.0)  # (and the keeper, believing it, dives)
+    after = t > 57.15  # reset: the gauge again, 0.2 m below the body origin
+    assert np.max(np.abs(depth[after] - (down[after] + 0.2))) < 0.2
     assert np.max(np.abs(thrust[(t > 45) & (t < 50)])) > 0.1  # N: it was working

@@ -95,3 +95,39 @@ def test_the_osp_model_description_groups_the_variables(vessel_fmu: Any) -> None
     assert refs and set(refs) <= names  # every grouped variable is one of the FMU's
     thrust = root.find(".//{*}Force[@name='thruster_4_thrust']/{*}Variable")
     assert thrust is not None and thrust.attrib == {"ref": "thruster.4.thrust", "unit": "N"}
+
+
+def test_export_from_fixtures_on_the_command_line(tmp_path: Path) -> None:
+    from fmpy import read_model_description, simulate_fmu
+
+    from hilbench.cli import main
+
+    out = tmp_path / "fmus" / "Minerva.fmu"
+    argv = ["fmu", "export", "--vessel", "minerva-kirkeby-master", "--out", str(out)]
+    assert main(argv) == 0
+    assert (tmp_path / "fmus" / "Minerva_OspModelDescription.xml").is_file()
+    md = read_model_description(str(out))  # validated by fmpy
+    by_name = {v.name: v for v in md.modelVariables}
+    assert {f"cmd.thruster.{i}" for i in range(1, 6)} <= {
+        n for n, v in by_name.items() if v.causality == "input"
+    }
+    assert by_name["sensor.dvl.bottom_lock"].type == "Boolean"
+    assert by_name["initial.depth"].causality == "parameter"
+    assert md.defaultExperiment.stepSize == "0.1"  # the control period
+    # a parameter set by the host: the vessel starts at 50 m, its depth sensor says so
+    result = simulate_fmu(str(out), stop_time=2.0, output_interval=0.1,
+                          start_values={"initial.depth": 50.0},
+                          output=["truth.down", "sensor.pressure.depth"])  # fmt: skip
+    assert result["truth.down"][0] == 50.0
+    assert result["sensor.pressure.depth"][-1] == pytest.approx(50.2, abs=0.2)  # 0.2 m lever arm
+
+
+def test_a_wrong_export_is_a_usage_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from hilbench.cli import main
+
+    assert main(["fmu", "export", "--vessel", "no-such-rov", "--out", str(tmp_path / "x.fmu")]) == 2
+    assert "no-such-rov" in capsys.readouterr().err
+    assert main(["fmu", "scenario", str(tmp_path)]) == 2
+    assert "not a test-case file" in capsys.readouterr().err
