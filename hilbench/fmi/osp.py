@@ -96,8 +96,9 @@ def system_structure(
     simulators: dict[str, Path], step_size: float, out: Path, start_time: float = 0.0
 ) -> Path:
     """An OspSystemStructure.xml at `out` with every input of each simulator connected to
-    the output of the same name of another (the hilbench names, hilbench.fmi.variables);
-    FMU paths relative to `out`'s folder where they can be."""
+    the output of the same name of another (the hilbench names, hilbench.fmi.variables),
+    except the vessel's truth.* (ARCHITECTURE.md: the control system never sees it); FMU
+    paths relative to `out`'s folder where they can be."""
     from fmpy import read_model_description
 
     outputs: dict[str, tuple[str, str]] = {}  # variable name -> (simulator, type)
@@ -111,8 +112,8 @@ def system_structure(
     connections = ""
     for sim, name in inputs:
         source = outputs.get(name)
-        if source is None or source[0] == sim:
-            continue
+        if source is None or source[0] == sim or name.startswith("truth."):
+            continue  # the truth is for observers: a system under test never sees it
         connections += (
             "    <VariableConnection>\n"
             f"      <Variable simulator={quoteattr(source[0])} name={quoteattr(name)}/>\n"

@@ -56,6 +56,8 @@ def test_in_an_osp_cosimulation_the_vessel_follows_hilbench_s_own_run(
     )
     connections = ET.parse(structure).getroot().findall(".//{*}VariableConnection")
     assert len(connections) == 5 + 18 + 5  # thrusters; the keeper's 18 sensor inputs; cmd.*
+    names = {v.attrib["name"] for c in connections for v in c}
+    assert not any(n.startswith("truth.") for n in names)
     cosim = cosimulate(structure, 120.0, POSITION)
     # hilbench's own run: the same keeper FMU, its outputs applied a period later as the
     # co-simulation's connections apply them (timing: cosim)
