@@ -117,6 +117,9 @@ def serve(fd_in: int, fd_out: int) -> int:
     from hilbench.fmi.control import FmpyStepper
 
     stepper: FmpyStepper | None = None
+    # what the FMU prints goes to stderr: the bench's tail of it explains a crash, and the
+    # bench's own stdout (a report, JUnit on -) stays the bench's
+    os.dup2(2, 1)
     with os.fdopen(fd_in, "rb") as requests, os.fdopen(fd_out, "wb", buffering=0) as answers:
         for line in iter(lambda: requests.readline(MAX_LINE), b""):
             request = json.loads(line)

@@ -22,5 +22,6 @@ class Crashing(Fmi2Slave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if current_time >= 1.0:
+            print("Crashing: giving up at t =", current_time, flush=True)  # its last words
             os.abort()
         return True

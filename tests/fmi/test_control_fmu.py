@@ -97,6 +97,7 @@ def test_a_crashing_fmu_is_the_item_s_error_and_the_bench_lives_on(crashing_fmu:
     assert error is not None and error.kind == "control"
     assert math.isclose(error.t, 1.0)
     assert "FMU process (python" in str(error) and "SIGABRT" in str(error)
+    assert "Crashing: giving up at t = 1.0" in str(error)  # what it printed, from its stderr
     assert len(result.log) == 10  # type: ignore[attr-defined]  # rows up to the crash kept
 
 
