@@ -255,6 +255,8 @@ def _system_text(c: ControlSetup) -> str:
         return f"external {c.external.name}"
     if c.ardupilot is not None:
         return "ArduSub SITL"
+    if c.fmu is not None:
+        return f"FMU {c.fmu}"
     return "hilbench reference DP"
 
 
