@@ -186,7 +186,9 @@ def _signal_problems(case: object, sim: object) -> list[object]:
     known = {str(c) for c in result.log.columns}
     texts = [c.expect for c in case.criteria] + [ev.when for ev in case.events if ev.when]
     used = set().union(*(parse_expression(t).signals() for t in texts)) if texts else set()
-    checked = ("cs.alarm.", "cs.estimate.") if case.control.reference is not None else ()
+    declared = case.control.reference is not None or case.control.fmu is not None  # (an FMU's
+    # outputs are its modelDescription's, every one logged from the first step)
+    checked = ("cs.alarm.", "cs.estimate.") if declared else ()
     known |= {n for n in used if n.startswith("cs.") and not n.startswith(checked)}
     return list(validate_signals(case, known))
 

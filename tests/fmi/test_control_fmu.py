@@ -141,6 +141,19 @@ def test_unknown_and_unconnected_variables_are_reported_at_their_lines(
     assert "fmu-case.yaml:9:" in said.out + said.err and "Traceback" not in said.err
 
 
+def test_validate_knows_the_alarms_an_fmu_has(
+    tmp_path: Path, keeper_fmu: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from hilbench.cli import main
+
+    criteria = "criteria:\n  - {name: lost, expect: 'raised(cs.alarm.hipap_lost)'}\n"
+    path = _case_yaml(tmp_path, keeper_fmu, criteria)
+    assert main(["validate", str(path)]) == 2  # the FMU has position_lost, not hipap_lost
+    assert "cs.alarm.hipap_lost" in capsys.readouterr().err
+    mapped = "  variables: {cs.alarm.position_lost: cs.alarm.hipap_lost}\n" + criteria
+    assert main(["validate", str(_case_yaml(tmp_path, keeper_fmu, mapped))]) == 0
+
+
 def test_a_convention_named_fmu_validates(tmp_path: Path, keeper_fmu: Path) -> None:
     path = _case_yaml(tmp_path, keeper_fmu, "  parameters: {kp_xy: 50}\n")
     from hilbench.scenario import load_testcases
