@@ -269,8 +269,10 @@ class ControlSetup(Strict):
             raise ValueError("an external system takes no parameters from the bench")
         if self.ardupilot is not None and self.parameters:
             raise ValueError("ArduSub takes its parameters under ardupilot: parameters:")
-        if self.fmu is None and self.variables:
-            raise ValueError("variables: maps an FMU's variables; give fmu: as well")
+        defaults = {"variables": {}, "process": "own", "timing": "immediate"}
+        fmu_only = [k for k, v in defaults.items() if getattr(self, k) != v]
+        if self.fmu is None and fmu_only:
+            raise ValueError(f"{', '.join(fmu_only)}: for an FMU; give fmu: as well")
         return self
 
     @property
