@@ -282,7 +282,9 @@ def _signal_problems(case: object, sim: object) -> list[object]:
     known = {str(c) for c in result.log.columns}
     texts = [c.expect for c in case.criteria] + [ev.when for ev in case.events if ev.when]
     used = set().union(*(parse_expression(t).signals() for t in texts)) if texts else set()
-    checked = ("cs.alarm.", "cs.estimate.") if case.control.reference is not None else ()
+    declared = case.control.reference is not None or case.control.fmu is not None  # (an FMU's
+    # outputs are its modelDescription's, every one logged from the first step)
+    checked = ("cs.alarm.", "cs.estimate.") if declared else ()
     known |= {n for n in used if n.startswith("cs.") and not n.startswith(checked)}
     return list(validate_signals(case, known))
 
@@ -523,6 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("qualify", "score the test program on faulty control systems (mutants)"),
         ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),
         ("seeds", "run the program at N seeds; worst value, limit and margin per criterion"),
+        ("fmu", "FMI/OSP: the vessel as an FMU, a case's faults as a libcosim scenario"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -536,6 +539,7 @@ DELEGATED = {
     "qualify": ("hilbench.qualify", "qualify_main"),
     "init": ("hilbench.project.scaffold", "init_main"),
     "seeds": ("hilbench.qualify.seeds", "seeds_main"),
+    "fmu": ("hilbench.fmi.cli", "fmu_main"),
 }
 
 
