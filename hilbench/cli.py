@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from hilbench import __version__
+from hilbench.runner.record import PHASES
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 3
 
@@ -63,11 +64,15 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         pytest_args += ["--hilbench-program", str(Path(args.program).resolve())]
     if args.x:
         pytest_args.append("-x")
+    if args.phase:
+        pytest_args += ["--hilbench-phase", args.phase]
     code = int(pytest.main(pytest_args + extra))
     if code == 5:
         print("hilbench: no test cases found in " + " ".join(paths), file=sys.stderr)
         return EXIT_USAGE
     if code in (0, 1, 2):  # 2: pytest's INTERRUPTED, which the plugin keeps for Ctrl-C
+        if _findings_after_run(out, args.findings, fmea) and code == 0:
+            code = EXIT_USAGE
         report = out / "index.html"
         print(
             f"hilbench: report in {report}" if report.is_file() else f"hilbench: results in {out}"
@@ -75,6 +80,22 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_INTERRUPTED if code == 2 else code
     print(f"hilbench: pytest ended with exit code {code}", file=sys.stderr)
     return EXIT_FAILED if code == 3 else EXIT_USAGE
+
+
+def _findings_after_run(out: Path, register: str | None, fmea: str | Path | None) -> bool:
+    """Findings the run proposes (into the run directory; with --findings, into the
+    register, retests marked). True when the register could not be read or written."""
+    from hilbench.findings import after_run
+    from hilbench.yamlload import InputError
+
+    try:
+        lines = after_run(out, Path(register) if register else None, Path(fmea) if fmea else None)
+    except (InputError, OSError, RuntimeError) as exc:
+        print(f"hilbench: findings not updated: {exc}", file=sys.stderr)
+        return True
+    for line in lines:
+        print(line)
+    return False
 
 
 def _program_and_substitution(args: argparse.Namespace) -> tuple[list[str], Any, list[str]]:
@@ -389,6 +410,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="program file for the record's header: title, revision, phase (FAT...), "
         "the system under test's version and commit, the parties",
     )
+    run.add_argument(
+        "--phase",
+        choices=PHASES,
+        help="the run's test phase, recorded and used by `hilbench package` (over the "
+        "program file's phase)",
+    )
+    run.add_argument(
+        "--findings",
+        metavar="FILE",
+        help="the project's findings register (findings.yaml): new failures are raised as "
+        "findings, retests of fixed findings marked; without it they are only proposed in "
+        "the run directory (findings-proposed.yaml)",
+    )
     run.set_defaults(func=_cmd_run)
 
     validate = sub.add_parser("validate", help="check test cases without running them")
@@ -412,6 +446,9 @@ def build_parser() -> argparse.ArgumentParser:
         ("qualify", "score the test program on faulty control systems (mutants)"),
         ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),
         ("seeds", "run the program at N seeds; worst value, limit and margin per criterion"),
+        ("package", "the HIL test package: test program, procedures and report (HTML, PDF)"),
+        ("dossier", "the simulator qualification dossier (checks of the models, sensors)"),
+        ("findings", "the findings register: list, update, apply a run's proposals"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -425,6 +462,9 @@ DELEGATED = {
     "qualify": ("hilbench.qualify", "qualify_main"),
     "init": ("hilbench.project.scaffold", "init_main"),
     "seeds": ("hilbench.qualify.seeds", "seeds_main"),
+    "package": ("hilbench.package", "package_main"),
+    "dossier": ("hilbench.package", "dossier_main"),
+    "findings": ("hilbench.findings", "findings_main"),
 }
 
 

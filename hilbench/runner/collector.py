@@ -128,6 +128,7 @@ class RecordCollector:
             program=program,
             fmea=self._worksheet(),
             limits=self._limits(),
+            phase=self.config.getoption("--hilbench-phase"),
         )
         session.exitstatus = self._exit_status(session)
         journal.append(run_dir, "end", exitstatus=int(session.exitstatus), t=time.time())

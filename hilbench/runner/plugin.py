@@ -106,6 +106,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--hilbench-program", default=None, help="program file: title, revision, phase, SUT"
     )
     group.addoption(
+        "--hilbench-phase", default=None, help="the run's test phase (FAT, onboard, retest...)"
+    )
+    group.addoption(
         "--hilbench-control",
         default=None,
         help="run every case against this system: package.module:Class or path/file.py:Class",

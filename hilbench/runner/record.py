@@ -23,6 +23,9 @@ from pydantic import BaseModel, Field
 # not_run: collected, but the run stopped (Ctrl-C, -x, a kill) before the item finished
 Status = Literal["passed", "failed", "error", "skipped", "not_run"]
 Verdict = Literal["pass", "fail", "marginal", "error"]
+# the phases of a HIL test package (DNVGL-ST-0373: testing at the manufacturer, onboard
+# testing, retests after a software change); `regression` is a run outside a package
+PHASES = ("FAT", "SAT", "onboard", "retest", "regression", "sea-trial comparison")
 
 
 class CriterionResult(BaseModel):
@@ -116,7 +119,11 @@ class RunRecord(BaseModel):
     finished: str = ""
     program_title: str = "hilbench test program"
     program_revision: str = ""
-    phase: str = Field("regression", description="FAT | regression | sea-trial comparison")
+    phase: str = Field(
+        "regression",
+        description="the test phase of the run (hilbench run --phase, or the program file): "
+        "FAT | SAT | onboard | retest | regression | sea-trial comparison",
+    )
     hilbench_version: str = ""
     environment: dict[str, Any] = Field(
         default_factory=dict, description="python, platform, machine, package versions"

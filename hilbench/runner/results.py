@@ -128,6 +128,7 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
     systems = sorted({str(i.setup.get("control_system", {}).get("name", "")) for i in items})
     program = fields.pop("program", None)
     fmea = fields.pop("fmea", None)
+    phase = fields.pop("phase", None)  # hilbench run --phase: over the program file's
     record = RunRecord(
         run_id=run_dir.name,
         started=str(fields.pop("started", "")) or now_utc(),
@@ -145,6 +146,8 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         from hilbench.runner.program import load_program
 
         fields.update(load_program(str(program)).record_fields(record.system_under_test["name"]))
+    if phase:
+        fields["phase"] = phase
     record = record.model_copy(update=fields)
     path = run_dir / "record.json"
     write_atomically(path, record.model_dump_json(indent=2))

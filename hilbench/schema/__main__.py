@@ -1,0 +1,5 @@
+import sys
+
+from hilbench.schema import main
+
+sys.exit(main())
