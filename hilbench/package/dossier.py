@@ -71,12 +71,18 @@ def _g(x: float) -> str:
     return f"{x:.6g}"
 
 
-def _close(group: str, name: str, ref: str, expected: float, measured: float, tol: float,
-           unit: str) -> Check:  # fmt: skip
+def _close(
+    group: str, name: str, ref: str, expected: float, measured: float, tol: float, unit: str
+) -> Check:
     return Check(
-        group, name, ref, f"{_g(expected)} {unit}".strip(), f"{_g(measured)} {unit}".strip(),
-        f"± {tol:.2g} {unit}".strip(), bool(abs(measured - expected) <= tol),
-    )  # fmt: skip
+        group,
+        name,
+        ref,
+        f"{_g(expected)} {unit}".strip(),
+        f"{_g(measured)} {unit}".strip(),
+        f"± {tol:.2g} {unit}".strip(),
+        bool(abs(measured - expected) <= tol),
+    )
 
 
 # -- analytic checks of the plant ----------------------------------------------------------
@@ -85,8 +91,9 @@ ANALYTIC = "analytic checks of the plant (thesis eq. 3.17-3.18)"
 EQUATIONS = "equation-by-equation model check (compiled kernel against the readable oracle)"
 
 
-def _run(plant: Any, x: np.ndarray, seconds: float, tau: np.ndarray, current: np.ndarray,
-         h: float) -> np.ndarray:  # fmt: skip
+def _run(
+    plant: Any, x: np.ndarray, seconds: float, tau: np.ndarray, current: np.ndarray, h: float
+) -> np.ndarray:
     for i in range(round(seconds / h)):
         x = plant.step(x, i * h, h, tau, current)
     return x
@@ -102,30 +109,59 @@ def analytic_checks(vessel: str) -> list[Check]:
     # T = d_l u + d_nl |u| u  =>  u = (-d_l + sqrt(d_l^2 + 4 d_nl T)) / (2 d_nl)
     rov = Plant(load_vessel(vessel, {"umbilical": None, "net_buoyancy": 0.0}))
     thrust = 100.0
-    x = _run(rov, rov.initial_state([0, 0, 50, 0, 0, 0]), 300.0,
-             np.array([thrust, 0, 0, 0, 0, 0]), np.zeros(3), h)  # fmt: skip
+    x = _run(
+        rov,
+        rov.initial_state([0, 0, 50, 0, 0, 0]),
+        300.0,
+        np.array([thrust, 0, 0, 0, 0, 0]),
+        np.zeros(3),
+        h,
+    )
     d_l, d_nl = float(rov.D_L[0, 0]), float(rov.D_NL[0])
-    if d_nl > 0:
-        u = (-d_l + math.sqrt(d_l**2 + 4 * d_nl * thrust)) / (2 * d_nl)
-    else:
-        u = thrust / d_l
-    out.append(_close(ANALYTIC, "steady surge speed at 100 N", "T = d_l u + d_nl |u| u",
-                      u, float(x[6]), 1e-4, "m/s"))  # fmt: skip
+    u = (-d_l + math.sqrt(d_l**2 + 4 * d_nl * thrust)) / (2 * d_nl) if d_nl > 0 else thrust / d_l
+    out.append(
+        _close(
+            ANALYTIC,
+            "steady surge speed at 100 N",
+            "T = d_l u + d_nl |u| u",
+            u,
+            float(x[6]),
+            1e-4,
+            "m/s",
+        )
+    )
     # nu_dot = M^-1 (-g(eta)): heave from rest is (W - B) / M_33 without the umbilical
     v = load_vessel(vessel, {"umbilical": None})
     rov = Plant(v)
     rov.step(rov.initial_state([0, 0, 50, 0, 0, 0]), 0.0, h, np.zeros(6), np.zeros(3))
     expected = float((v.W - v.B) / rov.M[2, 2])
-    out.append(_close(ANALYTIC, "heave acceleration from rest", "w_dot = (W - B) / M_33",
-                      expected, float(rov.nu_dot[2]), 1e-9 * max(1.0, abs(expected)), "m/s²"))  # fmt: skip
+    out.append(
+        _close(
+            ANALYTIC,
+            "heave acceleration from rest",
+            "w_dot = (W - B) / M_33",
+            expected,
+            float(rov.nu_dot[2]),
+            1e-9 * max(1.0, abs(expected)),
+            "m/s²",
+        )
+    )
     # a neutral vehicle without thrust ends moving with the water (eq. 3.17 in nu_r)
     rov = Plant(load_vessel(vessel, {"net_buoyancy": 0.0, "umbilical": None}))
     current = np.array([0.3, -0.2, 0.0])
     x = _run(rov, rov.initial_state([0, 0, 50, 0, 0, 0.7]), 400.0, np.zeros(6), current, h)
     v_ned = Rzyx(*x[3:6]) @ x[6:9]
-    out.append(_close(ANALYTIC, "neutral vehicle drifts with a 0.36 m/s current",
-                      "nu_r = nu - nu_c -> 0", 0.0, float(np.max(np.abs(v_ned - current))),
-                      1e-4, "m/s"))  # fmt: skip
+    out.append(
+        _close(
+            ANALYTIC,
+            "neutral vehicle drifts with a 0.36 m/s current",
+            "nu_r = nu - nu_c -> 0",
+            0.0,
+            float(np.max(np.abs(v_ned - current))),
+            1e-4,
+            "m/s",
+        )
+    )
     # Newton: M nu_dot = tau + sum of the environment terms
     rov = Plant(load_vessel(vessel))
     x0 = rov.initial_state([0, 0, 30, 0.05, 0.1, 1.0], [0.4, -0.2, 0.1, 0.02, -0.03, 0.1])
@@ -133,8 +169,17 @@ def analytic_checks(vessel: str) -> list[Check]:
     rov.step(x0, 0.0, h, tau, np.array([0.3, 0.2, 0.0]), None, (10.0, 0.0))
     b = rov.breakdown
     residual = float(np.max(np.abs(rov.M @ rov.nu_dot - (b["thrust"] + b["environment_total"]))))
-    out.append(_close(ANALYTIC, "force breakdown sums to M nu_dot", "M nu_dot = tau + tau_env",
-                      0.0, residual, 1e-9 * max(1.0, float(np.max(np.abs(tau)))), "N"))  # fmt: skip
+    out.append(
+        _close(
+            ANALYTIC,
+            "force breakdown sums to M nu_dot",
+            "M nu_dot = tau + tau_env",
+            0.0,
+            residual,
+            1e-9 * max(1.0, float(np.max(np.abs(tau)))),
+            "N",
+        )
+    )
     return out
 
 
@@ -166,37 +211,55 @@ def equation_checks(vessel: str) -> list[Check]:
         direction=np.array([0.5, -1.0]),
         phase=np.array([0.0, 1.0]),
     )
-    profile = (np.array([0.0, 5.0, 20.0, 60.0]),
-               np.array([[0.5, 0.1, 0], [0.4, 0, 0], [0.2, -0.1, 0], [0.05, 0, 0]]))  # fmt: skip
+    profile = (
+        np.array([0.0, 5.0, 20.0, 60.0]),
+        np.array([[0.5, 0.1, 0], [0.4, 0, 0], [0.2, -0.1, 0], [0.05, 0, 0]]),
+    )
     rng = np.random.default_rng(20140411)
     plant = Plant(load_vessel(vessel))
     worst = dict.fromkeys(BREAKDOWN_TERMS, 0.0)
     scale = dict.fromkeys(BREAKDOWN_TERMS, 0.0)
     state_diff = 0.0
     for depth in (0.2, 3.0, 35.0):  # 0.2 m: the hull pierces the surface
-        eta = np.concatenate([rng.uniform(-20, 20, 2), [depth], rng.uniform(-0.4, 0.4, 2),
-                              rng.uniform(-3, 3, 1)])  # fmt: skip
+        eta = np.concatenate(
+            [rng.uniform(-20, 20, 2), [depth], rng.uniform(-0.4, 0.4, 2), rng.uniform(-3, 3, 1)]
+        )
         nu = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-0.3, 0.3, 3)])
         x = np.concatenate([eta, nu])
         tau = rng.uniform(-1, 1, 6) * np.minimum(200.0, 20.0 * np.diag(plant.M))
         current = np.array([0.4, -0.3, 0.02])
         x_fast = plant.step(x, 12.3, 0.05, tau, current, waves, (5.0, -7.0), profile)
-        x_slow, terms = rk4_step(plant.model, x, 12.3, 0.05, tau, current, waves, (5.0, -7.0),
-                                 profile)  # fmt: skip
+        x_slow, terms = rk4_step(
+            plant.model, x, 12.3, 0.05, tau, current, waves, (5.0, -7.0), profile
+        )
         state_diff = max(state_diff, float(np.max(np.abs(x_fast - x_slow))))
         for term in BREAKDOWN_TERMS:
             diff = float(np.max(np.abs(plant.breakdown[term] - terms[term])))
             worst[term] = max(worst[term], diff)
             scale[term] = max(scale[term], float(np.max(np.abs(terms[term]))))
     out = [
-        Check(EQUATIONS, f"{term}: kernel = oracle", TERM_EQUATIONS.get(term, ""),
-              f"max |term| {_g(scale[term])} N", f"max |Δ| {worst[term]:.2g} N",
-              f"1e-10 N + 1e-11 × max |term|", worst[term] <= 1e-10 + 1e-11 * scale[term])
+        Check(
+            EQUATIONS,
+            f"{term}: kernel = oracle",
+            TERM_EQUATIONS.get(term, ""),
+            f"max |term| {_g(scale[term])} N",
+            f"max |Δ| {worst[term]:.2g} N",
+            "1e-10 N + 1e-11 × max |term|",
+            worst[term] <= 1e-10 + 1e-11 * scale[term],
+        )
         for term in BREAKDOWN_TERMS
-    ]  # fmt: skip
-    out.append(Check(EQUATIONS, "state after one RK4 step: kernel = oracle",
-                     "RK4 on eq. 3.17-3.18", "0", f"max |Δx| {state_diff:.2g}", "1e-12",
-                     state_diff <= 1e-12))  # fmt: skip
+    ]
+    out.append(
+        Check(
+            EQUATIONS,
+            "state after one RK4 step: kernel = oracle",
+            "RK4 on eq. 3.17-3.18",
+            "0",
+            f"max |Δx| {state_diff:.2g}",
+            "1e-12",
+            state_diff <= 1e-12,
+        )
+    )
     return out
 
 
@@ -270,11 +333,29 @@ def sensor_checks(fixture: str, seed: int = 11) -> list[Check]:
         suite = _suite(fixture, s.name, [], seed)
         msgs, delivered = _drive(suite, 60.0, h, s.name)
         rate = (len(msgs) - 1) / (msgs[-1].t - msgs[0].t) if len(msgs) > 1 else 0.0
-        out.append(_close(SENSORS, f"{s.name}: rate", f"fixture {fixture}.yaml: rate",
-                          s.rate, rate, 1e-6 * s.rate, "Hz"))  # fmt: skip
+        out.append(
+            _close(
+                SENSORS,
+                f"{s.name}: rate",
+                f"fixture {fixture}.yaml: rate",
+                s.rate,
+                rate,
+                1e-6 * s.rate,
+                "Hz",
+            )
+        )
         lat = max((abs(d - m.t) for d, m in zip(delivered, msgs, strict=True)), default=0.0)
-        out.append(_close(SENSORS, f"{s.name}: latency (delivery - measurement)",
-                          f"fixture {fixture}.yaml: latency", s.latency, lat, h + 1e-9, "s"))  # fmt: skip
+        out.append(
+            _close(
+                SENSORS,
+                f"{s.name}: latency (delivery - measurement)",
+                f"fixture {fixture}.yaml: latency",
+                s.latency,
+                lat,
+                h + 1e-9,
+                "s",
+            )
+        )
         if kind in NOISE_FIELDS:
             out.append(_noise_check(fixture, s, kind, seed))
     return out
@@ -298,8 +379,15 @@ def _noise_check(fixture: str, s: Any, kind: str, seed: int) -> Check:
     proportional = float(getattr(s, "accuracy", 0.0) or 0.0) * _truth(0.0).eta[2]
     expected = math.sqrt(noise**2 + proportional**2 + q**2 / 12)
     what = f"{attr} noise std" + (f" (Gauss-Markov, {tau:g} s)" if tau else "")
-    return _close(SENSORS, f"{s.name}: {what}", f"fixture {fixture}.yaml: noise",
-                  expected, std, 4 * expected / math.sqrt(2 * n_eff), unit)  # fmt: skip
+    return _close(
+        SENSORS,
+        f"{s.name}: {what}",
+        f"fixture {fixture}.yaml: noise",
+        expected,
+        std,
+        4 * expected / math.sqrt(2 * n_eff),
+        unit,
+    )
 
 
 def _hipap_checks(fixture: str, s: Any, seed: int) -> list[Check]:
@@ -338,23 +426,46 @@ def _hipap_checks(fixture: str, s: Any, seed: int) -> list[Check]:
         interval = live / max(wild, 1) / s.rate
         lo = live / (live * p + 4 * sd) / s.rate
         hi = live / max(live * p - 4 * sd, 1.0) / s.rate
-        out.append(Check(SENSORS, f"{s.name}: wild-point mean interval ({hours:g} h of fixes)",
-                         f"fixture {fixture}.yaml: behaviour wild_points",
-                         f"{_g(w.mean_interval)} s", f"{_g(interval)} s ({wild} in {live} fixes)",
-                         f"{_g(lo)} .. {_g(hi)} s (4 σ, binomial)", lo <= interval <= hi))  # fmt: skip
+        out.append(
+            Check(
+                SENSORS,
+                f"{s.name}: wild-point mean interval ({hours:g} h of fixes)",
+                f"fixture {fixture}.yaml: behaviour wild_points",
+                f"{_g(w.mean_interval)} s",
+                f"{_g(interval)} s ({wild} in {live} fixes)",
+                f"{_g(lo)} .. {_g(hi)} s (4 σ, binomial)",
+                lo <= interval <= hi,
+            )
+        )
     f = behaviour.get("freeze")
     if f is not None and f.mean_interval:
         # an episode of E s holds the fixes sampled inside it: E * rate of them, give or
         # take one; the episode count is Poisson with mean T / mean_interval
         mean = float(np.mean(episodes)) / s.rate if episodes else 0.0
         n = len(episodes)
-        out.append(_close(SENSORS, f"{s.name}: freeze episode length ({n} episodes)",
-                          f"fixture {fixture}.yaml: behaviour freeze", float(f.episode), mean,
-                          1.0 / s.rate, "s"))  # fmt: skip
+        out.append(
+            _close(
+                SENSORS,
+                f"{s.name}: freeze episode length ({n} episodes)",
+                f"fixture {fixture}.yaml: behaviour freeze",
+                float(f.episode),
+                mean,
+                1.0 / s.rate,
+                "s",
+            )
+        )
         expected_n = hours * 3600 / f.mean_interval
-        out.append(_close(SENSORS, f"{s.name}: freeze episodes in {hours:g} h",
-                          f"fixture {fixture}.yaml: mean_interval {f.mean_interval:g} s",
-                          expected_n, float(n), 4 * math.sqrt(expected_n), ""))  # fmt: skip
+        out.append(
+            _close(
+                SENSORS,
+                f"{s.name}: freeze episodes in {hours:g} h",
+                f"fixture {fixture}.yaml: mean_interval {f.mean_interval:g} s",
+                expected_n,
+                float(n),
+                4 * math.sqrt(expected_n),
+                "",
+            )
+        )
     return out
 
 
@@ -387,12 +498,26 @@ def current_checks(mu: float = 0.1, sigma: float = 0.02, mean: float = 0.3) -> l
     tol_tau = tau * (math.exp(4 * se_rho / (rho * (h / tau))) - 1)
     ref = f"mu {mu:g} 1/s, sigma {sigma:g}, {seconds:g} s at h = {h:g} s"
     return [
-        _close(CURRENT, "stationary mean speed", ref, mean, float(x.mean()),
-               4 * std / math.sqrt(n_eff), "m/s"),
-        _close(CURRENT, "stationary std sigma / sqrt(2 mu)", ref, std, float(x.std()),
-               4 * std / math.sqrt(2 * n_eff), "m/s"),
+        _close(
+            CURRENT,
+            "stationary mean speed",
+            ref,
+            mean,
+            float(x.mean()),
+            4 * std / math.sqrt(n_eff),
+            "m/s",
+        ),
+        _close(
+            CURRENT,
+            "stationary std sigma / sqrt(2 mu)",
+            ref,
+            std,
+            float(x.std()),
+            4 * std / math.sqrt(2 * n_eff),
+            "m/s",
+        ),
         _close(CURRENT, "correlation time 1 / mu", ref, tau, tau_measured, tol_tau, "s"),
-    ]  # fmt: skip
+    ]
 
 
 # -- determinism -----------------------------------------------------------------------------
@@ -417,15 +542,30 @@ def determinism_checks(vessel: str, sensors: str) -> list[Check]:
     from hilbench.sim.build import build_simulation
 
     def case(seed: int) -> Any:
-        return TestCase.model_validate({
-            "id": "dossier-determinism", "vessel": vessel, "sensors": sensors,
-            "environment": {"current": {"model": "constant", "speed": 0.2, "direction": 30},
-                            "seabed": {"depth": 150}},
-            "initial": {"north": 0, "east": 0, "depth": 100, "heading": 0},
-            "duration": "5 s", "seed": seed,
-            "events": [{"name": "dp_on", "at": "0 s", "command": {
-                "mode": "dp", "setpoint": {"north": 0, "east": 0, "depth": 100, "heading": 0}}}],
-        })  # fmt: skip
+        return TestCase.model_validate(
+            {
+                "id": "dossier-determinism",
+                "vessel": vessel,
+                "sensors": sensors,
+                "environment": {
+                    "current": {"model": "constant", "speed": 0.2, "direction": 30},
+                    "seabed": {"depth": 150},
+                },
+                "initial": {"north": 0, "east": 0, "depth": 100, "heading": 0},
+                "duration": "5 s",
+                "seed": seed,
+                "events": [
+                    {
+                        "name": "dp_on",
+                        "at": "0 s",
+                        "command": {
+                            "mode": "dp",
+                            "setpoint": {"north": 0, "east": 0, "depth": 100, "heading": 0},
+                        },
+                    }
+                ],
+            }
+        )
 
     def digest(seed: int) -> tuple[str, int]:
         built = build_simulation(case(seed), seed)
@@ -443,12 +583,25 @@ def determinism_checks(vessel: str, sensors: str) -> list[Check]:
     b, _ = digest(5)
     c, _ = digest(6)
     return [
-        Check(DETERMINISM, f"5 s closed loop twice at seed 5 ({rows} log rows)",
-              "ARCHITECTURE.md: every random draw from the case's seed", f"sha256 {a[:16]}…",
-              f"sha256 {b[:16]}…", "identical", a == b),
-        Check(DETERMINISM, "the same loop at seed 6 differs", "the seed reaches the noise",
-              "a different log", f"sha256 {c[:16]}…", "different", c != a),
-    ]  # fmt: skip
+        Check(
+            DETERMINISM,
+            f"5 s closed loop twice at seed 5 ({rows} log rows)",
+            "ARCHITECTURE.md: every random draw from the case's seed",
+            f"sha256 {a[:16]}…",
+            f"sha256 {b[:16]}…",
+            "identical",
+            a == b,
+        ),
+        Check(
+            DETERMINISM,
+            "the same loop at seed 6 differs",
+            "the seed reaches the noise",
+            "a different log",
+            f"sha256 {c[:16]}…",
+            "different",
+            c != a,
+        ),
+    ]
 
 
 def make_dossier(vessel: str = "minerva-kirkeby-master", sensors: str = "minerva") -> Dossier:
