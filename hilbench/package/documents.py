@@ -225,9 +225,14 @@ def scripted_steps(item: ItemRecord) -> tuple[list[Step], list[Acceptance], bool
             window.append(f"until {c.until}")
         r = results.get(c.name)
         acceptance.append(
-            Acceptance(c.name, c.expect, " ".join(window) or "whole run",
-                       _limit(r) if r else "", c.description)
-        )  # fmt: skip
+            Acceptance(
+                c.name,
+                c.expect,
+                " ".join(window) or "whole run",
+                _limit(r) if r else "",
+                c.description,
+            )
+        )
     return steps, acceptance, True
 
 
@@ -308,9 +313,10 @@ def build_package(
         if f.status != "closed"
     ]
     open_items += [
-        f"{it.id}: {it.status.replace('_', ' ')} in its latest run" for it in items
+        f"{it.id}: {it.status.replace('_', ' ')} in its latest run"
+        for it in items
         if it.status not in ("passed", "skipped")
-    ]  # fmt: skip
+    ]
     open_items += [
         f"{c.id}: no test covers this FMEA item (gap)" for c in fmea if c.result == "gap"
     ]

@@ -99,9 +99,13 @@ def package_inputs(own: list[tuple[str, Path]], runs: list[Run]) -> list[InputFi
     out = [InputFile(role, str(p), sha256_of(p), "read now") for role, p in own]
     for run in runs:
         out.append(
-            InputFile(f"run record ({run.record.run_id})", str(run.directory / "record.json"),
-                      run.sha256, "read now")
-        )  # fmt: skip
+            InputFile(
+                f"run record ({run.record.run_id})",
+                str(run.directory / "record.json"),
+                run.sha256,
+                "read now",
+            )
+        )
     seen: set[tuple[str, str]] = set()
     for run in runs:
         base = run.directory
