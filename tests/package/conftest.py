@@ -11,8 +11,10 @@ from __future__ import annotations
 import fcntl
 import json
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -72,7 +74,7 @@ documents:
     changes:
       - {revision: A, date: 2026-11-02, by: A. Engineer, text: first issue}
   procedures: {number: HIL-MIN-002, revision: A}
-  report: {number: HIL-MIN-003, revision: A, title: HIL test report, FAT and retest}
+  report: {number: HIL-MIN-003, revision: A, title: "HIL test report: FAT and retest"}
 phases:
   - {name: FAT, title: Factory acceptance test, location: the supplier's laboratory}
   - {name: retest, title: Retest after software change 4.2.2}
@@ -154,18 +156,22 @@ def _build(root: Path) -> dict[str, object]:
     return {"snapshots": snaps, "codes": codes}
 
 
-@pytest.fixture(scope="session")
-def project(tmp_path_factory: pytest.TempPathFactory) -> Project:
-    shared = tmp_path_factory.getbasetemp()
+def once(factory: pytest.TempPathFactory, name: str, build: Callable[[Path], Any]) -> Any:
+    """build(folder) once per test session, under xdist too; its JSON result to every caller."""
+    shared = factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
         shared = shared.parent  # the folder all workers of this session share
-    root = shared / "package-project"
-    done = shared / "package-project.json"
-    with (shared / "package-project.lock").open("w") as lock:
+    done = shared / f"{name}.json"
+    with (shared / f"{name}.lock").open("w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not done.is_file():
-            done.write_text(json.dumps(_build(root)), encoding="utf-8")
-    data = json.loads(done.read_text(encoding="utf-8"))
+            done.write_text(json.dumps(build(shared / name)), encoding="utf-8")
+    return json.loads(done.read_text(encoding="utf-8")), shared / name
+
+
+@pytest.fixture(scope="session")
+def project(tmp_path_factory: pytest.TempPathFactory) -> Project:
+    data, root = once(tmp_path_factory, "package-project", _build)
     return Project(
         root,
         root / "fat",
@@ -175,3 +181,26 @@ def project(tmp_path_factory: pytest.TempPathFactory) -> Project:
         data["snapshots"],
         data["codes"],
     )
+
+
+@dataclass(frozen=True)
+class Written:
+    out: Path
+    code: int
+    pdf: bool  # Chromium was there: the PDFs were printed
+
+
+@pytest.fixture(scope="session")
+def package(tmp_path_factory: pytest.TempPathFactory, project: Project) -> Written:
+    """`hilbench package` on the FAT and the retest (PDFs when Chromium is installed)."""
+    from hilbench.package.pdf import find_chromium
+
+    pdf = find_chromium() is not None
+
+    def build(out: Path) -> dict[str, int]:
+        args = ["package", str(project.fat), str(project.retest)]
+        args += ["--program", str(project.program), "--out", str(out)]
+        return {"code": _hb(*args, *([] if pdf else ["--no-pdf"]))}
+
+    data, out = once(tmp_path_factory, "package-out", build)
+    return Written(out, data["code"], pdf)
