@@ -297,7 +297,9 @@ def build_package(
 
     retests = []
     for i in order:
-        history = [(r, it.status) for r in runs for it in r.record.items if it.id == i]
+        history: list[tuple[Run, str]] = [
+            (r, it.status) for r in runs for it in r.record.items if it.id == i
+        ]
         if len(history) > 1:
             retests.append(Retest(i, history))
 
