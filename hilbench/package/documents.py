@@ -127,13 +127,22 @@ class Package:
         latest = {it.id: it.status for it in self.items}
         bad = sum(s in ("failed", "error", "not_run") for s in latest.values())
         live = sum(f.status != "closed" for f in self.findings)
+        gaps = sum(c.result == "gap" for c in self.fmea)
+        gaps_req = sum(c.result == "gap" for c in self.requirements)
+        uncovered = (
+            f"; not covered by any case: {gaps} FMEA item(s), {gaps_req} requirement(s) of "
+            "the worksheet (open items)"
+            if gaps or gaps_req
+            else ""
+        )
         if bad or live:
             return (
                 f"NOT ACCEPTED: {bad} item(s) not passed in their latest run, "
-                f"{live} finding(s) not closed"
+                f"{live} finding(s) not closed{uncovered}"
             )
         return (
-            f"ACCEPTED: all {len(latest)} item(s) passed in their latest run, all findings closed"
+            f"ACCEPTED: all {len(latest)} item(s) passed in their latest run, all findings "
+            f"closed{uncovered}"
         )
 
 

@@ -51,7 +51,7 @@ def test_three_documents_with_number_revision_change_log_and_inputs(project, pac
     assert "Closed findings (1)" in report and "Open findings (0)" in report
     assert re.search(r"failed</span> in fat \(FAT\) → <span class=\"passed\">passed", report)
     assert "B. Surveyor" in report and "DNV" in report
-    assert "ACCEPTED: all 1 item(s) passed" in report
+    assert "ACCEPTED: all 1 item(s) passed" in report and "not covered by any case: " in report
 
 
 def test_pdfs_are_a4_numbered_and_hold_every_items_setup_and_criteria(project, package) -> None:
