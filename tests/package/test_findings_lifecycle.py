@@ -153,3 +153,24 @@ def test_a_bad_register_names_file_line_and_field(tmp_path: Path) -> None:
         load_register(path)
     assert f"{path}:5:13: findings[0].status" in str(info.value)
     assert findings_main(["--file", str(path), "list"]) == 2
+
+
+def test_apply_a_runs_proposals_later_and_list_them(project, tmp_path: Path, capsys) -> None:
+    path = tmp_path / "findings.yaml"
+    assert findings_main(["--file", str(path), "apply", str(project.fat)]) == 0
+    assert findings_main(["--file", str(path), "apply", str(project.fat)]) == 0  # no twice
+    assert [f.item for f in load_register(path).findings] == ["tiny-hipap-lost"]
+    capsys.readouterr()
+    assert findings_main(["--file", str(path), "list", "--status", "open"]) == 0
+    out = capsys.readouterr().out
+    assert "F-001  open" in out and "1 open, 0 fixed, 0 retest-passed, 0 closed" in out
+
+
+def test_run_with_an_unreadable_register_says_so(project, tmp_path: Path, capsys) -> None:
+    from hilbench.cli import _findings_after_run
+
+    bad = tmp_path / "findings.yaml"
+    bad.write_text("findings:\n  - id: F-001\n    title: t\n")  # no item
+    assert _findings_after_run(project.fat, str(bad), None) is True
+    err = capsys.readouterr().err
+    assert "findings not updated" in err and f"{bad}:2:" in err and "item" in err
