@@ -178,9 +178,9 @@ def dossier_main(argv: list[str]) -> int:
     out = Path(args.out)
     html = out / "dossier.html"
     write_atomically(html, render_dossier(dossier, now_utc()))
-    failed = [c for c in dossier.checks if not c.passed]
+    failed = dossier.failed
     print(
-        f"hilbench: {html}: {len(dossier.checks) - len(failed)} of {len(dossier.checks)} "
+        f"hilbench: {html}: {dossier.passed_count} of {dossier.applicable_count} applicable "
         f"checks passed in {dossier.seconds:.1f} s"
     )
     for c in failed:

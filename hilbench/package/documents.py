@@ -335,9 +335,7 @@ def build_package(
         f"{c.id}: no test covers this requirement (gap)" for c in reqs if c.result == "gap"
     ]
     if dossier is not None:
-        open_items += [
-            f"simulator check not passed: {c.name}" for c in dossier.checks if not c.passed
-        ]
+        open_items += [f"simulator check not passed: {c.name}" for c in dossier.failed]
     return Package(
         program=program,
         runs=runs,

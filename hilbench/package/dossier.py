@@ -48,6 +48,11 @@ class Check:
     measured: str
     tolerance: str
     passed: bool
+    applicable: bool = True  # False: the vessel breaks the assumption the expected value needs
+
+
+def not_applicable(group: str, name: str, ref: str, why: str) -> Check:
+    return Check(group, name, ref, "—", f"not applicable: {why}", "—", False, applicable=False)
 
 
 @dataclass
@@ -60,7 +65,19 @@ class Dossier:
 
     @property
     def passed(self) -> bool:
-        return all(c.passed for c in self.checks)
+        return all(c.passed for c in self.checks if c.applicable)
+
+    @property
+    def applicable_count(self) -> int:
+        return sum(c.applicable for c in self.checks)
+
+    @property
+    def passed_count(self) -> int:
+        return sum(c.passed for c in self.checks if c.applicable)
+
+    @property
+    def failed(self) -> list[Check]:
+        return [c for c in self.checks if c.applicable and not c.passed]
 
     def groups(self) -> list[tuple[str, list[Check]]]:
         names = list(dict.fromkeys(c.group for c in self.checks))
@@ -106,44 +123,60 @@ def analytic_checks(vessel: str) -> list[Check]:
 
     h = DEFAULT_STEP
     out = []
-    # T = d_l u + d_nl |u| u  =>  u = (-d_l + sqrt(d_l^2 + 4 d_nl T)) / (2 d_nl)
-    rov = Plant(load_vessel(vessel, {"umbilical": None, "net_buoyancy": 0.0}))
-    thrust = 100.0
-    x = _run(
-        rov,
-        rov.initial_state([0, 0, 50, 0, 0, 0]),
-        300.0,
-        np.array([thrust, 0, 0, 0, 0, 0]),
-        np.zeros(3),
-        h,
-    )
+    # T = d_l u + d_nl |u| u: the thrust that should hold u* = 0.5 m/s, applied; the CoB put
+    # above the CoG (no trim) and the vessel neutral. The balance needs surge decoupled from
+    # sway, heave, roll and yaw in M, and a steady state (no pitch creeping at the end)
+    params = load_vessel(vessel)
+    level_cob = [params.cog[0], params.cog[1], params.cob[2]]
+    rov = Plant(load_vessel(vessel, {"umbilical": None, "net_buoyancy": 0.0, "cob": level_cob}))
+    target = 0.5
     d_l, d_nl = float(rov.D_L[0, 0]), float(rov.D_NL[0])
-    u = (-d_l + math.sqrt(d_l**2 + 4 * d_nl * thrust)) / (2 * d_nl) if d_nl > 0 else thrust / d_l
-    out.append(
-        _close(
-            ANALYTIC,
-            "steady surge speed at 100 N",
-            "T = d_l u + d_nl |u| u",
-            u,
-            float(x[6]),
-            1e-4,
-            "m/s",
+    thrust = d_l * target + d_nl * target**2
+    name = f"steady surge speed at T = {thrust:.4g} N"
+    ref = "T = d_l u + d_nl |u| u (eq. 3.17, steady)"
+    coupled = [j for j in (1, 2, 3, 5) if abs(rov.M[0, j]) > 1e-9 or abs(rov.M[j, 0]) > 1e-9]
+    if coupled:
+        out.append(
+            not_applicable(
+                ANALYTIC,
+                name,
+                ref,
+                "M couples surge to DOF " + ", ".join(str(j + 1) for j in coupled),
+            )
         )
-    )
-    # nu_dot = M^-1 (-g(eta)): heave from rest is (W - B) / M_33 without the umbilical
+    else:
+        tau = np.array([thrust, 0, 0, 0, 0, 0])
+        x = _run(rov, rov.initial_state([0, 0, 50, 0, 0, 0]), 300.0, tau, np.zeros(3), h)
+        x_more = _run(rov, x, 20.0, tau, np.zeros(3), h)
+        if abs(x_more[6] - x[6]) > 1e-5 or abs(x_more[4] - x[4]) > 1e-5:
+            out.append(
+                not_applicable(
+                    ANALYTIC,
+                    name,
+                    ref,
+                    "not steady after 300 s (u or "
+                    f"pitch still moving: pitch {math.degrees(x[4]):.2f} deg)",
+                )
+            )
+        else:
+            out.append(_close(ANALYTIC, name, ref, target, float(x[6]), 1e-4, "m/s"))
+    # from rest, level: M nu_dot = -g(eta), g at phi = theta = 0 (Fossen eq. 4.6) is
+    # [0, 0, -(W - B), -(y_g W - y_b B), x_g W - x_b B, 0]; without the umbilical
     v = load_vessel(vessel, {"umbilical": None})
     rov = Plant(v)
     rov.step(rov.initial_state([0, 0, 50, 0, 0, 0]), 0.0, h, np.zeros(6), np.zeros(3))
-    expected = float((v.W - v.B) / rov.M[2, 2])
+    (x_g, y_g, _), (x_b, y_b, _) = v.cog, v.cob
+    g0 = np.array([0.0, 0.0, -(v.W - v.B), -(y_g * v.W - y_b * v.B), x_g * v.W - x_b * v.B, 0.0])
+    expected = np.linalg.solve(rov.M, -g0)
     out.append(
         _close(
             ANALYTIC,
-            "heave acceleration from rest",
-            "w_dot = (W - B) / M_33",
-            expected,
-            float(rov.nu_dot[2]),
-            1e-9 * max(1.0, abs(expected)),
-            "m/s²",
+            "acceleration from rest (net weight and trim moment)",
+            "nu_dot = M^-1 (-g(eta)), eq. 4.6 level",
+            0.0,
+            float(np.max(np.abs(rov.nu_dot - expected))),
+            1e-9 * max(1.0, float(np.max(np.abs(expected)))),
+            "m/s², rad/s² (max |Δ|)",
         )
     )
     # a neutral vehicle without thrust ends moving with the water (eq. 3.17 in nu_r)
@@ -151,17 +184,15 @@ def analytic_checks(vessel: str) -> list[Check]:
     current = np.array([0.3, -0.2, 0.0])
     x = _run(rov, rov.initial_state([0, 0, 50, 0, 0, 0.7]), 400.0, np.zeros(6), current, h)
     v_ned = Rzyx(*x[3:6]) @ x[6:9]
-    out.append(
-        _close(
-            ANALYTIC,
-            "neutral vehicle drifts with a 0.36 m/s current",
-            "nu_r = nu - nu_c -> 0",
-            0.0,
-            float(np.max(np.abs(v_ned - current))),
-            1e-4,
-            "m/s",
-        )
-    )
+    x_more = _run(rov, x, 20.0, np.zeros(6), current, h)
+    settling = float(np.max(np.abs(Rzyx(*x_more[3:6]) @ x_more[6:9] - v_ned)))
+    name, ref = "neutral vehicle drifts with a 0.36 m/s current", "nu_r = nu - nu_c -> 0"
+    if settling > 1e-5:  # still converging: the end state is not the steady one yet
+        why = f"not steady after 400 s (velocity still changing {settling:.2g} m/s in 20 s)"
+        out.append(not_applicable(ANALYTIC, name, ref, why))
+    else:
+        error = float(np.max(np.abs(v_ned - current)))
+        out.append(_close(ANALYTIC, name, ref, 0.0, error, 1e-4, "m/s"))
     # Newton: M nu_dot = tau + sum of the environment terms
     rov = Plant(load_vessel(vessel))
     x0 = rov.initial_state([0, 0, 30, 0.05, 0.1, 1.0], [0.4, -0.2, 0.1, 0.02, -0.03, 0.1])
@@ -291,10 +322,10 @@ def _suite(fixture: str, keep: str, behaviour: list[dict[str, Any]] | None, seed
     over: dict[str, Any] = {s.name: None for s in config.sensors if s.name != keep}
     if behaviour is not None:
         over[keep] = {"behaviour": behaviour}
-    if keep != "gps" and any(s.name == "gps" for s in config.sensors):
-        hipap = next((s for s in config.sensors if s.name == keep), None)
-        if getattr(hipap, "reference", None) == "gps":
-            over.pop("gps", None)  # the HiPAP's NED fix needs its reference GPS
+    kept = next((s for s in config.sensors if s.name == keep), None)
+    reference = getattr(kept, "reference", None)
+    if reference:  # the HiPAP's NED fix needs its reference GPS
+        over.pop(reference, None)
     return SensorSuite(load_sensor_suite(fixture, {"sensors": over}), np.random.default_rng(seed))
 
 

@@ -12,7 +12,7 @@ from hilbench.package import dossier, dossier_main
 def test_the_package_dossier_passed_every_check(package) -> None:
     html = (package.out / "test-program.html").read_text(encoding="utf-8")
     passed, total = map(int, re.search(r"(\d+) of (\d+) checks passed", html).groups())
-    assert passed == total >= 30
+    assert passed == total >= 30 and "not applicable" not in html  # Minerva meets them all
     for group in (
         dossier.ANALYTIC,
         dossier.EQUATIONS,
@@ -21,6 +21,15 @@ def test_the_package_dossier_passed_every_check(package) -> None:
         dossier.DETERMINISM,
     ):
         assert group in html
+
+
+def test_a_check_whose_assumption_the_vessel_breaks_is_not_applicable_not_passed() -> None:
+    # SF 30k's added mass couples surge to sway and heave: the surge balance does not hold
+    checks = {c.name.split(" at ")[0]: c for c in dossier.analytic_checks("sf30k-berg")}
+    surge = checks["steady surge speed"]
+    assert not surge.applicable and "M couples surge" in surge.measured
+    d = dossier.Dossier("sf30k-berg", "sf30k", "0", list(checks.values()))
+    assert d.passed and d.applicable_count == len(checks) - 1
 
 
 def test_the_model_check_names_the_term_that_departs_from_the_oracle(monkeypatch) -> None:
@@ -63,6 +72,6 @@ def test_dossier_command_writes_the_html_and_exits_1_on_a_failed_check(
     monkeypatch.setattr(dossier, "make_dossier", lambda vessel, sensors: d)
     assert dossier_main(["--out", str(tmp_path), "--no-pdf"]) == 1
     out = capsys.readouterr().out
-    assert "1 of 2 checks passed" in out and "FAIL g: off <b>" in out
+    assert "1 of 2 applicable checks passed" in out and "FAIL g: off <b>" in out
     html = (tmp_path / "dossier.html").read_text(encoding="utf-8")
     assert "off &lt;b&gt;" in html and "CHECKS FAILED" in html
