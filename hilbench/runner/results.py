@@ -9,6 +9,7 @@ import re
 import shutil
 import sys
 import tempfile
+import textwrap
 from importlib import metadata
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from hilbench.printable import visible
 from hilbench.runner import journal
 from hilbench.runner.console import item_sort_key, shorten_words
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
+from hilbench.runner.seeds import split_seeded_id
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
@@ -122,7 +124,7 @@ def environment() -> dict[str, str]:
 
 
 def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -> Path:
-    from hilbench.runner import provenance
+    from hilbench.runner import provenance, seeds
 
     run_dir.mkdir(parents=True, exist_ok=True)
     systems = sorted({str(i.setup.get("control_system", {}).get("name", "")) for i in items})
@@ -141,6 +143,7 @@ def write_run_record(run_dir: Path, items: list[ItemRecord], **fields: object) -
         ),
         substitution=provenance.run_substitution(items),
         items=sorted(items, key=lambda r: item_sort_key(r.id)),  # matrix values: 2 before 10
+        **seeds.record_fields(items),  # the seed table and the statistical verdicts
     )
     if program:  # checked by `hilbench run` before anything ran
         from hilbench.runner.program import load_program
@@ -199,6 +202,8 @@ def write_report_quietly(run_dir: Path, fmea: str | None = None) -> Path | None:
 def worst_criterion(record: ItemRecord) -> CriterionResult | None:
     order = {"error": 0, "fail": 1, "marginal": 2, "pass": 3}
     on_system = [c for c in record.criteria if c.kind == "system" or c.verdict != "pass"]
+    if split_seeded_id(record.id)[1] is not None:  # a seed item: its shares are judged apart
+        on_system = [c for c in on_system if c.over_seeds is None] or on_system
     if not on_system:
         return None
     return min(on_system, key=lambda c: (order[c.verdict], -_margin_used(c)))
@@ -232,6 +237,7 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
     shown = [[visible(cell) for cell in row] for row in rows]  # titles, reasons: escaped
     widths = [max(len(row[i]) for row in shown) for i in range(len(shown[0]))]
     lines = ["  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row)) for row in shown]
+    lines += reason_lines(records)
     counts: dict[str, int] = {}
     for r in records:
         counts[r.status] = counts.get(r.status, 0) + 1
@@ -239,6 +245,17 @@ def summary_lines(records: list[ItemRecord]) -> list[str]:
         ", ".join(f"{n} {status.replace('_', ' ')}" for status, n in sorted(counts.items()))
     )
     return lines
+
+
+def reason_lines(records: list[ItemRecord], width: int = 100) -> list[str]:
+    """The whole reason of every item that was skipped, errored or did not run, wrapped at
+    words: the table above shows only its start, and the user must be able to act on it."""
+    lines: list[str] = []
+    for r in records:
+        if r.reason and worst_criterion(r) is None:
+            text = visible(" ".join(r.reason.split()))
+            lines += textwrap.wrap(f"{r.id}: {text}", width, subsequent_indent="    ")
+    return ["reasons:", *("  " + line for line in lines)] if lines else []
 
 
 def failure_text(record: ItemRecord) -> str:
