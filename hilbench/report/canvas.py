@@ -1,43 +1,57 @@
-"""The canvas the report's figures are drawn on: matplotlib's Agg, figures kept per shape.
+"""The canvas the report's figures are drawn on: matplotlib, written out as SVG.
 
-Figures are built on `matplotlib.figure.Figure` with an Agg canvas, not through pyplot, so
-the report leaves no global state behind and needs no display. Every time axis carries the
-item's events as numbered markers (E1, E2...), the numbers of the procedure timeline.
+Figures are built on `matplotlib.figure.Figure` with an Agg canvas (for text metrics), not
+through pyplot, so the report leaves no global state behind and needs no display; they are
+written with matplotlib's SVG backend, text kept as text, so that they stay sharp on paper
+and their labels can be searched. Every time axis carries the item's events as numbered
+markers (E1, E2...), the numbers of the procedure timeline, staggered so that they never
+overlap.
 """
 
 from __future__ import annotations
 
-import base64
 import io
 import math
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-import numpy as np
+from markupsafe import Markup
+from matplotlib import rc_context
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator, ScalarFormatter
-from PIL import Image
 
 from hilbench.runner.record import EventRecord
 
-WIDTH_IN = 7.0
-ROW_IN = 1.45
+WIDTH_IN = 7.0  # inches: the text width of an A4 page with 20 mm margins is 6.7 in
+ROW_IN = 1.6
 DPI = 72
-PALETTE_COLOURS = 64
 MAX_EVENT_MARKERS = 40
-TICK_LABEL_SIZE = 7.0
+TICK_LABEL_SIZE = 8.0  # points, at the figure's printed size (legible on A4)
+LABEL_SIZE = 8.5
 EVENT_COLOUR = "#8c564b"
+SVG_RC = {
+    "svg.fonttype": "none",  # text as <text>, not outlines: a third of the size, searchable
+    "svg.hashsalt": "hilbench",  # ids from the content: the same figure, the same bytes
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans"],  # the font metrics come from; one name per text
+}
 
 
 @dataclass(frozen=True)
 class Plot:
-    """A drawn figure, ready to embed."""
+    """A drawn figure, ready to embed inline: vector, its text searchable in the page."""
 
     title: str
-    png_base64: str
+    svg: str  # an <svg> element, made by to_svg from the bench's own drawing
+
+    @property
+    def markup(self) -> Markup:
+        """For the template: matplotlib escapes every text it writes into the SVG."""
+        return Markup(self.svg)
 
 
 @dataclass(frozen=True)
@@ -51,20 +65,41 @@ class Skipped:
 Figureish = Plot | Skipped
 
 
-def to_png(fig: Figure) -> str:
-    """The figure as base64 PNG with a 64-colour palette.
+def to_svg(fig: Figure) -> str:
+    """The figure as an SVG element to put inline in the page.
 
-    A palette PNG is a quarter of the size of a true-colour one and no slower to write, so
-    a report with hundreds of figures stays a few megabytes. Octree quantisation is
-    deterministic: the same figure gives the same bytes.
+    Deterministic: no date, ids from a fixed salt and the content (so two figures share an
+    id only for the same definition, which keeps inline figures apart). Coordinates are
+    rounded to 0.1 pt (0.04 mm on paper), the XML prolog, metadata and comments dropped:
+    a third of matplotlib's bytes.
     """
-    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    fig.set_dpi(DPI)
-    canvas.draw()
-    image = Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB")
     buf = io.BytesIO()
-    image.quantize(PALETTE_COLOURS, method=Image.Quantize.FASTOCTREE).save(buf, format="png")
-    return base64.b64encode(buf.getvalue()).decode("ascii")
+    with rc_context(SVG_RC):
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    text = buf.getvalue().decode("utf-8")
+    text = text[text.index("<svg") :]
+    text = _INDENT.sub("\n", _SVG_DROP.sub("", text))
+    return _SVG_GEOMETRY.sub(_rounded_attribute, text)
+
+
+_SVG_DROP = re.compile(r"<!--.*?-->\s*|\s*<metadata>.*?</metadata>", re.S)
+_SVG_GEOMETRY = re.compile(r'\b(d|x|y|x1|x2|y1|y2|width|height|transform|points)="([^"]*)"')
+_INDENT = re.compile(r"\n[ \t]+")
+_SPACES = re.compile(r"\s+")
+_IMPLICIT_L = re.compile(r"(?<=\d) L (?=[-\d])")
+_LONG_DECIMAL = re.compile(r"(-?\d+\.\d)\d+")
+
+
+def _rounded_attribute(m: re.Match[str]) -> str:
+    value = _LONG_DECIMAL.sub(_round_1, m.group(2))
+    if m.group(1) == "d":  # one line; after M or L, further pairs are implicit line-tos
+        value = _IMPLICIT_L.sub(" ", _SPACES.sub(" ", value).strip())
+    return f'{m.group(1)}="{value}"'
+
+
+def _round_1(m: re.Match[str]) -> str:
+    text = f"{float(m.group(0)):.1f}".removesuffix(".0")
+    return "0" if text == "-0" else text
 
 
 class Figures:
@@ -188,6 +223,8 @@ def mark_events(
     """A dotted vertical line per event on every axis, numbered on the top axis.
 
     Numbers follow the item's whole timeline, also when a window shows only some events.
+    Events closer together than a label are labelled once ("E2, E3"), and the labels are
+    staggered over EVENT_LEVELS rows inside the top axes so that no two overlap.
     At most MAX_EVENT_MARKERS are drawn (a long series of faults would bury the data);
     the timeline table lists them all.
     """
@@ -210,16 +247,61 @@ def mark_events(
             zorder=2,
         )
     top = axes[0]
-    for i, ev in shown:
+    lo, hi = top.get_xlim()
+    fig_width_pt = top.figure.get_figwidth() * 72.0 * top.get_position().width
+    for t, text, level in event_labels([(i, ev.t) for i, ev in shown], (lo, hi), fig_width_pt):
         top.annotate(
-            f"E{i}",
-            (ev.t, 1.0),
+            text,
+            (t, 1.0 - EVENT_LEVEL_STEP * level),
             xycoords=("data", "axes fraction"),
-            fontsize=6,
+            xytext=(1.5, -1.5),
+            textcoords="offset points",
+            fontsize=EVENT_LABEL_SIZE,
             color=EVENT_COLOUR,
             ha="left",
-            va="bottom",
+            va="top",
+            bbox={"boxstyle": "square,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.8},
+            zorder=5,
         )
+
+
+EVENT_LABEL_SIZE = 7.0  # points
+EVENT_LEVELS = 3
+EVENT_LEVEL_STEP = 0.16  # axes fraction between label rows
+_CHAR_PT = 0.62 * EVENT_LABEL_SIZE  # a digit's advance in DejaVu Sans, about 0.6 em
+
+
+def event_labels(
+    numbered: Sequence[tuple[int, float]], xlim: tuple[float, float], width_pt: float
+) -> list[tuple[float, str, int]]:
+    """(t, text, row) of each label: events that a label's width would not separate are
+    joined ("E2, E3"), and each label goes to the first row where it clears the previous
+    one (or, when every row is taken, the row that frees first)."""
+    span = (xlim[1] - xlim[0]) or 1.0
+    per_pt = span / max(width_pt, 1.0)  # data units per point
+    groups: list[tuple[float, list[int]]] = []
+    for i, t in sorted(numbered, key=lambda p: (p[1], p[0])):
+        if groups and t - groups[-1][0] < 3.0 * _CHAR_PT * per_pt:
+            groups[-1][1].append(i)
+        else:
+            groups.append((t, [i]))
+    ends = [-math.inf] * EVENT_LEVELS
+    out: list[tuple[float, str, int]] = []
+    for t, ids in groups:
+        text = _label_text(ids)
+        width = (len(text) * _CHAR_PT + 4.0) * per_pt
+        level = next((k for k, e in enumerate(ends) if e <= t), None)
+        if level is None:
+            level = min(range(EVENT_LEVELS), key=lambda k: ends[k])
+        ends[level] = t + width
+        out.append((t, text, level))
+    return out
+
+
+def _label_text(ids: list[int]) -> str:
+    if len(ids) > 2 and ids == list(range(ids[0], ids[-1] + 1)):
+        return f"E{ids[0]}–E{ids[-1]}"
+    return ", ".join(f"E{i}" for i in ids)
 
 
 def figure_legend(fig: Figure, ncol: int) -> None:
@@ -230,5 +312,10 @@ def figure_legend(fig: Figure, ncol: int) -> None:
         for h, n in zip(handles, names, strict=True):
             seen.setdefault(n, h)
     fig.legend(
-        list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=7, frameon=False
+        list(seen.values()),
+        list(seen),
+        loc="upper center",
+        ncol=ncol,
+        fontsize=LABEL_SIZE,
+        frameon=False,
     )

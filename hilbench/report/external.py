@@ -350,12 +350,12 @@ def overlay_figures(
         )
         ax.plot(*series.decimate(t_ext, y_ext), color="#d62728", linewidth=0.8, label="external")
         unit = "deg" if s.angle else SI_UNIT.get(s.unit, s.unit)
-        ax.set_ylabel(f"{s.signal}\n[{unit}]", fontsize=6)
+        ax.set_ylabel(f"{s.signal}\n[{unit}]", fontsize=canvas.TICK_LABEL_SIZE)
     axes[-1].set_xlim(overlap)
-    axes[-1].set_xlabel("t [s]", fontsize=7)
+    axes[-1].set_xlabel("t [s]", fontsize=canvas.LABEL_SIZE)
     canvas.mark_events(axes, sorted(item.events, key=lambda e: e.t), overlap)
     canvas.figure_legend(fig, ncol=2)
-    out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", canvas.to_png(fig))]
+    out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", canvas.to_svg(fig))]
     by_signal = {s.signal: x for s, x in overlays}
     for north in [s for s in by_signal if s.endswith(".north")]:
         east = north.removesuffix(".north") + ".east"
@@ -380,11 +380,11 @@ def _track_overlay(
         inside = (t >= overlap[0]) & (t <= overlap[1])
         keep = series.envelope_indices([e[inside], n[inside]], series.MAX_POINTS)
         ax.plot(e[inside][keep], n[inside][keep], color=colour, linewidth=0.8, label=label)
-    ax.set_xlabel(f"{east} [m]", fontsize=7)
-    ax.set_ylabel(f"{north} [m]", fontsize=7)
+    ax.set_xlabel(f"{east} [m]", fontsize=canvas.LABEL_SIZE)
+    ax.set_ylabel(f"{north} [m]", fontsize=canvas.LABEL_SIZE)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=6, frameon=False)
-    return Plot(f"{north.removesuffix('.north')} in the north-east plane", canvas.to_png(fig))
+    ax.legend(fontsize=canvas.TICK_LABEL_SIZE, frameon=False)
+    return Plot(f"{north.removesuffix('.north')} in the north-east plane", canvas.to_svg(fig))
 
 
 def compare_external_main(argv: list[str] | None = None) -> int:

@@ -94,6 +94,7 @@ def item_figures(
     cols = log.columns
     alarm_cols = signals.alarms(cols)
     wanted = [*_role_columns(cols, signals.DOF_POSE), *alarm_cols.values()]
+    wanted += [c for c in cols if c.startswith("cmd.path.")]  # the planned path (path mode)
     windows: list[FaultWindow] = []
     if full:
         wanted += _role_columns(cols, signals.DOF_VELOCITY)
@@ -105,6 +106,8 @@ def item_figures(
         for sensor in sorted(suspects):
             q = signals.sensor_quantities(cols, sensor)
             wanted += [c for pair in q.items() for c in pair]
+            wanted += [p for c in q if (p := signals.plant_truth(cols, c))]
+            wanted += [c for c in ("truth.u", "truth.v", "truth.w") if c in cols]
             wanted += [f"sensor.{sensor}.valid", f"sensor.{sensor}.fault"]
     frame = _as_arrays(log, wanted)
     if full:
@@ -248,7 +251,10 @@ def _draw_job(job: tuple[Path, ItemRecord, bool]) -> Drawn:
 
 
 def _role_columns(cols: Sequence[str], dofs: Sequence[str]) -> list[str]:
-    return [c for q in dofs for c in signals.roles(cols, q).values()]
+    """The columns of every role, and a raw sensor's true value (it marks its samples)."""
+    found = [c for q in dofs for c in signals.roles(cols, q).values()]
+    present = set(cols)
+    return found + [f"{c}_true" for c in found if f"{c}_true" in present]
 
 
 def _as_arrays(log: ItemLog, wanted: list[str]) -> dict[str, FloatArray]:

@@ -172,6 +172,24 @@ def plot_unit(column: str) -> str:
     return "m" if q in _METRES else "m/s" if q in _SPEEDS else ""
 
 
+PLANT_STATES = frozenset(
+    {"north", "east", "down", "yaw", "roll", "pitch", "u", "v", "w", "p", "q", "r"}
+)
+_PLANT_ALIASES = {"depth": "down", "heading": "yaw"}
+
+
+def plant_truth(columns: Iterable[str], column: str) -> str | None:
+    """The plant's own column (truth.<q>, at every log row) for a sensor quantity measured
+    in the same frame (north, east, depth, heading, attitude, BODY rates); None for others
+    (a DVL's velocity in its beams frame, ship-frame HiPAP coordinates)."""
+    q = column.rsplit(".", 1)[-1]
+    name = _PLANT_ALIASES.get(q, q)
+    if name not in PLANT_STATES:
+        return None
+    found = f"truth.{name}"
+    return found if found in set(columns) else None
+
+
 def _truth_for(cols: set[str], q: str) -> str | None:
     aliases = {"depth": "down", "heading": "yaw"}
     name = "truth." + aliases.get(q, q)

@@ -489,9 +489,7 @@ class Simulation:
                 row.update(extra())
         for key, value in self.setpoint.items():
             row[SETPOINT_COLUMNS[key]] = value
-        row["cmd.path.cross_track"], row["cmd.path.leg"] = self.path.cross_track(
-            float(truth.eta[0]), float(truth.eta[1])
-        )
+        row.update(self.path.log_row(float(truth.eta[0]), float(truth.eta[1])))
         if self.log_forces:
             self._log_forces(row)
         row.update(parts.sensors.log_row())

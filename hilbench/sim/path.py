@@ -33,3 +33,29 @@ class PathMonitor:
         d = np.hypot(*(p - nearest).T)
         leg = int(np.argmin(d))
         return float(d[leg]), float(leg)
+
+    def log_row(self, north: float, east: float) -> dict[str, float]:
+        """The path's log columns: the cross-track error and its leg, the nearest point of
+        the path (the path-mode setpoint the error is measured to) and that leg's two
+        waypoints, so a report can draw the commanded path from the log alone."""
+        d, leg = self.cross_track(north, east)
+        row = {"cmd.path.cross_track": d, "cmd.path.leg": leg}
+        if self.points is None:
+            return row | dict.fromkeys(PATH_POINT_COLUMNS, math.nan)
+        k = int(leg)
+        a, b = self.points[k], self.points[k + 1]
+        ab = b - a
+        s = float(np.clip(np.dot([north, east] - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0, 1))
+        nearest = a + s * ab
+        values = (*nearest, *a, *b)
+        return row | {c: float(v) for c, v in zip(PATH_POINT_COLUMNS, values, strict=True)}
+
+
+PATH_POINT_COLUMNS = (
+    "cmd.path.north",
+    "cmd.path.east",
+    "cmd.path.from.north",
+    "cmd.path.from.east",
+    "cmd.path.to.north",
+    "cmd.path.to.east",
+)
