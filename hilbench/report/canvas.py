@@ -15,6 +15,7 @@ import math
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from markupsafe import Markup
 from matplotlib import rc_context
@@ -33,7 +34,7 @@ MAX_EVENT_MARKERS = 40
 TICK_LABEL_SIZE = 8.0  # points, at the figure's printed size (legible on A4)
 LABEL_SIZE = 8.5
 EVENT_COLOUR = "#8c564b"
-SVG_RC = {
+SVG_RC: dict[str, Any] = {
     "svg.fonttype": "none",  # text as <text>, not outlines: a third of the size, searchable
     "svg.hashsalt": "hilbench",  # ids from the content: the same figure, the same bytes
     "font.family": "sans-serif",
@@ -48,10 +49,11 @@ class Plot:
     title: str
     svg: str  # an <svg> element, made by to_svg from the bench's own drawing
 
-    @property
-    def markup(self) -> Markup:
-        """For the template: matplotlib escapes every text it writes into the SVG."""
-        return Markup(self.svg)
+    def inline(self, name: str) -> Markup:
+        """The SVG for the page, its ids prefixed with `name` (unique within the page);
+        matplotlib escapes every text it writes into the SVG."""
+        prefix = re.sub(r"[^A-Za-z0-9_-]", "-", name) + "-"
+        return Markup(self.svg.replace(ID_PLACEHOLDER, prefix))
 
 
 @dataclass(frozen=True)
@@ -74,12 +76,33 @@ def to_svg(fig: Figure) -> str:
     a third of matplotlib's bytes.
     """
     buf = io.BytesIO()
-    with rc_context(SVG_RC):
+    with rc_context(SVG_RC):  # type: ignore[arg-type]
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
     text = buf.getvalue().decode("utf-8")
     text = text[text.index("<svg") :]
     text = _INDENT.sub("\n", _SVG_DROP.sub("", text))
-    return _SVG_GEOMETRY.sub(_rounded_attribute, text)
+    # inline in HTML the namespaces are implied, and SVG 2 spells xlink:href as href
+    text = _NAMESPACE.sub("", text).replace("xlink:href=", "href=")
+    text = _SVG_GEOMETRY.sub(_rounded_attribute, _GROUP_ID.sub("<g>", text))
+    return _own_ids(text)
+
+
+ID_PLACEHOLDER = "FIGURE-ID-"
+
+
+def _own_ids(svg: str) -> str:
+    """The figure's ids (clip paths, marker shapes) prefixed with a placeholder that the
+    page replaces with the figure's own name (Plot.inline): figures inline in one page
+    never share an id."""
+    tag = ID_PLACEHOLDER
+    svg = _ID.sub(lambda m: f'id="{tag}{m.group(1)}"', svg)
+    return _ID_REF.sub(lambda m: f"{m.group(1)}#{tag}{m.group(2)}", svg)
+
+
+_NAMESPACE = re.compile(r'\s+xmlns(:xlink)?="[^"]*"')
+_GROUP_ID = re.compile(r'<g id="[^"]*">')  # matplotlib's labels of its groups, unreferenced
+_ID = re.compile(r'\bid="([^"]+)"')
+_ID_REF = re.compile(r'(url\(|href=")#([^)"]+)')
 
 
 _SVG_DROP = re.compile(r"<!--.*?-->\s*|\s*<metadata>.*?</metadata>", re.S)
@@ -162,8 +185,8 @@ def _new_stack(rows: int, height: float, left: float) -> tuple[Figure, list[Axes
 
 
 def _new_square() -> tuple[Figure, list[Axes]]:
-    fig = _agg_figure((4.2, 4.0))
-    fig.subplots_adjust(left=0.16, right=0.97, top=0.97, bottom=0.12)
+    fig = _agg_figure((6.4, 4.2))  # the legend to the right of the plot, not over the track
+    fig.subplots_adjust(left=0.1, right=0.64, top=0.97, bottom=0.12)
     ax = fig.subplots()
     _style_axes(ax)
     return fig, [ax]
@@ -248,7 +271,7 @@ def mark_events(
         )
     top = axes[0]
     lo, hi = top.get_xlim()
-    fig_width_pt = top.figure.get_figwidth() * 72.0 * top.get_position().width
+    fig_width_pt = WIDTH_IN * 72.0 * top.get_position().width
     for t, text, level in event_labels([(i, ev.t) for i, ev in shown], (lo, hi), fig_width_pt):
         top.annotate(
             text,

@@ -383,7 +383,9 @@ def _track_overlay(
     ax.set_xlabel(f"{east} [m]", fontsize=canvas.LABEL_SIZE)
     ax.set_ylabel(f"{north} [m]", fontsize=canvas.LABEL_SIZE)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=canvas.TICK_LABEL_SIZE, frameon=False)
+    ax.legend(
+        fontsize=canvas.TICK_LABEL_SIZE, frameon=False, loc="upper left", bbox_to_anchor=(1.02, 1.0)
+    )
     return Plot(f"{north.removesuffix('.north')} in the north-east plane", canvas.to_svg(fig))
 
 

@@ -22,7 +22,7 @@ import numpy as np
 import pyarrow as pa
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
-from hilbench.report import plots, series, signals
+from hilbench.report import criterionplots, plots, series, signals
 from hilbench.report.canvas import Figureish, Figures, Skipped
 from hilbench.report.rundir import ItemLog, open_log
 from hilbench.report.series import FloatArray
@@ -31,7 +31,7 @@ from hilbench.runner.record import AlarmRecord, EventRecord, ItemRecord
 
 FAULT_PAD_S = 10.0  # shown before a fault and after it clears, at least
 FAULT_KINDS = ("sensor_fault", "fault")  # the runner's event kinds, and a short synonym
-CLEAR_KINDS = ("clear_sensor_fault", "clear")
+CLEAR_KINDS = ("clear_sensor_fault", "clear", "sensor_fault_end")
 MAX_FAULT_FIGURES = 6  # per item; the timeline lists every fault
 READ_COLUMNS = 8  # log columns read at once for the figures (memory, for long logs)
 
@@ -136,6 +136,7 @@ def item_figures(
     ]
     if not full:
         return out, unrecorded
+    out += criterion_figures(figs, log, item, events, windows, frame["t"])
     out += [
         plots.dof_figure(
             figs, frame, signals.DOF_VELOCITY, plots.VELOCITY_LABELS, events, "Velocities (BODY)"
@@ -172,6 +173,39 @@ def item_figures(
     if not windows and any(e.kind in FAULT_KINDS for e in events):
         out.append(Skipped("Faulted sensor", "no fault event names a sensor found in the log"))
     return out, unrecorded
+
+
+def criterion_figures(
+    figs: Figures,
+    log: ItemLog,
+    item: ItemRecord,
+    events: Sequence[EventRecord],
+    windows: Sequence[FaultWindow],
+    t: FloatArray,
+) -> list[Figureish]:
+    """One figure per criterion that has a signal to draw (hilbench.report.criterionplots),
+    with the item's fault windows shaded."""
+    columns = [c for c in criterionplots.needed_columns(item.criteria) if c in log.columns]
+    missing = set(criterionplots.needed_columns(item.criteria)) - set(columns)
+    frame = log.read(["t", *columns]) if columns or not missing else None
+    faults = [
+        (w.sensor, w.start, float(t[-1]) if math.isinf(w.end) and len(t) else w.end)
+        for w in windows
+    ]
+    out: list[Figureish] = []
+    criteria = item.criteria[: criterionplots.MAX_CRITERION_FIGURES]
+    for k, c in enumerate(criteria, start=1):
+        title = f"Criterion {k}: {c.name} ({c.verdict})"
+        if frame is None:
+            out.append(Skipped(title, "the log lacks its signals"))
+            continue
+        fig = criterionplots.criterion_figure(figs, frame, c, events, faults, title)
+        if fig is not None:
+            out.append(fig)
+    if len(item.criteria) > len(criteria):
+        more = len(item.criteria) - len(criteria)
+        out.append(Skipped(f"{more} more criteria", "see the criteria table for their values"))
+    return out
 
 
 MAX_FLAG_WINDOWS = 3  # per sensor, from its fault column

@@ -262,7 +262,7 @@ def track_figure(figs: Figures, frame: dict[str, FloatArray], title: str) -> Fig
     ax.set_xlabel("east [m]", fontsize=LABEL_SIZE)
     ax.set_ylabel("north [m]", fontsize=LABEL_SIZE)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=TICK_LABEL_SIZE, frameon=False)
+    ax.legend(fontsize=TICK_LABEL_SIZE, frameon=False, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return Plot(title, to_svg(fig))
 
 

@@ -114,10 +114,13 @@ def report_context(
         item_view(it, anchors, [f for f in log if f.item_id == it.id], d)
         for it, d in zip(items, drawn, strict=True)
     ]
+    counts = counts_by_category(items)
+    _, all_status, all_marginal, all_total = counts[-1]
     return {
         "record": record,
         "front": front_matter(record, sheet),
-        "counts": counts_by_category(items),
+        "counts": counts,
+        "verdict": views.overall_verdict(all_status, all_marginal, all_total),
         "items": item_views,
         "fmea_rows": [_coverage_view(r, anchors, "fmea") for r in fmea_rows],
         "req_rows": [_coverage_view(r, anchors, "req") for r in req_rows],

@@ -199,6 +199,40 @@ def names_alarm(expression: str, name: str) -> bool:
 
 
 @dataclass(frozen=True)
+class Verdict:
+    """The run's one-line verdict, for the top of the report."""
+
+    word: str  # PASSED | FAILED | INCOMPLETE | NO ITEMS
+    css: str  # the status class it is shown in
+    counts: str  # "12 items: 10 passed (2 marginal), 1 failed, ..."
+
+
+def overall_verdict(by_status: dict[str, int], marginal: int, total: int) -> Verdict:
+    """FAILED when any item failed; else INCOMPLETE when any errored or did not run (the
+    record cannot establish the program's verdict); else PASSED (skipped items are named
+    in the counts)."""
+    parts = [
+        f"{by_status.get('passed', 0)} passed" + (f" ({marginal} marginal)" if marginal else "")
+    ]
+    for status, word in (
+        ("failed", "failed"),
+        ("error", "in error"),
+        ("skipped", "skipped"),
+        ("not_run", "not run"),
+    ):
+        if by_status.get(status, 0):
+            parts.append(f"{by_status[status]} {word}")
+    counts = f"{total} item{'s' if total != 1 else ''}: " + ", ".join(parts)
+    if total == 0:
+        return Verdict("NO ITEMS", "s-not_run", "the record holds no test item")
+    if by_status.get("failed", 0):
+        return Verdict("FAILED", "s-failed", counts)
+    if by_status.get("error", 0) or by_status.get("not_run", 0):
+        return Verdict("INCOMPLETE", "s-error", counts)
+    return Verdict("PASSED", "s-passed", counts)
+
+
+@dataclass(frozen=True)
 class Party:
     role: str
     name: str = ""

@@ -38,6 +38,9 @@ class CriterionResult(BaseModel):
     unit: str = ""
     verdict: Verdict
     first_violation: float | None = Field(None, description="s, time of first violation")
+    window: tuple[float, float] | None = Field(
+        None, description="s, the window [t0, t1] the criterion was judged over"
+    )
     detail: str = ""
     kind: Literal["system", "bench"] = Field(
         "system", description="system: a verdict on the control system; bench: a self-check"

@@ -191,7 +191,7 @@ def window_of(
 def evaluate_criterion(
     crit: Criterion, log: pd.DataFrame, events: Mapping[str, float]
 ) -> CriterionResult:
-    base = {
+    base: dict[str, Any] = {
         "name": crit.name,
         "expression": crit.expect,
         "description": crit.description,
@@ -207,6 +207,7 @@ def evaluate_criterion(
         ctx = WindowContext.of(log, events, t0, t1)
         if len(ctx.t) == 0:
             raise ExpressionError(f"the window [{t0:g}, {t1:g}] s holds no samples of the log")
+        base["window"] = (t0, t1)
         outcome = judge(parse_expression(crit.expect).node, ctx)
     except EventMissingError as exc:
         return CriterionResult(**base, verdict="fail", detail=exc.message)

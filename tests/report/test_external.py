@@ -88,7 +88,7 @@ def test_rms_bias_and_max_match_the_hand_computed_values(tmp_path: Path) -> None
     assert heading.bias == pytest.approx(2.0, rel=1e-9)
     assert heading.display_unit == "deg"
     page = result.page.read_text(encoding="utf-8")
-    assert "data:image/png;base64," in page and "synthetic sea trial" in page
+    assert "<svg" in page and "synthetic sea trial" in page
 
 
 def test_parquet_external_log_gives_the_same_result(tmp_path: Path) -> None:
@@ -151,5 +151,5 @@ def test_a_mapped_north_east_pair_gets_a_track_overlay(tmp_path: Path) -> None:
     result = compare_external(run, "trial", ext, mapping)
     assert result.signals[2].rms == pytest.approx(0.5)  # a constant 0.5 m offset
     page = result.page.read_text(encoding="utf-8")
-    assert page.count("data:image/png;base64,") == 2
+    assert page.count("<svg") == 2
     assert "sensor.hipap in the north-east plane" in page

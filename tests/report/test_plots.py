@@ -62,7 +62,7 @@ def test_heading_band_breaks_the_line_where_it_really_wraps() -> None:
     assert np.isnan(w[2]) and w[1] == pytest.approx(179.0)
 
 
-def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
+def test_a_reused_figure_renders_the_same_svg_as_a_fresh_one() -> None:
     a = {c: v.to_numpy(float) for c, v in synthetic_log(seed=1, duration=60).items()}
     b = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=90).items()}
     ev = events()
@@ -77,7 +77,7 @@ def test_a_reused_figure_renders_the_same_png_as_a_fresh_one() -> None:
             plots.alarm_figure(figs, frame, signals.alarms(frame), ev, "al"),
             plots.dof_figure(figs, frame, ["north"], plots.POSE_LABELS, ev, "one row"),
         ]
-        return [f.png_base64 for f in out if isinstance(f, canvas.Plot)]
+        return [f.svg for f in out if isinstance(f, canvas.Plot)]
 
     # draw another item first (normalised commands: twin thrust axes): its lines, limits,
     # legends and twin axes must not linger
@@ -162,11 +162,12 @@ def test_a_long_log_is_drawn_decimated_with_its_wild_point_and_its_whole_span(
     # 10 min at 10 Hz: 6000 samples per line, drawn as at most MAX_POINTS
     frame = {c: v.to_numpy(float) for c, v in synthetic_log(seed=2, duration=600).items()}
     drawn: list[Figure] = []
-    monkeypatch.setattr(plots, "to_png", lambda fig: drawn.append(fig) or "")
+    monkeypatch.setattr(plots, "to_svg", lambda fig: drawn.append(fig) or "")
     plots.dof_figure(canvas.Figures(), frame, ["north"], plots.POSE_LABELS, events(), "north")
     (fig,) = drawn
-    raw = next(line for line in fig.axes[0].lines if line.get_label() == "measured (raw)")
-    t, north = raw.get_xdata(), raw.get_ydata()
+    # the raw HiPAP values: dots, one zero-length stroke per sample (x, x, NaN triplets)
+    raw = next(line for line in fig.axes[0].lines if line.get_solid_capstyle() == "round")
+    t, north = np.asarray(raw.get_xdata())[0::3], np.asarray(raw.get_ydata())[0::3]
     assert len(t) <= series.MAX_POINTS < len(frame["t"])
     # the HiPAP wild point (+6 m at 45 s), which a max position error criterion measures
     hipap = frame["sensor.hipap.north"]

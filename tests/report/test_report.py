@@ -19,7 +19,7 @@ from hilbench.yamlload import InputError
 class Collector(HTMLParser):
     """Ids, internal hrefs, images and the text of a page, failing on unbalanced tags."""
 
-    VOID: ClassVar[set[str]] = {"meta", "img", "br", "link", "input", "hr"}
+    VOID: ClassVar[set[str]] = {"meta", "img", "br", "link", "input", "hr", "col"}
 
     def __init__(self) -> None:
         super().__init__()
@@ -109,7 +109,8 @@ def test_html_is_self_contained_and_has_no_broken_internal_links(
     missing = {h for h in internal if h[1:] not in set(page.ids)}
     assert not missing
     assert all(h.startswith("#") for h in page.hrefs), "no external links"
-    assert page.srcs and all(s.startswith("data:image/png;base64,") for s in page.srcs)
+    assert not page.srcs, "figures are inline SVG, no <img> at all"
+    assert html.count('<figure role="img"') == html.count("<svg") > 0
     assert "http://" not in html and "https://" not in html
     assert "<script" not in html
 
@@ -139,8 +140,8 @@ def test_plots_are_drawn_for_items_with_logs_and_skipped_with_a_note_otherwise(
     html = write_report(run).read_text(encoding="utf-8")
     assert "Thrust per thruster: commanded and actual: not drawn" in html
     assert "Force breakdown: not drawn" in html
-    # pose, track, velocities, alarms, hipap fault
-    assert html.count("data:image/png;base64,") == 5
+    # pose, track, the criterion, velocities, alarms, hipap fault
+    assert html.count("<svg") == 6
 
 
 def test_strings_from_a_test_case_are_escaped(tmp_path: Path) -> None:
@@ -246,11 +247,11 @@ def test_big_runs_limit_the_figures_of_passing_items_but_never_of_failed_ones(
     run = write_run(tmp_path, items, duration=100.0)
     html = write_report(run).read_text(encoding="utf-8")
     ok, bad = html.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)
-    assert ok.count("data:image/png") == 2 and "--full-plots" in ok  # pose and track
-    # pose, track, velocities, thrust, forces, alarms, the frozen HiPAP
-    assert bad.count("data:image/png") == 7 and "--full-plots" not in bad
+    assert ok.count("<svg") == 2 and "--full-plots" in ok  # pose and track
+    # pose, track, the criterion, velocities, thrust, forces, alarms, the frozen HiPAP
+    assert bad.count("<svg") == 8 and "--full-plots" not in bad
     full = write_report(run, full_plots=True).read_text(encoding="utf-8")
-    assert full.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)[0].count("data:image") == 7
+    assert full.split('id="item-ok"', 1)[1].split('id="item-bad"', 1)[0].count("<svg") == 8
 
 
 def test_an_unreadable_log_is_noted_and_the_report_still_written(tmp_path: Path) -> None:
