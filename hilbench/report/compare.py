@@ -13,8 +13,19 @@ limit, should the limit have changed). A regression is any of:
 - a criterion's verdict got worse (pass -> marginal -> fail/error) or the criterion vanished;
 - a criterion got worse by more than the threshold (default 5 % of the limit).
 
+Before the metrics, the page shows what changed between the runs (`setup_diff`): the
+record's configuration control (hilbench's version and commit, the control systems, every
+file's digest: runner/provenance.py), the system under test, and each common item's setup
+(fixture values, overrides, control-system parameters, seed). A regression with no change
+in that list is a change in the bench or the noise; one beside "gain 0.3 -> 0.45" explains
+itself. For the items that changed, the criteria signals of both runs are overlaid.
+
+Two runs of different programs, or that share too few items, are not a regression pair:
+`compare` refuses them (exit 2) unless `--force`.
+
 `compare_main` is `hilbench compare`; with `--fail-on-regression` it exits 1 on any
-regression, so a CI job can gate on it.
+regression, so a CI job can gate on it. It writes only the page named by `--out`, never
+into the run directories (they are archived evidence).
 """
 
 from __future__ import annotations
@@ -26,7 +37,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from hilbench.report.rundir import load_record
+from hilbench.report import criterionplots
+from hilbench.report.canvas import Figureish, Figures
+from hilbench.report.rundir import load_record, open_log
 from hilbench.report.templating import render
 from hilbench.report.verdicts import (
     STATUS_RANK,
@@ -35,11 +48,16 @@ from hilbench.report.verdicts import (
     fmt,
     sense_of,
 )
+from hilbench.report.views import flatten
 from hilbench.runner.record import CriterionResult, ItemRecord, RunRecord
 from hilbench.yamlload import InputError
 
 DEFAULT_THRESHOLD_PCT = 5.0
 CONSOLE_ROWS = 15
+MIN_SHARED = 0.5  # of the smaller run's items: below, the runs are not a regression pair
+MAX_DIFF_ROWS = 400
+MAX_OVERLAY_ITEMS = 10
+MAX_OVERLAYS_PER_ITEM = 4
 
 ItemKind = Literal["regression", "improvement", "changed", "unchanged", "added", "removed"]
 ITEM_KINDS: tuple[ItemKind, ...] = (
@@ -85,6 +103,16 @@ class CriterionChange:
         return 100.0 * (b - a) / abs(a)
 
 
+@dataclass(frozen=True)
+class SetupChange:
+    """One value that differs between the runs: where, what, before and after."""
+
+    scope: str  # "run" or an item id
+    key: str  # dotted, e.g. provenance.files[control system] hilbench/...: sha256
+    a: str  # "—" when absent in run A
+    b: str
+
+
 @dataclass
 class Comparison:
     run_a: RunRecord
@@ -92,6 +120,9 @@ class Comparison:
     threshold_pct: float
     items: list[ItemChange] = field(default_factory=list)
     criteria: list[CriterionChange] = field(default_factory=list)  # worst first
+    setup: list[SetupChange] = field(default_factory=list)
+    setup_truncated: int = 0  # changes beyond MAX_DIFF_ROWS, not listed
+    unrelated: list[str] = field(default_factory=list)  # why the runs are no pair (forced)
 
     def reseeded(self) -> list[str]:
         """Items run with another seed in B: their changes are partly the noise's."""
@@ -111,6 +142,12 @@ class Comparison:
             f"{self.regressions} regression(s); items: {kinds['regression']} worse, "
             f"{kinds['improvement']} better, {kinds['added']} added, {kinds['removed']} removed"
         ]
+        changed = len(self.setup) + self.setup_truncated
+        lines.append(f"  setup: {changed} value(s) changed" + (":" if changed else ""))
+        for d in self.setup[:rows]:
+            lines.append(f"    {d.scope} / {d.key}: {d.a} -> {d.b}")
+        if changed > rows:
+            lines.append(f"    ... {changed - rows} more (see the HTML page)")
         reseeded = self.reseeded()
         if reseeded:
             named = ", ".join(reseeded[:5]) + (", ..." if len(reseeded) > 5 else "")
@@ -129,6 +166,82 @@ class Comparison:
         return lines
 
 
+def relatedness(a: RunRecord, b: RunRecord) -> list[str]:
+    """Why two runs are not a regression pair (empty: they are): another program, or too
+    few items in common (a retest of some items of a run is fine)."""
+    reasons = []
+    if a.program_title != b.program_title:
+        reasons.append(f"different programs: {a.program_title!r} and {b.program_title!r}")
+    prog_a = (a.provenance.get("program") or {}).get("path")
+    prog_b = (b.provenance.get("program") or {}).get("path")
+    if prog_a and prog_b and prog_a != prog_b:
+        reasons.append(f"different program files: {prog_a} and {prog_b}")
+    ids_a, ids_b = {it.id for it in a.items}, {it.id for it in b.items}
+    shared = ids_a & ids_b
+    smaller = min(len(ids_a), len(ids_b))
+    if not shared:
+        reasons.append("no test item in common")
+    elif len(shared) < MIN_SHARED * smaller:
+        reasons.append(
+            f"only {len(shared)} of the smaller run's {smaller} items in common "
+            f"(a regression pair shares at least {MIN_SHARED:.0%})"
+        )
+    return reasons
+
+
+def _files_by_path(prov: dict[str, object]) -> dict[str, str]:
+    files = prov.get("files") or []
+    out: dict[str, str] = {}
+    for f in files if isinstance(files, list) else []:
+        if isinstance(f, dict):
+            out[f"{f.get('role', '')}: {f.get('path', '')}"] = str(f.get("sha256") or "(gone)")
+    return out
+
+
+def _run_facts(r: RunRecord) -> dict[str, str]:
+    """The run-level values a regression pair is compared on, flattened."""
+    prov = dict(r.provenance)
+    facts = dict(flatten({"hilbench": prov.get("hilbench", {})}))
+    facts.update(flatten({"control_systems": prov.get("control_systems", [])}))
+    facts.update(flatten({"system_under_test": r.system_under_test}))
+    facts.update(flatten({"substitution": r.substitution}))
+    facts["hilbench_version"] = r.hilbench_version or "—"
+    facts.update({f"file {k}": v for k, v in _files_by_path(prov).items()})
+    program = prov.get("program")
+    if isinstance(program, dict):
+        facts["program file"] = f"{program.get('path', '')} {program.get('sha256', '')}"
+    facts.pop("hilbench.location", None)  # where it was installed, not what it was
+    return facts
+
+
+def _item_facts(it: ItemRecord) -> dict[str, str]:
+    facts = dict(flatten({"setup": it.setup}))
+    facts["seed"] = str(it.seed)
+    for f in it.files:
+        facts[f"file {f.role}: {f.path}"] = f.sha256 or "(gone)"
+    return facts
+
+
+def setup_diff(a: RunRecord, b: RunRecord) -> list[SetupChange]:
+    """Every run-level and per-item value that differs, run-level first."""
+    out = _diff("run", _run_facts(a), _run_facts(b))
+    items_b = {it.id: it for it in b.items}
+    for ia in a.items:
+        ib = items_b.get(ia.id)
+        if ib is not None:
+            out += _diff(ia.id, _item_facts(ia), _item_facts(ib))
+    return out
+
+
+def _diff(scope: str, fa: dict[str, str], fb: dict[str, str]) -> list[SetupChange]:
+    keys = [*fa, *(k for k in fb if k not in fa)]
+    return [
+        SetupChange(scope, k, fa.get(k, "—"), fb.get(k, "—"))
+        for k in keys
+        if fa.get(k) != fb.get(k)
+    ]
+
+
 def criterion_line(c: CriterionChange) -> str:
     pct = "    n/a" if c.worse_pct is None else f"{c.worse_pct:+6.1f}%"
     flag = "REGRESSION" if c.regression else "worse"
@@ -141,12 +254,29 @@ def criterion_line(c: CriterionChange) -> str:
     )
 
 
+class UnrelatedRunsError(Exception):
+    """The two runs are not a regression pair (see relatedness)."""
+
+    def __init__(self, reasons: list[str]) -> None:
+        super().__init__("; ".join(reasons))
+        self.reasons = reasons
+
+
 def compare_runs(
-    run_a: Path, run_b: Path, threshold_pct: float = DEFAULT_THRESHOLD_PCT
+    run_a: Path,
+    run_b: Path,
+    threshold_pct: float = DEFAULT_THRESHOLD_PCT,
+    force: bool = False,
 ) -> Comparison:
-    """Compare run B (new) against run A (reference). InputError for a bad run directory."""
+    """Compare run B (new) against run A (reference). InputError for a bad run directory;
+    UnrelatedRunsError when they are no regression pair, unless force."""
     a, b = load_record(run_a), load_record(run_b)
-    out = Comparison(a, b, threshold_pct)
+    reasons = relatedness(a, b)
+    if reasons and not force:
+        raise UnrelatedRunsError(reasons)
+    out = Comparison(a, b, threshold_pct, unrelated=reasons)
+    changes = setup_diff(a, b)
+    out.setup, out.setup_truncated = changes[:MAX_DIFF_ROWS], max(0, len(changes) - MAX_DIFF_ROWS)
     items_a = {it.id: it for it in a.items}
     items_b = {it.id: it for it in b.items}
     for item_id in [*items_a, *(i for i in items_b if i not in items_a)]:
@@ -237,10 +367,69 @@ def criterion_change(
     )
 
 
-def write_comparison_html(comparison: Comparison, out: Path) -> Path:
-    html = render("compare.html", c=comparison, fmt=fmt)
+def changed_items(c: Comparison) -> list[str]:
+    """Items worth an overlay: status changed, or a criterion regressed or changed verdict,
+    or moved by more than the threshold either way; worst first, at most MAX_OVERLAY_ITEMS."""
+    ids: list[str] = []
+    for k in c.criteria:  # worst first
+        moved = k.worse_pct is not None and abs(k.worse_pct) > c.threshold_pct
+        if (k.regression or moved or k.verdict_a != k.verdict_b) and k.item_id not in ids:
+            ids.append(k.item_id)
+    for i in c.items:
+        if i.kind in ("regression", "improvement", "changed") and i.item_id not in ids:
+            ids.append(i.item_id)
+    return ids[:MAX_OVERLAY_ITEMS]
+
+
+def overlay_figures(c: Comparison, run_a: Path, run_b: Path) -> list[tuple[str, list[Figureish]]]:
+    """Per changed item, each criterion's judged signal from both runs on one axes."""
+    items_a = {it.id: it for it in c.run_a.items}
+    items_b = {it.id: it for it in c.run_b.items}
+    figs = Figures()
+    out: list[tuple[str, list[Figureish]]] = []
+    for item_id in changed_items(c):
+        ia, ib = items_a.get(item_id), items_b.get(item_id)
+        if ia is None or ib is None:
+            continue
+        la, lb = open_log(run_a, ia), open_log(run_b, ib)
+        if isinstance(la, str) or isinstance(lb, str):
+            note = la if isinstance(la, str) else lb
+            out.append((item_id, [criterionplots.Skipped("Overlay", str(note))]))
+            continue
+        by_name_b = {k.name: k for k in ib.criteria}
+        drawn: list[Figureish] = []
+        for ca in ia.criteria[:MAX_OVERLAYS_PER_ITEM]:
+            cb = by_name_b.get(ca.name)
+            if cb is None:
+                continue
+            fig = criterionplots.overlay_figure(
+                figs,
+                [(f"A {c.run_a.run_id}", la, ia, ca), (f"B {c.run_b.run_id}", lb, ib, cb)],
+                f"{ca.name}: run A against run B",
+            )
+            if fig is not None:
+                drawn.append(fig)
+        out.append((item_id, drawn))
+    return out
+
+
+def write_comparison_html(
+    comparison: Comparison,
+    out: Path,
+    run_dirs: tuple[Path, Path] | None = None,
+) -> Path:
+    overlays = overlay_figures(comparison, *run_dirs) if run_dirs else []
+    html = render("compare.html", c=comparison, fmt=fmt, overlays=overlays)
     out.write_text(html, encoding="utf-8")
     return out
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    try:
+        path.resolve().relative_to(folder.resolve())
+    except ValueError:
+        return False
+    return True
 
 
 def compare_main(argv: list[str] | None = None) -> int:
@@ -270,7 +459,15 @@ def compare_main(argv: list[str] | None = None) -> int:
         f"regression (default {DEFAULT_THRESHOLD_PCT:g})",
     )
     parser.add_argument(
-        "--out", type=Path, metavar="FILE", help="the HTML page (default RUN_B/compare.html)"
+        "--out",
+        type=Path,
+        metavar="FILE",
+        help="write the HTML page here (outside both run directories; default: no page)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="compare runs of different programs or with few items in common anyway",
     )
     try:
         args = parser.parse_args(argv)
@@ -279,15 +476,40 @@ def compare_main(argv: list[str] | None = None) -> int:
     if not math.isfinite(args.threshold) or args.threshold < 0:
         print("hilbench compare: --threshold must be a percentage >= 0", file=sys.stderr)
         return 2
+    if args.out is not None and any(_inside(args.out, d) for d in (args.run_a, args.run_b)):
+        print(
+            f"hilbench compare: --out {args.out} is inside a run directory; run directories "
+            "are archived evidence and are never written to: give a path outside them",
+            file=sys.stderr,
+        )
+        return 2
     try:
-        comparison = compare_runs(args.run_a, args.run_b, args.threshold)
-        page = write_comparison_html(comparison, args.out or args.run_b / "compare.html")
+        comparison = compare_runs(args.run_a, args.run_b, args.threshold, args.force)
+        page = (
+            write_comparison_html(comparison, args.out, (args.run_a, args.run_b))
+            if args.out is not None
+            else None
+        )
+    except UnrelatedRunsError as exc:
+        print(
+            f"hilbench compare: {args.run_a} and {args.run_b} are not a regression pair: "
+            f"{exc}. Compare runs of the same program (a retest of some of its items is "
+            "fine), or give --force to compare them anyway.",
+            file=sys.stderr,
+        )
+        return 2
     except InputError as exc:
         print(f"hilbench compare: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
         print(f"hilbench compare: cannot write the page: {exc}", file=sys.stderr)
         return 2
+    if comparison.unrelated:
+        print(
+            "hilbench compare: WARNING (--force): not a regression pair: "
+            + "; ".join(comparison.unrelated),
+            file=sys.stderr,
+        )
     print("\n".join(comparison.summary_lines()))
-    print(f"  page: {page}")
+    print(f"  page: {page}" if page else "  no page written (give --out FILE for one)")
     return 1 if args.fail_on_regression and comparison.regressions else 0

@@ -34,8 +34,9 @@ from hilbench.report.canvas import (
     mark_events,
     to_svg,
 )
+from hilbench.report.rundir import ItemLog
 from hilbench.report.series import decimate
-from hilbench.runner.record import CriterionResult, EventRecord
+from hilbench.runner.record import CriterionResult, EventRecord, ItemRecord
 from hilbench.scenario.evaluate import RowContext, WindowContext, evaluate
 from hilbench.scenario.expression import event_times, parse_expression
 from hilbench.scenario.functions import REDUCTIONS, limit_sides, signals
@@ -311,3 +312,55 @@ def _shade_faults(ax: Axes, faults: Sequence[tuple[str, float, float]]) -> None:
             color=FAULT_COLOUR,
             va="bottom",
         )
+
+
+OVERLAY_COLOURS = ("#1f77b4", "#d62728")
+
+
+def overlay_figure(
+    figs: Figures,
+    runs: Sequence[tuple[str, ItemLog, ItemRecord, CriterionResult]],
+    title: str,
+) -> Figureish | None:
+    """One criterion's judged signal from several runs on one axes (regression compare),
+    each with its own window and limit; None when the criterion has no signal to draw."""
+    parts = judged_signals(runs[0][3].expression)
+    if not parts:
+        return None
+    j = parts[0]
+    fig, (ax,) = figs.stack(1, height_in=2.4, left=0.11)
+    unit, factor = _display_unit(runs[0][3], j)
+    for (label, log, item, c), colour in zip(runs, OVERLAY_COLOURS, strict=False):
+        columns = sorted(signals(j.node) - {"t"})
+        if any(col not in log.columns for col in columns):
+            return Skipped(title, f"the log of {label} lacks {', '.join(columns)}")
+        try:
+            frame = log.read(["t", *columns])
+            ctx = WindowContext.of(frame, event_times(item.events), None, None)
+            y = np.asarray(evaluate(j.node, ctx), dtype=np.float64)
+        except (ExpressionError, TypeError, ValueError, OSError) as exc:
+            return Skipped(title, f"its signal could not be drawn for {label} ({exc})")
+        if y.shape != ctx.t.shape:
+            continue
+        ax.plot(*decimate(ctx.t, y / factor), color=colour, linewidth=0.9, label=label)
+        if c.window is not None:
+            ax.axvspan(*c.window, color=colour, alpha=0.06, linewidth=0)
+        if c.limit is not None and j.limit is not None:
+            lo, hi = c.window if c.window is not None else (float(ctx.t[0]), float(ctx.t[-1]))
+            ax.hlines(
+                j.limit / factor,
+                lo,
+                hi,
+                colors=colour,
+                linestyles="--",
+                linewidth=1.0,
+                label=f"limit {label.split()[0]} {c.sense} {j.limit / factor:.4g}"
+                + (f" {unit}" if unit else ""),
+            )
+        if c.measured is not None and j.form not in BOUND_REDUCTIONS and unit == c.unit:
+            lo, hi = c.window if c.window is not None else (float(ctx.t[0]), float(ctx.t[-1]))
+            ax.hlines(c.measured, lo, hi, colors=colour, linewidth=0.8, linestyles=":")
+    ax.set_ylabel(_short_label(j) + (f" [{unit}]" if unit else ""), fontsize=LABEL_SIZE)
+    ax.set_xlabel("t [s]", fontsize=LABEL_SIZE)
+    figure_legend(fig, ncol=4)
+    return Plot(title, to_svg(fig))

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from report_synthetic import criterion, item, write_run
 
-from hilbench.report.compare import compare_main, compare_runs
+from hilbench.report.compare import UnrelatedRunsError, compare_main, compare_runs
 
 
 def two_runs(
@@ -71,10 +71,79 @@ def test_status_change_is_reported_and_gates_with_fail_on_regression(
     assert "run-a" in page and "run-b" in page and "+80.0" in page
 
 
-def test_identical_runs_pass_the_gate(tmp_path: Path) -> None:
+def test_identical_runs_pass_the_gate_and_nothing_is_written_into_the_runs(
+    tmp_path: Path,
+) -> None:
     a, b = two_runs(tmp_path, b_position_error=1.0)
+    before = {p: p.stat().st_mtime_ns for d in (a, b) for p in d.rglob("*")}
     assert compare_main([str(a), str(b), "--fail-on-regression"]) == 0
-    assert (b / "compare.html").is_file()
+    assert {p: p.stat().st_mtime_ns for d in (a, b) for p in d.rglob("*")} == before
+
+
+def test_an_out_inside_a_run_directory_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a, b = two_runs(tmp_path, b_position_error=1.0)
+    assert compare_main([str(a), str(b), "--out", str(b / "compare.html")]) == 2
+    assert "archived evidence" in capsys.readouterr().err
+    assert not (b / "compare.html").exists()
+
+
+def test_unrelated_runs_are_refused_unless_forced(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a = write_run(
+        tmp_path / "a",
+        [item("x", "passed", [criterion("e", 1.0, 2.0, "pass")], log_file=None)],
+        program_title="FAT of vessel A",
+    )
+    b = write_run(
+        tmp_path / "b",
+        [item("y", "passed", [criterion("e", 1.0, 2.0, "pass")], log_file=None)],
+        program_title="Onboard test of vessel B",
+    )
+    with pytest.raises(UnrelatedRunsError) as refused:
+        compare_runs(a, b)
+    assert "different programs" in str(refused.value) and "no test item in common" in str(
+        refused.value
+    )
+    out = tmp_path / "c.html"
+    assert compare_main([str(a), str(b), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "not a regression pair" in err and "--force" in err and not out.exists()
+    assert compare_main([str(a), str(b), "--force", "--out", str(out)]) == 0
+    assert "WARNING (--force)" in capsys.readouterr().err
+    assert "not a regression pair" in out.read_text(encoding="utf-8")
+
+
+def test_a_retest_of_some_items_is_a_regression_pair(tmp_path: Path) -> None:
+    crit = [criterion("e", 1.0, 2.0, "pass")]
+    a = write_run(tmp_path / "a", [item(i, "passed", crit, log_file=None) for i in "xyz"])
+    b = write_run(tmp_path / "b", [item("y", "passed", crit, log_file=None)])
+    assert compare_runs(a, b).unrelated == []
+
+
+def test_the_setup_diff_shows_a_changed_gain_before_the_metrics_with_units(
+    tmp_path: Path,
+) -> None:
+    def run(folder: str, gain: float, error: float) -> Path:
+        it = item("hold", "passed", [criterion("position error", error, 2.0, "pass")])
+        it.setup["control_system"] = {"name": "ref", "parameters": {"kp_north": gain}}
+        return write_run(tmp_path / folder, [it], run_id=folder)
+
+    a, b = run("a", 0.3, 1.0), run("b", 0.45, 1.5)
+    comparison = compare_runs(a, b)
+    (gain,) = [d for d in comparison.setup if d.key.endswith("kp_north")]
+    assert (gain.scope, gain.a, gain.b) == ("hold", "0.3", "0.45")
+    out = tmp_path / "c.html"
+    assert compare_main([str(a), str(b), "--out", str(out)]) == 0
+    page = out.read_text(encoding="utf-8")
+    assert page.index("kp_north") < page.index('id="criteria"')
+    assert "1 m</td>" in page and "1.5 m</td>" in page  # units beside both runs' values
+    assert "+25.0 %" in page  # (1.5 - 1.0) / 2.0, with its unit
+    # the changed item's criterion signal of both runs, overlaid in one figure
+    overlays = page.split('id="overlays"', 1)[1]
+    assert overlays.count("<svg") == 1 and "run A against run B" in overlays
 
 
 def test_at_least_criteria_get_worse_when_the_value_falls(tmp_path: Path) -> None:
