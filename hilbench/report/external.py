@@ -1,7 +1,10 @@
 """Comparing a test item's log with an external log, such as a sea trial (thesis section 5.3).
 
-The external log is a CSV or Parquet file; a small YAML mapping says which of its columns
-is time and which columns correspond to which of our signals, in which unit:
+The external log is a CSV or Parquet file, or a raw log as it comes off the ship:
+timestamped NMEA ($--GGA, $--RMC, $--HDT, $PSIMSSB), Navipac and ROV strings, read by
+hilbench.report.rawlog (files ending .nmea, .log, .txt, .raw), whose columns are named there
+(`time`, `gga.north`, `psimssb.x`, `hdt.heading`...). A small YAML mapping says which of its
+columns is time and which columns correspond to which of our signals, in which unit:
 
     time:
       column: time_s        # the external time column
@@ -25,6 +28,11 @@ and the difference d = external - ours gives, per signal,
 
 Angles (unit rad or deg) are unwrapped before interpolation and their differences wrapped
 into [-pi, pi), so 359 deg against 1 deg differs by 2 deg; angle results are shown in degrees.
+
+`--fail-above SIGNAL=LIMIT` (repeatable) makes the comparison a gate: exit 1 when the RMS
+difference of SIGNAL exceeds LIMIT (in the signal's display unit, or with a unit of its
+own: `sensor.hipap.north=0.5 m`, `cs.estimate.yaw=2 deg`), 0 when every one is within, 2
+for bad input.
 """
 
 from __future__ import annotations
@@ -42,11 +50,14 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from hilbench.report import canvas, series
 from hilbench.report.canvas import Plot, Skipped
+from hilbench.report.rawlog import RawLog, is_raw_log, read_raw_log
 from hilbench.report.rundir import ItemLog, load_record, open_log
 from hilbench.report.series import FloatArray
 from hilbench.report.templating import render
 from hilbench.report.views import Anchors
 from hilbench.runner.record import ItemRecord, RunRecord
+from hilbench.scenario.units import UNITS as UNIT_TABLE
+from hilbench.scenario.units import UnitError, parse_si, quantity_unit
 from hilbench.yamlload import InputError, LoadedYaml, Problem, read_yaml, validate
 
 MAX_EXTERNAL_BYTES = 500_000_000
@@ -143,6 +154,7 @@ class ExternalComparison:
     overlap: tuple[float, float]
     signals: list[SignalDifference]
     page: Path
+    raw: RawLog | None = None  # what a raw log gave (lines not decoded), None for CSV/Parquet
 
 
 def load_mapping(path: Path) -> tuple[Mapping, LoadedYaml]:
@@ -152,8 +164,9 @@ def load_mapping(path: Path) -> tuple[Mapping, LoadedYaml]:
 
 def read_external(
     path: Path, columns: list[str], loaded: LoadedYaml, mapping: Mapping
-) -> pd.DataFrame:
-    """The mapped columns of the external file, numeric; errors name the mapping's field."""
+) -> tuple[pd.DataFrame, RawLog | None]:
+    """The mapped columns of the external file, numeric, and for a raw log what reading it
+    gave (its lines not decoded); errors name the mapping's field."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -161,7 +174,8 @@ def read_external(
         raise InputError([Problem(str(path), None, "", f"cannot read: {exc.strerror}")]) from None
     if size > MAX_EXTERNAL_BYTES:
         raise InputError([Problem(str(path), None, "", f"larger than {MAX_EXTERNAL_BYTES} B")])
-    available = _external_columns(path)
+    raw = read_raw_log(path) if is_raw_log(path) else None
+    available = list(raw.frame.columns) if raw else _external_columns(path)
     missing = [
         loaded.problem(
             loc, f"no column {name!r} in {path.name}; its columns are {', '.join(available[:20])}"
@@ -172,7 +186,9 @@ def read_external(
     if missing:
         raise InputError(missing)
     try:
-        if path.suffix.lower() == ".csv":
+        if raw is not None:
+            frame = raw.frame[list(dict.fromkeys(columns))]
+        elif path.suffix.lower() == ".csv":
             frame = pd.read_csv(path, usecols=list(dict.fromkeys(columns)))
         else:
             frame = pd.read_parquet(path, columns=list(dict.fromkeys(columns)))
@@ -185,7 +201,7 @@ def read_external(
     ]
     if bad:
         raise InputError(bad)
-    return frame
+    return frame, raw
 
 
 def _external_columns(path: Path) -> list[str]:
@@ -203,7 +219,21 @@ def _external_columns(path: Path) -> list[str]:
         raise InputError(
             [Problem(str(path), None, "", f"unreadable ({type(exc).__name__})")]
         ) from None
-    raise InputError([Problem(str(path), None, "", "expected a .csv or .parquet file")])
+    raise InputError(
+        [
+            Problem(
+                str(path),
+                None,
+                "",
+                "expected a .csv or .parquet file, or a raw log ("
+                + ", ".join(sorted(RAW_SUFFIXES_SHOWN))
+                + ")",
+            )
+        ]
+    )
+
+
+RAW_SUFFIXES_SHOWN = (".nmea", ".log", ".txt", ".raw")
 
 
 def _column_locs(mapping: Mapping) -> list[tuple[tuple[int | str, ...], str]]:
@@ -252,7 +282,7 @@ def compare_external(
     ]
     if unknown:
         raise InputError(unknown)
-    frame = read_external(
+    frame, raw = read_external(
         external, [spec.time.column, *(s.column for s in spec.signals)], loaded, spec
     )
     if frame.empty:
@@ -263,20 +293,21 @@ def compare_external(
     )
     ours = _arrays(log, [s.signal for s in spec.signals])
     rows: list[SignalDifference] = []
-    overlays: list[tuple[SignalMapping, FloatArray]] = []
+    overlays: list[tuple[SignalMapping, FloatArray, FloatArray]] = []
     for s in spec.signals:
         x_ext = s.to_si(frame[s.column].to_numpy(np.float64))
-        overlays.append((s, x_ext))
-        d = differences(t_ext, x_ext, ours["t"], ours[s.signal], s.angle)
+        has = np.isfinite(x_ext) & np.isfinite(t_ext)  # a raw log: rows of other sentences
+        overlays.append((s, t_ext[has], x_ext[has]))
+        d = differences(t_ext[has], x_ext[has], ours["t"], ours[s.signal], s.angle)
         rows.append(_summary(s, d))
     overlap = (
         max(float(np.nanmin(t_ext)), float(ours["t"][0])),
         min(float(np.nanmax(t_ext)), float(ours["t"][-1])),
     )
-    figures = overlay_figures(t_ext, overlays, ours, overlap, item)
+    figures = overlay_figures(overlays, ours, overlap, item)
     page = Path(out) if out else run_dir / f"external-{Anchors()('item', item_id)}.html"
     result = ExternalComparison(
-        record.run_id, item_id, Path(external), Path(mapping), spec.title, overlap, rows, page
+        record.run_id, item_id, Path(external), Path(mapping), spec.title, overlap, rows, page, raw
     )
     page.write_text(
         render("external.html", r=result, item=item, figures=figures, fmt=plots_fmt),
@@ -329,8 +360,7 @@ def _arrays(log: ItemLog, columns: list[str]) -> dict[str, FloatArray]:
 
 
 def overlay_figures(
-    t_ext: FloatArray,
-    overlays: list[tuple[SignalMapping, FloatArray]],
+    overlays: list[tuple[SignalMapping, FloatArray, FloatArray]],
     ours: dict[str, FloatArray],
     overlap: tuple[float, float],
     item: ItemRecord,
@@ -340,7 +370,7 @@ def overlay_figures(
     if overlap[0] >= overlap[1]:
         return [Skipped("Overlay", "the two logs cover no common time span")]
     fig, axes = canvas.Figures().stack(len(overlays))
-    for ax, (s, x_ext) in zip(axes, overlays, strict=True):
+    for ax, (s, t_ext, x_ext) in zip(axes, overlays, strict=True):
         y_ours, y_ext = ours[s.signal], x_ext
         if s.angle:
             centre = series.circular_mean_deg(y_ours)
@@ -356,11 +386,12 @@ def overlay_figures(
     canvas.mark_events(axes, sorted(item.events, key=lambda e: e.t), overlap)
     canvas.figure_legend(fig, ncol=2)
     out: list[Plot | Skipped] = [Plot("Overlay of the mapped signals", canvas.to_svg(fig))]
-    by_signal = {s.signal: x for s, x in overlays}
+    by_signal = {s.signal: (t, x) for s, t, x in overlays}
     for north in [s for s in by_signal if s.endswith(".north")]:
         east = north.removesuffix(".north") + ".east"
-        if east in by_signal:
-            out.append(_track_overlay(t_ext, by_signal, ours, north, east, overlap))
+        if east in by_signal and np.array_equal(by_signal[north][0], by_signal[east][0]):
+            theirs = {north: by_signal[north][1], east: by_signal[east][1]}
+            out.append(_track_overlay(by_signal[north][0], theirs, ours, north, east, overlap))
     return out
 
 
@@ -389,8 +420,67 @@ def _track_overlay(
     return Plot(f"{north.removesuffix('.north')} in the north-east plane", canvas.to_svg(fig))
 
 
+@dataclass(frozen=True)
+class Threshold:
+    signal: str
+    limit: float  # in the signal's display unit (deg for angles, else SI)
+    text: str  # as given
+
+
+def parse_threshold(text: str) -> tuple[str, str]:
+    """`SIGNAL=LIMIT` -> (signal, limit text); argparse reports a malformed one."""
+    signal, sep, limit = text.partition("=")
+    if not sep or not signal.strip() or not limit.strip():
+        raise argparse.ArgumentTypeError(
+            f"expected SIGNAL=LIMIT, like sensor.hipap.north=0.5 or cs.estimate.yaw=2 deg; "
+            f"got {text!r}"
+        )
+    return signal.strip(), limit.strip()
+
+
+def thresholds_for(given: list[tuple[str, str]], rows: list[SignalDifference]) -> list[Threshold]:
+    """Each --fail-above in its signal's display unit; InputError for an unmapped signal or
+    a limit in a unit of the wrong kind."""
+    by_signal = {r.signal: r for r in rows}
+    out: list[Threshold] = []
+    problems = []
+    for signal, text in given:
+        row = by_signal.get(signal)
+        if row is None:
+            problems.append(
+                Problem(
+                    "--fail-above",
+                    None,
+                    "",
+                    f"{signal!r} is not a mapped signal; mapped: {', '.join(by_signal)}",
+                )
+            )
+            continue
+        try:
+            written = quantity_unit(text)
+            value = parse_si(text)
+            shown = UNIT_TABLE.get(row.display_unit)
+            if written is None:  # a bare number is in the display unit
+                limit = float(text)
+            elif shown is None:
+                raise UnitError(f"give a bare number in {row.display_unit or 'its unit'}")
+            elif UNIT_TABLE[written].dimension != shown.dimension:
+                raise UnitError(f"unit {written!r} does not measure {row.display_unit}")
+            else:
+                limit = value / shown.factor
+        except (UnitError, ValueError) as exc:
+            problems.append(Problem("--fail-above", None, "", f"{signal}={text}: {exc}"))
+            continue
+        out.append(Threshold(signal, limit, text))
+    if problems:
+        raise InputError(problems)
+    return out
+
+
 def compare_external_main(argv: list[str] | None = None) -> int:
-    """`hilbench compare-external RUN_DIR ITEM_ID EXTERNAL MAPPING [--out FILE]`."""
+    """`hilbench compare-external RUN_DIR ITEM_ID EXTERNAL MAPPING [--out FILE]
+    [--fail-above SIGNAL=LIMIT ...]`: 0 compared (every RMS within its limit), 1 a limit
+    exceeded (or a gated signal without common samples), 2 bad input."""
     parser = argparse.ArgumentParser(
         prog="hilbench compare-external",
         description="Compare a test item's log with an external log (e.g. a sea trial): "
@@ -398,7 +488,12 @@ def compare_external_main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("run_dir", type=Path, metavar="RUN_DIR")
     parser.add_argument("item_id", metavar="ITEM_ID")
-    parser.add_argument("external", type=Path, metavar="EXTERNAL", help=".csv or .parquet")
+    parser.add_argument(
+        "external",
+        type=Path,
+        metavar="EXTERNAL",
+        help=".csv or .parquet, or a raw NMEA/Navipac/ROV-string log (.nmea .log .txt .raw)",
+    )
     parser.add_argument("mapping", type=Path, metavar="MAPPING", help="column mapping YAML")
     parser.add_argument(
         "--out",
@@ -406,12 +501,22 @@ def compare_external_main(argv: list[str] | None = None) -> int:
         metavar="FILE",
         help="the HTML page (default RUN_DIR/external-<item>.html)",
     )
+    parser.add_argument(
+        "--fail-above",
+        type=parse_threshold,
+        action="append",
+        default=[],
+        metavar="SIGNAL=LIMIT",
+        help="exit 1 when the RMS difference of SIGNAL exceeds LIMIT (its display unit, or "
+        "with a unit: 0.5 m, 2 deg); repeatable",
+    )
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
         result = compare_external(args.run_dir, args.item_id, args.external, args.mapping, args.out)
+        gates = thresholds_for(args.fail_above, result.signals)
     except InputError as exc:
         print(f"hilbench compare-external: {exc}", file=sys.stderr)
         return 2
@@ -428,5 +533,27 @@ def compare_external_main(argv: list[str] | None = None) -> int:
             f"bias {plots_fmt(row.bias):>9}  max {plots_fmt(row.max_abs):>9}  "
             f"({row.samples} samples)"
         )
+    if result.raw is not None and (result.raw.bad_lines or result.raw.skipped):
+        print(
+            f"  {result.raw.bad_lines} line(s) of {result.external.name} not decoded, "
+            f"{result.raw.skipped} sentence(s) of other types skipped",
+            file=sys.stderr,
+        )
+        for p in result.raw.problems[:3]:
+            print(f"    {p}", file=sys.stderr)
     print(f"  page: {result.page}")
-    return 0
+    by_signal = {r.signal: r for r in result.signals}
+    above = 0
+    for g in gates:
+        row = by_signal[g.signal]
+        if not math.isfinite(row.rms):
+            verdict, above = "ABOVE (no common samples)", above + 1
+        elif row.rms > g.limit:
+            verdict, above = "ABOVE", above + 1
+        else:
+            verdict = "within"
+        print(
+            f"  {verdict:<9} {g.signal}: RMS {plots_fmt(row.rms)} {row.display_unit} "
+            f"vs limit {g.limit:.4g} {row.display_unit} (--fail-above {g.signal}={g.text})"
+        )
+    return 1 if above else 0
