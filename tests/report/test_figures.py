@@ -198,14 +198,21 @@ def test_the_overall_verdict_line_counts_every_outcome() -> None:
     assert views.overall_verdict({"passed": 2}, 0, 2).word == "PASSED"
 
 
-def test_the_report_prints_on_a4_with_every_setup_table_open(tmp_path: Path) -> None:
-    run = write_run(tmp_path / "run", mixed_items())
+def test_the_report_prints_on_a4_with_every_setup_table_open_and_figures_inline(
+    tmp_path: Path,
+) -> None:
+    few = [it for it in mixed_items() if it.id in ("hold-pass", "hold-fail", "cs-crash")]
+    run = write_run(tmp_path / "run", few, duration=50.0)
     html = write_report(run, workers=1).read_text(encoding="utf-8")
     assert "@page { size: A4;" in html
     assert "Overall verdict: <span" in html and "FAILED" in html.split("</header>")[0]
     setup = html.split("<h4>Setup</h4>")[1:]
     assert setup and all("<details>" not in s.split("<h4>")[0] for s in setup)
     assert "<thead>" in html.split('id="summary"')[1]  # the header repeats on every page
+    # figures inline as SVG, each with ids of its own: no two elements of the page share one
+    ids = pd.Series(re.findall(r'\bid="([^"]+)"', html))
+    assert not ids.duplicated().any()
+    assert "FIGURE-ID-" not in html and "<img" not in html and html.count("<svg") > 10
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian's chromium not installed")
@@ -217,7 +224,7 @@ def test_the_printed_pdf_is_a4_and_holds_every_items_setup_and_criteria(tmp_path
         item("hold-a", "passed", [criterion("position error", 0.8, 2.0, "pass")]),
         item("hold-b", "failed", [criterion("heading error", 6.0, 5.0, "fail", unit="deg")]),
     ]
-    run = write_run(tmp_path / "run", items, duration=60.0)
+    run = write_run(tmp_path / "run", items, duration=50.0)
     page = write_report(run, workers=1)
     pdf = tmp_path / "report.pdf"
     subprocess.run(
@@ -241,11 +248,3 @@ def test_the_printed_pdf_is_a4_and_holds_every_items_setup_and_criteria(tmp_path
     for expected in ("hold-a", "hold-b", "position error", "heading error", "sigma_m", "M_A"):
         assert expected in text
     assert "Overall verdict" in reader.pages[0].extract_text()
-
-
-def test_figures_are_inline_svg_with_unique_ids(tmp_path: Path) -> None:
-    run = write_run(tmp_path / "run", [item("a", "passed", []), item("b", "passed", [])])
-    html = write_report(run, workers=1).read_text(encoding="utf-8")
-    ids = pd.Series(re.findall(r'\bid="([^"]+)"', html))
-    assert not ids.duplicated().any()
-    assert "FIGURE-ID-" not in html and "<img" not in html

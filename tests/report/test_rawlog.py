@@ -70,6 +70,14 @@ def test_real_receiver_forms_decode_leniently_and_the_strict_decoders_still_refu
     assert rov.d == pytest.approx(98.712) and rov.roll is None
 
 
+def test_lenient_positions_agree_with_pynmea2_an_independent_parser() -> None:
+    pynmea2 = pytest.importorskip("pynmea2")
+    for text in (sentence(GGA, lower=True), sentence("GL" + GGA[2:])):
+        ours, theirs = lenient.decode_gga_lenient(text), pynmea2.parse(text)
+        assert math.degrees(ours.latitude) == pytest.approx(theirs.latitude, abs=1e-12)
+        assert math.degrees(ours.longitude) == pytest.approx(theirs.longitude, abs=1e-12)
+
+
 def test_flat_earth_north_of_one_arc_minute_of_latitude_is_a_nautical_mile_near_63_deg() -> None:
     # 1' of latitude is M / 60 rad, M = a (1 - e^2) / (1 - e^2 sin^2 lat)^1.5 the meridian
     # radius: 6.3866e6 m at 63.4 deg, so 1857.8 m (1852 m is the average over latitudes)
