@@ -407,7 +407,10 @@ def build_parser() -> argparse.ArgumentParser:
     for name, text in (
         ("report", "regenerate a run's HTML report (hilbench report --help)"),
         ("compare", "compare two runs: status changes and criteria, worst first"),
-        ("compare-external", "compare a test item's log with a sea-trial log (CSV/Parquet)"),
+        (
+            "compare-external",
+            "compare a test item's log with a sea-trial log (CSV, Parquet, raw NMEA)",
+        ),
         ("control", "serve a control system over a SIL/HIL link"),
         ("qualify", "score the test program on faulty control systems (mutants)"),
         ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),

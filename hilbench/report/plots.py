@@ -27,7 +27,6 @@ from hilbench.report.canvas import (
     to_svg,
 )
 from hilbench.report.series import (
-    MAX_POINTS,
     FloatArray,
     active_intervals,
     circular_mean_deg,
@@ -83,9 +82,13 @@ def _line(ax: Axes, t: FloatArray, y: FloatArray, role: str) -> None:
     ax.plot(td, yd, **STYLE[role])  # type: ignore[arg-type]
 
 
+MAX_MARKERS = 400  # per series: at 0.5 mm apart on paper markers are a cloud already
+MAX_TRACK_POINTS = 500  # per line of the track, whose axes are half the width of the others
+
+
 def _samples(ax: Axes, t: FloatArray, y: FloatArray, rows: NDArray[np.intp], role: str) -> None:
     """A sensor's values as markers at its sample times only: a dropout is a visible gap."""
-    keep = rows[envelope_indices([y[rows]], MAX_POINTS)] if rows.size else rows
+    keep = rows[envelope_indices([y[rows]], MAX_MARKERS)] if rows.size else rows
     dots(ax, t[keep], y[keep], **STYLE[role])  # type: ignore[arg-type]
 
 
@@ -252,10 +255,12 @@ def track_figure(figs: Figures, frame: dict[str, FloatArray], title: str) -> Fig
         if role == "setpoint" and legs:
             continue  # the planned path below is what was commanded
         e, n = _column(frame, east[role]), _column(frame, north[role])
-        keep = envelope_indices([e, n], MAX_POINTS)  # the same samples of both: points paired
+        keep = envelope_indices([e, n], MAX_TRACK_POINTS)  # the same samples: points paired
         if role == "raw":
             rows = sample_rows(frame, north[role])
-            keep = rows[envelope_indices([e[rows], n[rows]], MAX_POINTS)]
+            keep = rows[envelope_indices([e[rows], n[rows]], MAX_MARKERS)]
+            dots(ax, e[keep], n[keep], **STYLE[role])  # type: ignore[arg-type]
+            continue
         ax.plot(e[keep], n[keep], **STYLE[role])  # type: ignore[arg-type]
     if legs:
         _draw_path(ax, legs)
@@ -499,7 +504,7 @@ def sensor_fault_figure(
         if plant_col is not None:
             ax.plot(*decimate(tw, yt), **STYLE["truth"])  # type: ignore[arg-type]
         else:
-            keep = rows[envelope_indices([yt[rows]], MAX_POINTS)] if rows.size else rows
+            keep = rows[envelope_indices([yt[rows]], MAX_MARKERS)] if rows.size else rows
             dots(
                 ax,
                 tw[keep],
@@ -508,7 +513,7 @@ def sensor_fault_figure(
                 color="#f4a6a6",
                 label="true at the sensor (its samples)",
             )
-        keep = rows[envelope_indices([y[rows]], MAX_POINTS)] if rows.size else rows
+        keep = rows[envelope_indices([y[rows]], MAX_MARKERS)] if rows.size else rows
         dots(
             ax, tw[keep], y[keep], markersize=2.6, color="#ff7f0e", label="delivered (its samples)"
         )
