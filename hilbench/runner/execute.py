@@ -264,6 +264,15 @@ def _status(criteria: list[CriterionResult]) -> tuple[Status, str]:
     return ("failed" if bad else "passed"), "; ".join(f"{c.name}: {c.verdict}" for c in bad)
 
 
+def expects_raised(expressions: list[str], alarm: str) -> bool:
+    """Whether a criterion asserts that this alarm is raised: `raised(cs.alarm.<name>, ...)`
+    not negated. An alarm that a criterion only names (`always(not cs.alarm.<name>)`, `max(...)
+    < 0.5`, a clearing) stays unexpected-unknown, and the report cites those criteria with
+    their verdicts instead of calling it "expected but not raised"."""
+    call = re.compile(rf"(\bnot\s+)?\braised\(\s*cs\.alarm\.{re.escape(alarm)}\b")
+    return any(m.group(1) is None for e in expressions for m in call.finditer(e))
+
+
 def judge(case: Any, outcome: Outcome) -> ItemRecord:
     from hilbench.scenario import evaluate_criteria
 
@@ -279,9 +288,9 @@ def judge(case: Any, outcome: Outcome) -> ItemRecord:
             status, reason = _status(criteria)
     else:
         status = outcome.status or "error"
-    asserted = " ".join(c.expect for c in case.criteria)
-    alarms = [  # expected: True where a criterion asserts the alarm; None: not asserted
-        a.model_copy(update={"expected": True}) if f"cs.alarm.{a.name}" in asserted else a
+    expressions = [c.expect for c in case.criteria]
+    alarms = [  # expected: True where a criterion asserts that the alarm is raised
+        a.model_copy(update={"expected": True}) if expects_raised(expressions, a.name) else a
         for a in outcome.alarms
     ]
     identity = CollectedItem.of(case, outcome.seed).model_dump(exclude={"nodeid"})
