@@ -23,10 +23,11 @@ commit or checksum, configuration) and who witnessed the tests. Read safely and 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from hilbench.runner.record import Phase
 from hilbench.yamlload import load_model
 
 
@@ -54,7 +55,7 @@ class SystemUnderTest(_Strict):
 class Program(_Strict):
     title: str = "hilbench test program"
     revision: str = ""
-    phase: Literal["FAT", "SAT", "regression", "sea-trial comparison"] = "regression"
+    phase: Phase = "regression"  # the phases of record.PHASES, as `hilbench run --phase`
     system_under_test: SystemUnderTest = Field(default_factory=SystemUnderTest)
 
     def record_fields(self, detected_name: str) -> dict[str, Any]:

@@ -16,7 +16,7 @@ Layout of a run directory (`reports/<run-id>/` by default):
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 from pydantic import BaseModel, Field
 
@@ -25,7 +25,8 @@ Status = Literal["passed", "failed", "error", "skipped", "not_run"]
 Verdict = Literal["pass", "fail", "marginal", "error"]
 # the phases of a HIL test package (DNVGL-ST-0373: testing at the manufacturer, onboard
 # testing, retests after a software change); `regression` is a run outside a package
-PHASES = ("FAT", "SAT", "onboard", "retest", "regression", "sea-trial comparison")
+Phase = Literal["FAT", "SAT", "onboard", "retest", "regression", "sea-trial comparison"]
+PHASES: tuple[str, ...] = get_args(Phase)
 
 
 class OverSeedsSpec(BaseModel):
