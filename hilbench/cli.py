@@ -42,7 +42,11 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_USAGE
     pytest_args = program_argv(paths, out, k=args.k, m=args.m, n=args.n, timeout=args.timeout)
     pytest_args += substitution_argv(
-        args.control, args.control_command, args.link, verbose=bool(args.verbose)
+        args.control,
+        args.control_command,
+        args.link,
+        verbose=bool(args.verbose),
+        vessel=getattr(args, "vessel", None),
     )
     if not args.fmea and paths != args.paths and not (Path("fixtures") / "fmea").is_dir():
         args.fmea = _shipped_worksheet()  # hilbench:fmea traces to the shipped worksheet
@@ -93,6 +97,7 @@ def _program_and_substitution(args: argparse.Namespace) -> tuple[list[str], Any,
             getattr(args, "control", None),
             getattr(args, "control_command", None),
             getattr(args, "link", None),
+            getattr(args, "vessel", None),
         )
     except SubstitutionError as exc:
         return args.paths, Substitution(), [str(exc)]
@@ -136,7 +141,8 @@ def _validation_problems(paths: list[str], sub: Any = None) -> list[str]:
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
         return [f"{p}: no such file or directory" for p in missing]
-    problems = [str(p) for p in validate_paths([Path(p) for p in paths])]
+    vessel = getattr(sub, "vessel", None)
+    problems = [str(p) for p in validate_paths([Path(p) for p in paths], vessel=vessel)]
     return problems or _setup_problems(paths, sub)
 
 
@@ -150,7 +156,7 @@ def _setup_problems(paths: list[str], sub: Any = None) -> list[str]:
 
     problems: list[str] = []
     for path in paths:
-        for original in load_testcases(Path(path)):
+        for original in load_testcases(Path(path), vessel=getattr(sub, "vessel", None)):
             case, _, skip = substitute_case(original, sub or Substitution())
             if skip:
                 continue
@@ -282,7 +288,9 @@ substitution (docs/control.md, "Running a program against your system"):
   --control, --control-command and --link replace every case's control system and link.
   A case on ArduSub's SITL (control: ardupilot), or one written for a tcp or serial link
   when --link names another, is SKIPPED with the reason. The record and the report say
-  which system ran and what it replaced.
+  which system ran and what it replaced. --vessel NAME puts every case on that vessel
+  (its propulsion and sensor pack too); a case whose `requires:` the vehicle does not
+  meet is SKIPPED with the reason (docs/vehicles.md).
 
 pytest options pass through unchanged, for example:
   --lf, --ff            rerun the items that failed last time (first)
@@ -321,6 +329,12 @@ def _add_substitution_options(parser: argparse.ArgumentParser) -> None:
         choices=("tcp", "serial", "inprocess"),
         help="every case's link to the control system (cases written for another "
         "tcp/serial link are skipped)",
+    )
+    parser.add_argument(
+        "--vessel",
+        metavar="NAME",
+        help="run every case on this vessel fixture, with its propulsion and sensor pack "
+        "(docs/vehicles.md); cases whose requires: it does not meet are skipped",
     )
 
 

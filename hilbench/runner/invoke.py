@@ -48,14 +48,20 @@ def program_argv(
 
 
 def substitution_argv(
-    control: str | None, control_command: str | None, link: str | None, *, verbose: bool = False
+    control: str | None,
+    control_command: str | None,
+    link: str | None,
+    *,
+    verbose: bool = False,
+    vessel: str | None = None,
 ) -> list[str]:
-    """The plugin's options for `hilbench run --control/--control-command/--link/-v`."""
+    """The plugin's options for `hilbench run --control/--control-command/--link/--vessel/-v`."""
     argv: list[str] = []
     for flag, value in (
         ("--hilbench-control", control),
         ("--hilbench-control-command", control_command),
         ("--hilbench-link", link),
+        ("--hilbench-vessel", vessel),
     ):
         if value is not None:
             argv.append(f"{flag}={value}")  # one token: a command may start with '-'

@@ -118,6 +118,11 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     group.addoption(
         "--hilbench-link", default=None, help="tcp | serial | inprocess: every case's link"
     )
+    group.addoption(
+        "--hilbench-vessel",
+        default=None,
+        help="run every case on this vessel fixture, its propulsion and its sensor pack",
+    )
     group.addoption("--hilbench-verbose", action="store_true", help="one line per item as it ends")
 
 
@@ -225,7 +230,8 @@ class YamlTestFile(pytest.File):
         here = self.config.invocation_params.dir  # the folders named: extends' project
         named = [here / str(a).split("::")[0] for a in self.config.args]
         try:
-            cases = load_testcases(self.path, named)
+            vessel = self.config.stash[_substitution_key].vessel
+            cases = load_testcases(self.path, named, vessel=vessel)
         except InputError as exc:
             yield InvalidTestCase.from_parent(self, name=self.path.stem, problems=str(exc))
             return
@@ -420,8 +426,9 @@ class TestCaseItem(pytest.Item):
 
 
 class NotSubstitutable(TestCaseItem):
-    """A case whose system --control/--link cannot replace: SKIPPED with the rule's reason
-    (hilbench.runner.substitute), recorded like any other item."""
+    """A case whose system --control/--link cannot replace, or whose `requires:` its vehicle
+    does not meet: SKIPPED with the reason (hilbench.runner.substitute), recorded like any
+    other item."""
 
     def __init__(self, *, reason: str, **kwargs: Any) -> None:
         super().__init__(**kwargs)

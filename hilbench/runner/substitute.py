@@ -11,7 +11,11 @@ against your system*):
 - the link of a case written for the default in-process link is replaced by `--link`; a case
   written for `tcp` or `serial` tests that link, and is SKIPPED when `--link` names another;
 - `--control-command` needs a link to reach its process: an in-process case runs over `tcp`
-  unless `--link serial` is given.
+  unless `--link serial` is given;
+- `--vessel NAME` puts every case on that vessel, its propulsion and its sensor pack
+  (hilbench.scenario.onvessel: applied as the cases load, before their matrices expand);
+  a case whose `requires:` the vehicle does not meet is SKIPPED with the reason, with or
+  without a substitution.
 
 Named shipped programs (`hilbench:fmea`) are resolved here too, through one function.
 """
@@ -28,10 +32,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hilbench.scenario.setup import MODULE_CLASS, ControlSetup, LinkSetup
+from hilbench.scenario.setup import FIXTURE_NAME, MODULE_CLASS, ControlSetup, LinkSetup
 
 LINK_KINDS = ("inprocess", "tcp", "serial")
 PATH_FORM = re.compile(r"^(?P<file>.+\.py):(?P<cls>[A-Za-z_][A-Za-z0-9_]*)$")
+
+
+PRECONDITION = "precondition not met: "  # the start of every skip reason from `requires:`
 
 
 class SubstitutionError(Exception):
@@ -46,10 +53,11 @@ class Substitution:
     given: str | None = None  # --control as the user wrote it
     command: tuple[str, ...] | None = None
     link: str | None = None
+    vessel: str | None = None  # a vessel fixture name (the cases load on it)
 
     @property
     def active(self) -> bool:
-        return bool(self.control or self.command or self.link)
+        return bool(self.control or self.command or self.link or self.vessel)
 
     @property
     def replaces_control(self) -> bool:
@@ -64,10 +72,14 @@ class Substitution:
             parts.append(f"--control-command {shlex.quote(shlex.join(self.command))}")
         if self.link:
             parts.append(f"--link {self.link}")
+        if self.vessel:
+            parts.append(f"--vessel {self.vessel}")
         return " ".join(parts)
 
 
-def parse_substitution(control: str | None, command: str | None, link: str | None) -> Substitution:
+def parse_substitution(
+    control: str | None, command: str | None, link: str | None, vessel: str | None = None
+) -> Substitution:
     """The options checked and the path form resolved (its folder put on sys.path and on
     PYTHONPATH, so that a control process of a tcp or serial link finds it too).
 
@@ -84,8 +96,13 @@ def parse_substitution(control: str | None, command: str | None, link: str | Non
                 "--control-command runs the system as its own process: it needs --link tcp "
                 "or serial (default tcp), not inprocess"
             )
+    if vessel is not None and not re.match(FIXTURE_NAME, vessel):
+        raise SubstitutionError(
+            f"--vessel {vessel!r}: expected a vessel fixture name (found in the project's "
+            "fixtures/vessels/ or hilbench's), such as bluerov2"
+        )
     module = resolve_control_spec(control) if control else None
-    return Substitution(control=module, given=control, command=argv, link=link)
+    return Substitution(control=module, given=control, command=argv, link=link, vessel=vessel)
 
 
 def _command_argv(command: str) -> tuple[str, ...]:
@@ -176,11 +193,15 @@ def _module_problems(spec: str, given: str) -> list[str]:
 def substitute_case(case: Any, sub: Substitution) -> tuple[Any, dict[str, Any] | None, str]:
     """(the case as it runs, the note for its setup, a skip reason or "").
 
-    The case keeps its file, marks and id: a problem in it still points at its line."""
+    The case keeps its file, marks and id: a problem in it still points at its line. A case
+    whose `requires:` its vehicle does not meet is skipped with that reason."""
+    precondition = f"{PRECONDITION}{case.unmet}" if getattr(case, "unmet", "") else ""
     if not sub.active:
-        return case, None, ""
+        return case, None, precondition
     control, link = case.control, case.link
     note = _note(case, sub)
+    if precondition:
+        return case, note, precondition
     if control.ardupilot is not None:
         reason = (
             "not substitutable: the case tests ArduSub's SITL (control: ardupilot) over its "
@@ -231,6 +252,8 @@ def _note(case: Any, sub: Substitution) -> dict[str, Any]:
     """How this item's system was substituted, for its setup in the record and report."""
     c = case.control
     note: dict[str, Any] = {"options": sub.options_text()}
+    if getattr(case, "on_vessel", None):
+        note["vessel"] = case.on_vessel
     if sub.control:
         note["system"] = sub.control
         if sub.given and sub.given != sub.control:
@@ -265,6 +288,7 @@ def substitution_from_options(getoption: Any) -> Substitution:
         getoption("--hilbench-control"),
         getoption("--hilbench-control-command"),
         getoption("--hilbench-link"),
+        getoption("--hilbench-vessel"),
     )
 
 

@@ -7,6 +7,7 @@ file:line:column, the path of the field and what was expected. Files whose name 
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -16,10 +17,13 @@ from pydantic import ValidationError
 from hilbench.project import case_defaults, is_testcase_yaml
 from hilbench.scenario.checks import check_case
 from hilbench.scenario.errors import problems_from_validation
-from hilbench.scenario.matrix import item_suffix, matrix_combinations, substitute
+from hilbench.scenario.matrix import EmptyDraw, item_suffix, matrix_combinations, substitute
+from hilbench.scenario.onvessel import facts_of, on_vessel
+from hilbench.scenario.requires import unmet
 from hilbench.scenario.merge import inside, project_root, resolve_extends
 from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
+from hilbench.scenario.vehicle import VEHICLE_PREFIX, VehicleError
 from hilbench.yamlload import InputError, Problem
 
 
@@ -39,30 +43,46 @@ def testcase_files(path: str | Path) -> list[Path]:
     return [p]
 
 
-def _items(path: Path, root: Path) -> tuple[list[TestCase], list[Problem]]:
-    """The test items of one file (its `extends:` chain from under root)."""
+def _items(
+    path: Path, root: Path, vessel: str | None = None
+) -> tuple[list[TestCase], list[Problem]]:
+    """The test items of one file (its `extends:` chain from under root); `vessel`: run on
+    this vessel instead of the one the case names (hilbench run --vessel)."""
     try:
         doc = resolve_extends(path, root=root)
         if isinstance(doc.data, dict):  # the project's control: and link:, unless given
             doc.data = {**case_defaults(path), **doc.data}
     except InputError as exc:
         return [], exc.problems
-    combos, problems = matrix_combinations(doc)
+    moved: dict[str, Any] | None = None
+    if vessel is not None and isinstance(doc.data, dict):
+        try:
+            doc.data, moved = on_vessel(doc, vessel)
+        except VehicleError as exc:
+            return [], [doc.problem(("vessel",), f"--vessel {vessel}: {exc}")]
+    given = doc.data.get("id") if isinstance(doc.data, dict) else None
+    base_id = given if isinstance(given, str) and given else path.stem
+    try:
+        combos, problems = matrix_combinations(doc, lambda: facts_of(doc.data, doc))
+    except EmptyDraw as exc:
+        return _not_applicable(doc, base_id, path, str(exc), moved)
     if problems:
         return [], problems
-    given = doc.data.get("id")
-    base_id = given if isinstance(given, str) and given else path.stem
     items: list[TestCase] = []
     per_item: list[list[Problem]] = []
     used_anywhere: set[str] = set()
+    vehicle, found_vehicle = _vehicle_placeholders(doc)
+    if found_vehicle:
+        return [], found_vehicle
     for values in combos:
-        data, used, found = substitute(doc, values)
+        data, used, found = substitute(doc, values, vehicle)
         used_anywhere |= used
         item_doc = Doc(data, doc.marks, doc.key_marks, doc.file)
         case = _validate(item_doc, found)
         if case is not None:
             _finish(case, item_doc, base_id + item_suffix(values), path, values)
             found += check_case(case)
+            found += _preconditions(case, item_doc, moved)
         if found:
             per_item.append(found)
         elif case is not None:
@@ -74,6 +94,49 @@ def _items(path: Path, root: Path) -> tuple[list[TestCase], list[Problem]]:
         if k not in used_anywhere
     ]
     return (items if not problems else []), problems
+
+
+def _vehicle_placeholders(doc: Doc) -> tuple[dict[str, Any] | None, list[Problem]]:
+    """The `${vessel.…}` values, when the case writes one (its vehicle is read only then)."""
+    if VEHICLE_PREFIX not in json.dumps(doc.data, default=str):
+        return None, []
+    try:
+        return facts_of(doc.data, doc).placeholder_values(), []
+    except VehicleError as exc:
+        return None, [doc.problem(("vessel",), str(exc))]
+
+
+def _preconditions(case: TestCase, doc: Doc, moved: dict[str, Any] | None) -> list[Problem]:
+    """case.unmet set from its `requires:` on its vehicle (a skip, not a problem); the
+    problem when the vehicle cannot be read."""
+    case._vehicle = dict(moved) if moved else {}
+    if not case.requires.given:
+        return []
+    try:
+        facts = facts_of(doc.data, doc)
+    except VehicleError as exc:
+        return [case.problem(("vessel",), str(exc))]
+    case._unmet = unmet(case.requires, facts, case.environment.seabed.depth, case.initial.depth)
+    return []
+
+
+def _not_applicable(
+    doc: Doc, base_id: str, path: Path, reason: str, moved: dict[str, Any] | None
+) -> tuple[list[TestCase], list[Problem]]:
+    """One SKIPPED item for a case whose drawn matrix is empty on this vehicle: its setup
+    is validated, its events and criteria (written per drawn value) cannot be."""
+    data = {k: v for k, v in doc.data.items() if k not in ("matrix", "events", "criteria")}
+    names = list(doc.data.get("matrix") or {})
+    reduced = Doc(data, doc.marks, doc.key_marks, doc.file)
+    data, _, found = substitute(reduced, {n: "(none)" for n in names})
+    item_doc = Doc(data, doc.marks, doc.key_marks, doc.file)
+    case = _validate(item_doc, found)
+    if case is None or found:
+        return [], found
+    _finish(case, item_doc, base_id, path, {})
+    found = _preconditions(case, item_doc, moved)
+    case._unmet = "; ".join(r for r in (case.unmet, reason) if r)
+    return ([case] if not found else []), found
 
 
 def _validate(doc: Doc, problems: list[Problem]) -> TestCase | None:
@@ -117,7 +180,7 @@ def _named_folder(file: Path, named: Iterable[Path]) -> Path | None:
 
 
 def _load(
-    paths: Iterable[str | Path], named: Iterable[Path] = ()
+    paths: Iterable[str | Path], named: Iterable[Path] = (), vessel: str | None = None
 ) -> tuple[list[TestCase], list[Problem]]:
     cases: list[TestCase] = []
     problems: list[Problem] = []
@@ -133,7 +196,7 @@ def _load(
                 problems.append(Problem(str(f), None, "", message))
                 continue
             try:
-                items, found = _items(f, root)
+                items, found = _items(f, root, vessel)
             except RecursionError:  # a walk over data nested deeper than the stack allows
                 items, found = [], [Problem(str(f), None, "", "nested too deeply")]
             cases += items
@@ -159,19 +222,23 @@ def _duplicate_ids(cases: list[TestCase]) -> list[Problem]:
     return out
 
 
-def load_testcases(path: str | Path, named: Iterable[Path] = ()) -> list[TestCase]:
+def load_testcases(
+    path: str | Path, named: Iterable[Path] = (), vessel: str | None = None
+) -> list[TestCase]:
     """All test items at path (a file, or a directory searched recursively for *.yaml).
 
     named: the paths given on the command line, when path is one file found below them:
     without a project marker, the outermost named folder holding it is the project that
-    `extends:` may reach (merge.project_root). Raises InputError listing every problem.
+    `extends:` may reach (merge.project_root). vessel: a vessel fixture name that replaces
+    every case's vessel, propulsion and sensor pack (hilbench.scenario.onvessel). Raises
+    InputError listing every problem.
     """
-    cases, problems = _load([path], named)
+    cases, problems = _load([path], named, vessel)
     if problems:
         raise InputError(problems)
     return cases
 
 
-def validate_paths(paths: Iterable[str | Path]) -> list[Problem]:
+def validate_paths(paths: Iterable[str | Path], vessel: str | None = None) -> list[Problem]:
     """Every problem in the test cases at paths (empty: all valid), for `hilbench validate`."""
-    return _load(paths)[1]
+    return _load(paths, vessel=vessel)[1]

@@ -11,6 +11,7 @@ from hilbench.scenario.base import PlainText, PositiveSeconds, Strict
 from hilbench.scenario.criteria import Criterion
 from hilbench.scenario.environment import Environment
 from hilbench.scenario.events import Event
+from hilbench.scenario.requires import DrawnValues, Requires
 from hilbench.scenario.setup import (
     ControlSetup,
     InitialState,
@@ -53,8 +54,15 @@ class TestCase(Strict):
     extends: str | None = Field(
         None, description="path of a base test case, relative to this file; merged under it"
     )
-    matrix: dict[str, list[MatrixValue]] | None = Field(
-        None, description="parameter -> values; one item per combination, ${name} substituted"
+    matrix: dict[str, list[MatrixValue] | DrawnValues] | None = Field(
+        None,
+        description="parameter -> values, or values drawn from the vehicle ({from: thrusters, "
+        "where: {axis: horizontal}}); one item per combination, ${name} substituted",
+    )
+    requires: Requires = Field(
+        default_factory=lambda: Requires.model_validate({}),
+        description="what the vehicle must have (sensors, thrusters, ...); on one that lacks "
+        "it the item is SKIPPED with the reason",
     )
 
     vessel: Vessel = Field(description="vessel fixture name, or {fixture, overrides}")
@@ -95,6 +103,8 @@ class TestCase(Strict):
     _source: str = PrivateAttr("")
     _doc: Doc = PrivateAttr(default_factory=lambda: Doc({}))
     _parameters: dict[str, Any] = PrivateAttr(default_factory=dict)
+    _unmet: str = PrivateAttr("")
+    _vehicle: dict[str, Any] = PrivateAttr(default_factory=dict)
 
     @field_validator("duration")
     @classmethod
@@ -141,6 +151,16 @@ class TestCase(Strict):
     def parameters(self) -> dict[str, Any]:
         """This item's matrix values ({} for a test case without a matrix)."""
         return dict(self._parameters)
+
+    @property
+    def unmet(self) -> str:
+        """Why the vehicle does not meet `requires:` ("" when it does): the skip reason."""
+        return self._unmet
+
+    @property
+    def on_vessel(self) -> dict[str, Any]:
+        """What `--vessel` replaced and dropped ({} when the case runs as written)."""
+        return dict(self._vehicle)
 
     @property
     def event_names(self) -> list[str]:

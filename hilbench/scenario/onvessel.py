@@ -1,0 +1,73 @@
+"""A test case on another vessel: `hilbench run PATH --vessel bluerov2`.
+
+The vessel fixture the case names is replaced, and with it its propulsion and its sensor
+pack (the new vessel's own `propulsion:` and `sensors:`), before the matrix is expanded, so
+that a matrix drawn from the fixture expands over the new vessel's thrusters and sensors.
+What the case sets on the vessel it was written for is kept where it still means something
+and dropped, with a note in the record, where it does not:
+
+- `vessel.overrides` are kept (a change of buoyancy, no umbilical, ...), except
+  `propulsion:` and `sensors:`, which name the old vessel's fixtures;
+- `sensors.fixture` is dropped (the new vessel's own pack is used);
+- `sensors.overrides` of a sensor the new pack does not have are dropped (the case's
+  `requires:` says whether it needs that sensor; if it does, the item is SKIPPED).
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from hilbench.scenario.sources import Doc
+from hilbench.scenario.vehicle import VehicleFacts, VehicleRef, vehicle_facts, vehicle_ref
+
+VESSEL_FIXTURE_KEYS = ("propulsion", "sensors")
+
+
+def facts_of(data: Any, doc: Doc) -> VehicleFacts:
+    """The vehicle of a case's data (merged, maybe one matrix item's). Raises VehicleError."""
+    return vehicle_facts(vehicle_ref(data, lambda loc: doc.place(loc)[0], doc.file))
+
+
+def on_vessel(doc: Doc, vessel: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(the case's data on `vessel`, the note of what was replaced and dropped)."""
+    data = copy.deepcopy(doc.data)
+    old = data.get("vessel")
+    old_setup = {"fixture": old} if isinstance(old, str) else old if isinstance(old, dict) else {}
+    target = vehicle_facts(VehicleRef(vessel, None, "{}", None, None, "{}", doc.file or None))
+    dropped: list[str] = []
+    overrides = dict(old_setup.get("overrides") or {})
+    for key in VESSEL_FIXTURE_KEYS:
+        if key in overrides:
+            overrides.pop(key)
+            dropped.append(f"vessel.overrides.{key}")
+    data["vessel"] = {"fixture": vessel, **({"overrides": overrides} if overrides else {})}
+    sensors = data.get("sensors")
+    s = {"fixture": sensors} if isinstance(sensors, str) else dict(sensors or {})
+    note: dict[str, Any] = {
+        "vessel": vessel,
+        "vessel_name": target.vessel,
+        "propulsion": target.propulsion,
+        "sensors": target.sensor_pack,
+        "replaced_vessel": old_setup.get("fixture"),
+    }
+    if s.get("fixture"):
+        note["replaced_sensors"] = s.pop("fixture")
+    names = {x.name for x in target.sensors}
+    kept = {}
+    for name, value in dict(s.get("overrides") or {}).items():
+        if name in names:
+            kept[name] = value
+        else:
+            dropped.append(f"sensors.overrides.{name}")
+    if kept:
+        s["overrides"] = kept
+    else:
+        s.pop("overrides", None)
+    if s:
+        data["sensors"] = s
+    else:
+        data.pop("sensors", None)
+    if dropped:
+        note["dropped"] = dropped
+    return data, note

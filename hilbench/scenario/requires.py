@@ -1,0 +1,134 @@
+"""`requires:`: what a test case needs of its vehicle, checked against the fixtures.
+
+    requires:
+      sensors: [hipap, dvl]            # kinds the sensor pack must hold
+      thrusters: {horizontal: 3}       # at least this many, by axis
+      dvl_bottom_lock: true            # a DVL that reaches the seabed from the start depth
+      vessel: [sf30k-berg]             # only on these vessels (the fixture's `name:`)
+      because: the layout is the SF 30k's (thesis 5.3)
+
+On a vehicle that lacks something the item is SKIPPED with the reason (`needs a HiPAP;
+sensor pack bluerov2 has: pressure, imu, dvl`), recorded, shown and reported as a skip,
+never a failure: the case does not apply to that vehicle (docs/vehicles.md).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from hilbench.scenario.base import PlainText, Strict
+from hilbench.scenario.vehicle import VehicleFacts
+
+SENSOR_KINDS = ("hipap", "gps", "pressure", "imu", "dvl")
+SENSOR_TITLES = {
+    "hipap": "a HiPAP",
+    "gps": "a ship GPS",
+    "pressure": "a pressure gauge",
+    "imu": "an IMU/compass",
+    "dvl": "a DVL",
+}
+AXES = ("horizontal", "vertical")
+
+
+class DrawnWhere(Strict):
+    axis: Literal["horizontal", "vertical", "oblique"] | None = Field(
+        None, description="thrusters: by the axis of their direction"
+    )
+    kind: Literal[SENSOR_KINDS] | None = Field(  # type: ignore[valid-type]
+        None, description="sensors: by kind"
+    )
+
+
+class DrawnValues(Strict):
+    """A matrix parameter drawn from the vehicle (hilbench.scenario.matrix): one item per
+    thruster id or sensor name that matches `where`, sorted by value."""
+
+    from_: Literal["thrusters", "sensors"] = Field(alias="from", description="what to draw")
+    where: DrawnWhere = Field(
+        default_factory=lambda: DrawnWhere.model_validate({}), description="which of them"
+    )
+
+
+class ThrusterCount(Strict):
+    horizontal: int = Field(0, ge=0, le=64, description="at least this many horizontal thrusters")
+    vertical: int = Field(0, ge=0, le=64, description="at least this many vertical thrusters")
+
+
+class Requires(Strict):
+    """Preconditions on the vehicle; an unmet one makes the item SKIPPED with its reason."""
+
+    sensors: list[Literal[SENSOR_KINDS]] = Field(  # type: ignore[valid-type]
+        default_factory=list,
+        description="sensor kinds the sensor pack must hold: " + ", ".join(SENSOR_KINDS),
+    )
+    thrusters: ThrusterCount = Field(
+        default_factory=lambda: ThrusterCount.model_validate({}),
+        description="at least so many thrusters by axis (a thruster is horizontal when its "
+        "direction has no vertical part, vertical when it has only one)",
+    )
+    dvl_bottom_lock: bool = Field(
+        False,
+        description="a DVL whose bottom-lock range reaches the seabed from the initial depth",
+    )
+    vessel: list[PlainText] = Field(
+        default_factory=list,
+        description="only on these vessels (their fixtures' name:); for a case about one "
+        "vehicle, with the reason in `because`",
+    )
+    because: PlainText = Field("", description="why; shown with a skip")
+
+    @property
+    def given(self) -> bool:
+        return bool(
+            self.sensors
+            or self.thrusters.horizontal
+            or self.thrusters.vertical
+            or self.dvl_bottom_lock
+            or self.vessel
+        )
+
+
+def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> str:
+    """The reason the vehicle does not meet `req` ("" when it does). seabed, depth: m, the
+    case's seabed depth and initial depth (for the bottom-lock check)."""
+    reasons: list[str] = []
+    if req.vessel and facts.vessel not in req.vessel:
+        why = f" ({req.because})" if req.because else ""
+        reasons.append(f"written for vessel {' or '.join(req.vessel)}{why}; this is {facts.vessel}")
+    kinds = facts.sensor_kinds()
+    missing = [k for k in req.sensors if k not in kinds]
+    if missing:
+        has = ", ".join(kinds) if kinds else "no sensors"
+        needs = " and ".join(SENSOR_TITLES[k] for k in missing)
+        reasons.append(f"needs {needs}; sensor pack {facts.sensor_pack} has: {has}")
+    for axis in AXES:
+        need = getattr(req.thrusters, axis)
+        ids = [t.id for t in facts.thrusters if t.axis == axis]
+        if len(ids) < need:
+            has = f"{len(ids)} ({', '.join(ids)})" if ids else "none"
+            reasons.append(
+                f"needs {need} {axis} thrusters; propulsion {facts.propulsion} has {has}"
+            )
+    if req.dvl_bottom_lock and "dvl" not in missing:
+        reasons += _bottom_lock(facts, seabed, depth)
+    if not reasons:
+        return ""
+    text = "; ".join(reasons)
+    if req.because and not (req.vessel and facts.vessel not in req.vessel):
+        text += f" ({req.because})"
+    return text
+
+
+def _bottom_lock(facts: VehicleFacts, seabed: float, depth: float) -> list[str]:
+    dvls = [s for s in facts.sensors if s.kind == "dvl"]
+    for s in dvls:
+        altitude = seabed - depth - s.z  # the DVL's height above the seabed at the start
+        if s.max_altitude is None or altitude <= s.max_altitude:
+            return []
+    best = max(s.max_altitude or 0.0 for s in dvls)
+    return [
+        f"needs a DVL with bottom lock: the seabed is {seabed - depth:g} m below the start and "
+        f"the DVL of sensor pack {facts.sensor_pack} locks to at most {best:g} m"
+    ]
