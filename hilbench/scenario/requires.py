@@ -14,6 +14,7 @@ never a failure: the case does not apply to that vehicle (docs/vehicles.md).
 
 from __future__ import annotations
 
+import fnmatch
 from typing import Literal
 
 from pydantic import Field
@@ -74,8 +75,8 @@ class Requires(Strict):
     )
     vessel: list[PlainText] = Field(
         default_factory=list,
-        description="only on these vessels (their fixtures' name:); for a case about one "
-        "vehicle, with the reason in `because`",
+        description="only on these vessels (their fixtures' name:, * matches any text: "
+        "minerva-*); for a case about one vehicle, with the reason in `because`",
     )
     because: PlainText = Field("", description="why; shown with a skip")
 
@@ -94,7 +95,7 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
     """The reason the vehicle does not meet `req` ("" when it does). seabed, depth: m, the
     case's seabed depth and initial depth (for the bottom-lock check)."""
     reasons: list[str] = []
-    if req.vessel and facts.vessel not in req.vessel:
+    if req.vessel and not _vessel_matches(req, facts):
         why = f" ({req.because})" if req.because else ""
         reasons.append(f"written for vessel {' or '.join(req.vessel)}{why}; this is {facts.vessel}")
     kinds = facts.sensor_kinds()
@@ -116,9 +117,13 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
     if not reasons:
         return ""
     text = "; ".join(reasons)
-    if req.because and not (req.vessel and facts.vessel not in req.vessel):
+    if req.because and not (req.vessel and not _vessel_matches(req, facts)):
         text += f" ({req.because})"
     return text
+
+
+def _vessel_matches(req: Requires, facts: VehicleFacts) -> bool:
+    return any(fnmatch.fnmatchcase(facts.vessel, pattern) for pattern in req.vessel)
 
 
 def _bottom_lock(facts: VehicleFacts, seabed: float, depth: float) -> list[str]:

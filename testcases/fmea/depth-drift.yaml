@@ -4,6 +4,7 @@ title: Pressure gauge drifting at 1 cm/s
 fmea: [FMEA-DEPTH-DRIFT]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, pressure]
+requires: {sensors: [pressure]}  # the faulted sensor
 purpose: The depth follows the drift (undetectable); horizontal station keeping is unaffected.
 duration: 150 s
 events:

@@ -4,6 +4,7 @@ title: Pressure gauge frozen
 fmea: [FMEA-DEPTH-FROZEN]
 requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, pressure]
+requires: {sensors: [pressure]}  # the faulted sensor
 duration: 150 s
 events:
   - name: dp_on

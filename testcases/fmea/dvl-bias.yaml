@@ -4,6 +4,7 @@ title: DVL surge velocity biased by 2 cm/s
 fmea: [FMEA-DVL-BIAS]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, dvl]
+requires: {sensors: [dvl]}  # the faulted sensor
 purpose: >
   A 2 cm/s surge bias (five times the DVL's 0.4 cm/s accuracy, a misalignment of about 2 deg
   at 0.5 m/s) must not pull the vehicle off station while the HiPAP is available. The

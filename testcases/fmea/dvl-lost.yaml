@@ -4,6 +4,7 @@ title: DVL lost
 fmea: [FMEA-DVL-LOST]
 requirements: [REQ-ALARM-LOST, REQ-FAULT-MINOR]
 tags: [fmea, minerva, dvl]
+requires: {sensors: [dvl]}  # the faulted sensor
 duration: 150 s
 events:
   - name: dp_on

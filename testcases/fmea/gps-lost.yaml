@@ -4,6 +4,7 @@ title: Ship GPS lost
 fmea: [FMEA-GPS-LOST]
 requirements: [REQ-ALARM-LOST, REQ-FAULT-MINOR]
 tags: [fmea, minerva, gps, position_reference]
+requires: {sensors: [gps]}  # the faulted sensor
 purpose: >
   With the ship stationary, losing its GPS leaves the HiPAP fixes referenced to the last ship
   position: the DP system raises the sensor alarm and keeps station.

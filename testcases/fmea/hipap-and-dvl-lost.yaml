@@ -4,6 +4,7 @@ title: HiPAP and DVL lost together for 60 s
 fmea: [FMEA-POSREF-AND-DVL-LOST]
 requirements: [REQ-MODE-DEGRADED, REQ-ALARM-CLEARS]
 tags: [fmea, minerva, hipap, dvl, position_reference, mode]
+requires: {sensors: [dvl, hipap]}  # the faulted sensors
 purpose: >
   A common cause (the vehicle's acoustic and Doppler sensors share a power supply) takes
   the HiPAP and the DVL out together: no position reference and no velocity aiding. The

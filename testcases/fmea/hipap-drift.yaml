@@ -4,6 +4,7 @@ title: HiPAP north drifting at 5 cm/s
 fmea: [FMEA-HIPAP-DRIFT]
 requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, hipap, position_reference]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: >
   A drifting position reference pulls the vehicle with it until its disagreement with dead
   reckoning exceeds the innovation gate; the error must stay bounded.

@@ -4,6 +4,7 @@ title: HiPAP output frozen for 60 s (valid flag still set)
 fmea: [FMEA-HIPAP-FROZEN]
 requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, hipap, position_reference]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: >
   A frozen position reference keeps its valid flag, as real frozen sensors do: the DP system
   must notice the repeated values, stop fusing them and dead reckon.

@@ -4,6 +4,7 @@ title: HiPAP noise five times its nominal level
 fmea: [FMEA-HIPAP-VARIANCE]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, hipap, position_reference]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: A noisy position reference (multipath) must not shake the vehicle off station.
 duration: 180 s
 events:

@@ -4,6 +4,7 @@ title: HiPAP fixes 2 s later than usual during a 20 m move
 fmea: [FMEA-HIPAP-LATENCY]
 requirements: [REQ-EST-LATENCY, REQ-DP-SETPOINT]
 tags: [fmea, minerva, hipap, position_reference, latency]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: >
   From 10 s on, each HiPAP fix arrives 2 s later than usual (about 2.6 s after its
   measurement in all: a deep-water HiPAP at 2000 m slant range has 1.3 s of acoustic travel

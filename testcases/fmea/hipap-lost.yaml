@@ -4,6 +4,7 @@ title: HiPAP lost for 60 s
 fmea: [FMEA-HIPAP-LOST]
 requirements: [REQ-ALARM-LOST, REQ-DR]
 tags: [fmea, minerva, hipap, position_reference]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: >
   With the only position reference gone the DP system must raise the alarm, dead reckon
   on DVL and compass with a bounded drift, and take the fixes back when they return.

@@ -4,6 +4,7 @@ title: HiPAP wild points every 10 s on average (24 times the sea-trial rate)
 fmea: [FMEA-HIPAP-WILD]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, hipap, position_reference]
+requires: {sensors: [hipap]}  # the faulted sensor
 purpose: >
   Large outliers must be rejected before they reach the observer: the position stays within
   1 m and the rejections are reported.

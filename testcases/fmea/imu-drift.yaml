@@ -4,6 +4,7 @@ title: Compass heading drifting at 0.1 deg/s
 fmea: [FMEA-IMU-DRIFT]
 requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, imu]
+requires: {sensors: [imu]}  # the faulted sensor
 purpose: >
   A single compass cannot be checked against another heading reference: the heading follows
   the drift (a finding for redundancy), but position keeping must stay within 2 m.

@@ -4,6 +4,7 @@ title: Compass heading frozen
 fmea: [FMEA-IMU-FROZEN]
 requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, imu]
+requires: {sensors: [imu]}  # the faulted sensor
 purpose: >
   A frozen compass freezes heading and yaw rate together and Minerva has no second heading
   reference: once the freeze is detected the heading runs open loop on the observer's

@@ -4,6 +4,7 @@ title: Sensor-loss alarms held while the sensor is out, cleared when it is back
 fmea: [FMEA-ALARM-LIFECYCLE]
 requirements: [REQ-ALARM-HELD, REQ-ALARM-CLEARS]
 tags: [fmea, minerva, dvl, hipap, alarm]
+requires: {sensors: [dvl, hipap]}  # the faulted sensors
 purpose: >
   The DVL is out from 30 s to 60 s, the HiPAP from 90 s to 120 s. Each loss alarm must come
   within 5 s, stay on while its sensor is out, and clear within 10 s of the sensor's

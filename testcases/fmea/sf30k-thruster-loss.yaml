@@ -2,6 +2,9 @@ id: fmea-sf30k-thruster-loss
 title: SF 30k, loss of horizontal thruster ${thruster} (redundant vectored layout)
 category: failure
 tags: [fmea, sf30k, thruster]
+requires:
+  vessel: [sf30k-berg]
+  because: the SF 30k's four vectored horizontal thrusters and its 60 s detection are the subject
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-DETECT, REQ-THR-REDUNDANT]
 purpose: >

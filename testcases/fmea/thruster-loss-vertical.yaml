@@ -11,7 +11,8 @@ purpose: >
   two vertical thrusters have the same column and cannot be told apart (a 6-DOF detector
   using the roll the survivor causes could) — a finding in the FMEA worksheet.
 matrix:
-  thruster: ["2", "3"]
+  # every vertical thruster of the vessel (Minerva: [2, 3])
+  thruster: {from: thrusters, where: {axis: vertical}}
 duration: 150 s
 events:
   - name: dp_on

@@ -16,7 +16,8 @@ purpose: >
   drift with the water but not be driven away (REQ-THR-DRIFT: below 2 U_c T = 27 m in the
   90 s after the loss).
 matrix:
-  thruster: ["1", "4", "5"]
+  # every horizontal thruster of the vessel (Minerva: [1, 4, 5])
+  thruster: {from: thrusters, where: {axis: horizontal}}
 environment:
   current: {model: constant, speed: 0.15, direction: 160}
 duration: 150 s

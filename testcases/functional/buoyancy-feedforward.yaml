@@ -2,6 +2,9 @@ id: buoyancy-feedforward
 title: The known net buoyancy countered from the moment DP engages
 category: functional
 tags: [minerva, dp, depth, buoyancy]
+requires:
+  vessel: [minerva-kirkeby-project-corrected]
+  because: the 50 N net buoyancy of this Minerva parameter set (A.1.2) sets the 35 N limit
 requirements: [REQ-DP-BUOYANCY]
 purpose: >
   The Kirkeby project parameter set, corrected, gives Minerva 50 N of net buoyancy

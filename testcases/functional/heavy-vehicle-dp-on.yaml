@@ -2,6 +2,9 @@ id: heavy-vehicle-dp-on
 title: DP on with 50 N net buoyancy (Kirkeby project set, corrected)
 category: functional
 tags: [minerva, dp, depth, buoyancy]
+requires:
+  vessel: [minerva-kirkeby-project-corrected]
+  because: the 50 N net buoyancy of this Minerva parameter set (A.1.2) is the subject
 requirements: [REQ-DP-DEPTH-START]
 purpose: >
   The Kirkeby project parameter set gives Minerva 50 N of net buoyancy (appendix A.1.2,

@@ -2,6 +2,9 @@ id: sf30k-station-keeping
 title: Station keeping in calm water, then a 10 m step north, SF 30k
 category: functional
 tags: [sf30k, dp, station_keeping, setpoint]
+requires:
+  vessel: [sf30k-berg]
+  because: the reference system's SF 30k tuning is the subject, and the step limit is scaled to the SF 30k
 requirements: [REQ-DP-STATION, REQ-DP-SETPOINT, REQ-DP-HEADING]
 purpose: The reference system's SF 30k tuning holds position and moves 10 m.
 vessel: sf30k-berg

@@ -2,6 +2,10 @@ id: thesis-5-4-waves-current
 title: "Thesis section 5.4: near the surface in 1 m / 5 s waves and 0.36 m/s current, degraded HiPAP"
 category: performance
 tags: [minerva, waves, current, hipap]
+requires:
+  vessel: [minerva-kirkeby-master]
+  sensors: [hipap]
+  because: it repeats the thesis's section 5.4 simulation of Minerva
 requirements: [REQ-DP-CURRENT]
 purpose: >
   The additional simulation of thesis section 5.4: close to the surface in waves of 1 m
