@@ -69,9 +69,10 @@ class Requires(Strict):
         description="at least so many thrusters by axis (a thruster is horizontal when its "
         "direction has no vertical part, vertical when it has only one)",
     )
-    dvl_bottom_lock: bool = Field(
-        False,
-        description="a DVL whose bottom-lock range reaches the seabed from the initial depth",
+    dvl_bottom_lock: bool | None = Field(
+        None,
+        description="true: a DVL whose bottom-lock range reaches the seabed from the initial "
+        "depth; false: a DVL that does not (a case about water track only); none: either",
     )
     vessel: list[PlainText] = Field(
         default_factory=list,
@@ -86,7 +87,7 @@ class Requires(Strict):
             self.sensors
             or self.thrusters.horizontal
             or self.thrusters.vertical
-            or self.dvl_bottom_lock
+            or self.dvl_bottom_lock is not None
             or self.vessel
         )
 
@@ -112,8 +113,8 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
             reasons.append(
                 f"needs {need} {axis} thrusters; propulsion {facts.propulsion} has {has}"
             )
-    if req.dvl_bottom_lock and "dvl" not in missing:
-        reasons += _bottom_lock(facts, seabed, depth)
+    if req.dvl_bottom_lock is not None and "dvl" not in missing:
+        reasons += _bottom_lock(facts, seabed, depth, req.dvl_bottom_lock)
     if not reasons:
         return ""
     text = "; ".join(reasons)
@@ -126,14 +127,17 @@ def _vessel_matches(req: Requires, facts: VehicleFacts) -> bool:
     return any(fnmatch.fnmatchcase(facts.vessel, pattern) for pattern in req.vessel)
 
 
-def _bottom_lock(facts: VehicleFacts, seabed: float, depth: float) -> list[str]:
+def _bottom_lock(facts: VehicleFacts, seabed: float, depth: float, lock: bool) -> list[str]:
     dvls = [s for s in facts.sensors if s.kind == "dvl"]
-    for s in dvls:
-        altitude = seabed - depth - s.z  # the DVL's height above the seabed at the start
-        if s.max_altitude is None or altitude <= s.max_altitude:
-            return []
-    best = max(s.max_altitude or 0.0 for s in dvls)
+    if not dvls:
+        return [f"needs a DVL; sensor pack {facts.sensor_pack} has none"]
+    # the DVL's height above the seabed at the start, against its bottom-lock range
+    locks = [s.max_altitude is None or seabed - depth - s.z <= s.max_altitude for s in dvls]
+    if any(locks) == lock:
+        return []
+    ranges = ", ".join(f"{s.max_altitude:g} m" for s in dvls if s.max_altitude is not None)
+    what = "with bottom lock" if lock else "without bottom lock (water track only)"
     return [
-        f"needs a DVL with bottom lock: the seabed is {seabed - depth:g} m below the start and "
-        f"the DVL of sensor pack {facts.sensor_pack} locks to at most {best:g} m"
+        f"needs a DVL {what}: the seabed is {seabed - depth:g} m below the start and the DVL "
+        f"of sensor pack {facts.sensor_pack} locks to {ranges or 'any altitude'}"
     ]

@@ -4,6 +4,7 @@ title: Control computer overloaded, its period tripled, during a setpoint move
 fmea: [FMEA-CS-OVERRUN]
 requirements: [REQ-CS-OVERRUN]
 tags: [fmea, minerva, link, timing]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   The control computer overruns: from 50 s on (DP settled) its control period is 0.3 s instead of the
   nominal 0.1 s (the bench steps it only every third period; the thrusters hold its last

@@ -4,6 +4,7 @@ title: Current of 1.2 m/s, beyond Minerva's capability
 fmea: [FMEA-ENV-CURRENT-EXCESS]
 requirements: [REQ-ENV-EXCESS]
 tags: [fmea, minerva, environment]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A 1.2 m/s current across Minerva needs about 840 N of sway force (584 N s^2/m^2 x 1.44
   m^2/s^2) against some 350 N of lateral and toed aft thrust: position is lost whatever the

@@ -4,7 +4,8 @@ title: Pressure gauge drifting at 1 cm/s
 fmea: [FMEA-DEPTH-DRIFT]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, pressure]
-requires: {sensors: [pressure]}  # the faulted sensor
+requires:
+  sensors: [hipap, pressure]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: The depth follows the drift (undetectable); horizontal station keeping is unaffected.
 duration: 150 s
 events:

@@ -4,7 +4,8 @@ title: Pressure gauge frozen
 fmea: [FMEA-DEPTH-FROZEN]
 requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, pressure]
-requires: {sensors: [pressure]}  # the faulted sensor
+requires:
+  sensors: [hipap, pressure]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
 duration: 150 s
 events:
   - name: dp_on

@@ -4,7 +4,9 @@ title: DVL surge velocity biased by 2 cm/s
 fmea: [FMEA-DVL-BIAS]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, dvl]
-requires: {sensors: [dvl]}  # the faulted sensor
+requires:
+  sensors: [dvl, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
+  dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
 purpose: >
   A 2 cm/s surge bias (five times the DVL's 0.4 cm/s accuracy, a misalignment of about 2 deg
   at 0.5 m/s) must not pull the vehicle off station while the HiPAP is available. The

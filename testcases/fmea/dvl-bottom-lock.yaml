@@ -4,6 +4,9 @@ title: DVL without bottom lock (seabed beyond its range)
 fmea: [FMEA-DVL-BOTTOMLOCK]
 requirements: [REQ-DP-STATION]
 tags: [fmea, minerva, dvl]
+requires:
+  sensors: [dvl, hipap]  # the HiPAP: station keeping rests on it here
+  dvl_bottom_lock: false  # the case is about a DVL out of its bottom-lock range
 purpose: >
   150 m above a 250 m seabed the DVL (range 90 m) has water track only: its bottom-track
   velocities must not be fused, and station keeping rests on the HiPAP.

@@ -4,7 +4,9 @@ title: DVL lost during a 20 m move north in a 0.3 m/s current
 fmea: [FMEA-DVL-LOST]
 requirements: [REQ-ALARM-LOST, REQ-DR, REQ-DP-SETPOINT]
 tags: [fmea, minerva, dvl, thruster]
-requires: {sensors: [dvl]}  # the faulted sensor
+requires:
+  sensors: [dvl, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
+  dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
 purpose: >
   The DVL drops out for 60 s while the vehicle moves 20 m north across a 0.3 m/s current.
   Without velocity aiding the observer's velocity is its model's and its bias absorbs the

@@ -4,7 +4,9 @@ title: DVL lost
 fmea: [FMEA-DVL-LOST]
 requirements: [REQ-ALARM-LOST, REQ-FAULT-MINOR]
 tags: [fmea, minerva, dvl]
-requires: {sensors: [dvl]}  # the faulted sensor
+requires:
+  sensors: [dvl, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
+  dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
 duration: 150 s
 events:
   - name: dp_on

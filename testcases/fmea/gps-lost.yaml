@@ -4,7 +4,8 @@ title: Ship GPS lost
 fmea: [FMEA-GPS-LOST]
 requirements: [REQ-ALARM-LOST, REQ-FAULT-MINOR]
 tags: [fmea, minerva, gps, position_reference]
-requires: {sensors: [gps]}  # the faulted sensor
+requires:
+  sensors: [gps, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   With the ship stationary, losing its GPS leaves the HiPAP fixes referenced to the last ship
   position: the DP system raises the sensor alarm and keeps station.

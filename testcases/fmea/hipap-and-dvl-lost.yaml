@@ -4,7 +4,9 @@ title: HiPAP and DVL lost together for 60 s
 fmea: [FMEA-POSREF-AND-DVL-LOST]
 requirements: [REQ-MODE-DEGRADED, REQ-ALARM-CLEARS]
 tags: [fmea, minerva, hipap, dvl, position_reference, mode]
-requires: {sensors: [dvl, hipap]}  # the faulted sensors
+requires:
+  sensors: [dvl, hipap]  # the faulted sensors
+  dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
 purpose: >
   A common cause (the vehicle's acoustic and Doppler sensors share a power supply) takes
   the HiPAP and the DVL out together: no position reference and no velocity aiding. The

@@ -4,7 +4,8 @@ title: Compass heading drifting at 0.1 deg/s
 fmea: [FMEA-IMU-DRIFT]
 requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, imu]
-requires: {sensors: [imu]}  # the faulted sensor
+requires:
+  sensors: [hipap, imu]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A single compass cannot be checked against another heading reference: the heading follows
   the drift (a finding for redundancy), but position keeping must stay within 2 m.

@@ -4,7 +4,8 @@ title: Compass heading frozen
 fmea: [FMEA-IMU-FROZEN]
 requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, imu]
-requires: {sensors: [imu]}  # the faulted sensor
+requires:
+  sensors: [hipap, imu]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A frozen compass freezes heading and yaw rate together and Minerva has no second heading
   reference: once the freeze is detected the heading runs open loop on the observer's

@@ -4,6 +4,7 @@ title: 30 % of the thruster telegrams corrupted
 fmea: [FMEA-LINK-CORRUPT]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, link]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A share of the thruster telegrams fails its checksum and is discarded on the vehicle side;
   the thrusters hold their last good command between good telegrams. Position keeping must

@@ -4,6 +4,7 @@ title: 0.3 s added latency on the link
 fmea: [FMEA-LINK-LATENCY]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, link]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 duration: 150 s
 events:
   - name: dp_on

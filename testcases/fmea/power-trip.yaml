@@ -4,6 +4,7 @@ title: Surface supply trips for 30 s, then is restored
 fmea: [FMEA-POWER-TRIP]
 requirements: [REQ-POWER-RECOVER, REQ-BENCH-WATCHDOG]
 tags: [fmea, minerva, power]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   Every thruster loses power for 30 s. The control-system contract carries no power-system
   status (thesis 3.2.3: the PMS would provide it), and a single-fault thruster detector

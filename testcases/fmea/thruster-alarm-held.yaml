@@ -4,6 +4,7 @@ title: A thruster-failure alarm stays on while the thruster is lost
 fmea: [FMEA-ALARM-LIFECYCLE]
 requirements: [REQ-ALARM-HELD]
 tags: [fmea, minerva, thruster, alarm]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   Lateral thruster 1 is lost at 30 s and stays lost. Its failure alarm must come within
   10 s and stay on for as long as the thruster is lost: an alarm that clears itself while

@@ -4,6 +4,7 @@ title: Port aft thruster at half capacity
 fmea: [FMEA-THR-DEGRADED]
 requirements: [REQ-FAULT-MINOR]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   Thruster 4 delivers half its thrust from 60 s on: no alarm is required (FMEA-THR-DEGRADED),
   the integral action absorbs it; the position keeping must not suffer (REQ-FAULT-MINOR).

@@ -4,6 +4,7 @@ title: Loss of vertical thruster ${thruster}
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-VERTICAL]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   One of Minerva's two vertical thrusters lost: the other can hold the 5 N of net buoyancy and
   the roll moment it now makes is taken by the metacentric restoring moment. The DP system

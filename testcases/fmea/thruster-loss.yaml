@@ -4,6 +4,7 @@ title: Loss of horizontal thruster ${thruster}, each carrying load
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   The DP system detects the lost horizontal thruster from its missing response, raises the
   alarm, removes it and reallocates. Detection is required of a thruster that carries load

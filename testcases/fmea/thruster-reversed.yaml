@@ -4,6 +4,7 @@ title: Lateral thruster wired in reverse
 fmea: [FMEA-THR-REVERSED]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A thruster wired in reverse turns the control loop's feedback positive in the DOF it
   serves. The DP system must see the response opposite to the command and remove the

@@ -4,6 +4,7 @@ title: Port aft thruster stuck at 30 % shaft speed
 fmea: [FMEA-THR-STUCK]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   A thruster stuck at 30 % shaft speed cannot be removed: it keeps pushing (about 32 N and a
   yaw moment). Minerva's two other horizontal thrusters cannot cancel a force and a moment

@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: current-surge-windup
 title: A current surge that saturates the thrusters, then stops
 tags: [minerva, dp, current, saturation]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-SATURATION, REQ-ENV-EXCESS]
 purpose: >
   For 60 s the current (0.9 m/s) is beyond what the thrusters can hold, so they saturate and

@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: depth-change
 title: Depth change 100 m to 110 m, Minerva
 tags: [minerva, dp, depth]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-DEPTH]
 purpose: >
   A 10 m dive at a held horizontal position. The reference model shapes the dive so the

@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: dp-after-idle
 title: DP switched on after 40 s adrift in a current
 tags: [minerva, dp, mode]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-SETPOINT]
 purpose: >
   The vehicle drifts for 40 s with DP idle in a 0.2 m/s current, then DP is switched on to

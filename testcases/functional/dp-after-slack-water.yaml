@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: dp-after-slack-water
 title: DP switched on again after idling while the current went slack
 tags: [minerva, dp, mode]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-SETPOINT]
 purpose: >
   DP holds the vehicle for two minutes against a 0.3 m/s current toward east, so the

@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: heading-change
 title: Heading change 0 to 90 deg and through north, Minerva
 tags: [minerva, dp, heading]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-HEADING, REQ-DP-STATION]
 purpose: >
   A 90 deg turn on the spot, then a turn through north (90 -> 330 deg, the short way

@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: lawnmower
 title: Lawnmower survey at ${speed} m/s, Minerva (thesis figure 5.1)
 tags: [minerva, path]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-PATH-TRACK, REQ-DP-DEPTH]
 purpose: >
   The survey pattern of the thesis's sea trial (figure 5.1): parallel legs joined by short

@@ -2,6 +2,7 @@ id: station-keeping-calm
 title: Station keeping in calm water, Minerva
 category: functional
 tags: [dp, station_keeping, minerva]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-STATION, REQ-DP-HEADING, REQ-DP-DEPTH]
 purpose: >
   The reference DP system holds a fixed setpoint in still water on the default sensor pack

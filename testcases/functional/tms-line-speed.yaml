@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: tms-line-speed
 title: Survey line at 0.8 m/s on a short tether (from a TMS), Minerva
 tags: [minerva, path, speed]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-PATH-TRACK, REQ-PATH-SPEED]
 purpose: >
   Deployed from a tether management system, the vehicle pulls a short, thin tether whose

@@ -2,6 +2,7 @@ id: current-station-keeping
 title: Station keeping in 0.3 m/s north and 0.2 m/s west current, Minerva at 100 m
 category: performance
 tags: [minerva, current, station_keeping]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-CURRENT]
 purpose: Issue #6's current case at working depth, below the waves.
 vessel: minerva-kirkeby-master

@@ -2,6 +2,7 @@ id: current-directions
 title: Station keeping in 0.3 m/s current from ${direction} deg, Minerva
 category: performance
 tags: [minerva, current, station_keeping]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-CURRENT]
 purpose: >
   The same 0.3 m/s current from eight directions: the vehicle's capability is not the same

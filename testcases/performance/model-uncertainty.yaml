@@ -2,6 +2,7 @@ id: model-uncertainty
 title: Station keeping with the plant's model off by up to 30 % (draw ${draw})
 category: performance
 tags: [minerva, uncertainty, station_keeping]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-STATION, REQ-DP-CURRENT]
 purpose: >
   The control system knows the nominal Kirkeby model; the plant's added mass and damping are

@@ -2,6 +2,7 @@ id: strongest-current
 title: Strongest current Minerva holds, current toward ${direction} deg
 category: performance
 tags: [minerva, current, capability]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-CURRENT]
 purpose: >
   A capability test in one item per direction: the current starts at the 0.36 m/s of the
