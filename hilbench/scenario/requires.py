@@ -55,6 +55,11 @@ class DrawnValues(Strict):
 class ThrusterCount(Strict):
     horizontal: int = Field(0, ge=0, le=64, description="at least this many horizontal thrusters")
     vertical: int = Field(0, ge=0, le=64, description="at least this many vertical thrusters")
+    redundant: bool | None = Field(
+        None,
+        description="true: the horizontal thrusters still span surge, sway and yaw after "
+        "any single loss; false: they do not (a loss costs a DOF); none: either",
+    )
 
 
 class Requires(Strict):
@@ -87,6 +92,7 @@ class Requires(Strict):
             self.sensors
             or self.thrusters.horizontal
             or self.thrusters.vertical
+            or self.thrusters.redundant is not None
             or self.dvl_bottom_lock is not None
             or self.vessel
         )
@@ -113,6 +119,17 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
             reasons.append(
                 f"needs {need} {axis} thrusters; propulsion {facts.propulsion} has {has}"
             )
+    redundant = req.thrusters.redundant
+    if redundant is not None and redundant != facts.redundant:
+        need = (
+            "that keeps surge, sway and yaw after any single thruster loss"
+            if redundant
+            else "that a single thruster loss leaves short of surge, sway or yaw"
+        )
+        has = "is" if facts.redundant else "is not"
+        reasons.append(
+            f"needs a horizontal layout {need}; propulsion {facts.propulsion} {has} redundant"
+        )
     if req.dvl_bottom_lock is not None and "dvl" not in missing:
         reasons += _bottom_lock(facts, seabed, depth, req.dvl_bottom_lock)
     if not reasons:

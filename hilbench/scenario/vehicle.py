@@ -36,11 +36,16 @@ import numpy as np
 
 DOFS = ("surge", "sway", "heave")
 VEHICLE_PREFIX = "vessel."
+GROUPS = ("horizontal", "vertical", "all")
 VEHICLE_PLACEHOLDERS = (
     "vessel.name",
     "vessel.length",
     *(f"vessel.bollard.{d}" for d in DOFS),
     *(f"vessel.max_speed.{d}" for d in DOFS),
+    *(f"vessel.thrusters.{g}" for g in GROUPS),
+    *(f"vessel.max_abs_cmd.{g}" for g in GROUPS),
+    *(f"vessel.total_abs_thrust.{g}" for g in GROUPS),
+    *(f"vessel.any_thruster_alarm.{g}" for g in GROUPS),
 )
 HORIZONTAL_TOLERANCE = 0.05  # |d_z| below this: a horizontal thruster; above 1 - this: vertical
 
@@ -78,16 +83,31 @@ class VehicleFacts:
     bollard: dict[str, float] = field(default_factory=dict)  # N per DOF
     max_speed: dict[str, float] = field(default_factory=dict)  # m/s per DOF
     length: float = 0.0  # m
+    redundant: bool = False  # the horizontal layout survives any single thruster loss
 
     def sensor_kinds(self) -> list[str]:
         return list(dict.fromkeys(s.kind for s in self.sensors))
 
     def placeholder_values(self) -> dict[str, str | float]:
-        """`${vessel.…}` values a test case may write (docs/vehicles.md)."""
+        """`${vessel.…}` values a test case may write (docs/vehicles.md): numbers (N, m/s,
+        m) rounded to four figures, and expression fragments over the thrusters."""
         values: dict[str, str | float] = {"vessel.name": self.vessel, "vessel.length": self.length}
         for dof in DOFS:
             values[f"vessel.bollard.{dof}"] = _rounded(self.bollard.get(dof, 0.0))
             values[f"vessel.max_speed.{dof}"] = _rounded(self.max_speed.get(dof, 0.0))
+        # expression fragments over the vessel's own thrusters, for a criterion about "every
+        # thruster" or "any horizontal one" (the thruster log columns, docs/signals.md)
+        for group in GROUPS:
+            ids = [t.id for t in self.thrusters if group == "all" or t.axis == group]
+            values[f"vessel.thrusters.{group}"] = ", ".join(ids)
+            commands = [f"abs(cmd.thruster.{i})" for i in ids] or ["0"]
+            values[f"vessel.max_abs_cmd.{group}"] = (
+                f"max({', '.join(commands)})" if len(commands) > 1 else commands[0]
+            )
+            thrusts = " + ".join(f"abs(thruster.{i}.thrust)" for i in ids) or "0"
+            values[f"vessel.total_abs_thrust.{group}"] = f"({thrusts})"
+            alarms = " or ".join(f"cs.alarm.thruster_failure_{i}" for i in ids) or "0"
+            values[f"vessel.any_thruster_alarm.{group}"] = f"({alarms})"
         return values
 
 
@@ -125,6 +145,19 @@ def bollard_force(T: np.ndarray, f_max: np.ndarray, f_min: np.ndarray, dof: int)
         method="highs",
     )
     return float(-result.fun) if result.status == 0 else 0.0
+
+
+def horizontally_redundant(T: np.ndarray, axes: list[str]) -> bool:
+    """Whether the horizontal thrusters still span surge, sway and yaw (rank 3 in the rows
+    X, Y, N of T(alpha)) after the loss of any one of them: then a single failure need not
+    cost position (REQ-THR-REDUNDANT), else it costs a horizontal DOF (REQ-THR-DRIFT)."""
+    horizontal = [i for i, a in enumerate(axes) if a == "horizontal"]
+    rows = T[[0, 1, 5]]
+    for lost in horizontal:
+        kept = [i for i in horizontal if i != lost]
+        if not kept or np.linalg.matrix_rank(rows[:, kept], tol=1e-6) < 3:
+            return False
+    return bool(horizontal)
 
 
 def steady_speed(force: float, d_l: float, d_nl: float) -> float:
@@ -253,4 +286,5 @@ def vehicle_facts(ref: VehicleRef) -> VehicleFacts:
         bollard=bollard,
         max_speed=max_speed,
         length=float(vessel.dimensions.length) if vessel.dimensions else 0.0,
+        redundant=horizontally_redundant(T, [t.axis for t in thrusters]),
     )

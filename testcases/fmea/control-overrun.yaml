@@ -30,4 +30,4 @@ criteria:
     expect: settles(wrap(truth.heading - cmd.setpoint.heading), 2 deg, within=40 s)
     after: move
   - name: no false thruster-failure alarm
-    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_2 or cs.alarm.thruster_failure_3 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
+    expect: always(not ${vessel.any_thruster_alarm.all})

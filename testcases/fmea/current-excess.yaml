@@ -23,8 +23,9 @@ criteria:
   - name: position error alarm within 30 s
     expect: raised(cs.alarm.position_error, within=30 s, after=current_on)
   - name: the full thrust is used (a horizontal thruster commanded at 90 % or more)
-    expect: max(max(abs(cmd.thruster.1), abs(cmd.thruster.4), abs(cmd.thruster.5))) >= 0.9
+    # the vessel's horizontal thrusters (Minerva: 1, 4, 5)
+    expect: max(${vessel.max_abs_cmd.horizontal}) >= 0.9
     after: current_on
     description: "seed margin: a command is at most 1, so no system can be more than 11 % above the 0.9 limit; reaching the bound is the requirement"
   - name: no thruster declared failed (the shortfall is the current's, not a thruster's)
-    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
+    expect: always(not ${vessel.any_thruster_alarm.horizontal})

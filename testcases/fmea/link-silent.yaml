@@ -22,6 +22,7 @@ criteria:
     expect: raised(link.watchdog, within=2 s, after=silence)
     kind: bench
   - name: thrusters stopped
-    expect: always(abs(thruster.4.thrust) + abs(thruster.5.thrust) + abs(thruster.2.thrust) < 1)
+    # every thruster of the vessel (was Minerva's 2, 4 and 5 by id)
+    expect: always(${vessel.total_abs_thrust.all} < 1)
     after: silence + 5 s
     kind: bench

@@ -4,7 +4,12 @@ title: Loss of horizontal thruster ${thruster}, each carrying load
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference
+  # the case's requirements (REQ-THR-DRIFT: position given up, heading and depth kept; a
+  # 10 s detection) are those of a layout a single loss leaves short of a horizontal DOF;
+  # a redundant one answers to REQ-THR-REDUNDANT (fmea-sf30k-thruster-loss)
+  thrusters: {horizontal: 1, redundant: false}
 purpose: >
   The DP system detects the lost horizontal thruster from its missing response, raises the
   alarm, removes it and reallocates. Detection is required of a thruster that carries load

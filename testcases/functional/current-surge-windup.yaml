@@ -30,4 +30,4 @@ criteria:
   - name: back within 0.5 m of the setpoint
     expect: final(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.5 m
   - name: no thruster declared failed while saturated
-    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
+    expect: always(not ${vessel.any_thruster_alarm.horizontal})

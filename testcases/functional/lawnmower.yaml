@@ -2,7 +2,11 @@ extends: _minerva.yaml
 id: lawnmower
 title: Lawnmower survey at ${speed} m/s, Minerva (thesis figure 5.1)
 tags: [minerva, path]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference
+  vessel: [minerva-*]
+  because: >-
+    the survey of the thesis's sea trial with Minerva (figure 5.1), at Minerva's survey speeds. On SF 30k the reference system's depth reached 0.22 m at 0.3 m/s (REQ-DP-DEPTH 0.2 m): docs/vehicles.md
 requirements: [REQ-PATH-TRACK, REQ-DP-DEPTH]
 purpose: >
   The survey pattern of the thesis's sea trial (figure 5.1): parallel legs joined by short

@@ -2,7 +2,11 @@ extends: _minerva.yaml
 id: setpoint-step-north
 title: 10 m setpoint step to the north, Minerva
 tags: [minerva, dp, setpoint]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference
+  vessel: [minerva-*]
+  because: >-
+    REQ-DP-SETPOINT's 60 s is a 10 m move at Minerva's working speed; SF 30k's step is sf30k-station-keeping (80 s). On SF 30k the reference system's depth reached 0.69 m on this step (REQ-DP-DEPTH 0.5 m while manoeuvring): docs/vehicles.md
 requirements: [REQ-DP-SETPOINT, REQ-DP-DEPTH, REQ-DP-HEADING]
 purpose: >
   A 10 m setpoint change settles within 0.5 m in less than 60 s with less than 20 %

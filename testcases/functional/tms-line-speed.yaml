@@ -2,7 +2,11 @@ extends: _minerva.yaml
 id: tms-line-speed
 title: Survey line at 0.8 m/s on a short tether (from a TMS), Minerva
 tags: [minerva, path, speed]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference
+  vessel: [minerva-*]
+  because: >-
+    0.8 m/s is where Minerva's quadratic damping dominates, and the plan's schedule is Minerva's. On SF 30k the reference system's depth reached 1.45 m on the line (0.3 m): docs/vehicles.md
 requirements: [REQ-PATH-TRACK, REQ-PATH-SPEED]
 purpose: >
   Deployed from a tether management system, the vehicle pulls a short, thin tether whose
