@@ -44,6 +44,7 @@ MAX_ITEMS = MAX_MATRIX_ITEMS
 Scalar = str | int | float | bool
 DRAWN_FROM = {"thrusters": ("axis",), "sensors": ("kind",)}
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
+SCALED = re.compile(r"\s*(?P<factor>\d+(?:\.\d+)?)\s*\*\s*(?P<name>vessel\.[A-Za-z_.]+)\s*")
 
 
 class EmptyDraw(Exception):  # noqa: N818 (a skip, not an error)
@@ -186,7 +187,14 @@ def substitute(
     vehicle: the `${vessel.…}` capability values of the case's vehicle (VehicleFacts), when
     the case writes any; a matrix parameter of the same name wins."""
     used: set[str] = set()
-    known_values = {**(vehicle or {}), **values}
+    known_values: dict[str, Any] = {**(vehicle or {}), **values}
+
+    def scaled(name: str) -> tuple[bool, Any]:
+        """`${1.6 * vessel.max_speed.sway}`: a factor times a vehicle number (four figures)."""
+        m = SCALED.fullmatch(name)
+        if m is None or not isinstance(known_values.get(m["name"]), int | float):
+            return False, None
+        return True, float(f"{float(m['factor']) * known_values[m['name']]:.4g}")
     problems: list[Problem] = []
 
     def walk(node: Any, loc: Loc) -> Any:
@@ -205,11 +213,17 @@ def substitute(
             if name in known_values:
                 used.add(name)
                 return known_values[name]
+            ok, value = scaled(name)
+            if ok:
+                return value
 
         def repl(m: re.Match[str]) -> str:
             if m.group(1) is None:
                 return "${"
             name = m.group(1).strip()
+            ok, value = scaled(name)
+            if ok:
+                return value_text(value)
             if name not in known_values:
                 known = ", ".join(values) if values else "none: the test case has no matrix"
                 message = f"unknown placeholder ${{{name}}}; matrix parameters: {known}"

@@ -1,6 +1,6 @@
 extends: _minerva-dp.yaml
 id: fmea-current-excess
-title: Current of 1.2 m/s, beyond Minerva's capability
+title: A current across of about 1.6 times the vessel's top sway speed, beyond its capability
 fmea: [FMEA-ENV-CURRENT-EXCESS]
 requirements: [REQ-ENV-EXCESS]
 tags: [fmea, minerva, environment]
@@ -18,7 +18,11 @@ events:
   - name: current_on
     at: 60 s
     environment:
-      current: {model: constant, speed: 1.2, direction: 90}
+      # 1.635 times the strongest current the vessel can hold across (its top sway speed
+      # from bollard sway force and damping, docs/vehicles.md): it needs 2.7 times the
+      # vessel's sway thrust, beyond capability whatever the design. Minerva: 1.2 m/s
+      # (0.734 m/s x 1.635), as the case was written for it; SF 30k: 1.75 m/s.
+      current: {model: constant, speed: "${1.635 * vessel.max_speed.sway}", direction: 90}
 criteria:
   - name: position error alarm within 30 s
     expect: raised(cs.alarm.position_error, within=30 s, after=current_on)

@@ -1,0 +1,91 @@
+"""The shipped program on other vessels (`hilbench run ... --vessel NAME`, docs/vehicles.md):
+every item passes or is SKIPPED with a stated precondition; none fails or errs because the
+case was written for Minerva.
+
+BlueROV2 runs the whole program (its sensor pack has no absolute position reference, so
+the DP cases skip and what runs is cheap). SF 30k runs every item whose precondition,
+matrix or criterion is drawn from the vehicle (the skipped ones cost nothing): the whole
+program on SF 30k takes about 14 min at -n 2 on the CI machine, over the budget of a unit
+test; it is the nightly `hilbench run testcases/functional testcases/fmea
+testcases/performance --vessel sf30k-berg` (docs/vehicles.md has its last result).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from hilbench.runner.substitute import PRECONDITION
+
+ROOT = Path(__file__).resolve().parents[2]
+PROGRAM = [str(ROOT / "testcases" / p) for p in ("functional", "fmea", "performance")]
+
+# SF 30k: the cases drawn from the vehicle (a thruster matrix; a capability and a fragment
+# over the horizontal thrusters) and those skipped by a precondition. (link-silent's
+# fragment over every thruster runs on BlueROV2.)
+SF30K_ITEMS = " or ".join(
+    [
+        "thruster-loss-vertical",  # matrix from the vessel's vertical thrusters: 5, 6
+        "current-excess",  # 1.635 x the top sway speed; any horizontal thruster
+        "fmea-thruster-loss",  # skipped: SF 30k's layout is redundant (...)
+        "lawnmower",  # skipped: Minerva's manoeuvres (...)
+        "setpoint-step",
+        "tms-line-speed",
+        "heavy-vehicle",
+        "buoyancy-feedforward",
+        "thesis-5-4",
+    ]
+)
+
+
+def run_on(vessel: str, tmp_path: Path, k: str | None = None) -> list[dict[str, object]]:
+    out = tmp_path / vessel
+    argv = [sys.executable, "-m", "hilbench.cli", "run", *PROGRAM, "--vessel", vessel]
+    argv += ["--out", str(out), "--hilbench-no-report", "-p", "no:cacheprovider"]
+    if k:
+        argv[argv.index("--vessel") : argv.index("--vessel")] = ["-k", k]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
+    record = out / "record.json"
+    assert record.is_file(), done.stdout[-3000:] + done.stderr[-3000:]
+    items: list[dict[str, object]] = json.loads(record.read_text())["items"]
+    return items
+
+
+def check(items: list[dict[str, object]], vessel: str) -> None:
+    bad = [(i["id"], i["status"], i.get("reason")) for i in items if i["status"] != "passed"]
+    bad = [b for b in bad if b[1] != "skipped"]
+    assert not bad, f"on {vessel}: {bad}"
+    for i in items:
+        if i["status"] == "skipped":
+            reason = str(i.get("reason") or "")
+            assert reason.startswith(PRECONDITION) and len(reason) > len(PRECONDITION) + 10, i
+        # every item ran on the vessel it was given, not the one its case names
+        setup = i.get("setup") or {}
+        assert isinstance(setup, dict)
+        if i["status"] == "passed":
+            assert setup["vessel"]["name"] == vessel, (i["id"], setup.get("vessel"))
+
+
+def test_the_whole_program_on_bluerov2(tmp_path: Path) -> None:
+    items = run_on("bluerov2", tmp_path)
+    check(items, "bluerov2")
+    by_id = {i["id"]: i for i in items}
+    assert by_id["fmea-link-silent"]["status"] == "passed"  # the bench's watchdog, any vessel
+    assert by_id["fmea-hipap-lost"]["reason"] == (
+        PRECONDITION + "needs a HiPAP; sensor pack bluerov2 has: pressure, imu, dvl"
+    )
+    assert len(items) > 60  # the whole program: every item recorded
+
+
+def test_the_vehicle_drawn_items_on_sf30k(tmp_path: Path) -> None:
+    items = run_on("sf30k-berg", tmp_path, k=SF30K_ITEMS)
+    check(items, "sf30k-berg")
+    by_id = {i["id"]: i for i in items}
+    # the matrix drawn from SF 30k's vertical thrusters, not Minerva's 2 and 3
+    assert {"fmea-thruster-loss-vertical[thruster=5]", "fmea-thruster-loss-vertical[thruster=6]"} <= set(by_id)
+    assert by_id["fmea-current-excess"]["status"] == "passed"
+    assert "redundant" in str(by_id["fmea-thruster-loss[thruster=1]"]["reason"])
