@@ -18,9 +18,9 @@ from hilbench.project import case_defaults, is_testcase_yaml
 from hilbench.scenario.checks import check_case
 from hilbench.scenario.errors import problems_from_validation
 from hilbench.scenario.matrix import EmptyDraw, item_suffix, matrix_combinations, substitute
+from hilbench.scenario.merge import inside, project_root, resolve_extends
 from hilbench.scenario.onvessel import facts_of, on_vessel
 from hilbench.scenario.requires import unmet
-from hilbench.scenario.merge import inside, project_root, resolve_extends
 from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.vehicle import VEHICLE_PREFIX, VehicleError

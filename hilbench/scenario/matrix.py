@@ -23,9 +23,8 @@ from __future__ import annotations
 
 import itertools
 import re
-from typing import Any
-
 from collections.abc import Callable
+from typing import Any
 
 from hilbench.printable import first_unsafe
 from hilbench.scenario.bounds import MAX_MATRIX_ITEMS
@@ -195,6 +194,7 @@ def substitute(
         if m is None or not isinstance(known_values.get(m["name"]), int | float):
             return False, None
         return True, float(f"{float(m['factor']) * known_values[m['name']]:.4g}")
+
     problems: list[Problem] = []
 
     def walk(node: Any, loc: Loc) -> Any:
@@ -228,9 +228,8 @@ def substitute(
                 known = ", ".join(values) if values else "none: the test case has no matrix"
                 message = f"unknown placeholder ${{{name}}}; matrix parameters: {known}"
                 if name.startswith(VEHICLE_PREFIX):
-                    message = (
-                        f"unknown placeholder ${{{name}}}; the vehicle's are "
-                        + ", ".join(f"${{{n}}}" for n in VEHICLE_PLACEHOLDERS)
+                    message = f"unknown placeholder ${{{name}}}; the vehicle's are " + ", ".join(
+                        f"${{{n}}}" for n in VEHICLE_PLACEHOLDERS
                     )
                 problems.append(doc.problem(loc, message))
                 return m.group()

@@ -33,17 +33,17 @@ def on_vessel(doc: Doc, vessel: str) -> tuple[dict[str, Any], dict[str, Any]]:
     """(the case's data on `vessel`, the note of what was replaced and dropped)."""
     data = copy.deepcopy(doc.data)
     old = data.get("vessel")
-    old_setup = {"fixture": old} if isinstance(old, str) else old if isinstance(old, dict) else {}
+    old_setup = {"fixture": old} if isinstance(old, str) else _mapping(old)
     target = vehicle_facts(VehicleRef(vessel, None, "{}", None, None, "{}", doc.file or None))
     dropped: list[str] = []
-    overrides = dict(old_setup.get("overrides") or {})
+    overrides = _mapping(old_setup.get("overrides"))
     for key in VESSEL_FIXTURE_KEYS:
         if key in overrides:
             overrides.pop(key)
             dropped.append(f"vessel.overrides.{key}")
     data["vessel"] = {"fixture": vessel, **({"overrides": overrides} if overrides else {})}
     sensors = data.get("sensors")
-    s = {"fixture": sensors} if isinstance(sensors, str) else dict(sensors or {})
+    s: dict[str, Any] = {"fixture": sensors} if isinstance(sensors, str) else _mapping(sensors)
     note: dict[str, Any] = {
         "vessel": vessel,
         "vessel_name": target.vessel,
@@ -54,8 +54,8 @@ def on_vessel(doc: Doc, vessel: str) -> tuple[dict[str, Any], dict[str, Any]]:
     if s.get("fixture"):
         note["replaced_sensors"] = s.pop("fixture")
     names = {x.name for x in target.sensors}
-    kept = {}
-    for name, value in dict(s.get("overrides") or {}).items():
+    kept: dict[str, Any] = {}
+    for name, value in _mapping(s.get("overrides")).items():
         if name in names:
             kept[name] = value
         else:
@@ -71,3 +71,8 @@ def on_vessel(doc: Doc, vessel: str) -> tuple[dict[str, Any], dict[str, Any]]:
     if dropped:
         note["dropped"] = dropped
     return data, note
+
+
+def _mapping(node: Any) -> dict[str, Any]:
+    """A copy of a mapping; anything else (the schema reports it at its line) as empty."""
+    return dict(node) if isinstance(node, dict) else {}

@@ -47,7 +47,10 @@ def run_on(vessel: str, tmp_path: Path, k: str | None = None) -> list[dict[str, 
     argv += ["--out", str(out), "--hilbench-no-report", "-p", "no:cacheprovider"]
     if k:
         argv[argv.index("--vessel") : argv.index("--vessel")] = ["-k", k]
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+    }
     done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
     record = out / "record.json"
     assert record.is_file(), done.stdout[-3000:] + done.stderr[-3000:]
@@ -86,6 +89,9 @@ def test_the_vehicle_drawn_items_on_sf30k(tmp_path: Path) -> None:
     check(items, "sf30k-berg")
     by_id = {i["id"]: i for i in items}
     # the matrix drawn from SF 30k's vertical thrusters, not Minerva's 2 and 3
-    assert {"fmea-thruster-loss-vertical[thruster=5]", "fmea-thruster-loss-vertical[thruster=6]"} <= set(by_id)
+    assert {
+        "fmea-thruster-loss-vertical[thruster=5]",
+        "fmea-thruster-loss-vertical[thruster=6]",
+    } <= set(by_id)
     assert by_id["fmea-current-excess"]["status"] == "passed"
     assert "redundant" in str(by_id["fmea-thruster-loss[thruster=1]"]["reason"])

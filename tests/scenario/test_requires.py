@@ -79,12 +79,15 @@ def test_a_bad_precondition_is_an_error_at_its_line(tmp_path: Path) -> None:
     assert "requires.sensors[0]" in message and "'hipap'" in message
 
 
-DRAWN = HEAD + """\
+DRAWN = (
+    HEAD
+    + """\
 vessel: VESSEL
 matrix: {thruster: {from: thrusters, where: {axis: AXIS}}}
 events:
   - {at: 5 s, thruster_failure: {thruster: "${thruster}", mode: loss}}
 """
+)
 
 
 @pytest.mark.parametrize(
@@ -148,7 +151,9 @@ def test_capability_placeholders_come_from_the_fixture(tmp_path: Path) -> None:
 
 
 def test_an_unknown_capability_lists_the_known_ones(tmp_path: Path) -> None:
-    text = HEAD + "vessel: bluerov2\ncriteria: [{name: s, expect: 'max(truth.u) < ${vessel.top}'}]\n"
+    text = (
+        HEAD + "vessel: bluerov2\ncriteria: [{name: s, expect: 'max(truth.u) < ${vessel.top}'}]\n"
+    )
     write(tmp_path, "cap.yaml", text)
     message = problems(tmp_path)[0]  # then the expression that holds it cannot parse
     assert "unknown placeholder ${vessel.top}" in message and "${vessel.max_speed.surge}" in message
@@ -177,5 +182,5 @@ def test_an_unknown_vessel_says_where_it_looked(tmp_path: Path) -> None:
     path = write(tmp_path, "a.yaml", HEAD + "vessel: bluerov2\n")
     from hilbench.yamlload import InputError
 
-    with pytest.raises(InputError, match="--vessel no-such-rov: .*no-such-rov"):
+    with pytest.raises(InputError, match=r"--vessel no-such-rov: .*no-such-rov"):
         load_testcases(path, vessel="no-such-rov")
