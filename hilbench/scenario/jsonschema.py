@@ -4,7 +4,7 @@ Generated from the pydantic models, so it cannot drift from what the loader acce
 descriptions carry the units. Added by hand: an event's "exactly one trigger, exactly one
 action" as oneOf; the `vessel: name` shorthand; that a file with `extends:` needs no required
 keys (its base has them, a vessel's fixture too); and that a `${name}` matrix placeholder
-may stand for any number or boolean.
+or a `${vessel.…}` capability may stand for any number or boolean.
 """
 
 from __future__ import annotations
@@ -20,7 +20,11 @@ SUBSCHEMAS = frozenset(
     {"anyOf", "oneOf", "allOf", "prefixItems", "items", "additionalProperties"}
     | {"if", "then", "else"}
 )
-PLACEHOLDER = {"type": "string", "pattern": r"^\$\{\s*[A-Za-z_][A-Za-z0-9_]*\s*\}$"}
+# ${name} of a matrix parameter, ${vessel.max_speed.sway} of the vehicle, or a factor of one
+PLACEHOLDER = {
+    "type": "string",
+    "pattern": r"^\$\{\s*(\d+(\.\d+)?\s*\*\s*)?[A-Za-z_][A-Za-z0-9_.]*\s*\}$",
+}
 
 
 def testcase_json_schema() -> dict[str, Any]:

@@ -92,7 +92,11 @@ def test_extends_cycle_and_missing_base(tmp_path: Path) -> None:
             "matrix: {seed: [1], th: []}",
             "case.yaml:3:25: matrix.th: the matrix expands to nothing (th has no values)",
         ),
-        ("matrix: {seed: 3}", "case.yaml:3:16: matrix.seed: expected a list of values"),
+        (
+            "matrix: {seed: 3}",
+            "case.yaml:3:16: matrix.seed: expected a list of values, or {from: thrusters|sensors,"
+            " ...}",
+        ),
         (
             "matrix: {seed: [1, 1]}",
             "case.yaml:3:16: matrix.seed: values repeat: items would share an id",
