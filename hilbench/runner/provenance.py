@@ -315,4 +315,8 @@ def run_substitution(items: list[ItemRecord]) -> dict[str, Any]:
     skipped = [it.id for it in items if it.status == "skipped" and it.reason.startswith(SKIPPED)]
     out["items"] = len(given)
     out["not_substitutable"] = skipped
+    vessel = given[0].get("vessel")  # --vessel: the vehicle every case was put on
+    if isinstance(vessel, dict):
+        keys = ("vessel", "vessel_name", "propulsion", "sensors")
+        out["vessel"] = {k: vessel[k] for k in keys if k in vessel}
     return out
