@@ -184,3 +184,28 @@ def test_an_unknown_vessel_says_where_it_looked(tmp_path: Path) -> None:
 
     with pytest.raises(InputError, match=r"--vessel no-such-rov: .*no-such-rov"):
         load_testcases(path, vessel="no-such-rov")
+
+
+def test_a_factor_of_a_capability_and_the_thruster_fragments(tmp_path: Path) -> None:
+    text = HEAD + (
+        "vessel: minerva-kirkeby-master\n"
+        "events:\n"
+        "  - {at: 1 s, environment: {current: {model: constant, speed: "
+        '"${2 * vessel.max_speed.sway}"}}}\n'
+        "criteria:\n"
+        "  - {name: a, expect: 'always(not ${vessel.any_thruster_alarm.horizontal})'}\n"
+        "  - {name: b, expect: 'always(${vessel.total_abs_thrust.vertical} < 1)'}\n"
+    )
+    [case] = load_testcases(write(tmp_path, "cap.yaml", text))
+    # Minerva's sway: the lateral thruster's 317 N and the aft pair's 10 deg toe (one ahead,
+    # one astern, at 78 N each to balance the lateral's yaw moment): 344.8 N, against d_L 41
+    # and d_NL 584 (A.3, A.4): 0.7341 m/s; twice that 1.468
+    current = case.events[0].environment.current  # type: ignore[union-attr]
+    assert current is not None and current.speed == pytest.approx(1.468)
+    assert case.criteria[0].expect == (
+        "always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or "
+        "cs.alarm.thruster_failure_5))"
+    )
+    assert (
+        case.criteria[1].expect == "always((abs(thruster.2.thrust) + abs(thruster.3.thrust)) < 1)"
+    )
