@@ -8,6 +8,7 @@ file:line:column, the path of the field and what was expected. Files whose name 
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,8 @@ from hilbench.scenario.sources import Doc
 from hilbench.scenario.testcase import TestCase
 from hilbench.scenario.vehicle import VEHICLE_PREFIX, VehicleError
 from hilbench.yamlload import InputError, Problem
+
+VEHICLE_PLACEHOLDER = re.compile(r"\$\{[^}]*" + re.escape(VEHICLE_PREFIX))
 
 
 def is_testcase_file(path: Path) -> bool:
@@ -98,7 +101,7 @@ def _items(
 
 def _vehicle_placeholders(doc: Doc) -> tuple[dict[str, Any] | None, list[Problem]]:
     """The `${vessel.…}` values, when the case writes one (its vehicle is read only then)."""
-    if VEHICLE_PREFIX not in json.dumps(doc.data, default=str):
+    if not VEHICLE_PLACEHOLDER.search(json.dumps(doc.data, default=str)):
         return None, []
     try:
         return facts_of(doc.data, doc).placeholder_values(), []
