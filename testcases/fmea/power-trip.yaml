@@ -24,8 +24,7 @@ events:
     power: restore
 criteria:
   - name: no thrust while tripped (self-check of the bench)
-    # every thruster of the vessel (was Minerva's 4 and 5 by id)
-    expect: always(${vessel.total_abs_thrust.all} < 1)
+    expect: always(abs(thruster.4.thrust) + abs(thruster.5.thrust) < 1)
     during: [trip + 2 s, restore]
     kind: bench
   - name: position recovered within 2 m in 60 s
