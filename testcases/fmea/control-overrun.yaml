@@ -4,6 +4,7 @@ title: Control computer overloaded, its period tripled, during a setpoint move
 fmea: [FMEA-CS-OVERRUN]
 requirements: [REQ-CS-OVERRUN]
 tags: [fmea, minerva, link, timing]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   The control computer overruns: from 50 s on (DP settled) its control period is 0.3 s instead of the
   nominal 0.1 s (the bench steps it only every third period; the thrusters hold its last
@@ -29,4 +30,4 @@ criteria:
     expect: settles(wrap(truth.heading - cmd.setpoint.heading), 2 deg, within=40 s)
     after: move
   - name: no false thruster-failure alarm
-    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_2 or cs.alarm.thruster_failure_3 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
+    expect: always(not ${vessel.any_thruster_alarm.all})

@@ -4,6 +4,7 @@ title: Loss of vertical thruster ${thruster}
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-VERTICAL]
 tags: [fmea, minerva, thruster]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 purpose: >
   One of Minerva's two vertical thrusters lost: the other can hold the 5 N of net buoyancy and
   the roll moment it now makes is taken by the metacentric restoring moment. The DP system
@@ -11,7 +12,8 @@ purpose: >
   two vertical thrusters have the same column and cannot be told apart (a 6-DOF detector
   using the roll the survivor causes could) — a finding in the FMEA worksheet.
 matrix:
-  thruster: ["2", "3"]
+  # every vertical thruster of the vessel (Minerva: [2, 3])
+  thruster: {from: thrusters, where: {axis: vertical}}
 duration: 150 s
 events:
   - name: dp_on

@@ -4,6 +4,12 @@ title: Loss of horizontal thruster ${thruster}, each carrying load
 fmea: [FMEA-THR-LOSS]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference
+  # the case's requirements (REQ-THR-DRIFT: position given up, heading and depth kept; a
+  # 10 s detection) are those of a layout a single loss leaves short of a horizontal DOF;
+  # a redundant one answers to REQ-THR-REDUNDANT (fmea-sf30k-thruster-loss)
+  thrusters: {horizontal: 1, redundant: false}
 purpose: >
   The DP system detects the lost horizontal thruster from its missing response, raises the
   alarm, removes it and reallocates. Detection is required of a thruster that carries load
@@ -16,7 +22,8 @@ purpose: >
   drift with the water but not be driven away (REQ-THR-DRIFT: below 2 U_c T = 27 m in the
   90 s after the loss).
 matrix:
-  thruster: ["1", "4", "5"]
+  # every horizontal thruster of the vessel (Minerva: [1, 4, 5])
+  thruster: {from: thrusters, where: {axis: horizontal}}
 environment:
   current: {model: constant, speed: 0.15, direction: 160}
 duration: 150 s

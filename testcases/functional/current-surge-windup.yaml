@@ -2,6 +2,7 @@ extends: _minerva.yaml
 id: current-surge-windup
 title: A current surge that saturates the thrusters, then stops
 tags: [minerva, dp, current, saturation]
+requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
 requirements: [REQ-DP-SATURATION, REQ-ENV-EXCESS]
 purpose: >
   For 60 s the current (0.9 m/s) is beyond what the thrusters can hold, so they saturate and
@@ -29,4 +30,4 @@ criteria:
   - name: back within 0.5 m of the setpoint
     expect: final(hypot(truth.north - cmd.setpoint.north, truth.east - cmd.setpoint.east)) < 0.5 m
   - name: no thruster declared failed while saturated
-    expect: always(not (cs.alarm.thruster_failure_1 or cs.alarm.thruster_failure_4 or cs.alarm.thruster_failure_5))
+    expect: always(not ${vessel.any_thruster_alarm.horizontal})
