@@ -48,16 +48,20 @@ def fmu_main(argv: list[str]) -> int:
         if args.what == "scenario":
             return _scenario(args)
         return _system(args)
-    except InputError as exc:
+    except InputError as exc:  # a bad case or fixture: usage, as in hilbench run/validate
         for problem in exc.problems:
             print(problem, file=sys.stderr)
-        return EXIT_FAILED
+        return EXIT_USAGE
     except ExportError as exc:
         print(f"hilbench fmu {args.what}: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except ImportError as exc:
         print(f"hilbench fmu: the FMI extra is missing ({exc}): pip install 'hilbench[fmi]'",
               file=sys.stderr)  # fmt: skip
+        return EXIT_USAGE
+    except OSError as exc:  # an --out that cannot be written (a file where a folder goes)
+        where = exc.filename or args.out
+        print(f"hilbench fmu {args.what}: {where}: cannot write: {exc.strerror}", file=sys.stderr)
         return EXIT_USAGE
 
 
@@ -88,6 +92,7 @@ def _scenario(args: argparse.Namespace) -> int:
     if args.out is None:
         sys.stdout.write(text)
     else:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(text)
         print(f"wrote {args.out} ({len(sc.events)} events)")
     return EXIT_OK if sc.events else EXIT_FAILED

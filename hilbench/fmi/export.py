@@ -308,12 +308,9 @@ def export_vessel(
         description = osp_model_description(spec["variables"], sim.parts.control_config)
         (res / "OspModelDescription.xml").write_text(description)
         package = Path(tmp) / "hilbench"
-        here = Path(__file__).resolve().parents[1]
-        shutil.copytree(here, package, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         from hilbench.project.shipped import shipped_root
 
-        for folder in ("fixtures", "testcases"):  # its package data, as in a wheel
-            shutil.copytree(shipped_root() / folder, package / "data" / folder)
+        copy_hilbench(Path(__file__).resolve().parents[1], shipped_root(), package)
         from pythonfmu import FmuBuilder
 
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -323,6 +320,18 @@ def export_vessel(
     osp = out.with_name(f"{out.stem}_OspModelDescription.xml")
     osp.write_text(description)
     return Exported(built, osp, dropped)
+
+
+def copy_hilbench(here: Path, shipped: Path, package: Path) -> None:
+    """This hilbench into package, with its fixtures and test cases as package data (data/).
+
+    From a wheel the data is already inside the package folder (shipped is here/data); from
+    a checkout it lies beside it and is added, as a wheel would hold it."""
+    shutil.copytree(here, package, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    for folder in ("fixtures", "testcases"):
+        target = package / "data" / folder
+        if not target.exists():
+            shutil.copytree(shipped / folder, target)
 
 
 def _without_control(case: Any, keep_events: bool = False) -> Any:
