@@ -68,7 +68,9 @@ def after_run(run_dir: Path, register_path: Path | None, fmea: Path | None = Non
             )
         return lines
     new, done = apply(register, proposals)
-    if new != register:
+    if new != register or not register_path.exists():
+        # an empty register is written too: the file then says the run was checked, and
+        # `hilbench package` (which refuses a register that is missing) can name it
         write_register(register_path, new)
     for fid in done.added:
         f = new.by_id(fid)
@@ -199,6 +201,8 @@ def findings_main(argv: list[str]) -> int:
     except InputError as exc:
         print(exc, file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:  # stdout closed early (`| head`): nothing to say, no one to hear
+        return EXIT_FAILED
     except OSError as exc:
         print(
             InputError([Problem(str(path), None, "", f"cannot write: {exc.strerror}")]),

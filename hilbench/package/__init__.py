@@ -44,13 +44,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _relative(program_file: Path, value: str | None) -> Path | None:
-    if not value:
-        return None
-    p = Path(value)
-    return p if p.is_absolute() else program_file.parent / p
-
-
 def _refuse_run_dirs(out: Path, runs: list[Path]) -> None:
     o = out.resolve()
     for r in runs:
@@ -104,19 +97,22 @@ def _package(args: argparse.Namespace) -> int:
     from hilbench.package.documents import build_package
     from hilbench.package.inputs import load_runs, package_inputs
     from hilbench.package.pdf import PdfUnavailable, print_pdf
-    from hilbench.package.program import load_package_program
+    from hilbench.package.program import load_package_program_with_files
     from hilbench.package.render import DOCUMENTS, render_document
     from hilbench.report.traceability import load_worksheets
     from hilbench.runner.results import now_utc, write_atomically
 
     program_file = Path(args.program)
-    program = load_package_program(program_file)
+    program, program_findings, program_fmea = load_package_program_with_files(program_file)
     out = Path(args.out)
     run_dirs = [Path(r) for r in args.runs]
     _refuse_run_dirs(out, run_dirs)
     runs = load_runs(run_dirs)
-    findings = Path(args.findings) if args.findings else _relative(program_file, program.findings)
-    fmea = Path(args.fmea) if args.fmea else _relative(program_file, program.fmea)
+    findings = Path(args.findings) if args.findings else program_findings
+    fmea = Path(args.fmea) if args.fmea else program_fmea
+    for given, what in ((args.findings, "findings register"), (args.fmea, "FMEA worksheet")):
+        if given and not Path(given).exists():
+            raise InputError([Problem(given, None, "", f"no such file: the {what} to read")])
     register = load_register(findings) if findings else Register()
     sheet = load_worksheets(fmea) if fmea else None
     own: list[tuple[str, Path]] = [("program", program_file)]

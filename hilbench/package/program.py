@@ -35,7 +35,7 @@ from typing import Annotated, Any
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
 from hilbench.runner.record import PHASES
-from hilbench.yamlload import load_model
+from hilbench.yamlload import InputError, load_model, read_yaml, validate
 
 
 def _date_text(value: Any) -> Any:
@@ -125,3 +125,30 @@ class PackageProgram(_Strict):
 def load_package_program(path: str | Path) -> PackageProgram:
     """program.yaml, or InputError naming its file, line and field."""
     return load_model(PackageProgram, path)
+
+
+def load_package_program_with_files(
+    path: str | Path,
+) -> tuple[PackageProgram, Path | None, Path | None]:
+    """program.yaml with its `findings:` and `fmea:` resolved against its folder, each
+    checked to exist: a misspelt register path would otherwise read as "no findings" and
+    the package say ACCEPTED. InputError at the key's line."""
+    loaded = read_yaml(path)
+    program = validate(PackageProgram, loaded)
+    resolved: list[Path | None] = []
+    problems = []
+    for key, what in (("findings", "findings register"), ("fmea", "FMEA worksheet")):
+        value = getattr(program, key)
+        if not value:
+            resolved.append(None)
+            continue
+        file = Path(value) if Path(value).is_absolute() else Path(path).parent / value
+        if not file.exists():
+            message = f"no {what} at {file}"
+            if key == "findings":
+                message += " (`hilbench run --findings` writes it; leave the key out if none)"
+            problems.append(loaded.problem((key,), message))
+        resolved.append(file)
+    if problems:
+        raise InputError(problems)
+    return program, resolved[0], resolved[1]

@@ -174,3 +174,30 @@ def test_run_with_an_unreadable_register_says_so(project, tmp_path: Path, capsys
     assert _findings_after_run(project.fat, str(bad), None) is True
     err = capsys.readouterr().err
     assert "findings not updated" in err and f"{bad}:2:" in err and "item" in err
+
+
+def test_a_run_with_nothing_to_raise_still_writes_an_empty_register(tmp_path: Path) -> None:
+    # `hilbench package` refuses a register that is not there, so a clean FAT must leave one
+    from hilbench.findings import after_run
+
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "record.json").write_text(record("fat", item("passed")).model_dump_json())
+    register = tmp_path / "findings.yaml"
+    after_run(run, register)
+    assert register.is_file() and load_register(register) == Register()
+
+
+def test_a_closed_stdout_is_not_blamed_on_the_register(tmp_path: Path, monkeypatch, capsys) -> None:
+    import builtins
+
+    register = tmp_path / "findings.yaml"
+    write_register(register, Register(findings=[Finding(id="F-001", title="t", item="a")]))
+
+    def closed(*args: object, **kwargs: object) -> None:
+        raise BrokenPipeError(32, "Broken pipe")  # `hilbench findings list | head -1`
+
+    monkeypatch.setattr(builtins, "print", closed)
+    assert findings_main(["--file", str(register), "list"]) == 1
+    monkeypatch.undo()
+    assert "cannot write" not in capsys.readouterr().err

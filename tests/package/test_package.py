@@ -120,7 +120,9 @@ def test_a_run_of_a_phase_the_program_does_not_list_is_refused(
 ) -> None:
     program = tmp_path / "program.yaml"
     program.write_text(
-        project.program.read_text().replace("  - {name: retest,", "  - {name: onboard,")
+        project.program.read_text()
+        .replace("  - {name: retest,", "  - {name: onboard,")
+        .replace("findings: findings.yaml", f"findings: {project.register}")  # moved: absolute
     )
     args = ["package", str(project.fat), str(project.retest), "--program", str(program)]
     assert main([*args, "--out", str(tmp_path / "pkg"), "--no-pdf", "--no-dossier"]) == 2
@@ -154,3 +156,27 @@ def test_css_strings_cannot_close_the_style_sheet() -> None:
 def test_coverage_classes(category: str, fmea: list[str], tags: list[str], expected: str) -> None:
     it = ItemRecord(id="x", status="passed", category=category, fmea=fmea, tags=tags)
     assert coverage_class(it) == expected
+
+
+def test_a_findings_register_that_is_not_there_is_refused_at_its_line(
+    project, tmp_path: Path, capsys
+) -> None:
+    # a misspelt register would otherwise read as "no findings": ACCEPTED on a false basis
+    program = tmp_path / "program.yaml"
+    text = project.program.read_text()
+    assert "\nfindings:" in text
+    text = "\n".join(
+        f"findings: {project.root / 'findngs.yaml'}" if s.startswith("findings:") else s
+        for s in text.splitlines()
+    )
+    program.write_text(text + "\n")
+    out = tmp_path / "pkg"
+    args = ["package", str(project.fat), "--program", str(program), "--out", str(out)]
+    assert main([*args, "--no-pdf", "--no-dossier"]) == 2
+    err = capsys.readouterr().err
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if s.startswith("findings:"))
+    assert f"{program}:{line}:" in err and "findings: no findings register at" in err
+    assert "Traceback" not in err and not out.exists()
+    args = ["package", str(project.fat), "--program", str(project.program), "--out", str(out)]
+    assert main([*args, "--findings", str(tmp_path / "none.yaml"), "--no-pdf"]) == 2
+    assert "none.yaml: no such file" in capsys.readouterr().err and not out.exists()
