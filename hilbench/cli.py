@@ -37,6 +37,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     paths, sub, found = _program_and_substitution(args)
     watched = bool(getattr(args, "live", False))
     problems = problems or found or (_live_problems(args, paths) if watched else [])
+    if not watched and (getattr(args, "record_case", None) or getattr(args, "paused", False)):
+        problems = problems or ["--record-case and --paused need --live (a watched session)"]
     problems = problems or _validation_problems(paths, sub)
     live: list[str] = []
     if not problems and watched:
