@@ -22,7 +22,7 @@ import yaml
 
 from hilbench.findings.model import Finding, Register
 from hilbench.runner.results import write_atomically
-from hilbench.yamlload import LoadedYaml, parse_yaml, read_yaml, validate
+from hilbench.yamlload import InputError, LoadedYaml, parse_yaml, read_yaml, validate
 
 HEADER = (
     "# Findings register of this HIL test project (hilbench findings --help).\n"
@@ -37,7 +37,25 @@ def load_register(path: Path) -> Register:
     loaded = read_yaml(path)
     if loaded.data is None:
         return Register()
+    _refuse_repeated_ids(loaded)
     return validate(Register, loaded)
+
+
+def _refuse_repeated_ids(loaded: LoadedYaml) -> None:
+    """An id given twice, at the line of its second use (the model's check knows no line)."""
+    entries = loaded.data.get("findings") if isinstance(loaded.data, dict) else None
+    if not isinstance(entries, list):
+        return
+    first: dict[str, int] = {}
+    for i, entry in enumerate(entries):
+        fid = entry.get("id") if isinstance(entry, dict) else None
+        if not isinstance(fid, str):
+            continue
+        if fid in first:
+            mark = loaded.mark_for(("findings", first[fid], "id"))
+            at = f" (first at line {mark.line})" if mark else ""
+            raise InputError([loaded.problem(("findings", i, "id"), f"{fid!r} given twice{at}")])
+        first[fid] = i
 
 
 def _dump_finding(f: Finding, dash_column: int) -> str:

@@ -201,3 +201,15 @@ def test_a_closed_stdout_is_not_blamed_on_the_register(tmp_path: Path, monkeypat
     assert findings_main(["--file", str(register), "list"]) == 1
     monkeypatch.undo()
     assert "cannot write" not in capsys.readouterr().err
+
+
+def test_an_id_given_twice_is_named_at_its_second_line(tmp_path: Path) -> None:
+    register = tmp_path / "findings.yaml"
+    register.write_text(
+        "findings:\n  - id: F-001\n    title: a\n    item: x\n"
+        "  - id: F-001\n    title: b\n    item: y\n"
+    )
+    with pytest.raises(InputError) as exc:
+        load_register(register)
+    expected = "findings[1].id: 'F-001' given twice (first at line 2)"
+    assert str(exc.value) == f"{register}:5:9: {expected}"
