@@ -26,6 +26,7 @@ from pydantic import BaseModel, ConfigDict
 from hilbench.findings.model import Finding, HistoryEntry, Register, Severity, Status, today
 from hilbench.runner.record import ItemRecord, RunRecord
 from hilbench.runner.results import failure_text, worst_criterion
+from hilbench.runner.seeds import split_seeded_id, verdict_line
 
 PROPOSALS_FILE = "findings-proposed.yaml"
 _SEVERITY_ORDER: dict[str, int] = {"minor": 0, "major": 1, "critical": 2}
@@ -74,6 +75,50 @@ def _evidence(item: ItemRecord) -> tuple[str, str]:
     return worst.name, "; ".join(s.strip() for s in text[1:]) or item.reason
 
 
+@dataclass
+class _Outcome:
+    """One case of a run: its seed items taken together (a run without --seeds: its item)."""
+
+    case: str
+    status: str  # passed | failed | error | "" (skipped, not run: no outcome)
+    item: ItemRecord  # the item whose evidence is shown: the first failing seed
+    criterion: str = ""
+    evidence: str = ""
+
+    def what(self) -> tuple[str, str]:
+        return (self.criterion, self.evidence) if self.evidence else _evidence(self.item)
+
+
+def _outcomes(record: RunRecord) -> list[_Outcome]:
+    """Per case: failed or errored when a seed did or a statistical criterion failed over
+    them, passed when every seed passed. A finding is raised on the case, not on one
+    seed's item, so that a retest at another seed count (or at one) finds it."""
+    groups: dict[str, list[ItemRecord]] = {}
+    for item in record.items:
+        groups.setdefault(split_seeded_id(item.id)[0], []).append(item)
+    shares = [v for v in record.over_seeds if v.verdict == "fail"]
+    out = []
+    for case, items in groups.items():
+        bad = [i for i in items if i.status in ("failed", "error")]
+        failed_share = next((v for v in shares if v.case == case), None)
+        if bad:
+            first = bad[0]
+            outcome = _Outcome(case, first.status, first)
+            if len(items) > 1:
+                criterion, evidence = _evidence(first)
+                seeds = ", ".join(str(i.seed) for i in bad)
+                outcome.criterion = criterion
+                outcome.evidence = f"{evidence} (seed {first.seed}; failing seeds {seeds} of "
+                outcome.evidence += f"{len(items)})"
+            out.append(outcome)
+        elif failed_share is not None:
+            line = verdict_line(failed_share).removeprefix("FAILED").strip()
+            out.append(_Outcome(case, "failed", items[0], failed_share.criterion, line))
+        elif all(i.status == "passed" for i in items):
+            out.append(_Outcome(case, "passed", items[0]))
+    return out
+
+
 def propose(
     record: RunRecord, register: Register, severities: dict[str, str] | None = None
 ) -> Proposals:
@@ -85,18 +130,19 @@ def propose(
             live[f.item] = f
     numbered = register.model_copy(deep=True)
     date = today()
-    for item in record.items:
-        finding = live.get(item.id)
-        if item.status in ("failed", "error"):
+    for outcome in _outcomes(record):
+        case, item = outcome.case, outcome.item
+        finding = live.get(case)
+        if outcome.status in ("failed", "error"):
             if finding is None:
-                criterion, evidence = _evidence(item)
+                criterion, evidence = outcome.what()
                 what = f"{criterion} failed" if criterion else "ended in ERROR"
                 new = Finding(
                     id=numbered.next_id(),
-                    title=f"{item.id}: {what}",
+                    title=f"{case}: {what}",
                     severity=_severity(item, severities),
                     status="open",
-                    item=item.id,
+                    item=case,
                     criterion=criterion,
                     raised_in=record.run_id,
                     phase=record.phase,
@@ -112,21 +158,21 @@ def propose(
                 out.changes.append(
                     StatusChange(
                         id=finding.id,
-                        item=item.id,
+                        item=case,
                         before="fixed",
                         after="open",
                         run=record.run_id,
-                        note=f"retest failed: {_evidence(item)[1]}",
+                        note=f"retest failed: {outcome.what()[1]}",
                     )
                 )
             else:
-                out.notes.append(f"{finding.id} ({item.id}): still failing in {record.run_id}")
-        elif item.status == "passed" and finding is not None:
+                out.notes.append(f"{finding.id} ({case}): still failing in {record.run_id}")
+        elif outcome.status == "passed" and finding is not None:
             if finding.status == "fixed":
                 out.changes.append(
                     StatusChange(
                         id=finding.id,
-                        item=item.id,
+                        item=case,
                         before="fixed",
                         after="retest-passed",
                         run=record.run_id,
@@ -135,7 +181,7 @@ def propose(
                 )
             else:
                 out.notes.append(
-                    f"{finding.id} ({item.id}): passed in {record.run_id} while the finding is "
+                    f"{finding.id} ({case}): passed in {record.run_id} while the finding is "
                     "open; mark it fixed (with the software change) and retest"
                 )
     return out

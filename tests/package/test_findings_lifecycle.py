@@ -213,3 +213,36 @@ def test_an_id_given_twice_is_named_at_its_second_line(tmp_path: Path) -> None:
         load_register(register)
     expected = "findings[1].id: 'F-001' given twice (first at line 2)"
     assert str(exc.value) == f"{register}:5:9: {expected}"
+
+
+def seeded(status: str, seed: int, case: str = "case-a") -> ItemRecord:
+    return item(status, f"{case}[seed={seed}]").model_copy(update={"seed": seed})
+
+
+def test_a_case_failing_at_some_seeds_raises_one_finding_on_the_case() -> None:
+    # hilbench run --seeds 3: one finding per case, which a later run at one seed retests
+    run = record("fat", seeded("passed", 1), seeded("failed", 1001), seeded("failed", 2001))
+    proposals = propose(run, Register())
+    (new,) = proposals.new
+    assert new.item == "case-a" and new.title == "case-a: position kept failed"
+    assert new.evidence.endswith("(seed 1001; failing seeds 1001, 2001 of 3)")
+    fixed = Register(findings=[new.model_copy(update={"status": "fixed"})])
+    (change,) = propose(record("retest", item("passed")), fixed).changes
+    assert (change.id, change.after) == (new.id, "retest-passed")
+    again = record("retest", seeded("passed", 1), seeded("passed", 1001))
+    (change,) = propose(again, fixed).changes
+    assert change.after == "retest-passed"
+
+
+def test_a_failed_statistical_criterion_raises_a_finding() -> None:
+    from hilbench.runner.record import OverSeedsVerdict
+
+    share = OverSeedsVerdict(
+        case="case-a", criterion="loss detected", at_least=0.95, min_seeds=3, seeds=3,
+        passed=2, share=2 / 3, lower_bound=0.135, verdict="fail", failed_seeds=[1001],
+    )  # fmt: skip
+    run = record("fat", *(seeded("passed", s) for s in (1, 1001, 2001)))
+    run = run.model_copy(update={"over_seeds": [share]})
+    (new,) = propose(run, Register()).new
+    assert new.item == "case-a" and new.criterion == "loss detected"
+    assert new.evidence.startswith("case-a / loss detected: 2/3 seeds (66.7 %), at least 95.0 %")
