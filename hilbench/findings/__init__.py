@@ -194,6 +194,8 @@ def findings_main(argv: list[str]) -> int:
     try:
         register = load_register(path)
         if args.action in (None, "list"):
+            if not path.exists():  # a misspelt --file would otherwise list "0 open" in silence
+                print(f"hilbench: no findings register at {path} yet", file=sys.stderr)
             return _list(register, getattr(args, "status", None), getattr(args, "json", False))
         if args.action == "update":
             return _update(path, register, args)

@@ -246,3 +246,10 @@ def test_a_failed_statistical_criterion_raises_a_finding() -> None:
     (new,) = propose(run, Register()).new
     assert new.item == "case-a" and new.criterion == "loss detected"
     assert new.evidence.startswith("case-a / loss detected: 2/3 seeds (66.7 %), at least 95.0 %")
+
+
+def test_listing_a_register_that_is_not_there_says_so(tmp_path: Path, capsys) -> None:
+    assert findings_main(["--file", str(tmp_path / "findngs.yaml"), "list"]) == 0
+    captured = capsys.readouterr()
+    assert f"no findings register at {tmp_path / 'findngs.yaml'}" in captured.err
+    assert "0 open, 0 fixed" in captured.out
