@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -109,6 +110,11 @@ def _system(args: argparse.Namespace) -> int:
                   file=sys.stderr)  # fmt: skip
             return EXIT_USAGE
         simulators[name] = Path(file)
+    if not (math.isfinite(args.step) and args.step > 0):
+        print(f"hilbench fmu system: --step {args.step}: a base step of more than 0 s",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_USAGE
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     out = system_structure(simulators, args.step, args.out)
     print(f"wrote {out}")
     return EXIT_OK

@@ -44,3 +44,14 @@ def test_a_typo_in_the_case_is_a_usage_error_at_its_line(
     case.write_text(CASE.replace("duration: 20 s", "duraton: 20 s"))
     assert main(["fmu", "scenario", str(case)]) == 2
     assert f"{case}:5:1: duraton: unknown key" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("step", ["-1", "0", "nan"])
+def test_system_refuses_a_base_step_that_is_not_positive(
+    step: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    fmu = tmp_path / "v.fmu"
+    fmu.write_bytes(b"")  # never opened: the step is checked first
+    out = tmp_path / "s.xml"
+    assert main(["fmu", "system", f"vessel={fmu}", "--step", step, "--out", str(out)]) == 2
+    assert "a base step of more than 0 s" in capsys.readouterr().err and not out.exists()
