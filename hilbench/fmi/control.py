@@ -11,9 +11,11 @@ crashes ends its item as an ERROR and not the bench.
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import math
-from collections.abc import Callable, Sequence
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -76,6 +78,10 @@ def read_variables(path: Path) -> tuple[list[FmuVariable], dict[str, Any]]:
         "model_identifier": md.coSimulation.modelIdentifier,
     }
     return variables, about
+
+
+LOG_TAIL, LOG_CHARS = 8, 500  # the FMU's last messages kept, each cut to this length
+FMI2_WARNING = 1  # fmi2Status: OK 0, Warning 1, Discard 2, Error 3, Fatal 4, Pending 5
 
 
 class Stepper(Protocol):
@@ -275,6 +281,36 @@ class FmpyStepper:
         self.path, self.instance_name = path, instance_name
         self._fmu: Any = None
         self._dir: str | None = None
+        # the FMU's last log messages (fmi2CallbackLogger): an fmi2Error or fmi2Fatal says
+        # only its status, the FMU says why (a pythonfmu slave logs its Python exception)
+        self.log: deque[str] = deque(maxlen=LOG_TAIL)
+        self._callbacks: Any = None
+
+    def _logging_callbacks(self) -> Any:
+        from fmpy import calloc, free
+        from fmpy.fmi2 import (
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+        )
+
+        def logger(env: Any, instance: Any, status: int, category: Any, message: Any) -> None:
+            text = (message or b"").decode("utf-8", errors="replace").strip()
+            if text and status >= FMI2_WARNING:
+                self.log.append(text[:LOG_CHARS])
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:  # fmpy's C proxy formats the message's printf arguments
+            from fmpy.logging import addLoggerProxy
+
+            addLoggerProxy(ctypes.byref(callbacks))
+        except Exception:  # without it the format string is kept as it is
+            pass
+        return callbacks
 
     def start(
         self, inputs: dict[str, list[int]], outputs: dict[str, list[int]],
@@ -292,7 +328,8 @@ class FmpyStepper:
             instanceName=self.instance_name,
         )
         self._ins, self._outs = inputs, outputs
-        self._fmu.instantiate()
+        self._callbacks = self._logging_callbacks()  # held: the FMU calls it until freed
+        self._fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
         self._fmu.setupExperiment(startTime=t0)
         self._fmu.enterInitializationMode()
         for type_, vr, value in parameters:
@@ -328,6 +365,13 @@ class FmpyStepper:
             self._dir = None
 
 
+def failure_text(what: str, exc: Exception, log: Iterable[str] = ()) -> str:
+    """`control system FMU doStep failed: FMICallException: ...; the FMU logged: ...`."""
+    text = f"control system FMU {what} failed: {type(exc).__name__}: {exc}"
+    said = " | ".join(log)
+    return f"{text}; the FMU logged: {said}" if said else text
+
+
 class FmpyCallError(ControlSystemError):
     """An FMI call returned an error status: the system's ERROR."""
 
@@ -345,9 +389,8 @@ class CheckedStepper:
         except ControlSystemError:
             raise
         except Exception as exc:
-            raise FmpyCallError(
-                f"control system FMU {what} failed: {type(exc).__name__}: {exc}"
-            ) from exc
+            log = getattr(self.inner, "log", ())
+            raise FmpyCallError(failure_text(what, exc, log)) from exc
 
     def start(self, *args: Any) -> Values:
         return self._call("instantiation", self.inner.start, *args)  # type: ignore[no-any-return]

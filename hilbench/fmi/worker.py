@@ -114,7 +114,7 @@ def _end(process: Any, to_child: int, from_child: int) -> None:
 
 def serve(fd_in: int, fd_out: int) -> int:
     """The worker's end: an FmpyStepper driven by the bench's requests."""
-    from hilbench.fmi.control import FmpyStepper
+    from hilbench.fmi.control import FmpyStepper, failure_text
 
     stepper: FmpyStepper | None = None
     # what the FMU prints goes to stderr: the bench's tail of it explains a crash, and the
@@ -142,7 +142,8 @@ def serve(fd_in: int, fd_out: int) -> int:
                 answer = {"result": result}
             except Exception as exc:  # fmpy's FMICallException: the FMU said fmi2Error
                 what = {"start": "instantiation", "step": "doStep"}.get(op, op)
-                answer = {"error": f"control system FMU {what} failed: {type(exc).__name__}: {exc}"}
+                log = stepper.log if stepper is not None else ()
+                answer = {"error": failure_text(str(what), exc, log)}
             answers.write((json.dumps(answer) + "\n").encode())
     return 0
 
