@@ -369,7 +369,7 @@ def failure_text(what: str, exc: Exception, log: Iterable[str] = ()) -> str:
     """`control system FMU doStep failed: FMICallException: ...; the FMU logged: ...`."""
     text = f"control system FMU {what} failed: {type(exc).__name__}: {exc}"
     said = " | ".join(log)
-    return f"{text}; the FMU logged: {said}" if said else text
+    return f"{text.rstrip('.')}; the FMU logged: {said}" if said else text
 
 
 class FmpyCallError(ControlSystemError):

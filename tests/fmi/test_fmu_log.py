@@ -33,4 +33,4 @@ def test_the_error_of_a_fatal_do_step_carries_the_fmu_s_log(
     assert error is not None and error.kind == "control"
     text = str(error)
     assert "doStep failed" in text and "status 4 (fatal)" in text
-    assert "the FMU logged:" in text and "thruster allocation matrix is singular" in text
+    assert "(fatal); the FMU logged:" in text and "thruster allocation matrix is singular" in text
