@@ -25,6 +25,7 @@ shows it ("Seed robustness"): `hilbench report RUN_DIR` draws it from the record
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -78,14 +79,34 @@ def check(run_dir: Path, wanted: float) -> tuple[list[Row], list[str], list[str]
     return rows, notes, verdicts
 
 
+def _count(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"a count of at least 1, not {text!r}")
+    return n
+
+
+def _fraction(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
+    if not 0 <= x < 1:  # a share of the limit: 0.2 is 20 %
+        raise argparse.ArgumentTypeError(f"a fraction of the limit in [0, 1), not {text!r}")
+    return x
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hilbench seeds", description=__doc__.split("\n")[0])
     p.add_argument("paths", nargs="*", metavar="PATH", help="test cases to run")
-    p.add_argument("--seeds", type=int, default=20, help="seeds per item (default 20)")
+    p.add_argument("--seeds", type=_count, default=20, help="seeds per item (default 20)")
     p.add_argument("--record", help="check this run directory instead of running")
     p.add_argument(
         "--margin",
-        type=float,
+        type=_fraction,
         default=MARGIN_WANTED,
         help=f"margin wanted (default {MARGIN_WANTED})",
     )
@@ -138,9 +159,13 @@ def seeds_main(argv: list[str]) -> int:
     seeds = max((r.seeds for r in rows), default=0)
     print(f"seed_robustness {len(rows) - len(bad)}/{len(rows)} criteria at {seeds} seeds")
     if args.markdown:
-        Path(args.markdown).write_text(
-            "\n".join(_markdown(rows, args.margin)) + "\n", encoding="utf-8"
-        )
+        try:
+            markdown = Path(args.markdown)
+            markdown.parent.mkdir(parents=True, exist_ok=True)
+            markdown.write_text("\n".join(_markdown(rows, args.margin)) + "\n", encoding="utf-8")
+        except OSError as exc:
+            print(f"hilbench seeds: {args.markdown}: cannot write: {exc.strerror}", file=sys.stderr)
+            return EXIT_USAGE
     return EXIT_FAILED if bad else EXIT_OK
 
 
