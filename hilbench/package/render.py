@@ -17,6 +17,7 @@ from hilbench import __version__
 from hilbench.findings.model import Finding
 from hilbench.package.documents import Package
 from hilbench.report.templating import shown
+from hilbench.runner.record import RunRecord
 from hilbench.runner.results import safe_name
 
 TEMPLATES = Path(__file__).parent / "templates"
@@ -95,6 +96,16 @@ def simulator_rows(pkg: Package) -> list[tuple[str, str]]:
     return [(k, "; ".join(v)) for k, v in picks.items()]
 
 
+def case_status(record: RunRecord, case: str) -> str:
+    """A case's status in a run: its item's, or over its seed items (--seeds N) the worst,
+    `passed` only when every seed passed. "" when the run does not hold the case."""
+    from hilbench.runner.seeds import split_seeded_id
+
+    statuses = [it.status for it in record.items if split_seeded_id(it.id)[0] == case]
+    order = ("error", "failed", "not_run", "skipped", "passed")
+    return next((s for s in order if s in statuses), statuses[0] if statuses else "")
+
+
 def render_document(pkg: Package, which: str) -> str:
     title = {k: t for k, t, _, _ in DOCUMENTS}[which]
     template = {k: tpl for k, _, _, tpl in DOCUMENTS}[which]
@@ -104,8 +115,7 @@ def render_document(pkg: Package, which: str) -> str:
         run = runs_by_id.get(f.verified_in)
         if run is None:
             return ""
-        status = next((it.status for it in run.record.items if it.id == f.item), "")
-        return status or "item not in that run"
+        return case_status(run.record, f.item) or "item not in that run"
 
     return (
         environment()

@@ -180,3 +180,20 @@ def test_a_findings_register_that_is_not_there_is_refused_at_its_line(
     args = ["package", str(project.fat), "--program", str(project.program), "--out", str(out)]
     assert main([*args, "--findings", str(tmp_path / "none.yaml"), "--no-pdf"]) == 2
     assert "none.yaml: no such file" in capsys.readouterr().err and not out.exists()
+
+
+def test_a_case_s_status_in_a_run_at_several_seeds_is_the_worst_seed_s() -> None:
+    # the finding is on the case; the verifying run may hold it as case[seed=S] items
+    from hilbench.package.render import case_status
+    from hilbench.runner.record import ItemRecord, RunRecord
+
+    def run(*items: tuple[str, str]) -> RunRecord:
+        return RunRecord(
+            run_id="r", started="2026-12-20T00:00:00+00:00",
+            items=[ItemRecord(id=i, status=s) for i, s in items],
+        )  # fmt: skip
+
+    assert case_status(run(("a", "passed")), "a") == "passed"
+    assert case_status(run(("a[seed=1]", "passed"), ("a[seed=1001]", "passed")), "a") == "passed"
+    assert case_status(run(("a[seed=1]", "passed"), ("a[seed=1001]", "failed")), "a") == "failed"
+    assert case_status(run(("b", "passed")), "a") == ""
