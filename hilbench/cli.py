@@ -123,6 +123,11 @@ def _live_problems(args: argparse.Namespace, paths: list[str]) -> list[str]:
         return [f"--live watches one test item at one seed, without -n; {what} given"]
     if not 0 <= args.port <= 65535 or not 0 < args.pace <= 1000:
         return ["--port is 0-65535 (0: a free one); --pace is in (0, 1000]"]
+    if getattr(args, "record_case", None):
+        from hilbench.live.recording import record_case_problem
+
+        problem = record_case_problem(paths[0], args.record_case)
+        return [problem] if problem else []
     return []
 
 

@@ -50,6 +50,24 @@ def recorded_case(case: TestCase, used: list[Event], out: Path, seed: int) -> di
     return data
 
 
+def record_case_problem(case_path: str | Path, out: str | Path) -> str | None:
+    """Why `--record-case out` cannot hold a replayable case of the case at case_path, or
+    None: it must lie in the case's project, whose fixtures (by name from hilbench.toml, by
+    path confined to the project) the recorded case uses."""
+    from hilbench.project.config import find_project
+
+    here = find_project(case_path)
+    if here is None:
+        return None
+    there = find_project(Path(out).resolve().parent)
+    if there is not None and there.root == here.root:
+        return None
+    return (
+        f"--record-case {out}: outside the case's project {here.root}; the recorded case "
+        "would not find its fixtures there: record it inside that folder"
+    )
+
+
 def write_recorded_case(case: TestCase, used: list[Event], out: Path, seed: int) -> Path:
     data = recorded_case(case, used, out, seed)
     text = HEADER.format(id=case.id, seed=seed, name=out.name)
