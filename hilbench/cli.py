@@ -37,6 +37,8 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
     paths, sub, found = _program_and_substitution(args)
     watched = bool(getattr(args, "live", False))
     problems = problems or found or (_live_problems(args, paths) if watched else [])
+    if not watched and (getattr(args, "record_case", None) or getattr(args, "paused", False)):
+        problems = problems or ["--record-case and --paused need --live (a watched session)"]
     problems = problems or _validation_problems(paths, sub)
     live: list[str] = []
     if not problems and watched:
@@ -125,6 +127,11 @@ def _live_problems(args: argparse.Namespace, paths: list[str]) -> list[str]:
         return [f"--live watches one test item at one seed, without -n; {what} given"]
     if not 0 <= args.port <= 65535 or not 0 < args.pace <= 1000:
         return ["--port is 0-65535 (0: a free one); --pace is in (0, 1000]"]
+    if getattr(args, "record_case", None):
+        from hilbench.live.recording import record_case_problem
+
+        problem = record_case_problem(paths[0], args.record_case)
+        return [problem] if problem else []
     return []
 
 

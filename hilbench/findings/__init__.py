@@ -68,7 +68,9 @@ def after_run(run_dir: Path, register_path: Path | None, fmea: Path | None = Non
             )
         return lines
     new, done = apply(register, proposals)
-    if new != register:
+    if new != register or not register_path.exists():
+        # an empty register is written too: the file then says the run was checked, and
+        # `hilbench package` (which refuses a register that is missing) can name it
         write_register(register_path, new)
     for fid in done.added:
         f = new.by_id(fid)
@@ -192,6 +194,8 @@ def findings_main(argv: list[str]) -> int:
     try:
         register = load_register(path)
         if args.action in (None, "list"):
+            if not path.exists():  # a misspelt --file would otherwise list "0 open" in silence
+                print(f"hilbench: no findings register at {path} yet", file=sys.stderr)
             return _list(register, getattr(args, "status", None), getattr(args, "json", False))
         if args.action == "update":
             return _update(path, register, args)
@@ -199,6 +203,8 @@ def findings_main(argv: list[str]) -> int:
     except InputError as exc:
         print(exc, file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:  # stdout closed early (`| head`): nothing to say, no one to hear
+        return EXIT_FAILED
     except OSError as exc:
         print(
             InputError([Problem(str(path), None, "", f"cannot write: {exc.strerror}")]),

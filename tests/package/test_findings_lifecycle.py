@@ -174,3 +174,82 @@ def test_run_with_an_unreadable_register_says_so(project, tmp_path: Path, capsys
     assert _findings_after_run(project.fat, str(bad), None) is True
     err = capsys.readouterr().err
     assert "findings not updated" in err and f"{bad}:2:" in err and "item" in err
+
+
+def test_a_run_with_nothing_to_raise_still_writes_an_empty_register(tmp_path: Path) -> None:
+    # `hilbench package` refuses a register that is not there, so a clean FAT must leave one
+    from hilbench.findings import after_run
+
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "record.json").write_text(record("fat", item("passed")).model_dump_json())
+    register = tmp_path / "findings.yaml"
+    after_run(run, register)
+    assert register.is_file() and load_register(register) == Register()
+
+
+def test_a_closed_stdout_is_not_blamed_on_the_register(tmp_path: Path, monkeypatch, capsys) -> None:
+    import builtins
+
+    register = tmp_path / "findings.yaml"
+    write_register(register, Register(findings=[Finding(id="F-001", title="t", item="a")]))
+
+    def closed(*args: object, **kwargs: object) -> None:
+        raise BrokenPipeError(32, "Broken pipe")  # `hilbench findings list | head -1`
+
+    monkeypatch.setattr(builtins, "print", closed)
+    assert findings_main(["--file", str(register), "list"]) == 1
+    monkeypatch.undo()
+    assert "cannot write" not in capsys.readouterr().err
+
+
+def test_an_id_given_twice_is_named_at_its_second_line(tmp_path: Path) -> None:
+    register = tmp_path / "findings.yaml"
+    register.write_text(
+        "findings:\n  - id: F-001\n    title: a\n    item: x\n"
+        "  - id: F-001\n    title: b\n    item: y\n"
+    )
+    with pytest.raises(InputError) as exc:
+        load_register(register)
+    expected = "findings[1].id: 'F-001' given twice (first at line 2)"
+    assert str(exc.value) == f"{register}:5:9: {expected}"
+
+
+def seeded(status: str, seed: int, case: str = "case-a") -> ItemRecord:
+    return item(status, f"{case}[seed={seed}]").model_copy(update={"seed": seed})
+
+
+def test_a_case_failing_at_some_seeds_raises_one_finding_on_the_case() -> None:
+    # hilbench run --seeds 3: one finding per case, which a later run at one seed retests
+    run = record("fat", seeded("passed", 1), seeded("failed", 1001), seeded("failed", 2001))
+    proposals = propose(run, Register())
+    (new,) = proposals.new
+    assert new.item == "case-a" and new.title == "case-a: position kept failed"
+    assert new.evidence.endswith("(seed 1001; failing seeds 1001, 2001 of 3)")
+    fixed = Register(findings=[new.model_copy(update={"status": "fixed"})])
+    (change,) = propose(record("retest", item("passed")), fixed).changes
+    assert (change.id, change.after) == (new.id, "retest-passed")
+    again = record("retest", seeded("passed", 1), seeded("passed", 1001))
+    (change,) = propose(again, fixed).changes
+    assert change.after == "retest-passed"
+
+
+def test_a_failed_statistical_criterion_raises_a_finding() -> None:
+    from hilbench.runner.record import OverSeedsVerdict
+
+    share = OverSeedsVerdict(
+        case="case-a", criterion="loss detected", at_least=0.95, min_seeds=3, seeds=3,
+        passed=2, share=2 / 3, lower_bound=0.135, verdict="fail", failed_seeds=[1001],
+    )  # fmt: skip
+    run = record("fat", *(seeded("passed", s) for s in (1, 1001, 2001)))
+    run = run.model_copy(update={"over_seeds": [share]})
+    (new,) = propose(run, Register()).new
+    assert new.item == "case-a" and new.criterion == "loss detected"
+    assert new.evidence.startswith("case-a / loss detected: 2/3 seeds (66.7 %), at least 95.0 %")
+
+
+def test_listing_a_register_that_is_not_there_says_so(tmp_path: Path, capsys) -> None:
+    assert findings_main(["--file", str(tmp_path / "findngs.yaml"), "list"]) == 0
+    captured = capsys.readouterr()
+    assert f"no findings register at {tmp_path / 'findngs.yaml'}" in captured.err
+    assert "0 open, 0 fixed" in captured.out
