@@ -40,6 +40,9 @@ def program_argv(
     # pytest-benchmark, where installed, warns once per worker that xdist disables it; a
     # run of test cases has no benchmarks to disable
     argv += ["-p", "no:benchmark"]
+    # installed from a wheel, hilbench is imported before pytest loads its plugin entry point;
+    # its modules are not test files, so the assertion-rewrite warning says nothing to a user
+    argv += ["-W", "ignore::pytest.PytestAssertRewriteWarning"]
     if n and n != "0":
         argv += ["-n", str(n), "--max-worker-restart", str(MAX_WORKER_RESTARTS)]
     for flag, value in (("-k", k), ("-m", m)):

@@ -268,10 +268,12 @@ def failure_text(record: ItemRecord) -> str:
             if c.first_violation is not None
             else ""
         )
-        lines.append(
-            f"  {c.verdict.upper()} {c.name}: measured {_fmt(c.measured)} {c.unit}, "
-            f"limit {_fmt(c.limit)} {c.unit}{at}"
-        )
+        values = [
+            f"{k} {_fmt(v)} {c.unit}".rstrip()
+            for k, v in (("measured", c.measured), ("limit", c.limit))
+            if v is not None
+        ]
+        lines.append(f"  {c.verdict.upper()} {c.name}: {', '.join(values) or 'no value'}{at}")
         if c.detail:
             lines.append(f"    {c.detail}")
     return visible("\n".join(lines))

@@ -29,3 +29,16 @@ def test_a_long_reason_is_shown_whole_below_the_table() -> None:
 
 def test_no_reasons_block_when_nothing_needs_one() -> None:
     assert reason_lines([ItemRecord(id="hold", status="passed")]) == []
+
+
+def test_a_criterion_without_values_reads_without_dashes() -> None:
+    from hilbench.runner.record import CriterionResult
+    from hilbench.runner.results import failure_text
+
+    broken = CriterionResult(name="c", expression="e", verdict="error", detail="no column x")
+    failed = CriterionResult(
+        name="d", expression="e", verdict="fail", measured=1.2, limit=1.0, unit="m"
+    )
+    text = failure_text(ItemRecord(id="i", status="error", criteria=[broken, failed]))
+    assert "ERROR c: no value" in text and "- ," not in text
+    assert "FAIL d: measured 1.2 m, limit 1 m" in text
