@@ -412,6 +412,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("qualify", "score the test program on faulty control systems (mutants)"),
         ("init", "scaffold a test project: hilbench.toml, fixture folders, a case, CI"),
         ("seeds", "run the program at N seeds; worst value, limit and margin per criterion"),
+        ("campaign", "run a campaign: samples and capability searches over a test case"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -425,6 +426,7 @@ DELEGATED = {
     "qualify": ("hilbench.qualify", "qualify_main"),
     "init": ("hilbench.project.scaffold", "init_main"),
     "seeds": ("hilbench.qualify.seeds", "seeds_main"),
+    "campaign": ("hilbench.campaign.run", "campaign_main"),
 }
 
 

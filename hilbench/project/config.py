@@ -43,6 +43,11 @@ class ProjectSettings(BaseModel):
     link: str | dict[str, Any] | None = Field(
         None, description="`link:` (a kind, or a table) of every case that gives none"
     )
+    campaign: dict[str, Any] | None = Field(
+        None,
+        description='[campaign]: scheduler = "tcp://HOST:8786" (Dask) and workers = N (local) '
+        "for `hilbench campaign`",
+    )
 
 
 @dataclass(frozen=True)
