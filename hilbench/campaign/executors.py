@@ -193,7 +193,7 @@ class DaskExecutor:
         self.client = Client(address, timeout=connect_timeout, set_as_default=False)
         self.attempts = attempts
         self.pending = as_completed(with_results=False)
-        self.meta: dict[str, tuple[dict[str, Any], int, list[str]]] = {}
+        self.meta: dict[Any, tuple[dict[str, Any], int, list[str]]] = {}
 
     def submit(
         self, payload: dict[str, Any], attempt: int = 1, lost: list[str] | None = None
