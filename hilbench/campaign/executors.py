@@ -192,7 +192,7 @@ class DaskExecutor:
 
         self.client = Client(address, timeout=connect_timeout, set_as_default=False)
         self.attempts = attempts
-        self.pending = as_completed(with_results=False)
+        self.pending = as_completed(loop=self.client.loop, with_results=False)
         self.meta: dict[Any, tuple[dict[str, Any], int, list[str]]] = {}
 
     def submit(

@@ -284,7 +284,7 @@ def campaign_main(argv: list[str]) -> int:
     scheduler = None if args.local else (args.scheduler or scheduler)
     try:
         executor = _executor(scheduler, args.workers or workers, campaign.attempts, out)
-    except (ImportError, OSError, TimeoutError) as exc:
+    except (ImportError, OSError, TimeoutError, ValueError) as exc:
         print(
             f"hilbench campaign: cannot use the Dask scheduler {scheduler}: {exc}", file=sys.stderr
         )

@@ -139,8 +139,11 @@ class Store:
         tmp = self.out / ".limits.parquet.tmp"
         frame = pd.DataFrame(results)
         for c in frame.columns:
-            if c.startswith("p_") and frame[c].dtype == object:
-                frame[c] = frame[c].map(_text)
+            values = [r.get(c) for r in results]
+            if c.startswith("p_") and not all(
+                isinstance(v, int | float) and not isinstance(v, bool) for v in values
+            ):
+                frame[c] = [_text(v) for v in values]
         pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp)
         os.replace(tmp, path)
         return path
@@ -161,9 +164,9 @@ def rows_table(rows: list[dict[str, Any]], parameters: list[str], out: Path) -> 
         col = f"p_{name}"
         if col not in frame:
             frame[col] = None
-        values = list(frame[col])
+        values = [r.get(col) for r in rows]  # as set: pandas would make None a NaN
         numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
-        frame[col] = [float(v) for v in values] if numeric else [_text(v) for v in values]
+        frame[col] = [float(v or 0) if numeric else _text(v) for v in values]
     if "lost" in frame:
         frame["lost"] = ["; ".join(v) if isinstance(v, list) else str(v or "") for v in frame.lost]
     if "key" in frame:
