@@ -8,7 +8,7 @@ parameters:
   seed: {set: [seed]}
 grid:
   direction: {from: 0, to: 270, step: 90}
-  speed: [0.1, 0.9]
+  speed: [0.1, 1.5]
 monte_carlo:
   samples: 3
   draws:
