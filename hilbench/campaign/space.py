@@ -154,10 +154,21 @@ def apply(campaign: Campaign, data: dict[str, Any], values: dict[str, Any]) -> d
     return out
 
 
+def _canonical(node: Any) -> Any:
+    """90.0 and 90 are one value to the schema (a float field takes both): one in the key."""
+    if isinstance(node, dict):
+        return {k: _canonical(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_canonical(v) for v in node]
+    if isinstance(node, float) and node.is_integer():
+        return int(node)
+    return node
+
+
 def content_key(data: dict[str, Any]) -> str:
     """SHA-256 of the resolved test case and its seed; the id and title, which name the
     sample rather than say what it is, are left out."""
-    body = {k: v for k, v in data.items() if k not in ("id", "title")}
+    body = _canonical({k: v for k, v in data.items() if k not in ("id", "title")})
     text = json.dumps({"case": body, "seed": data.get("seed", 0)}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
 

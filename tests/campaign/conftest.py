@@ -72,8 +72,18 @@ def dask_cluster() -> Iterator[str]:
         for _ in range(2):
             procs.append(
                 subprocess.Popen(
-                    [dask, "worker", address, "--nworkers", "1", "--nthreads", "1"]
-                    + ["--no-dashboard", "--host", "127.0.0.1"],
+                    [
+                        dask,
+                        "worker",
+                        address,
+                        "--nworkers",
+                        "1",
+                        "--nthreads",
+                        "1",
+                        "--no-dashboard",
+                        "--host",
+                        "127.0.0.1",
+                    ],  # fmt: skip
                     start_new_session=True,
                     **quiet,  # type: ignore[call-overload]
                 )

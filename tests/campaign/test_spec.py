@@ -68,8 +68,8 @@ def test_a_value_the_test_case_refuses_names_the_parameter_value(tmp_path: Path)
 
 
 def test_each_parameter_is_sampled_exactly_once(tmp_path: Path) -> None:
-    text = problems(write(tmp_path, BASE + "grid: {speed: [1]}\n"
-                          "monte_carlo: {samples: 2, draws: {speed: {uniform: [0, 1]}}}\n"))  # fmt: skip
+    mc = "monte_carlo: {samples: 2, draws: {speed: {uniform: [0, 1]}}}\n"
+    text = problems(write(tmp_path, BASE + "grid: {speed: [1]}\n" + mc))
     assert "sampled in more than one place" in text
     text = problems(write(tmp_path, BASE + "grid: {}\n"))
     assert "'speed' is declared but neither on the grid, drawn nor searched" in text
@@ -114,6 +114,9 @@ def test_grid_range_and_sample_key_depend_on_content_only(tmp_path: Path) -> Non
     a, b = make_sample(c, t, pts[0], 0, None), make_sample(c, t, pts[0], 7, None)
     assert a.key == b.key  # where it sits in the space does not change what it is
     assert make_sample(c, t, pts[1], 1, None).key != a.key  # another seed: another sample
+    # 1 and 1.0 are one value to a float field: one sample
+    one = make_sample(c, t, {"speed": 1, "seed": 1}, 0, None)
+    assert make_sample(c, t, {"speed": 1.0, "seed": 1}, 0, None).key == one.key
     case = validate_sample(c, t, a)
     assert case.environment.current.speed == pytest.approx(0.1) and case.seed == 1
 
