@@ -69,24 +69,11 @@ def dask_cluster() -> Iterator[str]:
                 if time.monotonic() > deadline:
                     raise
                 time.sleep(0.2)
+        worker = [dask, "worker", address, "--nworkers", "1", "--nthreads", "1"]
+        worker += ["--no-dashboard", "--host", "127.0.0.1"]
         for _ in range(2):
             procs.append(
-                subprocess.Popen(
-                    [
-                        dask,
-                        "worker",
-                        address,
-                        "--nworkers",
-                        "1",
-                        "--nthreads",
-                        "1",
-                        "--no-dashboard",
-                        "--host",
-                        "127.0.0.1",
-                    ],  # fmt: skip
-                    start_new_session=True,
-                    **quiet,  # type: ignore[call-overload]
-                )
+                subprocess.Popen(worker, start_new_session=True, **quiet)  # type: ignore[call-overload]
             )
         client.wait_for_workers(2, timeout=60)
         client.close()
