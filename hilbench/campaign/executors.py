@@ -165,7 +165,14 @@ def _child(payload: dict[str, Any], result: Path, parent: int, scratch: str) -> 
         os.dup2(devnull, 2)
         from hilbench.campaign.worker import run_sample
 
-        out = run_sample(payload, scratch=scratch)
+        try:
+            out = run_sample(payload, scratch=scratch)
+        except Exception as exc:  # the bench's own fault: an error row, not a lost worker
+            from hilbench.runner.execute import traceback_text
+
+            reason = f"bench error: {type(exc).__name__}: {exc}"[:2000]
+            row = {"status": "error", "reason": reason, "traceback": traceback_text(exc)}
+            out = {"key": payload["key"], "row": row, "log": b"", "pid": os.getpid()}
         tmp = result.with_suffix(".tmp")
         tmp.write_bytes(pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL))
         tmp.rename(result)  # whole or absent: a child killed while writing left no result

@@ -21,7 +21,7 @@ from hilbench.campaign.executors import DaskExecutor, Done, Executor, LocalExecu
 from hilbench.campaign.search import Bisection
 from hilbench.campaign.space import Sample, make_sample, points, template_doc, validate_sample
 from hilbench.campaign.spec import Campaign, load_campaign
-from hilbench.campaign.store import Store, write_manifest
+from hilbench.campaign.store import InUse, Store, write_manifest
 from hilbench.campaign.worker import slug
 from hilbench.scenario.sources import Doc
 from hilbench.yamlload import InputError, Problem
@@ -150,7 +150,11 @@ def run_campaign(
     out.mkdir(parents=True, exist_ok=True)
     write_manifest(out, manifest(campaign, criteria))
     keep = campaign.keep_logs
-    store = Store(out, criteria, keep.failures, keep.worst)
+    try:
+        store = Store(out, criteria, keep.failures, keep.worst)
+    except InUse:
+        executor.close()
+        raise
     summary = Summary(out)
     waiting: dict[str, list[Sample]] = {}  # key -> the plan's samples awaiting that result
     last_flush = time.monotonic()
@@ -298,7 +302,7 @@ def campaign_main(argv: list[str]) -> int:
     progress = None if args.quiet else (lambda line: print(line, flush=True))
     try:
         summary = run_campaign(campaign, out, executor, progress)
-    except InputError as exc:
+    except (InputError, InUse) as exc:
         print(exc, file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

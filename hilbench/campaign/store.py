@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import bisect
 import contextlib
+import fcntl
 import json
 import os
 from pathlib import Path
@@ -42,6 +43,10 @@ LOGS = "logs"
 MAX_ROW_BYTES = 1_000_000
 
 
+class InUse(Exception):  # noqa: N818 (a state of the folder, as users see it)
+    pass
+
+
 class Store:
     def __init__(self, out: Path, criteria: dict[str, str], keep_failures: bool, worst: int):
         self.out = out
@@ -49,6 +54,12 @@ class Store:
         self.keep_failures = keep_failures
         self.worst = worst
         (out / LOGS).mkdir(parents=True, exist_ok=True)
+        self._lock = (out / ".lock").open("a")
+        try:  # one coordinator per directory: two would both append the same samples
+            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self._lock.close()
+            raise InUse(f"{out}: another `hilbench campaign` is writing here") from None
         self.rows: dict[str, dict[str, Any]] = {}
         self._worst: dict[str, list[tuple[float, str]]] = {s: [] for s in criteria.values()}
         self._load()
@@ -119,6 +130,7 @@ class Store:
 
     def close(self) -> None:
         self._file.close()
+        self._lock.close()
 
     def write_samples(self, keys: list[str], parameters: list[str]) -> Path:
         """The rows of these samples (in this order) as the Parquet dataset."""

@@ -85,8 +85,8 @@ def test_local_campaign_has_a_row_per_sample_and_a_report(local_small: Path) -> 
 def test_query_answers_sql_over_the_samples(local_small: Path) -> None:
     done = cli(
         "campaign", "query", str(local_small),
-        "SELECT p_speed, count(*) AS n, sum(CASE WHEN status = 'passed' THEN 1 ELSE 0 END) "
-        "AS passed FROM samples GROUP BY p_speed ORDER BY p_speed", "--csv",
+        "SELECT p_speed, count(*) AS n, count(*) FILTER (WHERE status = 'passed') AS passed "
+        "FROM samples GROUP BY p_speed ORDER BY p_speed", "--csv",
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["p_speed,n,passed", "0.1,12,12", "1.5,12,0"]
@@ -163,7 +163,7 @@ def test_dask_worker_killed_mid_sample_is_retried(dask_cluster: str, tmp_path: P
             busy = {w: t for w, t in client.processing().items() if t}
             if busy and (out / "rows.jsonl").is_file() and rows(out):
                 worker = next(iter(busy))
-                killed = client.scheduler_info()["workers"][worker]["pid"]
+                killed = client.run(os.getpid, workers=[worker])[worker]
                 os.kill(killed, signal.SIGKILL)  # the nanny starts a new one
             time.sleep(0.02)
         text, _ = proc.communicate(timeout=300)
