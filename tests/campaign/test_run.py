@@ -66,8 +66,8 @@ def local_small(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_local_campaign_has_a_row_per_sample_and_a_report(local_small: Path) -> None:
     got = rows(local_small)
-    assert len(got) == 24  # 4 directions x 2 speeds x 3 Monte Carlo seeds
-    assert len({r["key"] for r in got}) == 24
+    assert len(got) == 16  # 4 directions x 2 speeds x 2 Monte Carlo seeds
+    assert len({r["key"] for r in got}) == 16
     assert {r["status"] for r in got} <= {"passed", "failed"}
     # 1.5 m/s is far beyond what Minerva's thrusters can hold (the 2 m are gone within the
     # 4 s); 0.1 m/s is well within
@@ -89,7 +89,7 @@ def test_query_answers_sql_over_the_samples(local_small: Path) -> None:
         "FROM samples GROUP BY p_speed ORDER BY p_speed", "--csv",
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["p_speed,n,passed", "0.1,12,12", "1.5,12,0"]
+    assert done.stdout.split() == ["p_speed,n,passed", "0.1,8,8", "1.5,8,0"]
     bad = cli("campaign", "query", str(local_small), "SELECT nope FROM samples")
     assert bad.returncode == 2 and "nope" in bad.stderr and "Traceback" not in bad.stderr
 

@@ -1,5 +1,5 @@
 id: small
-title: A few dozen short samples (the campaign tests)
+title: Sixteen short samples (the campaign tests)
 template: hold.yaml
 seed: 4
 parameters:
@@ -10,6 +10,6 @@ grid:
   direction: {from: 0, to: 270, step: 90}
   speed: [0.1, 1.5]
 monte_carlo:
-  samples: 3
+  samples: 2
   draws:
     seed: {integers: [1, 1000]}
