@@ -84,6 +84,15 @@ def capability(limits: pd.DataFrame, manifest: dict[str, Any]) -> list[dict[str,
     return curves
 
 
+def _round(directions: np.ndarray) -> bool:
+    """Directions all around the circle: the gap from the last back to the first is no
+    wider than the widest gap between neighbours."""
+    d = np.sort(np.mod(directions, 360.0))
+    if len(d) < 3:
+        return False
+    return bool(d[0] + 360.0 - d[-1] <= np.max(np.diff(d)) + 1e-9)
+
+
 def polar_png(curves: list[dict[str, Any]], unit: str, title: str) -> str:
     from matplotlib.figure import Figure
 
@@ -94,14 +103,16 @@ def polar_png(curves: list[dict[str, Any]], unit: str, title: str) -> str:
     ax.set_theta_zero_location("N")  # north up, clockwise: the current's direction (NED)
     ax.set_theta_direction(-1)
     for c in curves:
-        theta = np.radians(np.append(c["direction"], c["direction"][:1]))
-        r = np.append(c["limit"], c["limit"][:1])
+        theta, r = np.radians(c["direction"]), c["limit"]
+        if _round(c["direction"]):  # the curve closes only over the whole circle
+            theta, r = np.append(theta, theta[:1]), np.append(r, r[:1])
         if c.get("worst"):
-            ax.plot(theta, r, color="#c0392b", lw=2.8, label=f"{c['label']} (worst)")
+            ax.plot(theta, r, "o-", color="#c0392b", lw=2.8, ms=3, label=f"{c['label']} (worst)")
         elif c["intact"]:
-            ax.plot(theta, r, color="#1b1b1b", lw=2.2, label=c["label"])
+            ax.plot(theta, r, "o-", color="#1b1b1b", lw=2.2, ms=3, label=c["label"])
         else:
-            ax.plot(theta, r, lw=1.0, alpha=0.8, label=c["label"])
+            ax.plot(theta, r, "o-", lw=1.0, ms=2, alpha=0.8, label=c["label"])
+    ax.set_rlim(0, None)
     ax.set_title(title, fontsize=10)
     ax.set_rlabel_position(112.5)
     ax.text(math.radians(112.5), ax.get_rmax() * 1.1, unit, fontsize=8, ha="center", color="#444")
