@@ -151,7 +151,7 @@ def run_campaign(
     write_manifest(out, manifest(campaign, criteria))
     keep = campaign.keep_logs
     try:
-        store = Store(out, criteria, keep.failures, keep.worst)
+        store = Store(out, criteria, keep.failures, keep.worst, keep.max_failures)
     except InUse:
         executor.close()
         raise

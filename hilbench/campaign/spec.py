@@ -184,6 +184,9 @@ class Search(Strict):
 class KeepLogs(Strict):
     failures: bool = Field(True, description="keep the log of every failed or errored sample")
     worst: int = Field(3, ge=0, le=1000, description="and of the N worst samples per criterion")
+    max_failures: int = Field(
+        200, ge=0, le=100_000, description="failed samples' logs kept at most (the first)"
+    )
 
 
 class ReportSetup(Strict):

@@ -48,10 +48,18 @@ class InUse(Exception):  # noqa: N818 (a state of the folder, as users see it)
 
 
 class Store:
-    def __init__(self, out: Path, criteria: dict[str, str], keep_failures: bool, worst: int):
+    def __init__(
+        self,
+        out: Path,
+        criteria: dict[str, str],
+        keep_failures: bool,
+        worst: int,
+        max_failures: int = 200,
+    ):
         self.out = out
         self.criteria = criteria  # name -> column slug
         self.keep_failures = keep_failures
+        self.max_failures = max_failures  # failed samples' logs kept at most (the first ones)
         self.worst = worst
         (out / LOGS).mkdir(parents=True, exist_ok=True)
         self._lock = (out / ".lock").open("a")
@@ -103,7 +111,11 @@ class Store:
     def _wanted(self, key: str) -> bool:
         row = self.rows.get(key)
         if row is not None and self.keep_failures and row.get("status") != "passed":
-            return True
+            if (self.out / LOGS / f"{key}.parquet").is_file():
+                return True
+            kept = sum(1 for _ in (self.out / LOGS).glob("*.parquet"))
+            if kept < self.max_failures + self.worst * len(self._worst):
+                return True
         return any(key == k for ranked in self._worst.values() for _, k in ranked)
 
     def has(self, key: str) -> bool:
