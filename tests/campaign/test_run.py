@@ -174,3 +174,26 @@ def test_dask_worker_killed_mid_sample_is_retried(dask_cluster: str, tmp_path: P
     got = rows(out)
     assert len(got) == 8 and len({r["key"] for r in got}) == 8, text
     assert any(r["attempts"] > 1 for r in got), text
+
+
+def test_search_limits_are_bracketed_by_their_probes(tmp_path: Path) -> None:
+    out = tmp_path / "search"
+    done = cli("campaign", str(DATA / "search.yaml"), "--out", str(out), "-q")
+    assert done.returncode == 0, done.stdout + done.stderr
+    import pyarrow.parquet as pq
+
+    limits = pq.read_table(out / "limits.parquet").to_pylist()
+    probes = rows(out)
+    assert {r["p_failure"] for r in limits} == {"none", "1"}
+    by_failure: dict[str, float] = {}
+    for lim in limits:
+        mine = [r for r in probes if r["group"] == lim["group"]]
+        assert len(mine) == lim["probes"]
+        passed = [r["p_speed"] for r in mine if r["status"] == "passed"]
+        failed = [r["p_speed"] for r in mine if r["status"] != "passed"]
+        assert lim["limit"] == max(passed) and lim["fails_at"] == min(failed)
+        assert lim["fails_at"] - lim["limit"] <= 0.4
+        by_failure[lim["p_failure"]] = lim["limit"]
+    # a current across the vehicle with its only lateral thruster gone: never easier
+    assert by_failure["1"] <= by_failure["none"]
+    assert "capability plot" in (out / "report.html").read_text()
