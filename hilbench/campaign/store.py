@@ -79,9 +79,11 @@ class Store:
             return
         with path.open("rb") as f:
             lines = f.read().split(b"\n")
+        lines.pop()  # after the last newline: empty, or a row cut short (its sample runs again)
         good = 0
         for raw in lines:
             if not raw.strip():
+                good += len(raw) + 1
                 continue
             if len(raw) > MAX_ROW_BYTES:
                 break
@@ -92,7 +94,7 @@ class Store:
             if isinstance(row, dict) and "key" in row:
                 self.rows.setdefault(row["key"], row)
                 self._rank(row)
-                good += len(raw) + 1
+            good += len(raw) + 1
         with path.open("r+b") as f:  # the cut line goes, so the next row starts clean
             f.truncate(good)
 
