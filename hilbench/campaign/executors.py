@@ -48,7 +48,7 @@ class Done:
 
 
 class Executor(Protocol):
-    def submit(self, payload: dict[str, Any]) -> None: ...
+    def submit(self, payload: dict[str, Any], first: bool = False) -> None: ...
     def wait(self) -> list[Done]: ...
     def running(self) -> int: ...
     def close(self) -> None: ...
@@ -76,8 +76,12 @@ class LocalExecutor:
         self.children: dict[int, _Child] = {}
         _warm_imports()
 
-    def submit(self, payload: dict[str, Any]) -> None:
-        self.queue.append((payload, 1, []))
+    def submit(self, payload: dict[str, Any], first: bool = False) -> None:
+        """first: ahead of the queue (a search's next probe: searches end one by one)."""
+        if first:
+            self.queue.insert(0, (payload, 1, []))
+        else:
+            self.queue.append((payload, 1, []))
 
     def running(self) -> int:
         return len(self.children) + len(self.queue)
@@ -203,12 +207,19 @@ class DaskExecutor:
         self.meta: dict[Any, tuple[dict[str, Any], int, list[str]]] = {}
 
     def submit(
-        self, payload: dict[str, Any], attempt: int = 1, lost: list[str] | None = None
+        self,
+        payload: dict[str, Any],
+        first: bool = False,
+        attempt: int = 1,
+        lost: list[str] | None = None,
     ) -> None:
         from hilbench.campaign.worker import run_sample
 
         key = f"hilbench-sample-{payload['key']}-{attempt}"
-        fut = self.client.submit(run_sample, payload, key=key, pure=False, retries=0)
+        priority = 1 if first else 0  # a search's next probe first: searches end one by one
+        fut = self.client.submit(
+            run_sample, payload, key=key, pure=False, retries=0, priority=priority
+        )
         self.meta[fut.key] = (payload, attempt, list(lost or []))
         self.pending.add(fut)
 
@@ -236,7 +247,7 @@ class DaskExecutor:
             if isinstance(exc, KilledWorker):
                 lost = [*lost, f"worker lost: {exc}"]
                 if attempt < self.attempts:
-                    self.submit(payload, attempt + 1, lost)
+                    self.submit(payload, True, attempt + 1, lost)
                     continue
                 out.append(Done(key, None, attempt, lost, f"worker lost {len(lost)} time(s)"))
             else:

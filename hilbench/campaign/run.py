@@ -160,19 +160,25 @@ def run_campaign(
     last_flush = time.monotonic()
     params = list(campaign.parameters)
 
-    def hand_out(samples: list[Sample]) -> None:
+    followups: set[str] = set()  # a search's next probes: run before new searches start
+
+    def hand_out(samples: list[Sample], follow: bool = False) -> None:
         ready = list(samples)
+        if follow:
+            followups.update(s.key for s in ready)
         while ready:
             s = ready.pop(0)
             if store.has(s.key):
                 summary.cached += s.key not in waiting
-                ready += plan.on_row(s, store.rows[s.key])
+                more = plan.on_row(s, store.rows[s.key])
+                followups.update(m.key for m in more)
+                ready += more
                 continue
             if s.key in waiting:
                 waiting[s.key].append(s)
                 continue
             waiting[s.key] = [s]
-            executor.submit(s.payload(campaign.timeout))
+            executor.submit(s.payload(campaign.timeout), first=s.key in followups)
 
     try:
         hand_out(plan.initial())
@@ -187,7 +193,7 @@ def run_campaign(
                 nxt: list[Sample] = []
                 for s in samples:
                     nxt += plan.on_row(s, row)
-                hand_out(nxt)
+                hand_out(nxt, follow=True)
                 if progress is not None:
                     progress(_progress_line(summary, plan, row))
             if time.monotonic() - last_flush > FLUSH_S:
