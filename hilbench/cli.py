@@ -587,6 +587,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("package", "the HIL test package: test program, procedures and report (HTML, PDF)"),
         ("dossier", "the simulator qualification dossier (checks of the models, sensors)"),
         ("findings", "the findings register: list, update, apply a run's proposals"),
+        ("campaign", "run a campaign: samples and capability searches over a test case"),
     ):
         sub.add_parser(name, help=text, add_help=False)
     return parser
@@ -604,6 +605,7 @@ DELEGATED = {
     "package": ("hilbench.package", "package_main"),
     "dossier": ("hilbench.package", "dossier_main"),
     "findings": ("hilbench.findings", "findings_main"),
+    "campaign": ("hilbench.campaign.run", "campaign_main"),
 }
 
 
