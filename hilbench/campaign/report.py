@@ -20,6 +20,7 @@ import jinja2
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
+from markupsafe import Markup
 
 from hilbench.campaign.stats import clopper_pearson, spearman, wilson
 from hilbench.campaign.store import LIMITS, SAMPLES, read_manifest
@@ -93,10 +94,11 @@ def _round(directions: np.ndarray) -> bool:
     return bool(d[0] + 360.0 - d[-1] <= np.max(np.diff(d)) + 1e-9)
 
 
-def polar_png(curves: list[dict[str, Any]], unit: str, title: str) -> str:
+def polar_svg(curves: list[dict[str, Any]], unit: str, title: str) -> Markup:
+    """The capability plot as an inline vector figure (the run report's style and size)."""
     from matplotlib.figure import Figure
 
-    from hilbench.report.canvas import to_png
+    from hilbench.report.canvas import Plot, to_svg
 
     fig = Figure(figsize=(6.4, 6.0))
     ax: Any = fig.add_subplot(projection="polar")  # PolarAxes
@@ -118,7 +120,7 @@ def polar_png(curves: list[dict[str, Any]], unit: str, title: str) -> str:
     ax.text(math.radians(112.5), ax.get_rmax() * 1.1, unit, fontsize=8, ha="center", color="#444")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     fig.subplots_adjust(left=0.06, right=0.68, top=0.9, bottom=0.06)
-    return to_png(fig)
+    return Plot(title, to_svg(fig)).inline("capability")
 
 
 def pass_rates(samples: pd.DataFrame, manifest: dict[str, Any]) -> list[dict[str, Any]]:
@@ -228,7 +230,7 @@ def write_report(out: Path) -> Path:
     search = manifest.get("search") or {}
     unit = manifest["parameters"].get(search.get("parameter", ""), {}).get("unit", "")
     polar = (
-        polar_png(curves, unit, f"limiting {search.get('parameter')} ({unit}) per direction")
+        polar_svg(curves, unit, f"limiting {search.get('parameter')} ({unit}) per direction")
         if curves
         else None
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from hilbench.campaign.report import _round, capability, polar_png
+from hilbench.campaign.report import _round, capability, polar_svg
 
 
 def limits() -> pd.DataFrame:
@@ -25,7 +25,7 @@ def test_curves_name_intact_and_mark_the_smallest_envelope_worst() -> None:
     # failure 5 failed at the search's low (limit 0) where it was probed: the worst
     assert by["failure=5"]["worst"] and by["failure=5"]["limit"].tolist() == [0.0]
     assert not by["failure=4"]["worst"]
-    assert polar_png(curves, "m/s", "t")  # draws
+    assert polar_svg(curves, "m/s", "t").startswith("<svg")  # draws, inline vector
 
 
 def test_a_curve_closes_only_around_the_whole_circle() -> None:
