@@ -53,6 +53,7 @@ def _cmd_run(args: argparse.Namespace, extra: list[str]) -> int:
         args.link,
         verbose=bool(args.verbose),
         vessel=getattr(args, "vessel", None),
+        sensors=getattr(args, "sensors", None),
     )
     if not args.fmea and paths != args.paths and not (Path("fixtures") / "fmea").is_dir():
         args.fmea = _shipped_worksheet()  # hilbench:fmea traces to the shipped worksheet
@@ -215,6 +216,7 @@ def _program_and_substitution(args: argparse.Namespace) -> tuple[list[str], Any,
             getattr(args, "control_command", None),
             getattr(args, "link", None),
             getattr(args, "vessel", None),
+            getattr(args, "sensors", None),
         )
     except SubstitutionError as exc:
         return args.paths, Substitution(), [str(exc)]
@@ -258,8 +260,9 @@ def _validation_problems(paths: list[str], sub: Any = None) -> list[str]:
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
         return [f"{p}: no such file or directory" for p in missing]
-    vessel = getattr(sub, "vessel", None)
-    problems = [str(p) for p in validate_paths([Path(p) for p in paths], vessel=vessel)]
+    vessel, sensors = getattr(sub, "vessel", None), getattr(sub, "sensors", None)
+    found = validate_paths([Path(p) for p in paths], vessel=vessel, sensors=sensors)
+    problems = [str(p) for p in found]
     return problems or _setup_problems(paths, sub)
 
 
@@ -273,7 +276,8 @@ def _setup_problems(paths: list[str], sub: Any = None) -> list[str]:
 
     problems: list[str] = []
     for path in paths:
-        for original in load_testcases(Path(path), vessel=getattr(sub, "vessel", None)):
+        vessel, sensors = getattr(sub, "vessel", None), getattr(sub, "sensors", None)
+        for original in load_testcases(Path(path), vessel=vessel, sensors=sensors):
             case, _, skip = substitute_case(original, sub or Substitution())
             if skip:
                 continue
@@ -409,7 +413,8 @@ substitution (docs/control.md, "Running a program against your system"):
   when --link names another, is SKIPPED with the reason. The record and the report say
   which system ran and what it replaced. --vessel NAME puts every case on that vessel
   (its propulsion and sensor pack too); a case whose `requires:` the vehicle does not
-  meet is SKIPPED with the reason (docs/vehicles.md).
+  meet is SKIPPED with the reason (docs/vehicles.md). --sensors NAME gives every case
+  that sensor pack instead of its vessel's own (a BlueROV2 with a USBL: bluerov2-ugps).
 
 pytest options pass through unchanged, for example:
   --lf, --ff            rerun the items that failed last time (first)
@@ -454,6 +459,12 @@ def _add_substitution_options(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         help="run every case on this vessel fixture, with its propulsion and sensor pack "
         "(docs/vehicles.md); cases whose requires: it does not meet are skipped",
+    )
+    parser.add_argument(
+        "--sensors",
+        metavar="NAME",
+        help="run every case with this sensor pack fixture instead of the vessel's own "
+        "(with or without --vessel; docs/vehicles.md)",
     )
 
 

@@ -57,14 +57,17 @@ def substitution_argv(
     *,
     verbose: bool = False,
     vessel: str | None = None,
+    sensors: str | None = None,
 ) -> list[str]:
-    """The plugin's options for `hilbench run --control/--control-command/--link/--vessel/-v`."""
+    """The plugin's options for `hilbench run --control/--control-command/--link/--vessel/
+    --sensors/-v`."""
     argv: list[str] = []
     for flag, value in (
         ("--hilbench-control", control),
         ("--hilbench-control-command", control_command),
         ("--hilbench-link", link),
         ("--hilbench-vessel", vessel),
+        ("--hilbench-sensors", sensors),
     ):
         if value is not None:
             argv.append(f"{flag}={value}")  # one token: a command may start with '-'

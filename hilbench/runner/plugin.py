@@ -134,6 +134,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         default=None,
         help="run every case on this vessel fixture, its propulsion and its sensor pack",
     )
+    group.addoption(
+        "--hilbench-sensors", default=None, help="run every case with this sensor pack fixture"
+    )
     group.addoption("--hilbench-verbose", action="store_true", help="one line per item as it ends")
     group.addoption(
         "--hilbench-live", default=None, help="watch the item live: hilbench.live options (JSON)"
@@ -245,8 +248,8 @@ class YamlTestFile(pytest.File):
         here = self.config.invocation_params.dir  # the folders named: extends' project
         named = [here / str(a).split("::")[0] for a in self.config.args]
         try:
-            vessel = self.config.stash[_substitution_key].vessel
-            cases = load_testcases(self.path, named, vessel=vessel)
+            given = self.config.stash[_substitution_key]
+            cases = load_testcases(self.path, named, vessel=given.vessel, sensors=given.sensors)
         except InputError as exc:
             yield InvalidTestCase.from_parent(self, name=self.path.stem, problems=str(exc))
             return

@@ -317,6 +317,6 @@ def run_substitution(items: list[ItemRecord]) -> dict[str, Any]:
     out["not_substitutable"] = skipped
     vessel = given[0].get("vessel")  # --vessel: the vehicle every case was put on
     if isinstance(vessel, dict):
-        keys = ("vessel", "vessel_name", "propulsion", "sensors")
+        keys = ("vessel", "vessel_name", "propulsion", "sensors", "sensors_given")
         out["vessel"] = {k: vessel[k] for k in keys if k in vessel}
     return out

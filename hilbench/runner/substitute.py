@@ -54,10 +54,11 @@ class Substitution:
     command: tuple[str, ...] | None = None
     link: str | None = None
     vessel: str | None = None  # a vessel fixture name (the cases load on it)
+    sensors: str | None = None  # a sensor pack name (every case uses it)
 
     @property
     def active(self) -> bool:
-        return bool(self.control or self.command or self.link or self.vessel)
+        return bool(self.control or self.command or self.link or self.vessel or self.sensors)
 
     @property
     def replaces_control(self) -> bool:
@@ -74,11 +75,17 @@ class Substitution:
             parts.append(f"--link {self.link}")
         if self.vessel:
             parts.append(f"--vessel {self.vessel}")
+        if self.sensors:
+            parts.append(f"--sensors {self.sensors}")
         return " ".join(parts)
 
 
 def parse_substitution(
-    control: str | None, command: str | None, link: str | None, vessel: str | None = None
+    control: str | None,
+    command: str | None,
+    link: str | None,
+    vessel: str | None = None,
+    sensors: str | None = None,
 ) -> Substitution:
     """The options checked and the path form resolved (its folder put on sys.path and on
     PYTHONPATH, so that a control process of a tcp or serial link finds it too).
@@ -101,8 +108,15 @@ def parse_substitution(
             f"--vessel {vessel!r}: expected a vessel fixture name (found in the project's "
             "fixtures/vessels/ or hilbench's), such as bluerov2"
         )
+    if sensors is not None and not re.match(FIXTURE_NAME, sensors):
+        raise SubstitutionError(
+            f"--sensors {sensors!r}: expected a sensor pack fixture name (found in the "
+            "project's fixtures/sensors/ or hilbench's), such as bluerov2-ugps"
+        )
     module = resolve_control_spec(control) if control else None
-    return Substitution(control=module, given=control, command=argv, link=link, vessel=vessel)
+    return Substitution(
+        control=module, given=control, command=argv, link=link, vessel=vessel, sensors=sensors
+    )
 
 
 def _command_argv(command: str) -> tuple[str, ...]:
@@ -291,6 +305,7 @@ def substitution_from_options(getoption: Any) -> Substitution:
         getoption("--hilbench-control-command"),
         getoption("--hilbench-link"),
         getoption("--hilbench-vessel"),
+        getoption("--hilbench-sensors"),
     )
 
 

@@ -47,10 +47,11 @@ def testcase_files(path: str | Path) -> list[Path]:
 
 
 def _items(
-    path: Path, root: Path, vessel: str | None = None
+    path: Path, root: Path, vessel: str | None = None, sensors: str | None = None
 ) -> tuple[list[TestCase], list[Problem]]:
     """The test items of one file (its `extends:` chain from under root); `vessel`: run on
-    this vessel instead of the one the case names (hilbench run --vessel)."""
+    this vessel instead of the one the case names (hilbench run --vessel); `sensors`: with
+    this sensor pack (--sensors)."""
     try:
         doc = resolve_extends(path, root=root)
         if isinstance(doc.data, dict):  # the project's control: and link:, unless given
@@ -58,11 +59,14 @@ def _items(
     except InputError as exc:
         return [], exc.problems
     moved: dict[str, Any] | None = None
-    if vessel is not None and isinstance(doc.data, dict):
+    if (vessel is not None or sensors is not None) and isinstance(doc.data, dict):
         try:
-            doc.data, moved = on_vessel(doc, vessel)
+            doc.data, moved = on_vessel(doc, vessel, sensors)
         except VehicleError as exc:
-            return [], [doc.problem(("vessel",), f"--vessel {vessel}: {exc}")]
+            given = " ".join(
+                f"--{k} {v}" for k, v in (("vessel", vessel), ("sensors", sensors)) if v
+            )
+            return [], [doc.problem(("vessel",), f"{given}: {exc}")]
     given = doc.data.get("id") if isinstance(doc.data, dict) else None
     base_id = given if isinstance(given, str) and given else path.stem
     try:
@@ -183,7 +187,10 @@ def _named_folder(file: Path, named: Iterable[Path]) -> Path | None:
 
 
 def _load(
-    paths: Iterable[str | Path], named: Iterable[Path] = (), vessel: str | None = None
+    paths: Iterable[str | Path],
+    named: Iterable[Path] = (),
+    vessel: str | None = None,
+    sensors: str | None = None,
 ) -> tuple[list[TestCase], list[Problem]]:
     cases: list[TestCase] = []
     problems: list[Problem] = []
@@ -199,7 +206,7 @@ def _load(
                 problems.append(Problem(str(f), None, "", message))
                 continue
             try:
-                items, found = _items(f, root, vessel)
+                items, found = _items(f, root, vessel, sensors)
             except RecursionError:  # a walk over data nested deeper than the stack allows
                 items, found = [], [Problem(str(f), None, "", "nested too deeply")]
             cases += items
@@ -226,22 +233,28 @@ def _duplicate_ids(cases: list[TestCase]) -> list[Problem]:
 
 
 def load_testcases(
-    path: str | Path, named: Iterable[Path] = (), vessel: str | None = None
+    path: str | Path,
+    named: Iterable[Path] = (),
+    vessel: str | None = None,
+    sensors: str | None = None,
 ) -> list[TestCase]:
     """All test items at path (a file, or a directory searched recursively for *.yaml).
 
     named: the paths given on the command line, when path is one file found below them:
     without a project marker, the outermost named folder holding it is the project that
     `extends:` may reach (merge.project_root). vessel: a vessel fixture name that replaces
-    every case's vessel, propulsion and sensor pack (hilbench.scenario.onvessel). Raises
-    InputError listing every problem.
+    every case's vessel, propulsion and sensor pack (hilbench.scenario.onvessel); sensors: a
+    sensor pack name that replaces every case's pack (--sensors). Raises InputError listing
+    every problem.
     """
-    cases, problems = _load([path], named, vessel)
+    cases, problems = _load([path], named, vessel, sensors)
     if problems:
         raise InputError(problems)
     return cases
 
 
-def validate_paths(paths: Iterable[str | Path], vessel: str | None = None) -> list[Problem]:
+def validate_paths(
+    paths: Iterable[str | Path], vessel: str | None = None, sensors: str | None = None
+) -> list[Problem]:
     """Every problem in the test cases at paths (empty: all valid), for `hilbench validate`."""
-    return _load(paths, vessel=vessel)[1]
+    return _load(paths, vessel=vessel, sensors=sensors)[1]
