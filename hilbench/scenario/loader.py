@@ -63,10 +63,10 @@ def _items(
         try:
             doc.data, moved = on_vessel(doc, vessel, sensors)
         except VehicleError as exc:
-            given = " ".join(
+            options = " ".join(
                 f"--{k} {v}" for k, v in (("vessel", vessel), ("sensors", sensors)) if v
             )
-            return [], [doc.problem(("vessel",), f"{given}: {exc}")]
+            return [], [doc.problem(("vessel",), f"{options}: {exc}")]
     given = doc.data.get("id") if isinstance(doc.data, dict) else None
     base_id = given if isinstance(given, str) and given else path.stem
     try:
