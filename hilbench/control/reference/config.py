@@ -207,7 +207,7 @@ class AlarmConfig(_Section):
 
 
 class ReferenceDPConfig(_Section):
-    tuning: Literal["minerva", "sf30k", "generic"] = "generic"
+    tuning: Literal["minerva", "sf30k", "bluerov2", "generic"] = "generic"
     initial_mode: Literal["dp", "idle"] = "dp"
     signal: SignalConfig = SignalConfig()
     observer: ObserverConfig = ObserverConfig()
@@ -235,6 +235,38 @@ TUNINGS: dict[str, dict[str, Any]] = {
             "thruster_time_constant": 0.3,  # fixtures/propulsion/sf30k.yaml
         },
     },
+    # BlueROV2 (Wu 2018; six T200): 11.5 kg, 0.28 kg m^2 in yaw, 51 N per thruster. The
+    # defaults are Minerva's numbers in newtons and are wrong here by the vehicle's size:
+    # pole placement at Minerva's 0.8 rad/s gives Kp = M w^2 = 0.18 N m/rad in yaw, which
+    # the Munk moment (Y_vdot - X_udot) u v and the tilt of a frame with 2.3 N m/rad of
+    # restoring already exceed at 0.1 m/s (the heading wandered +-45 deg in calm water);
+    # 150 N of integral is beyond the vehicle's 129 N bollard thrust; 20 N/sqrt(Hz) of force
+    # noise is a sixth of it. Scaled to the vehicle, not to any test's result:
+    "bluerov2": {
+        "tuning": "bluerov2",
+        "observer": {
+            # the UGPS G2 at 100 m: 0.25 deg per angle = 0.44 m (fixtures/sensors/bluerov2-ugps)
+            "sigma_hipap": 0.5,
+            # Minerva's / 10 (mass with added mass about 17 kg against Minerva's hundreds)
+            "q_force": (2.0, 2.0, 2.0, 0.3),
+            "q_force_unaided": (6.0, 6.0, 4.0, 0.6),
+            "q_bias": (0.1, 0.1, 0.1, 0.02),
+        },
+        "controller": {
+            # yaw 2 rad/s (Kp 1.1 N m/rad, Kd 1.0 N m s/rad): still under a tenth of the
+            # thrusters' 0.1 s lag; horizontal 0.5 rad/s
+            "bandwidth": (0.5, 0.5, 0.5, 2.0),
+            "integral_limit": (15.0, 15.0, 15.0, 3.0),  # N, N m: about 1/10 of the bollard thrust
+        },
+        "alarms": {
+            "thruster_rated_power": 390.0,  # W, T200 at 16 V and 24 A (Blue Robotics data)
+            "power_limit": 1180.0,  # W, 80 % of the 1480 W supply (fixtures/propulsion/bluerov2)
+            "thruster_time_constant": 0.1,  # s, fixtures/propulsion/bluerov2.yaml
+            # 50 N s is 0.16 s of a Minerva thruster's 317 N bollard thrust (rho D^4 K_T
+            # n_max^2); the same 0.16 s of a T200's 51 N is 8 N s
+            "failure_min_impulse": 8.0,
+        },
+    },
     "generic": {"tuning": "generic"},
 }
 
@@ -246,6 +278,8 @@ def tuning_for_model(name: str) -> str:
         return "minerva"
     if "sf30k" in key:
         return "sf30k"
+    if "bluerov2" in key:
+        return "bluerov2"
     return "generic"
 
 
