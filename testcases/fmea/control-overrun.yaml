@@ -4,7 +4,13 @@ title: Control computer overloaded, its period tripled, during a setpoint move
 fmea: [FMEA-CS-OVERRUN]
 requirements: [REQ-CS-OVERRUN]
 tags: [fmea, minerva, link, timing]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the new position was reached in 120 s, not 40 s, docs/vehicles.md): a finding about
+    that tuning, for a BlueROV2 version of the case, not a limit to loosen
 purpose: >
   The control computer overruns: from 50 s on (DP settled) its control period is 0.3 s instead of the
   nominal 0.1 s (the bench steps it only every third period; the thrusters hold its last

@@ -4,7 +4,14 @@ title: A current across of about 1.6 times the vessel's top sway speed, beyond i
 fmea: [FMEA-ENV-CURRENT-EXCESS]
 requirements: [REQ-ENV-EXCESS]
 tags: [fmea, minerva, environment]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
+    modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below
+    its centre of buoyancy against 2.3 N m/rad of righting moment (pitch past 85 deg,
+    docs/vehicles.md)
 purpose: >
   A 1.2 m/s current across Minerva needs about 840 N of sway force (584 N s^2/m^2 x 1.44
   m^2/s^2) against some 350 N of lateral and toed aft thrust: position is lost whatever the

@@ -7,6 +7,12 @@ tags: [fmea, minerva, dvl, thruster]
 requires:
   sensors: [dvl, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
   dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
+    modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below
+    its centre of buoyancy against 2.3 N m/rad of righting moment (pitch past 85 deg,
+    docs/vehicles.md)
 purpose: >
   The DVL drops out for 60 s while the vehicle moves 20 m north across a 0.3 m/s current.
   Without velocity aiding the observer's velocity is its model's and its bias absorbs the

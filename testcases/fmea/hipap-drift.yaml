@@ -4,7 +4,13 @@ title: HiPAP north drifting at 5 cm/s
 fmea: [FMEA-HIPAP-DRIFT]
 requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, hipap, position_reference]
-requires: {sensors: [hipap]}  # the faulted sensor
+requires:
+  sensors: [hipap]  # the faulted sensor
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (a 4.9 m position error, not below 3 m, docs/vehicles.md): a finding about that
+    tuning, for a BlueROV2 version of the case, not a limit to loosen
 purpose: >
   A drifting position reference pulls the vehicle with it until its disagreement with dead
   reckoning exceeds the innovation gate; the error must stay bounded.

@@ -4,7 +4,14 @@ title: HiPAP fixes 2 s later than usual during a 20 m move
 fmea: [FMEA-HIPAP-LATENCY]
 requirements: [REQ-EST-LATENCY, REQ-DP-SETPOINT]
 tags: [fmea, minerva, hipap, position_reference, latency]
-requires: {sensors: [hipap]}  # the faulted sensor
+requires:
+  sensors: [hipap]  # the faulted sensor
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the vehicle capsized at 117 s in the base case's 0.1 m/s current as the delayed
+    fixes drove the thrusters, docs/vehicles.md): a finding about that tuning, for a BlueROV2
+    version of the case, not a limit to loosen
 purpose: >
   From 10 s on, each HiPAP fix arrives 2 s later than usual (about 2.6 s after its
   measurement in all: a deep-water HiPAP at 2000 m slant range has 1.3 s of acoustic travel

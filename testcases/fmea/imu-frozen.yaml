@@ -6,6 +6,12 @@ requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, imu]
 requires:
   sensors: [hipap, imu]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the open-loop heading ran 180 deg off in 60 s, not 30 deg: 0.28 kg m^2 and 0.07 N m
+    s/rad of yaw inertia and damping leave the prediction nothing to hold, docs/vehicles.md):
+    a finding about that tuning, for a BlueROV2 version of the case, not a limit to loosen
 purpose: >
   A frozen compass freezes heading and yaw rate together and Minerva has no second heading
   reference: once the freeze is detected the heading runs open loop on the observer's

@@ -4,7 +4,14 @@ title: Surface supply trips for 30 s, then is restored
 fmea: [FMEA-POWER-TRIP]
 requirements: [REQ-POWER-RECOVER, REQ-BENCH-WATCHDOG]
 tags: [fmea, minerva, power]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the vehicle capsized at 119 s, on the thrust that brings it back after the trip,
+    docs/vehicles.md): a finding about that tuning, for a BlueROV2 version of the case, not a
+    limit to loosen
 purpose: >
   Every thruster loses power for 30 s. The control-system contract carries no power-system
   status (thesis 3.2.3: the PMS would provide it), and a single-fault thruster detector

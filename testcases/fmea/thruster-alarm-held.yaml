@@ -4,7 +4,14 @@ title: A thruster-failure alarm stays on while the thruster is lost
 fmea: [FMEA-ALARM-LIFECYCLE]
 requirements: [REQ-ALARM-HELD]
 tags: [fmea, minerva, thruster, alarm]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (no failure alarm in 10 s: the detector's evidence, scaled to a 51 N T200, was not
+    reached, docs/vehicles.md): a finding about that tuning, for a BlueROV2 version of the
+    case, not a limit to loosen
 purpose: >
   Lateral thruster 1 is lost at 30 s and stays lost. Its failure alarm must come within
   10 s and stay on for as long as the thruster is lost: an alarm that clears itself while

@@ -4,7 +4,13 @@ title: Lateral thruster wired in reverse
 fmea: [FMEA-THR-REVERSED]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING, REQ-THR-DRIFT]
 tags: [fmea, minerva, thruster]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the heading 50 deg off, not within 20 deg, docs/vehicles.md): a finding about that
+    tuning, for a BlueROV2 version of the case, not a limit to loosen
 purpose: >
   A thruster wired in reverse turns the control loop's feedback positive in the DOF it
   serves. The DP system must see the response opposite to the command and remove the

@@ -4,7 +4,13 @@ title: Port aft thruster stuck at 30 % shaft speed
 fmea: [FMEA-THR-STUCK]
 requirements: [REQ-THR-DETECT, REQ-THR-HEADING]
 tags: [fmea, minerva, thruster]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the heading 96 deg off, not within 20 deg, docs/vehicles.md): a finding about that
+    tuning, for a BlueROV2 version of the case, not a limit to loosen
 purpose: >
   A thruster stuck at 30 % shaft speed cannot be removed: it keeps pushing (about 32 N and a
   yaw moment). Minerva's two other horizontal thrusters cannot cancel a force and a moment

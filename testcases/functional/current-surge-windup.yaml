@@ -2,7 +2,14 @@ extends: _minerva.yaml
 id: current-surge-windup
 title: A current surge that saturates the thrusters, then stops
 tags: [minerva, dp, current, saturation]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
+    modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below
+    its centre of buoyancy against 2.3 N m/rad of righting moment (pitch past 85 deg,
+    docs/vehicles.md)
 requirements: [REQ-DP-SATURATION, REQ-ENV-EXCESS]
 purpose: >
   For 60 s the current (0.9 m/s) is beyond what the thrusters can hold, so they saturate and

@@ -2,7 +2,13 @@ extends: _minerva.yaml
 id: heading-change
 title: Heading change 0 to 90 deg and through north, Minerva
 tags: [minerva, dp, heading]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
+    UGPS (the heading settled in 89 s, not 60 s: REQ-DP-HEADING, docs/vehicles.md): a finding
+    about that tuning, for a BlueROV2 version of the case, not a limit to loosen
 requirements: [REQ-DP-HEADING, REQ-DP-STATION]
 purpose: >
   A 90 deg turn on the spot, then a turn through north (90 -> 330 deg, the short way

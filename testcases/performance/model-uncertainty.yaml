@@ -2,7 +2,14 @@ id: model-uncertainty
 title: Station keeping with the plant's model off by up to 30 % (draw ${draw})
 category: performance
 tags: [minerva, uncertainty, station_keeping]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
+    modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below
+    its centre of buoyancy against 2.3 N m/rad of righting moment (pitch past 85 deg,
+    docs/vehicles.md)
 requirements: [REQ-DP-STATION, REQ-DP-CURRENT]
 purpose: >
   The control system knows the nominal Kirkeby model; the plant's added mass and damping are

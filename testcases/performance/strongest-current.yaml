@@ -2,7 +2,14 @@ id: strongest-current
 title: Strongest current Minerva holds, current toward ${direction} deg
 category: performance
 tags: [minerva, current, capability]
-requires: {sensors: [hipap]}  # DP holds position on an absolute position reference (HiPAP or another USBL)
+requires:
+  sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
+  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  because: >-
+    on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
+    modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below
+    its centre of buoyancy against 2.3 N m/rad of righting moment (pitch past 85 deg,
+    docs/vehicles.md)
 requirements: [REQ-DP-CURRENT]
 purpose: >
   A capability test in one item per direction: the current starts at the 0.36 m/s of the
