@@ -54,7 +54,7 @@ def on_vessel(
     fixture = vessel if vessel is not None else old_setup.get("fixture")
     if vessel is not None:
         target = vehicle_facts(
-            VehicleRef(vessel, None, "{}", None, sensors, "{}", doc.file or None)
+            VehicleRef(vessel, None, "{}", sensors, None, "{}", doc.file or None)
         )
     else:  # the case's own vessel (found where the case wrote it); a case's sensors.fixture
         # wins over its vessel's pack, so the pack given there replaces both

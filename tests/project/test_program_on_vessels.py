@@ -2,8 +2,11 @@
 every item passes or is SKIPPED with a stated precondition; none fails or errs because the
 case was written for Minerva.
 
-BlueROV2 runs the whole program (its sensor pack has no absolute position reference, so
-the DP cases skip and what runs is cheap). SF 30k runs every item whose precondition,
+BlueROV2 runs the whole program twice: on its own sensor pack (bluerov2: no absolute
+position reference, so the DP cases skip and what runs is cheap) and with a USBL
+(`--sensors bluerov2-ugps`, a Water Linked UGPS G2), where the DP cases run against the
+reference system's BlueROV2 tuning and the ones a BlueROV2 cannot meet skip with their
+written `because:` (docs/vehicles.md). SF 30k runs every item whose precondition,
 matrix or criterion is drawn from the vehicle (the skipped ones cost nothing): the whole
 program on SF 30k takes about 14 min at -n 2 on the CI machine, over the budget of a unit
 test; it is the nightly `hilbench run testcases/functional testcases/fmea
@@ -41,9 +44,13 @@ SF30K_ITEMS = " or ".join(
 )
 
 
-def run_on(vessel: str, tmp_path: Path, k: str | None = None) -> list[dict[str, object]]:
-    out = tmp_path / vessel
+def run_on(
+    vessel: str, tmp_path: Path, k: str | None = None, sensors: str | None = None
+) -> list[dict[str, object]]:
+    out = tmp_path / (vessel + (f"+{sensors}" if sensors else ""))
     argv = [sys.executable, "-m", "hilbench.cli", "run", *PROGRAM, "--vessel", vessel]
+    if sensors:
+        argv += ["--sensors", sensors]
     argv += ["--out", str(out), "--hilbench-no-report", "-p", "no:cacheprovider"]
     if k:
         argv[argv.index("--vessel") : argv.index("--vessel")] = ["-k", k]
@@ -82,6 +89,60 @@ def test_the_whole_program_on_bluerov2(tmp_path: Path) -> None:
         PRECONDITION + "needs a HiPAP; sensor pack bluerov2 has: pressure, imu, dvl"
     )
     assert len(items) > 60  # the whole program: every item recorded
+
+
+# what the USBL pack lets run on a BlueROV2: DP station keeping, the sensor and link faults,
+# the vertical thruster losses (docs/vehicles.md has the table)
+BLUEROV2_UGPS_RUN = {
+    "station-keeping-calm",
+    "depth-change",
+    "dp-after-slack-water",
+    "fmea-hipap-lost",
+    "fmea-hipap-wild-points",
+    "fmea-dvl-bias",
+    "fmea-gps-lost",
+    "fmea-link-silent",
+    "fmea-thruster-loss-vertical[thruster=5]",
+    "fmea-thruster-loss-vertical[thruster=6]",
+}
+
+
+def test_the_whole_program_on_bluerov2_with_a_usbl(tmp_path: Path) -> None:
+    items = run_on("bluerov2", tmp_path, sensors="bluerov2-ugps")
+    check(items, "bluerov2")
+    by_id = {i["id"]: i for i in items}
+    passed = {i["id"] for i in items if i["status"] == "passed"}
+    assert BLUEROV2_UGPS_RUN <= passed, BLUEROV2_UGPS_RUN - passed
+    assert len(passed) >= 20, sorted(passed)  # a meaningful part of the program ran
+    # the sensor pack given, recorded with the vessel in every item's substitution
+    setup = by_id["station-keeping-calm"]["setup"]
+    assert isinstance(setup, dict)
+    note = setup["substitution"]["vessel"]
+    assert note["sensors"] == "bluerov2-ugps" and note["sensors_given"] == "bluerov2-ugps"
+    assert "--sensors bluerov2-ugps" in setup["substitution"]["options"]
+    # a skip for what the vehicle cannot do says why, from the case's `because:`
+    assert "capsizes" in str(by_id["current-station-keeping"]["reason"])
+
+
+def test_sensors_option_replaces_the_pack_and_says_so() -> None:
+    from hilbench.runner.substitute import SubstitutionError, parse_substitution
+    from hilbench.scenario import load_testcases
+
+    case = ROOT / "testcases" / "fmea" / "hipap-lost.yaml"
+    (item,) = load_testcases(case, sensors="bluerov2-ugps")  # on its own vessel, Minerva
+    assert item.on_vessel["vessel_name"].startswith("minerva")
+    assert item.on_vessel["sensors"] == "bluerov2-ugps"
+    assert "dropped" not in item.on_vessel  # the pack has a hipap: its override is kept
+    (item,) = load_testcases(case, vessel="bluerov2", sensors="bluerov2-ugps")
+    assert item.on_vessel["sensors"] == "bluerov2-ugps" and not item.unmet
+    (item,) = load_testcases(case, vessel="bluerov2")
+    assert item.unmet.startswith("needs a HiPAP")  # bluerov2's own pack: no USBL
+    try:
+        parse_substitution(None, None, None, "bluerov2", "../sensors/x")
+    except SubstitutionError as exc:
+        assert "--sensors" in str(exc)
+    else:
+        raise AssertionError("a path as --sensors was accepted")
 
 
 def test_the_vehicle_drawn_items_on_sf30k(tmp_path: Path) -> None:
