@@ -112,7 +112,7 @@ def test_the_whole_program_on_bluerov2_with_a_usbl(tmp_path: Path) -> None:
     check(items, "bluerov2")
     by_id = {i["id"]: i for i in items}
     passed = {i["id"] for i in items if i["status"] == "passed"}
-    assert BLUEROV2_UGPS_RUN <= passed, BLUEROV2_UGPS_RUN - passed
+    assert passed >= BLUEROV2_UGPS_RUN, BLUEROV2_UGPS_RUN - passed
     assert len(passed) >= 20, sorted(passed)  # a meaningful part of the program ran
     # the sensor pack given, recorded with the vessel in every item's substitution
     setup = by_id["station-keeping-calm"]["setup"]
