@@ -145,6 +145,20 @@ def test_sensors_option_replaces_the_pack_and_says_so() -> None:
         raise AssertionError("a path as --sensors was accepted")
 
 
+def test_bluerov2_tuning_is_chosen_by_name_and_leaves_the_others() -> None:
+    from hilbench.control.reference.config import config_from_parameters, tuning_for_model
+
+    assert tuning_for_model("bluerov2") == "bluerov2"
+    assert tuning_for_model("minerva-kirkeby-master") == "minerva"
+    assert tuning_for_model("sf30k-berg") == "sf30k"
+    b2 = config_from_parameters({}, "bluerov2")
+    minerva = config_from_parameters({}, "minerva-kirkeby-master")
+    assert minerva.alarms.failure_min_impulse == 50.0  # Minerva's evidence, in N s, as before
+    # the same 0.16 s of bollard thrust: 50 N s of a 317 N thruster, of a 51 N T200
+    assert abs(b2.alarms.failure_min_impulse / 51.5 - 50.0 / 317.5) < 0.005
+    assert max(b2.controller.integral_limit[:3]) < 129.0  # within the bollard thrust
+
+
 def test_the_vehicle_drawn_items_on_sf30k(tmp_path: Path) -> None:
     items = run_on("sf30k-berg", tmp_path, k=SF30K_ITEMS)
     check(items, "sf30k-berg")
