@@ -84,6 +84,12 @@ class Requires(Strict):
         description="only on these vessels (their fixtures' name:, * matches any text: "
         "minerva-*); for a case about one vehicle, with the reason in `because`",
     )
+    not_vessel: list[PlainText] = Field(
+        default_factory=list,
+        description="not on these vessels (patterns as for vessel): where no known-good "
+        "system passes the case on that vehicle, its verdict would say nothing about the "
+        "system under test; the reason in `because`",
+    )
     because: PlainText = Field("", description="why; shown with a skip")
 
     @property
@@ -95,6 +101,7 @@ class Requires(Strict):
             or self.thrusters.redundant is not None
             or self.dvl_bottom_lock is not None
             or self.vessel
+            or self.not_vessel
         )
 
 
@@ -105,6 +112,10 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
     if req.vessel and not _vessel_matches(req, facts):
         why = f" ({req.because})" if req.because else ""
         reasons.append(f"written for vessel {' or '.join(req.vessel)}{why}; this is {facts.vessel}")
+    excluded = _vessel_excluded(req, facts)
+    if excluded:
+        why = f" ({req.because})" if req.because else ""
+        reasons.append(f"not qualified on vessel {facts.vessel}{why}")
     kinds = facts.sensor_kinds()
     missing = [k for k in req.sensors if k not in kinds]
     if missing:
@@ -135,9 +146,14 @@ def unmet(req: Requires, facts: VehicleFacts, seabed: float, depth: float) -> st
     if not reasons:
         return ""
     text = "; ".join(reasons)
-    if req.because and not (req.vessel and not _vessel_matches(req, facts)):
+    said = excluded or (req.vessel and not _vessel_matches(req, facts))
+    if req.because and not said:
         text += f" ({req.because})"
     return text
+
+
+def _vessel_excluded(req: Requires, facts: VehicleFacts) -> bool:
+    return any(fnmatch.fnmatchcase(facts.vessel, pattern) for pattern in req.not_vessel)
 
 
 def _vessel_matches(req: Requires, facts: VehicleFacts) -> bool:

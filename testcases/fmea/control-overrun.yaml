@@ -6,7 +6,7 @@ requirements: [REQ-CS-OVERRUN]
 tags: [fmea, minerva, link, timing]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the new position was reached in 120 s, not 40 s, docs/vehicles.md): a finding about

@@ -7,7 +7,7 @@ tags: [fmea, minerva, dvl, thruster]
 requires:
   sensors: [dvl, hipap]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
   dvl_bottom_lock: true  # the DVL's bottom track is what the fault takes away
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
     modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below

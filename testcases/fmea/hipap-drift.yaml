@@ -6,7 +6,7 @@ requirements: [REQ-REF-DRIFT]
 tags: [fmea, minerva, hipap, position_reference]
 requires:
   sensors: [hipap]  # the faulted sensor
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (a 4.9 m position error, not below 3 m, docs/vehicles.md): a finding about that

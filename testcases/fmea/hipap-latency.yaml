@@ -6,7 +6,7 @@ requirements: [REQ-EST-LATENCY, REQ-DP-SETPOINT]
 tags: [fmea, minerva, hipap, position_reference, latency]
 requires:
   sensors: [hipap]  # the faulted sensor
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the vehicle capsized at 117 s in the base case's 0.1 m/s current as the delayed

@@ -6,7 +6,7 @@ requirements: [REQ-ALARM-FROZEN, REQ-DR]
 tags: [fmea, minerva, imu]
 requires:
   sensors: [hipap, imu]  # the faulted sensor; the HiPAP: DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the open-loop heading ran 180 deg off in 60 s, not 30 deg: 0.28 kg m^2 and 0.07 N m

@@ -6,7 +6,7 @@ requirements: [REQ-POWER-RECOVER, REQ-BENCH-WATCHDOG]
 tags: [fmea, minerva, power]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the vehicle capsized at 119 s, on the thrust that brings it back after the trip,

@@ -6,7 +6,7 @@ requirements: [REQ-ALARM-HELD]
 tags: [fmea, minerva, thruster, alarm]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (no failure alarm in 10 s: the detector's evidence, scaled to a 51 N T200, was not

@@ -6,7 +6,7 @@ requirements: [REQ-THR-DETECT, REQ-THR-HEADING]
 tags: [fmea, minerva, thruster]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the heading 96 deg off, not within 20 deg, docs/vehicles.md): a finding about that

@@ -4,7 +4,7 @@ title: Heading change 0 to 90 deg and through north, Minerva
 tags: [minerva, dp, heading]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     the reference system's BlueROV2 tuning misses this case's requirement on a BlueROV2 with a
     UGPS (the heading settled in 89 s, not 60 s: REQ-DP-HEADING, docs/vehicles.md): a finding

@@ -4,7 +4,7 @@ category: performance
 tags: [minerva, current, station_keeping]
 requires:
   sensors: [hipap]  # DP holds position on an absolute position reference (HiPAP or another USBL)
-  vessel: [minerva-*, sf30k-*]  # not bluerov2: because
+  not_vessel: [bluerov2*]
   because: >-
     on a BlueROV2 (Wu 2018) a current at 100 m of 0.2 m/s or more capsizes the vehicle as
     modelled: the tether's drag and the horizontal thrust act 0.10 m above and 0.085 m below

@@ -9,6 +9,7 @@ import pytest
 from hilbench.frames import RHO_SEAWATER
 from hilbench.runner.substitute import PRECONDITION, Substitution, substitute_case
 from hilbench.scenario.loader import load_testcases, validate_paths
+from hilbench.scenario.vehicle import VehicleFacts
 
 HEAD = """\
 duration: 10 s
@@ -208,4 +209,20 @@ def test_a_factor_of_a_capability_and_the_thruster_fragments(tmp_path: Path) -> 
     )
     assert (
         case.criteria[1].expect == "always((abs(thruster.2.thrust) + abs(thruster.3.thrust)) < 1)"
+    )
+
+
+def test_not_vessel_skips_only_the_named_vessels() -> None:
+    from hilbench.scenario.requires import Requires, unmet
+
+    req = Requires.model_validate({"not_vessel": ["bluerov2*"], "because": "capsizes"})
+    assert req.given
+    on = {name: unmet(req, _facts_named(name), 150.0, 100.0) for name in ("bluerov2", "my-rov")}
+    assert on["bluerov2"] == "not qualified on vessel bluerov2 (capsizes)"
+    assert on["my-rov"] == ""  # a user's own vehicle runs the case
+
+
+def _facts_named(name: str) -> VehicleFacts:
+    return VehicleFacts(
+        vessel=name, fixture=name, sensor_pack=name, propulsion=name, thrusters=(), sensors=()
     )
