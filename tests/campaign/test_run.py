@@ -110,13 +110,19 @@ def test_local_worker_killed_mid_sample_is_retried_and_recorded(tmp_path: Path) 
     out = tmp_path / "kill-worker"
     proc = start("campaign", str(DATA / "kill.yaml"), "--out", str(out), "--workers", "2")
     killed = None
+    seen: set[int] = set()
     deadline = time.monotonic() + 120
     while killed is None and time.monotonic() < deadline and proc.poll() is None:
         kids = children(proc.pid)
-        if kids and (out / "rows.jsonl").is_file() and rows(out):
-            time.sleep(0.05)  # well inside the sample, not at its fork
-            os.kill(kids[0], signal.SIGKILL)
-            killed = kids[0]
+        started = [k for k in kids if k not in seen]  # forked for a sample since the last look
+        seen.update(kids)
+        if started and (out / "rows.jsonl").is_file() and rows(out):
+            # a sample takes about a second: 0.2 s after its fork the worker is inside it (a
+            # worker killed after its sample has ended would rightly need no retry)
+            time.sleep(0.2)
+            if started[0] in children(proc.pid):
+                os.kill(started[0], signal.SIGKILL)
+                killed = started[0]
         time.sleep(0.01)
     text, _ = proc.communicate(timeout=300)
     assert killed is not None, text
