@@ -32,21 +32,11 @@ from hilbench.scenario.actions import (
 )
 from hilbench.scenario.base import Identifier, PlainText, Strict
 from hilbench.scenario.environment import EnvironmentChange
-from hilbench.scenario.events import Event
+from hilbench.scenario.events import ACTIONS, Event
 
 # the actions an operator may take by hand: those of events except `end` (the console's own
 # End button, which every session has)
-MANUAL_ACTIONS = (
-    "command",
-    "environment",
-    "sensor_fault",
-    "clear_sensor_fault",
-    "thruster_failure",
-    "restore_thruster",
-    "link_fault",
-    "clear_link_fault",
-    "power",
-)
+MANUAL_ACTIONS = tuple(a for a in ACTIONS if a != "end")
 MAX_MANUAL = 100  # declared actions per case: one button each
 MAX_EDITABLE = 16  # editable fields per action
 MAX_TEXT = 200  # characters of a value typed into a form
