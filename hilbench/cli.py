@@ -475,7 +475,8 @@ def _add_substitution_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _seed_count(text: str) -> int:
+def positive_count(text: str) -> int:
+    """argparse type: an integer of at least 1 (seeds, counts)."""
     try:
         n = int(text)
     except ValueError:
@@ -518,7 +519,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, help="override every test case's seed")
     run.add_argument(
         "--seeds",
-        type=_seed_count,
+        type=positive_count,
         default=1,
         metavar="N",
         help="run every item at N seeds: its own and N-1 derived ones (ids end in [seed=S])",

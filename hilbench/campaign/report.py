@@ -25,7 +25,7 @@ from markupsafe import Markup
 from hilbench.campaign.stats import clopper_pearson, spearman, wilson
 from hilbench.campaign.store import LIMITS, SAMPLES, read_manifest
 from hilbench.report.templating import TEMPLATES as REPORT_TEMPLATES
-from hilbench.report.templating import shown
+from hilbench.report.templating import make_environment
 
 HERE = Path(__file__).parent / "templates"
 INTACT = "none"  # the label of a grid value null: no failure appended
@@ -33,16 +33,7 @@ WORST_SHOWN = 10
 
 
 def _environment() -> jinja2.Environment:
-    return jinja2.Environment(
-        loader=jinja2.ChoiceLoader(
-            [jinja2.FileSystemLoader(HERE), jinja2.FileSystemLoader(REPORT_TEMPLATES)]
-        ),
-        autoescape=True,  # every string may come from a campaign or a control system
-        finalize=shown,
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-    )
+    return make_environment(HERE, REPORT_TEMPLATES)  # every string may come from a campaign
 
 
 def _samples(out: Path) -> pd.DataFrame:

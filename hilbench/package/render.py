@@ -16,7 +16,7 @@ import markupsafe
 from hilbench import __version__
 from hilbench.findings.model import Finding
 from hilbench.package.documents import Package
-from hilbench.report.templating import shown
+from hilbench.report.templating import make_environment, shown
 from hilbench.runner.record import RunRecord
 from hilbench.runner.results import safe_name
 
@@ -45,14 +45,7 @@ def css_string(value: Any) -> markupsafe.Markup:
 
 @cache
 def environment() -> jinja2.Environment:
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(TEMPLATES),
-        autoescape=True,
-        finalize=shown,
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-    )
+    env = make_environment(TEMPLATES)
     env.filters["css_string"] = css_string
     return env
 

@@ -29,6 +29,7 @@ import math
 import sys
 from pathlib import Path
 
+from hilbench.cli import positive_count
 from hilbench.runner.record import RunRecord
 from hilbench.runner.seeds import MARGIN_WANTED, Row, rows_of, verdict_line
 
@@ -79,16 +80,6 @@ def check(run_dir: Path, wanted: float) -> tuple[list[Row], list[str], list[str]
     return rows, notes, verdicts
 
 
-def _count(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"a count of at least 1, not {text!r}")
-    return n
-
-
 def _fraction(text: str) -> float:
     try:
         x = float(text)
@@ -102,7 +93,7 @@ def _fraction(text: str) -> float:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hilbench seeds", description=__doc__.split("\n")[0])
     p.add_argument("paths", nargs="*", metavar="PATH", help="test cases to run")
-    p.add_argument("--seeds", type=_count, default=20, help="seeds per item (default 20)")
+    p.add_argument("--seeds", type=positive_count, default=20, help="seeds per item (default 20)")
     p.add_argument("--record", help="check this run directory instead of running")
     p.add_argument(
         "--margin",

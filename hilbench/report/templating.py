@@ -22,17 +22,23 @@ from hilbench.printable import visible
 TEMPLATES = Path(__file__).parent / "templates"
 
 
-@cache
-def environment() -> jinja2.Environment:
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(TEMPLATES),
+def make_environment(*folders: Path) -> jinja2.Environment:
+    """The one way hilbench's pages are rendered: every value escaped (autoescape, and its
+    unsafe characters made visible by `shown`), an undefined name an error; templates looked
+    up in folders, in order."""
+    return jinja2.Environment(
+        loader=jinja2.ChoiceLoader([jinja2.FileSystemLoader(f) for f in folders]),
         autoescape=True,
         finalize=shown,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
     )
-    return env
+
+
+@cache
+def environment() -> jinja2.Environment:
+    return make_environment(TEMPLATES)
 
 
 def shown(value: Any) -> Any:
